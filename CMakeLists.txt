@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.25)
+project(ohref LANGUAGES CXX)
+
+# ohref: the CPU reference renderer of the OpenHuman frame. One library per folder
+# (ref/, raster/, shading/, post/), the `ohref` executable, GoogleTest suites in CTest.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Release is -O2, not CMake's default -O3: the references are built with the flags the README states.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Determinism: no contraction into FMA, no fast-math (the default, stated here so nobody adds it).
+set(OHREF_WARNINGS -Wall -Wextra)
+set(OHREF_FP_FLAGS -ffp-contract=off -fno-fast-math)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND OHREF_FP_FLAGS -fno-finite-math-only)
+endif()
+
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(Imath REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+
+# Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory of its
+# target (a build-machine leftover; OIIO's public headers do not need OpenCV). CMake refuses an
+# imported target whose include directory does not exist, so drop that entry instead of
+# installing OpenCV.
+foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
+  if(dirs)
+    list(FILTER dirs EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
+  endif()
+endforeach()
+
+enable_testing()
+include(GoogleTest)
+
+# ohref_folder_library(NAME DIR DEPS...): every DIR/*.cpp except *_test.cpp and main.cpp is the
+# library ohref_NAME; every DIR/*_test.cpp joins the test program NAME_tests.
+function(ohref_folder_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  list(FILTER srcs EXCLUDE REGEX "(_test|/main)\\.cpp$")
+  if(srcs)
+    add_library(ohref_${name} STATIC ${srcs})
+    target_include_directories(ohref_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_options(ohref_${name} PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+    target_link_libraries(ohref_${name} PUBLIC ${ARGN})
+  else()
+    add_library(ohref_${name} INTERFACE)
+    target_include_directories(ohref_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(ohref_${name} INTERFACE ${ARGN})
+  endif()
+  if(tests)
+    add_executable(${name}_tests ${tests})
+    target_compile_options(${name}_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+    target_link_libraries(${name}_tests PRIVATE ohref_${name} GTest::gtest_main)
+    target_compile_definitions(${name}_tests PRIVATE
+      OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+      OHREF_BINARY="$<TARGET_FILE:ohref>")
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+ohref_folder_library(raster raster glm::glm TBB::tbb)
+ohref_folder_library(shading shading ohref_raster)
+ohref_folder_library(post post ohref_shading)
+ohref_folder_library(ref ref ohref_post ohref_shading ohref_raster
+  TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
+  nlohmann_json::nlohmann_json embree TBB::tbb glm::glm)
+
+add_executable(ohref ref/main.cpp)
+target_compile_options(ohref PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+target_link_libraries(ohref PRIVATE ohref_ref CLI11::CLI11)
+
+# Whole-frame, cross-folder and command-line tests.
+file(GLOB frame_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+if(frame_tests)
+  add_executable(frame_tests ${frame_tests})
+  target_compile_options(frame_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+  target_link_libraries(frame_tests PRIVATE ohref_ref GTest::gtest_main)
+  target_compile_definitions(frame_tests PRIVATE
+    OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+    OHREF_BINARY="$<TARGET_FILE:ohref>")
+  add_dependencies(frame_tests ohref)
+  gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,37 @@
+#include "ref/scene.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+
+namespace ohref::ref {
+
+float Animation::duration() const {
+    float end = 0.0f;
+    for (const AnimationSampler& s : samplers)
+        if (!s.input.empty()) end = std::max(end, s.input.back());
+    return end;
+}
+
+int Scene::findAnimation(const std::string& name) const {
+    for (std::size_t i = 0; i < animations.size(); ++i)
+        if (animations[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+int Scene::findNode(const std::string& name) const {
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+        if (nodes[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+glm::mat4 localMatrix(const Node& node) {
+    if (node.matrix) return *node.matrix;
+    // glTF: M = T * R * S
+    const glm::mat4 t = glm::translate(glm::mat4(1.0f), node.translation);
+    const glm::mat4 r = glm::mat4_cast(node.rotation);
+    const glm::mat4 s = glm::scale(glm::mat4(1.0f), node.scale);
+    return t * r * s;
+}
+
+}  // namespace ohref::ref

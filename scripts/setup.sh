@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs exactly what ohref needs from Debian 12's packages and builds it (Release) in build/.
+#   scripts/setup.sh            # apt-get install + configure + build
+#   CXX=clang++ scripts/setup.sh  # the same with clang (installs clang too)
+# Needs root (or sudo) for apt-get. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config
+  libglm-dev libembree-dev libtbb-dev
+  libopenimageio-dev openimageio-tools   # OIIO's CMake config requires its tools to exist
+  libopenexr-dev libimath-dev
+  libtinygltf-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+if [[ "${CXX:-}" == *clang* ]]; then packages+=(clang); fi
+
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  "${sudo_cmd[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=${OHREF_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build_dir" -j"$(nproc)"
