@@ -1,0 +1,60 @@
+#include "ref/environment.h"
+
+#include "ref/atomic_file.h"
+#include "ref/builtin_studio.h"
+#include "ref/error.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace ohref::ref {
+
+EnvironmentImage loadEnvironment(const std::string& path) {
+    if (path == "builtin:studio") return builtinStudio();
+    if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
+
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path + ": cannot read as an image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw InputError(path + ": empty image");
+    const int channels = spec.nchannels;
+    std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
+        throw InputError(path + ": cannot decode: " + in->geterror());
+    in->close();
+
+    // Grey images are replicated to RGB; a fourth channel (alpha) is dropped.
+    EnvironmentImage image(spec.width, spec.height);
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        const float* px = data.data() + i * channels;
+        raster::Rgb32f& out = image.pixels[i];
+        out = channels >= 3 ? raster::Rgb32f{px[0], px[1], px[2]} : raster::Rgb32f{px[0], px[0], px[0]};
+        if (!std::isfinite(out.r) || !std::isfinite(out.g) || !std::isfinite(out.b)) {
+            const std::size_t x = i % spec.width, y = i / spec.width;
+            throw InputError(path + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                             ") is not finite (environments must hold finite radiance)");
+        }
+    }
+    return image;
+}
+
+void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path) {
+    OHREF_CHECK(!image.empty(), "an environment to write");
+    writeAtomically(path, [&](const std::string& tmp) {
+        auto out = OIIO::ImageOutput::create("openexr");
+        if (!out) throw InputError(path + ": cannot write: no EXR writer: " + OIIO::geterror());
+        OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+        spec.attribute("compression", "zip");
+        if (!out->open(tmp, spec)) throw InputError(path + ": cannot write: " + out->geterror());
+        const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
+        const bool closed = out->close();
+        if (!ok || !closed) throw InputError(path + ": cannot write: " + out->geterror());
+    });
+}
+
+}  // namespace ohref::ref
