@@ -1,0 +1,149 @@
+// tests/cli_test.cpp: the `ohref` command line end to end (docs/cli.md): the default job,
+// export-scene's round trip, pose files, and bad input ending in exit code 2 with no output.
+#include "ref/builtin_human.h"
+#include "ref/gltf_export.h"
+#include "ref/gltf_loader.h"
+#include "ref/job.h"
+#include "ref/pose.h"
+#include "ref/pose_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace ohref {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+    int exitCode = -1;
+    std::string output;  // stdout and stderr
+};
+
+RunResult runOhref(const std::string& args) {
+    const fs::path log = fs::path(::testing::TempDir()) / "ohref_cli_test.log";
+    const std::string cmd = std::string(OHREF_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    r.output = ss.str();
+    return r;
+}
+
+fs::path freshDir(const std::string& name) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("ohref_cli_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
+
+// The issue's round trip: export-scene writes human.glb, studio.exr and job.json; loading the
+// .glb back gives the built-in human's geometry bit for bit, and job.json loads as a job that
+// names them.
+TEST(Cli, ExportSceneRoundTripsTheBuiltinHuman) {
+    const fs::path dir = freshDir("export");
+    const RunResult r = runOhref("export-scene builtin:human -o " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ASSERT_TRUE(fs::exists(dir / "human.glb"));
+    ASSERT_TRUE(fs::exists(dir / "studio.exr"));
+    ASSERT_TRUE(fs::exists(dir / "job.json"));
+
+    const ref::LoadResult loaded = ref::loadGltf((dir / "human.glb").string());
+    std::string difference;
+    EXPECT_TRUE(ref::sameGeometry(ref::builtinHuman(), loaded.scene, &difference)) << difference;
+    EXPECT_TRUE(loaded.warnings.empty()) << loaded.warnings.front();
+
+    const ref::Job job = ref::loadJob((dir / "job.json").string());
+    EXPECT_EQ(fs::path(job.scene), dir / "human.glb");
+    EXPECT_EQ(fs::path(job.environment), dir / "studio.exr");
+}
+
+// `ohref pose` with no job writes the default job's PoseFrame; a job that reads that file gives
+// the same pose, bit for bit.
+TEST(Cli, PoseOfTheDefaultJobReadsBackAsTheSamePose) {
+    const fs::path dir = freshDir("pose");
+    const RunResult r = runOhref("pose -o " + (dir / "pose.json").string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const ref::Scene human = ref::builtinHuman();
+    const ref::PoseFrame fromFile = ref::loadPoseFile((dir / "pose.json").string(), human);
+    const ref::PoseFrame evaluated = ref::evaluatePose(human, ref::defaultJob().pose, "builtin:default");
+    ASSERT_EQ(fromFile.joints.size(), evaluated.joints.size());
+    for (std::size_t j = 0; j < evaluated.joints.size(); ++j)
+        EXPECT_EQ(fromFile.joints[j], evaluated.joints[j]) << "joint " << j;
+    EXPECT_EQ(fromFile.morphWeights, evaluated.morphWeights);
+
+    writeText(dir / "job.json", "{\"pose\": {\"file\": \"pose.json\"}}");
+    const RunResult again = runOhref("pose " + (dir / "job.json").string() + " -o " + (dir / "again.json").string());
+    ASSERT_EQ(again.exitCode, 0) << again.output;
+    std::ifstream a(dir / "pose.json"), b(dir / "again.json");
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str());
+}
+
+// STYLE.md §5: bad input ends with "ohref: <file>: <place>: <problem>", exit code 2, and no
+// output file.
+TEST(Cli, BadJobIsExitTwoWithNoOutput) {
+    const fs::path dir = freshDir("badjob");
+    writeText(dir / "job.json", "{\"bloom\": {\"treshold\": 1}}");
+    const RunResult r = runOhref("pose " + (dir / "job.json").string() + " -o " + (dir / "pose.json").string());
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find("job.json: /bloom/treshold: unknown key"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "pose.json"));
+    for (const auto& entry : fs::directory_iterator(dir))
+        EXPECT_EQ(entry.path().filename(), "job.json") << "left behind: " << entry.path();
+}
+
+TEST(Cli, MissingSceneIsExitTwoNamingIt) {
+    const fs::path dir = freshDir("missing");
+    writeText(dir / "job.json", "{\"scene\": \"nobody.glb\"}");
+    const RunResult r = runOhref("info " + (dir / "job.json").string());
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find("nobody.glb"), std::string::npos) << r.output;
+}
+
+// `ohref info` runs the CPU phase of the default job: nothing of the bust is culled.
+TEST(Cli, InfoRunsTheCpuPhaseOfTheDefaultJob) {
+    const RunResult r = runOhref("info");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("builtin:human"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("52 mapped to FACS"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("\"bust\""), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("\"bust\"                   culled"), std::string::npos) << r.output;
+}
+
+// The original facecap.glb needs two extensions ohref does not support: the message names both.
+TEST(Cli, UnsupportedRequiredExtensionsAreNamed) {
+    const std::string path = std::string(OHREF_SHARED_DIR) + "/assets/facecap_arkit52/facecap.glb";
+    if (!fs::exists(path)) GTEST_SKIP() << "../shared/assets is absent: " << path;
+    const RunResult r = runOhref("info " + path);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find("EXT_meshopt_compression"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("KHR_texture_basisu"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RenderSaysItIsNotYetThere) {
+    const fs::path dir = freshDir("render");
+    const RunResult r = runOhref("render -o " + (dir / "frame.exr").string());
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.output.find("issue 3"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "frame.exr"));
+}
+
+}  // namespace
+}  // namespace ohref
