@@ -74,7 +74,7 @@ function(ohref_folder_library name dir)
   endif()
 endfunction()
 
-ohref_folder_library(raster raster glm::glm TBB::tbb)
+ohref_folder_library(raster raster glm::glm TBB::tbb Imath::Imath)
 ohref_folder_library(shading shading ohref_raster)
 ohref_folder_library(post post ohref_shading)
 ohref_folder_library(ref ref ohref_post ohref_shading ohref_raster

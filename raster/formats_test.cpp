@@ -1,0 +1,78 @@
+#include "raster/formats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ohref::raster {
+namespace {
+
+float rtz(float v) { return halfBitsToFloat(floatToHalfBits(v, HalfRounding::TowardZero)); }
+float rtne(float v) { return halfBitsToFloat(floatToHalfBits(v, HalfRounding::NearestEven)); }
+
+// ALGORITHMS.md §7.7 test values for fp16 stores.
+TEST(Formats, HalfStoreMatchesAlgorithmsTestValues) {
+    EXPECT_EQ(floatToHalfBits(0.1f, HalfRounding::TowardZero), 0x2E66);
+    EXPECT_EQ(floatToHalfBits(0.1f, HalfRounding::NearestEven), 0x2E66);
+    EXPECT_EQ(floatToHalfBits(0.7269474f, HalfRounding::TowardZero), 0x39D0);
+    EXPECT_EQ(floatToHalfBits(0.7269474f, HalfRounding::NearestEven), 0x39D1);
+    EXPECT_FLOAT_EQ(rtz(0.7269474f), 0.7265625f);
+    EXPECT_EQ(rtz(1.0005f), 1.0f);
+    EXPECT_FLOAT_EQ(rtne(1.0005f), 1.00097656f);
+    EXPECT_EQ(rtz(70000.0f), 65504.0f);
+    EXPECT_TRUE(std::isinf(rtne(70000.0f)));
+    EXPECT_FLOAT_EQ(rtz(1e-5f), 9.95397568e-06f);
+    EXPECT_FLOAT_EQ(rtne(1e-5f), 1.00135803e-05f);
+}
+
+// Round toward zero is symmetric in sign, keeps INF and NaN, and saturates exactly at 65504.
+TEST(Formats, HalfTowardZeroEdgeCases) {
+    EXPECT_EQ(rtz(-0.7269474f), -0.7265625f);
+    EXPECT_EQ(rtz(-70000.0f), -65504.0f);
+    EXPECT_EQ(rtz(65504.0f), 65504.0f);
+    EXPECT_EQ(rtz(65519.0f), 65504.0f);
+    EXPECT_EQ(floatToHalfBits(std::numeric_limits<float>::infinity(), HalfRounding::TowardZero), 0x7C00);
+    EXPECT_TRUE(std::isnan(rtz(std::numeric_limits<float>::quiet_NaN())));
+    EXPECT_EQ(floatToHalfBits(-0.0f, HalfRounding::TowardZero), 0x8000);
+    EXPECT_EQ(rtz(5.9604645e-08f), 5.9604645e-08f);  // the smallest subnormal, 2⁻²⁴
+    EXPECT_EQ(rtz(5.9e-08f), 0.0f);
+    EXPECT_EQ(rtz(6.103515625e-05f), 6.103515625e-05f);  // the smallest normal, 2⁻¹⁴
+    EXPECT_EQ(Half::fromFloat(0.7269474f).bits, 0x39D0);  // the default switch is toward zero
+}
+
+// Every half value is representable: converting it back and storing again is the identity.
+TEST(Formats, HalfStoreIsIdentityOnHalfValues) {
+    for (std::uint32_t bits = 0; bits < 0x7C00; ++bits) {
+        const float v = halfBitsToFloat(static_cast<std::uint16_t>(bits));
+        ASSERT_EQ(floatToHalfBits(v, HalfRounding::TowardZero), bits) << "bits " << bits;
+        ASSERT_EQ(floatToHalfBits(-v, HalfRounding::TowardZero), bits | 0x8000u) << "bits " << bits;
+    }
+}
+
+// ALGORITHMS.md §7.7: UNORM8 stores round(clamp(x, 0, 1)·255).
+TEST(Formats, Unorm8RoundsToNearest) {
+    EXPECT_EQ(toUnorm8(0.5f), 128);  // 127.5 rounds away from zero
+    EXPECT_EQ(toUnorm8(0.2f), 51);
+    EXPECT_EQ(toUnorm8(0.501f), 128);
+    EXPECT_EQ(toUnorm8(0.498f), 127);
+    EXPECT_EQ(toUnorm8(-1.0f), 0);
+    EXPECT_EQ(toUnorm8(2.0f), 255);
+    EXPECT_EQ(toUnorm8(std::numeric_limits<float>::quiet_NaN()), 0);
+    for (int c = 0; c < 256; ++c) EXPECT_EQ(toUnorm8(fromUnorm8(static_cast<std::uint8_t>(c))), c);
+}
+
+// ALGORITHMS.md §7.8 test values for DEPTH_COMPONENT24.
+TEST(Formats, Depth24MatchesAlgorithmsTestValues) {
+    EXPECT_EQ(toDepth24(0.5f), 8388608u);
+    EXPECT_FLOAT_EQ(fromDepth24(8388608u), 0.5000000298f);
+    EXPECT_EQ(toDepth24(0.25f), 4194304u);
+    EXPECT_EQ(toDepth24(0.999f), 16760438u);
+    EXPECT_EQ(toDepth24(0.900900901f), 15114608u);
+    EXPECT_EQ(toDepth24(0.990990991f), 16626069u);
+    EXPECT_EQ(toDepth24(1.0f), kDepth24Max);
+    EXPECT_EQ(toDepth24(-0.5f), 0u);
+}
+
+}  // namespace
+}  // namespace ohref::raster
