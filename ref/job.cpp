@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -445,6 +446,38 @@ Json poseValue(const PoseDesc& pose) {
     return j;
 }
 
+// Pretty JSON with a 2-space indent, as nlohmann's dump(2), except that an array of scalars
+// (a vector, a colour) stays on one line: "position": [0.0, 1.62, 0.75].
+void writePretty(const Json& v, int indent, std::string& out) {
+    const auto scalar = [](const Json& e) { return !e.is_structured(); };
+    const std::string pad(static_cast<size_t>(indent) + 2, ' ');
+    if (v.is_object() && !v.empty()) {
+        out += "{\n";
+        size_t i = 0;
+        for (const auto& [key, value] : v.items()) {
+            out += pad + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+            writePretty(value, indent + 2, out);
+            out += ++i < v.size() ? ",\n" : "\n";
+        }
+        out += std::string(static_cast<size_t>(indent), ' ') + "}";
+    } else if (v.is_array() && !v.empty() && !std::all_of(v.begin(), v.end(), scalar)) {
+        out += "[\n";
+        for (size_t i = 0; i < v.size(); ++i) {
+            out += pad;
+            writePretty(v[i], indent + 2, out);
+            out += i + 1 < v.size() ? ",\n" : "\n";
+        }
+        out += std::string(static_cast<size_t>(indent), ' ') + "]";
+    } else if (v.is_array() && !v.empty()) {
+        out += "[";
+        for (size_t i = 0; i < v.size(); ++i)
+            out += (i ? ", " : "") + v[i].dump(-1, ' ', false, Json::error_handler_t::replace);
+        out += "]";
+    } else {
+        out += v.dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+}
+
 }  // namespace
 
 Job defaultJob() {
@@ -509,7 +542,9 @@ std::string jobToJson(const Job& job) {
     j["morphOrder"] = kMorphOrder[static_cast<int>(job.morphOrder)];
     j["background"] = Json::array({floatValue(job.background.r), floatValue(job.background.g),
                                    floatValue(job.background.b), floatValue(job.background.a)});
-    return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+    std::string out;
+    writePretty(j, 0, out);
+    return out + "\n";
 }
 
 }  // namespace ohref::ref

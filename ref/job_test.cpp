@@ -455,7 +455,7 @@ TEST(JobRoundTrip, DefaultAndPoseFileJobs) {
 // The written form: 2-space pretty JSON in docs/job.md's key order, floats as short decimals.
 TEST(JobRoundTrip, WrittenFormIsPrettyAndOrdered) {
     const std::string text = jobToJson(defaultJob());
-    EXPECT_EQ(text.rfind("{\n  \"scene\": \"builtin:human\",\n  \"environment\": \"builtin:studio\",\n  \"camera\": {\n    \"position\": [", 0), 0u) << text;
+    EXPECT_EQ(text.rfind("{\n  \"scene\": \"builtin:human\",\n  \"environment\": \"builtin:studio\",\n  \"camera\": {\n    \"position\": [0.0, 1.62, 0.75],\n", 0), 0u) << text;
     const char* order[] = {"\"scene\"", "\"environment\"", "\"camera\"", "\"output\"", "\"quality\"", "\"lighting\"",
                            "\"sss\"", "\"bloom\"", "\"dof\"", "\"pose\"", "\"morphOrder\"", "\"background\""};
     size_t at = 0;
