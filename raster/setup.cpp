@@ -44,6 +44,7 @@ bool setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
     // In image orientation (y down) a GL counter-clockwise (front) triangle has negative area.
     const bool front = area2 < 0;
     if (cull == CullMode::Back && !front) return false;
+    t.frontFacing = front;
     const std::int64_t sign = area2 > 0 ? 1 : -1;
     t.area2 = area2 * sign;
     for (int i = 0; i < 3; ++i) {

@@ -38,6 +38,7 @@ struct TriangleSetup {
     glm::vec3 bary[3];         // the source triangle's barycentrics at each vertex (raster/clip.h)
     int minX = 0, minY = 0, maxX = -1, maxY = -1;  // covered pixel box, inclusive, in the viewport
     std::uint32_t source = 0;  // the caller's index of the source triangle
+    bool frontFacing = true;   // counter-clockwise in GL window coordinates
 };
 
 // Edge value at the centre of pixel (px, py): X = 256·px + 128, Y = 256·py + 128.
