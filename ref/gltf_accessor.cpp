@@ -99,24 +99,42 @@ Span viewBytes(const tinygltf::Model& model, int index, const std::string& where
     return {buffer.data.data() + view.byteOffset, view.byteLength};
 }
 
-// Reads `count` elements of `rows`×`cols` components of `type` from a view, checking bounds.
-void readElements(const tinygltf::Model& model, int viewIndex, std::uint64_t byteOffset, std::uint64_t count, int type,
-                  int rows, int cols, bool normalized, const std::string& where, double* out) {
-    const Span span = viewBytes(model, viewIndex, where);
+constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 26;  // 512 MiB of doubles
+
+struct Layout {
+    Span span;
+    std::uint64_t columnBytes = 0, stride = 0;
+};
+
+// Where `count` elements of `rows`×`cols` components of `type` lie in a view; throws when
+// offset + stride × (count - 1) + element size passes the end of the view.
+Layout checkElements(const tinygltf::Model& model, int viewIndex, std::uint64_t byteOffset, std::uint64_t count, int type,
+                     int rows, int cols, const std::string& where) {
+    Layout l;
+    l.span = viewBytes(model, viewIndex, where);
     const int size = componentSize(type);
     // Matrix columns start on 4-byte boundaries (glTF §3.6.2.4).
-    const std::uint64_t columnBytes = cols > 1 ? (static_cast<std::uint64_t>(rows) * size + 3) / 4 * 4
-                                               : static_cast<std::uint64_t>(rows) * size;
-    const std::uint64_t elementBytes = columnBytes * (cols - 1) + static_cast<std::uint64_t>(rows) * size;
+    l.columnBytes = cols > 1 ? (static_cast<std::uint64_t>(rows) * size + 3) / 4 * 4 : static_cast<std::uint64_t>(rows) * size;
+    const std::uint64_t elementBytes = l.columnBytes * (cols - 1) + static_cast<std::uint64_t>(rows) * size;
     const int declaredStride = model.bufferViews[viewIndex].byteStride;
-    const std::uint64_t stride = declaredStride > 0 ? declaredStride : columnBytes * cols;
-    if (count == 0) return;
-    const std::uint64_t end = byteOffset + stride * (count - 1) + elementBytes;
-    if (end > span.size)
+    l.stride = declaredStride > 0 ? declaredStride : l.columnBytes * cols;
+    if (count == 0) return l;
+    const std::uint64_t end = byteOffset + l.stride * (count - 1) + elementBytes;
+    if (end > l.span.size)
         throw InputError(where + ": " + std::to_string(count) + " elements of " + std::to_string(elementBytes) +
-                         " bytes at offset " + std::to_string(byteOffset) + ", stride " + std::to_string(stride) +
+                         " bytes at offset " + std::to_string(byteOffset) + ", stride " + std::to_string(l.stride) +
                          ", end at byte " + std::to_string(end) + ", beyond bufferView " + std::to_string(viewIndex) +
-                         " (" + std::to_string(span.size) + " bytes)");
+                         " (" + std::to_string(l.span.size) + " bytes)");
+    return l;
+}
+
+// Reads `count` checked elements into `out`.
+void readElements(const tinygltf::Model& model, int viewIndex, std::uint64_t byteOffset, std::uint64_t count, int type,
+                  int rows, int cols, bool normalized, const std::string& where, double* out) {
+    const Layout l = checkElements(model, viewIndex, byteOffset, count, type, rows, cols, where);
+    const Span span = l.span;
+    const std::uint64_t columnBytes = l.columnBytes, stride = l.stride;
+    const int size = componentSize(type);
     for (std::uint64_t i = 0; i < count; ++i) {
         const unsigned char* element = span.data + byteOffset + stride * i;
         for (int c = 0; c < cols; ++c)
@@ -136,7 +154,11 @@ AccessorValues readAccessor(const tinygltf::Model& model, int index, const std::
     if (rows == 0) throw InputError(where + ": unknown type " + std::to_string(acc.type));
     if (componentSize(acc.componentType) == 0)
         throw InputError(where + ": unknown componentType " + std::to_string(acc.componentType));
-    if (acc.count > (1u << 28)) throw InputError(where + ": count " + std::to_string(acc.count) + " is implausibly large");
+    // Checked before anything is allocated: a corrupt count must not become a huge allocation.
+    if (static_cast<std::uint64_t>(acc.count) * rows * cols > kMaxValues)
+        throw InputError(where + ": count " + std::to_string(acc.count) + " is implausibly large");
+    if (acc.bufferView >= 0)
+        checkElements(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType, rows, cols, where);
 
     AccessorValues result;
     result.count = static_cast<int>(acc.count);

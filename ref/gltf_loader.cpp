@@ -31,8 +31,9 @@ std::uint32_t readU32(const std::string& bytes, std::size_t at) {
     return v;
 }
 
-// The JSON text of a .glb (glTF §4.4), its header and chunk lengths checked against the file.
-std::string glbJson(const std::string& file, const std::string& bytes) {
+// The JSON text of a .glb (glTF §4.4), its header and chunk lengths checked against the file;
+// `*binLength` is the BIN chunk's length (0 without one).
+std::string glbJson(const std::string& file, const std::string& bytes, std::uint64_t* binLength) {
     if (bytes.size() < 20) throw InputError(file + ": truncated: " + std::to_string(bytes.size()) + " bytes, a .glb needs at least 20");
     if (readU32(bytes, 4) != 2) throw InputError(file + ": GLB version " + std::to_string(readU32(bytes, 4)) + ", expected 2");
     const std::uint64_t length = readU32(bytes, 8);
@@ -45,10 +46,11 @@ std::string glbJson(const std::string& file, const std::string& bytes) {
         throw InputError(file + ": truncated: the JSON chunk (" + std::to_string(jsonLength) + " bytes) ends beyond the GLB length (" +
                          std::to_string(length) + ")");
     std::uint64_t at = 20 + ((jsonLength + 3) & ~std::uint64_t{3});
+    *binLength = 0;
     if (at + 8 <= length) {
-        const std::uint64_t binLength = readU32(bytes, at);
-        if (at + 8 + binLength > length)
-            throw InputError(file + ": truncated: the BIN chunk (" + std::to_string(binLength) +
+        *binLength = readU32(bytes, at);
+        if (at + 8 + *binLength > length)
+            throw InputError(file + ": truncated: the BIN chunk (" + std::to_string(*binLength) +
                              " bytes) ends beyond the GLB length (" + std::to_string(length) + ")");
     }
     return bytes.substr(20, jsonLength);
@@ -56,8 +58,13 @@ std::string glbJson(const std::string& file, const std::string& bytes) {
 
 // Checks done on the raw JSON before tinygltf sees the file, so that an unsupported required
 // extension is the error reported (not a buffer or image error that follows from it).
+struct BufferInfo {
+    std::uint64_t byteLength = 0;
+    bool hasUri = false;
+};
+
 // Returns each buffer's declared byteLength.
-std::vector<std::uint64_t> preflight(const std::string& file, const std::string& jsonText, std::vector<std::string>& warnings) {
+std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText, std::vector<std::string>& warnings) {
     nlohmann::json json;
     try {
         json = nlohmann::json::parse(jsonText);
@@ -83,13 +90,18 @@ std::vector<std::uint64_t> preflight(const std::string& file, const std::string&
         for (const auto& e : *it)
             if (e.is_string() && !isSupported(e.get<std::string>()))
                 warnings.push_back(file + ": extensionsUsed: " + e.get<std::string>() + " is not supported: ignored");
-    std::vector<std::uint64_t> lengths;
+    std::vector<BufferInfo> buffers;
     if (const auto it = json.find("buffers"); it != json.end() && it->is_array())
         for (const auto& b : *it) {
-            const auto len = b.is_object() ? b.find("byteLength") : b.end();
-            lengths.push_back(b.is_object() && len != b.end() && len->is_number_unsigned() ? len->get<std::uint64_t>() : 0);
+            BufferInfo info;
+            if (b.is_object()) {
+                const auto len = b.find("byteLength");
+                if (len != b.end() && len->is_number_unsigned()) info.byteLength = len->get<std::uint64_t>();
+                info.hasUri = b.contains("uri");
+            }
+            buffers.push_back(info);
         }
-    return lengths;
+    return buffers;
 }
 
 // tinygltf image callback: keep the encoded bytes; the loader decodes them itself afterwards,
@@ -106,7 +118,12 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
     if (!std::filesystem::exists(file, ec)) throw InputError(file + ": cannot read: no such file");
     const std::string bytes = readFile(file);
     const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-    const std::vector<std::uint64_t> lengths = preflight(file, binary ? glbJson(file, bytes) : bytes, warnings);
+    std::uint64_t binLength = 0;
+    const std::string jsonText = binary ? glbJson(file, bytes, &binLength) : bytes;
+    const std::vector<BufferInfo> buffers = preflight(file, jsonText, warnings);
+    if (binary && !buffers.empty() && !buffers[0].hasUri && buffers[0].byteLength > binLength)
+        throw InputError(file + ": truncated: buffer 0 has byteLength " + std::to_string(buffers[0].byteLength) +
+                         ", the BIN chunk holds " + std::to_string(binLength) + " bytes");
 
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepImageBytes, nullptr);
@@ -118,14 +135,17 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
                            : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), baseDir);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw InputError(file + ": " + (err.empty() ? std::string("tinygltf could not parse the file") : err));
+        // tinygltf's own size check on external files: say what it means.
+        const bool truncated = err.find("File size mismatch") != std::string::npos;
+        throw InputError(file + ": " + (truncated ? "truncated: " : "") +
+                         (err.empty() ? std::string("tinygltf could not parse the file") : err));
     }
     // A buffer shorter than its byteLength is a truncated .bin, data URI or BIN chunk.
-    for (std::size_t i = 0; i < model.buffers.size() && i < lengths.size(); ++i)
-        if (model.buffers[i].data.size() < lengths[i])
-            throw InputError(file + ": truncated: buffer " + std::to_string(i) + " (\"" + model.buffers[i].uri.substr(0, 64) +
-                             "\") has " + std::to_string(model.buffers[i].data.size()) + " bytes, its byteLength is " +
-                             std::to_string(lengths[i]));
+    for (std::size_t i = 0; i < model.buffers.size() && i < buffers.size(); ++i)
+        if (model.buffers[i].data.size() < buffers[i].byteLength)
+            throw InputError(file + ": truncated: buffer " + std::to_string(i) + " (\"" +
+                             (model.buffers[i].uri.rfind("data:", 0) == 0 ? "data URI" : model.buffers[i].uri) + "\") has " + std::to_string(model.buffers[i].data.size()) + " bytes, its byteLength is " +
+                             std::to_string(buffers[i].byteLength));
     return model;
 }
 
@@ -173,14 +193,15 @@ raster::Image<raster::Rgba8> toRgba8(const tinygltf::Image& img, const std::stri
 void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& scene) {
     for (std::size_t i = 0; i < model.images.size(); ++i) {
         const tinygltf::Image& src = model.images[i];
-        const std::string place = file + ": image " + std::to_string(i) + " (\"" + (src.name.empty() ? src.uri : src.name) + "\")";
+        const std::string label = !src.name.empty() ? src.name : src.uri.rfind("data:", 0) == 0 ? "" : src.uri;
+        const std::string place = file + ": image " + std::to_string(i) + " (\"" + label + "\")";
         tinygltf::Image decoded;
         std::string err, warn;
         if (src.image.empty() || !tinygltf::LoadImageData(&decoded, static_cast<int>(i), &err, &warn, 0, 0, src.image.data(),
                                                           static_cast<int>(src.image.size()), nullptr))
             throw InputError(place + ": does not decode as PNG or JPEG (" + std::to_string(src.image.size()) + " bytes)");
         Texture t;
-        t.name = src.name.empty() ? src.uri.substr(0, 64) : src.name;
+        t.name = label;
         t.image = toRgba8(decoded, place);
         scene.textures.push_back(std::move(t));
     }

@@ -52,6 +52,17 @@ TEST(GltfLoader, MissingFileIsAnInputError) {
     EXPECT_TRUE(contains(msg, "/nonexistent/ohref/missing.glb: cannot read")) << msg;
 }
 
+// A .glb whose BIN chunk is shorter than buffer 0's byteLength.
+TEST(GltfLoader, GlbBufferShorterThanByteLengthIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["buffers"] = {{{"byteLength", b.bin.size() + 16}}};
+    const std::string path = dir.file("short.glb");
+    testutil::writeBytes(path, b.glbBytes());
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": truncated")) << msg;
+}
+
 // A .glb cut short of the length its header states.
 TEST(GltfLoader, TruncatedGlbIsAnInputError) {
     TempDir dir;
@@ -70,7 +81,7 @@ TEST(GltfLoader, TruncatedBinIsAnInputError) {
     b.json["buffers"] = {{{"byteLength", b.bin.size()}, {"uri", "test.bin"}}};
     const std::string path = b.writeGltf(dir);
     const std::string msg = errorOf([&] { loadGltf(path); });
-    EXPECT_TRUE(contains(msg, path + ": ")) << msg;
+    EXPECT_TRUE(contains(msg, path + ": truncated")) << msg;
     EXPECT_TRUE(contains(msg, "test.bin")) << msg;
 }
 
@@ -239,6 +250,38 @@ TEST(GltfLoader, NormalizedUnsignedByteIsDecoded) {
     const auto& uv = r.scene.meshes[0].primitives[0].uv0;
     EXPECT_EQ(uv[0], glm::vec2(0.0f, 1.0f));
     EXPECT_EQ(uv[2].x, 51.0f / 255.0f);
+}
+
+// KHR_mesh_quantization: integer POSITION as is, normalized BYTE normals as max(c/127, -1).
+TEST(GltfLoader, QuantizedAttributesAreDecoded) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    auto& attrs = b.json["meshes"][0]["primitives"][0]["attributes"];
+    // SHORT VEC3 positions padded to 8-byte elements, BYTE VEC3 normals padded to 4 bytes.
+    attrs["POSITION"] = b.accessor(std::vector<std::int16_t>{0, 0, 0, 0, 300, 0, 0, 0, 0, -300, 0, 0}, 5122, "VEC3", 3);
+    b.json["bufferViews"].back()["byteStride"] = 8;
+    attrs["NORMAL"] = b.accessor(std::vector<std::int8_t>{0, 0, 127, 0, 0, 0, -128, 0, 0, 0, -127, 0}, 5120, "VEC3", 3, true);
+    b.json["bufferViews"].back()["byteStride"] = 4;
+    b.json["extensionsUsed"] = {"KHR_mesh_quantization"};
+    b.json["extensionsRequired"] = {"KHR_mesh_quantization"};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    EXPECT_EQ(p.positions[1], glm::vec3(300, 0, 0));
+    EXPECT_EQ(p.positions[2], glm::vec3(0, -300, 0));
+    EXPECT_EQ(p.normals[0], glm::vec3(0, 0, 1));
+    EXPECT_EQ(p.normals[1].z, -1.0f);  // -128 clamps to -1
+    EXPECT_EQ(p.normals[2].z, -1.0f);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+}
+
+// A corrupt count is refused before it becomes an allocation or a read.
+TEST(GltfLoader, ImplausibleAccessorCountIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["accessors"][0]["count"] = 4000000000u;
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": accessor 0 (POSITION)")) << msg;
 }
 
 // PIPELINE.md "Inputs" and docs/scene.md: FACS names with _L/_R map; other names are ignored with a warning.

@@ -101,7 +101,7 @@ struct GltfBuilder {
         nlohmann::json j = json;
         std::string body = bin;
         while (body.size() % 4) body.push_back('\0');
-        if (!bin.empty()) j["buffers"] = {{{"byteLength", bin.size()}}};
+        if (!bin.empty() && !j.contains("buffers")) j["buffers"] = {{{"byteLength", bin.size()}}};
         std::string text = j.dump();
         while (text.size() % 4) text.push_back(' ');
         std::string out = "glTF";
