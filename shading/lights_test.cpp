@@ -1,0 +1,106 @@
+#include "shading/lights.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ohref::shading {
+namespace {
+
+// PIPELINE.md "Defaults", the engine's three lights.
+const std::array<LightDesc, 3> kDefaults = {LightDesc{{-1.0f, -1.0f, -1.0f}, "#fff5e6", 1.0f},
+                                            LightDesc{{1.0f, -0.5f, -1.0f}, "#e6f0ff", 0.4f},
+                                            LightDesc{{0.0f, 0.0f, 1.0f}, "#ffffff", 0.6f}};
+
+// Float rounding of a unit vector from glm::normalize (one sqrt, one divide, one multiply).
+constexpr float kUnitTol = 2e-7f;
+
+// The default key light: direction [-1,-1,-1] travels down, so L = (1,1,1)/√3; "#fff5e6" decodes
+// by the sRGB curve: 0xf5 = 245 → ((245/255 + 0.055)/1.055)^2.4 = 0.91309865,
+// 0xe6 = 230 → 0.79129794, 0xff → 1 (computed in double from ALGORITHMS.md §7.6).
+TEST(Lights, DefaultKeyLight) {
+    const auto key = makeDirectionalLight({-1.0f, -1.0f, -1.0f}, "#fff5e6", 1.0f);
+    ASSERT_TRUE(key);
+    const float invSqrt3 = 0.57735026919f;
+    EXPECT_NEAR(key->toLight.x, invSqrt3, kUnitTol);
+    EXPECT_NEAR(key->toLight.y, invSqrt3, kUnitTol);
+    EXPECT_NEAR(key->toLight.z, invSqrt3, kUnitTol);
+    EXPECT_EQ(key->radiance.r, 1.0f);
+    EXPECT_NEAR(key->radiance.g, 0.91309865f, 1e-7f);
+    EXPECT_NEAR(key->radiance.b, 0.79129794f, 1e-7f);
+}
+
+// The default fill: [1, −0.5, −1] has length 1.5, so L = (−2/3, 1/3, 2/3); "#e6f0ff" × 0.4 with
+// 0xe6 → 0.79129794 and 0xf0 = 240 → 0.87136712 (double sRGB curve).
+TEST(Lights, DefaultFillLight) {
+    const auto fill = makeDirectionalLight(kDefaults[1]);
+    ASSERT_TRUE(fill);
+    EXPECT_NEAR(fill->toLight.x, -2.0f / 3.0f, kUnitTol);
+    EXPECT_NEAR(fill->toLight.y, 1.0f / 3.0f, kUnitTol);
+    EXPECT_NEAR(fill->toLight.z, 2.0f / 3.0f, kUnitTol);
+    EXPECT_NEAR(fill->radiance.r, 0.79129794f * 0.4f, 1e-7f);
+    EXPECT_NEAR(fill->radiance.g, 0.87136712f * 0.4f, 1e-7f);
+    EXPECT_EQ(fill->radiance.b, 0.4f);
+}
+
+// The default rim: [0, 0, 1] travels along +Z, so it shines from −Z (behind a character facing
+// +Z); exact values: a unit axis normalises to itself, white decodes to exactly 1.
+TEST(Lights, DefaultRimLightIsExact) {
+    const auto rim = makeDirectionalLight(kDefaults[2]);
+    ASSERT_TRUE(rim);
+    EXPECT_EQ(rim->toLight, glm::vec3(0.0f, 0.0f, -1.0f));
+    EXPECT_EQ(rim->radiance, glm::vec3(0.6f));
+}
+
+// The rig keeps key, fill, rim in order, each as makeDirectionalLight builds it.
+TEST(Lights, RigKeepsOrder) {
+    const auto rig = makeLightRig(kDefaults);
+    ASSERT_TRUE(rig);
+    EXPECT_EQ(rig->key.toLight, makeDirectionalLight(kDefaults[0])->toLight);
+    EXPECT_EQ(rig->fill.radiance, makeDirectionalLight(kDefaults[1])->radiance);
+    EXPECT_EQ(rig->rim.toLight, glm::vec3(0.0f, 0.0f, -1.0f));
+}
+
+// The direction's length does not matter (L is normalised); the intensity scales linearly.
+TEST(Lights, LengthIgnoredIntensityScales) {
+    const auto a = makeDirectionalLight({0.0f, -4.0f, 0.0f}, "#808080", 2.0f);
+    const auto b = makeDirectionalLight({0.0f, -1.0f, 0.0f}, "#808080", 1.0f);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->toLight, glm::vec3(0.0f, 1.0f, 0.0f));
+    EXPECT_EQ(a->toLight, b->toLight);
+    EXPECT_EQ(a->radiance, b->radiance * 2.0f);
+    // 0x80 = 128 → 0.2158605 (ALGORITHMS.md §7.6 test value).
+    EXPECT_NEAR(b->radiance.r, 0.2158605f, 1e-7f);
+}
+
+// Bad colours, zero or non-finite directions and non-finite intensities are refused, not
+// repaired; one bad light refuses the rig.
+TEST(Lights, RejectsWhatItCannotUse) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(makeDirectionalLight({0.0f, 0.0f, -1.0f}, "fff5e6", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({0.0f, 0.0f, -1.0f}, "#fff5e", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({0.0f, 0.0f, -1.0f}, "#gggggg", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({0.0f, 0.0f, 0.0f}, "#ffffff", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({nan, 0.0f, -1.0f}, "#ffffff", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({inf, 0.0f, -1.0f}, "#ffffff", 1.0f));
+    EXPECT_FALSE(makeDirectionalLight({0.0f, 0.0f, -1.0f}, "#ffffff", nan));
+    EXPECT_FALSE(makeDirectionalLight({1e30f, 1e30f, 0.0f}, "#ffffff", 1.0f));  // v·v overflows
+    std::array<LightDesc, 3> bad = kDefaults;
+    bad[2].hexColor = "white";
+    EXPECT_FALSE(makeLightRig(bad));
+}
+
+// Intensity 0 is a valid light that contributes nothing; "#rrggbbaa" ignores alpha.
+TEST(Lights, ZeroIntensityAndAlphaIgnored) {
+    const auto off = makeDirectionalLight({0.0f, 0.0f, -1.0f}, "#ffffff", 0.0f);
+    ASSERT_TRUE(off);
+    EXPECT_EQ(off->radiance, glm::vec3(0.0f));
+    const auto withAlpha = makeDirectionalLight({0.0f, 0.0f, -1.0f}, "#fff5e600", 1.0f);
+    ASSERT_TRUE(withAlpha);
+    EXPECT_EQ(withAlpha->radiance, makeDirectionalLight(kDefaults[0])->radiance);
+}
+
+}  // namespace
+}  // namespace ohref::shading
