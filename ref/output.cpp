@@ -1,0 +1,278 @@
+#include "ref/output.h"
+
+#include "ref/atomic_file.h"
+#include "ref/error.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenImageIO/imageio.h>
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <type_traits>
+
+namespace ohref::ref {
+
+using raster::Image;
+using raster::Rgb16f;
+using raster::Rgba16f;
+using raster::Rgba8;
+
+namespace {
+
+constexpr std::string_view kMetadataPrefix = "ohref:";
+
+// An RGBA8 code as the half nearest to code/255. The half has 11 significant bits, so its
+// error is below 2⁻¹² relative, i.e. below 0.125/255 on [0.5, 1] and less below that; times 255
+// that stays far from 0.5, and round(h·255) recovers the code (tested for all 256 codes).
+// Nearest, not the render-target rounding (toward zero): this is a file encoding, not a GPU store.
+const std::array<std::uint16_t, 256>& unorm8HalfTable() {
+    static const std::array<std::uint16_t, 256> table = [] {
+        std::array<std::uint16_t, 256> t{};
+        for (int code = 0; code < 256; ++code)
+            t[code] = raster::floatToHalfBits(raster::fromUnorm8(static_cast<std::uint8_t>(code)),
+                                              raster::HalfRounding::NearestEven);
+        return t;
+    }();
+    return table;
+}
+
+[[noreturn]] void cannotWrite(const std::string& path, const std::string& reason) {
+    throw InputError(path + ": cannot write: " + reason);
+}
+
+std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// Checks the layers and metadata before anything touches the disk.
+void validateExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata) {
+    if (layers.empty()) cannotWrite(path, "no layers");
+    std::set<std::string> names;
+    int width = 0, height = 0;
+    for (const ExrLayer& layer : layers) {
+        if (layer.name.empty()) cannotWrite(path, "a layer has no name");
+        if (!names.insert(layer.name).second) cannotWrite(path, "layer '" + layer.name + "' appears twice");
+        std::visit(
+            [&](const auto* image) {
+                if (!image) cannotWrite(path, "layer '" + layer.name + "' has no image");
+                if (image->empty()) cannotWrite(path, "layer '" + layer.name + "' is empty");
+                if (&layer == &layers.front()) {
+                    width = image->width;
+                    height = image->height;
+                } else if (image->width != width || image->height != height) {
+                    cannotWrite(path, "layer '" + layer.name + "' is " + sizeText(image->width, image->height) +
+                                          ", expected " + sizeText(width, height) + " as layer '" +
+                                          layers.front().name + "'");
+                }
+            },
+            layer.image);
+    }
+    std::set<std::string> keys;
+    for (const auto& [key, value] : metadata) {
+        if (key.size() <= kMetadataPrefix.size() || !key.starts_with(kMetadataPrefix))
+            cannotWrite(path, "metadata name '" + key + "' does not start with \"ohref:\"");
+        if (!keys.insert(key).second) cannotWrite(path, "metadata '" + key + "' appears twice");
+    }
+}
+
+// One channel of the file: its name, its EXR pixel type and where its samples lie in memory.
+struct ExrChannel {
+    std::string name;
+    Imf::PixelType type;
+    const char* base;
+    std::size_t xStride;
+};
+
+// The channels of all layers. HALF, FLOAT and UINT images are written from their own memory;
+// RGBA8 images are converted into `converted` first.
+struct ExrChannels {
+    int width = 0, height = 0;
+    std::vector<ExrChannel> channels;
+    std::vector<std::vector<std::uint16_t>> converted;
+};
+
+template <class Pixel>
+void addChannels(const std::string& layer, const Image<Pixel>& image, Imf::PixelType type,
+                 std::initializer_list<const char*> suffixes, ExrChannels& out) {
+    static_assert(std::is_trivially_copyable_v<Pixel>);
+    const char* base = reinterpret_cast<const char*>(image.pixels.data());
+    const std::size_t sampleBytes = type == Imf::HALF ? 2 : 4;
+    std::size_t offset = 0;
+    for (const char* suffix : suffixes) {
+        out.channels.push_back({layer + "." + suffix, type, base + offset, sizeof(Pixel)});
+        offset += sampleBytes;
+    }
+}
+
+void addLayer(const std::string& layer, const Image<Rgba16f>& image, ExrChannels& out) {
+    addChannels(layer, image, Imf::HALF, {"R", "G", "B", "A"}, out);
+}
+void addLayer(const std::string& layer, const Image<Rgb16f>& image, ExrChannels& out) {
+    addChannels(layer, image, Imf::HALF, {"R", "G", "B"}, out);
+}
+void addLayer(const std::string& layer, const Image<float>& image, ExrChannels& out) {
+    addChannels(layer, image, Imf::FLOAT, {"Y"}, out);
+}
+void addLayer(const std::string& layer, const Image<std::uint32_t>& image, ExrChannels& out) {
+    addChannels(layer, image, Imf::UINT, {"Y"}, out);
+}
+void addLayer(const std::string& layer, const Image<Rgba8>& image, ExrChannels& out) {
+    const auto& table = unorm8HalfTable();
+    std::vector<std::uint16_t>& halves = out.converted.emplace_back(image.pixels.size() * 4);
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        const Rgba8& p = image.pixels[i];
+        halves[i * 4 + 0] = table[p.r];
+        halves[i * 4 + 1] = table[p.g];
+        halves[i * 4 + 2] = table[p.b];
+        halves[i * 4 + 3] = table[p.a];
+    }
+    const char* base = reinterpret_cast<const char*>(halves.data());
+    const char* suffixes[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c) out.channels.push_back({layer + "." + suffixes[c], Imf::HALF, base + 2 * c, 8});
+}
+
+ExrChannels gatherChannels(std::span<const ExrLayer> layers) {
+    ExrChannels out;
+    out.converted.reserve(layers.size());  // `converted` must not reallocate: channels point into it
+    for (const ExrLayer& layer : layers)
+        std::visit(
+            [&](const auto* image) {
+                out.width = image->width;
+                out.height = image->height;
+                addLayer(layer.name, *image, out);
+            },
+            layer.image);
+    return out;
+}
+
+// Opens an EXR for reading; throws InputError naming the file when it is missing or not an EXR.
+std::unique_ptr<Imf::InputFile> openExr(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
+    try {
+        return std::make_unique<Imf::InputFile>(path.c_str());
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot read: " + e.what());
+    }
+}
+
+// Reads the named channels of the whole data window into `data` as `type`, `channels.size()`
+// samples per pixel, row-major from the top row.
+void readChannels(const std::string& path, Imf::InputFile& file, const std::vector<std::string>& names,
+                  Imf::PixelType type, char* data) {
+    const Imath::Box2i window = file.header().dataWindow();
+    const std::size_t sampleBytes = type == Imf::HALF ? 2 : 4;
+    const std::size_t xStride = sampleBytes * names.size();
+    const std::size_t width = static_cast<std::size_t>(window.max.x - window.min.x + 1);
+    Imf::FrameBuffer frameBuffer;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        if (!file.header().channels().findChannel(names[c]))
+            throw InputError(path + ": cannot read: no channel " + names[c]);
+        frameBuffer.insert(names[c], Imf::Slice::Make(type, data + c * sampleBytes, window, xStride, xStride * width));
+    }
+    try {
+        file.setFrameBuffer(frameBuffer);
+        file.readPixels(window.min.y, window.max.y);
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot read: " + e.what());
+    }
+}
+
+}  // namespace
+
+void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata) {
+    validateExr(path, layers, metadata);
+    const ExrChannels data = gatherChannels(layers);
+    // OpenEXR directly, not OpenImageIO: OIIO 2.4's EXR writer always adds a capDate attribute
+    // (the current time), which would make the bytes depend on when the frame was rendered.
+    // Imf::Header holds only the required attributes; zip compression and increasing-Y order.
+    Imf::Header header(data.width, data.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    header.lineOrder() = Imf::INCREASING_Y;
+    for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
+    Imf::FrameBuffer frameBuffer;
+    for (const ExrChannel& channel : data.channels) {
+        header.channels().insert(channel.name, Imf::Channel(channel.type));
+        frameBuffer.insert(channel.name, Imf::Slice(channel.type, const_cast<char*>(channel.base), channel.xStride,
+                                                    channel.xStride * static_cast<std::size_t>(data.width)));
+    }
+    writeAtomically(path, [&](const std::string& tmp) {
+        try {
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(frameBuffer);
+            file.writePixels(data.height);
+        } catch (const std::exception& e) {
+            // OpenEXR's messages name the temporary; name the path the caller asked for
+            cannotWrite(path, e.what());
+        }
+    });
+}
+
+void writePng(const std::string& path, const Image<Rgba8>& image) {
+    static_assert(sizeof(Rgba8) == 4, "Rgba8 pixels are packed bytes");
+    if (image.empty()) cannotWrite(path, "the image is empty");
+    writeAtomically(path, [&](const std::string& tmp) {
+        auto out = OIIO::ImageOutput::create("png");
+        if (!out) cannotWrite(path, "no PNG writer: " + OIIO::geterror());
+        OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+        // The bytes are straight (unassociated) alpha, as the framebuffer holds them: write them as
+        // they are instead of letting OIIO un-premultiply
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+        if (!out->open(tmp, spec)) cannotWrite(path, out->geterror());
+        const bool ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
+        const bool closed = out->close();
+        if (!ok || !closed) cannotWrite(path, out->geterror());
+    });
+}
+
+ExrContents readExrHeader(const std::string& path) {
+    const auto file = openExr(path);
+    const Imf::Header& header = file->header();
+    const Imath::Box2i window = header.dataWindow();
+    ExrContents contents;
+    contents.width = window.max.x - window.min.x + 1;
+    contents.height = window.max.y - window.min.y + 1;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+        contents.channelNames.emplace_back(it.name());
+    for (auto it = header.begin(); it != header.end(); ++it)
+        if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+            contents.stringMetadata.emplace_back(it.name(), text->value());
+    return contents;
+}
+
+std::vector<float> readExrChannels(const std::string& path, const std::string& layer, int channels) {
+    if (channels != 1 && channels != 3 && channels != 4)
+        throw InputError(path + ": cannot read layer " + layer + ": " + std::to_string(channels) +
+                         " channels asked for (expected 1, 3 or 4)");
+    const char* suffixes[] = {"R", "G", "B", "A"};
+    std::vector<std::string> names;
+    for (int c = 0; c < channels; ++c) names.push_back(layer + "." + (channels == 1 ? "Y" : suffixes[c]));
+    const auto file = openExr(path);
+    const Imath::Box2i window = file->header().dataWindow();
+    const std::size_t pixelCount = static_cast<std::size_t>(window.max.x - window.min.x + 1) *
+                                   static_cast<std::size_t>(window.max.y - window.min.y + 1);
+    // HALF and FLOAT samples convert to float exactly
+    std::vector<float> result(pixelCount * channels);
+    readChannels(path, *file, names, Imf::FLOAT, reinterpret_cast<char*>(result.data()));
+    return result;
+}
+
+std::vector<std::uint32_t> readExrUintChannel(const std::string& path, const std::string& layer) {
+    const auto file = openExr(path);
+    const std::string name = layer + ".Y";
+    const Imf::Channel* channel = file->header().channels().findChannel(name);
+    if (!channel) throw InputError(path + ": cannot read: no channel " + name);
+    if (channel->type != Imf::UINT) throw InputError(path + ": cannot read: channel " + name + " is not uint");
+    const Imath::Box2i window = file->header().dataWindow();
+    std::vector<std::uint32_t> result(static_cast<std::size_t>(window.max.x - window.min.x + 1) *
+                                      static_cast<std::size_t>(window.max.y - window.min.y + 1));
+    readChannels(path, *file, {name}, Imf::UINT, reinterpret_cast<char*>(result.data()));
+    return result;
+}
+
+}  // namespace ohref::ref
