@@ -103,9 +103,8 @@ TEST(Tonemap, HandMadeImageExactBytes) {
 }
 
 // §9.1: alpha is the luma of the float gamma colour, quantized once; it is not recomputed from
-// the stored bytes. (0.18, 0.5, 1.0) → gamma (0.5485908, 0.8025151, 0.9054925): luma·255 =
-// 192.61 → 193, while the luma of the bytes (140, 205, 231) is 192.57 → 193 as well; so test a
-// colour where the two disagree: found by search below and pinned to the float path.
+// the stored bytes. Along a ramp of colours some codes of the two definitions differ; every alpha
+// must follow the float one (ramp points within 0.01 LSB of a tie are skipped).
 TEST(Tonemap, LumaFromFloatGammaColour) {
     int disagreements = 0;
     for (int i = 1; i < 2000 && disagreements < 20; ++i) {

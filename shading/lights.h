@@ -7,15 +7,16 @@
 // linear colour × intensity, the irradiance on a surface facing the light. The key light is the
 // one the shadow map is rendered from (PIPELINE.md step 3) and the one its PCF term attenuates.
 //
-// Plain values in, plain values out: this unit knows nothing of the job (ref/job.h parses and
-// validates the JSON and reports errors with their place); it returns nullopt for what it cannot
-// turn into a light, and never repairs a value. Not here: the BRDF (shading/brdf), shadows.
+// Plain values in, plain values out: this unit knows nothing of the job (ref/job.cpp parses and
+// validates the JSON and reports errors with their place). What cannot be turned into a light
+// (a bad colour, a zero or non-finite direction, a non-finite intensity) throws
+// std::invalid_argument naming the value, and is never repaired; after the job parser's checks
+// that is a programming error. Not here: the BRDF (shading/brdf), shadows.
 #pragma once
 
 #include <glm/glm.hpp>
 
 #include <array>
-#include <optional>
 #include <string_view>
 
 namespace ohref::shading {
@@ -30,22 +31,15 @@ struct LightRig {
     DirectionalLight key, fill, rim;
 };
 
-// A light as the job gives it (PIPELINE.md "Defaults": e.g. [-1,-1,-1], "#fff5e6", 1.0).
-struct LightDesc {
-    glm::vec3 direction{0.0f, 0.0f, -1.0f};  // the direction the light travels, any length > 0
-    std::string_view hexColor = "#ffffff";   // "#rrggbb" (or "#rrggbbaa"; alpha ignored)
-    float intensity = 1.0f;
-};
-
 // toLight = −normalize(direction) in float (glm: v·(1/sqrt(v·v))), radiance = hexToLinear(hex) ×
-// intensity. nullopt when the colour does not parse (shading/color.h parseHexColor), or the
-// direction is not finite or has zero length, or the intensity is not finite.
-std::optional<DirectionalLight> makeDirectionalLight(glm::vec3 direction, std::string_view hexColor,
-                                                     float intensity);
-std::optional<DirectionalLight> makeDirectionalLight(const LightDesc& desc);
+// intensity (shading/color.h: "#rrggbb" or "#rrggbbaa", alpha ignored). Throws
+// std::invalid_argument when the colour does not parse, the direction is not finite or its
+// squared length is not a finite normal float, or the intensity is not finite.
+DirectionalLight makeDirectionalLight(glm::vec3 direction, std::string_view hexColor, float intensity);
 
-// The rig from the job's three lights, given in the order key, fill, rim; nullopt when any of
-// them is rejected by makeDirectionalLight.
-std::optional<LightRig> makeLightRig(const std::array<LightDesc, 3>& keyFillRim);
+// The rig from the job's three lights, each array in the order key, fill, rim (PIPELINE.md
+// "Defaults"). Throws as makeDirectionalLight does.
+LightRig makeLightRig(const std::array<glm::vec3, 3>& directions, const std::array<std::string_view, 3>& hexColors,
+                      const std::array<float, 3>& intensities);
 
 }  // namespace ohref::shading
