@@ -11,10 +11,13 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <set>
+#include <string_view>
 #include <type_traits>
 
 namespace ohref::ref {
@@ -28,9 +31,9 @@ namespace {
 
 constexpr std::string_view kMetadataPrefix = "ohref:";
 
-// An RGBA8 code as the half nearest to code/255. The half has 11 significant bits, so its
-// error is below 2⁻¹² relative, i.e. below 0.125/255 on [0.5, 1] and less below that; times 255
-// that stays far from 0.5, and round(h·255) recovers the code (tested for all 256 codes).
+// An RGBA8 code as the half nearest to code/255. A half has 11 significant bits, so on [0.5, 1]
+// the nearest half is within half an ulp, 2⁻¹², of code/255 (less below 0.5); times 255 that is
+// under 0.07, far from 0.5, and round(h·255) recovers the code (tested for all 256 codes).
 // Nearest, not the render-target rounding (toward zero): this is a file encoding, not a GPU store.
 const std::array<std::uint16_t, 256>& unorm8HalfTable() {
     static const std::array<std::uint16_t, 256> table = [] {
@@ -49,13 +52,29 @@ const std::array<std::uint16_t, 256>& unorm8HalfTable() {
 
 std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
+// A missing folder is named as such, not through the temporary file's name.
+void checkFolder(const std::string& path) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+        cannotWrite(path, "no such folder " + folder.string());
+}
+
+// PIPELINE.md's buffer names in snake_case: a lower-case letter, then lower-case letters, digits, '_'.
+bool isSnakeCase(const std::string& name) {
+    if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
+    return std::all_of(name.begin(), name.end(),
+                       [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+}
+
 // Checks the layers and metadata before anything touches the disk.
 void validateExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata) {
     if (layers.empty()) cannotWrite(path, "no layers");
     std::set<std::string> names;
     int width = 0, height = 0;
     for (const ExrLayer& layer : layers) {
-        if (layer.name.empty()) cannotWrite(path, "a layer has no name");
+        if (!isSnakeCase(layer.name))
+            cannotWrite(path, "layer name '" + layer.name + "' is not snake_case (expected e.g. hdr_color)");
         if (!names.insert(layer.name).second) cannotWrite(path, "layer '" + layer.name + "' appears twice");
         std::visit(
             [&](const auto* image) {
@@ -89,7 +108,8 @@ struct ExrChannel {
 };
 
 // The channels of all layers. HALF, FLOAT and UINT images are written from their own memory;
-// RGBA8 images are converted into `converted` first.
+// RGBA8 images are converted into `converted` first (a vector of vectors: growing it moves the
+// inner vectors, which keeps their buffers, so the channels' pointers stay valid).
 struct ExrChannels {
     int width = 0, height = 0;
     std::vector<ExrChannel> channels;
@@ -138,7 +158,6 @@ void addLayer(const std::string& layer, const Image<Rgba8>& image, ExrChannels& 
 
 ExrChannels gatherChannels(std::span<const ExrLayer> layers) {
     ExrChannels out;
-    out.converted.reserve(layers.size());  // `converted` must not reallocate: channels point into it
     for (const ExrLayer& layer : layers)
         std::visit(
             [&](const auto* image) {
@@ -187,6 +206,7 @@ void readChannels(const std::string& path, Imf::InputFile& file, const std::vect
 
 void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata) {
     validateExr(path, layers, metadata);
+    checkFolder(path);
     const ExrChannels data = gatherChannels(layers);
     // OpenEXR directly, not OpenImageIO: OIIO 2.4's EXR writer always adds a capDate attribute
     // (the current time), which would make the bytes depend on when the frame was rendered.
@@ -216,6 +236,7 @@ void writeExr(const std::string& path, std::span<const ExrLayer> layers, const S
 void writePng(const std::string& path, const Image<Rgba8>& image) {
     static_assert(sizeof(Rgba8) == 4, "Rgba8 pixels are packed bytes");
     if (image.empty()) cannotWrite(path, "the image is empty");
+    checkFolder(path);
     writeAtomically(path, [&](const std::string& tmp) {
         auto out = OIIO::ImageOutput::create("png");
         if (!out) cannotWrite(path, "no PNG writer: " + OIIO::geterror());

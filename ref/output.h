@@ -48,7 +48,8 @@ using StringMetadata = std::vector<std::pair<std::string, std::string>>;
 // attribute. Metadata names must start with "ohref:" (e.g. "ohref:job", "ohref:version"), so
 // they can never collide with EXR's own attributes or those OpenImageIO interprets. Throws
 // InputError "<path>: cannot write: <reason>" when the folder is missing or unwritable, when
-// there are no layers, when a layer is null, empty, unnamed or named twice, when the layers
+// there are no layers, when a layer is null, empty, not named in snake_case ([a-z][a-z0-9_]*)
+// or named twice, when the layers
 // differ in size, or when a metadata name lacks the prefix or repeats. The old file at `path`,
 // if any, survives every failure.
 void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata);

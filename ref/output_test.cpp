@@ -168,8 +168,8 @@ TEST(Output, ExrChannelNamesFollowLayers) {
     const ExrContents contents = readExrHeader(dir.file("frame.exr"));
     EXPECT_EQ(contents.width, 5);
     EXPECT_EQ(contents.height, 3);
-    std::vector<std::string> names = contents.channelNames;
-    std::sort(names.begin(), names.end());
+    // EXR keeps channels sorted by name, whatever order the layers came in
+    const std::vector<std::string>& names = contents.channelNames;
     const std::vector<std::string> expected = {
         "depth.Y",     "final.A",     "final.B",     "final.G",     "final.R",     "hdr_color.A",
         "hdr_color.B", "hdr_color.G", "hdr_color.R", "sss_accum.B", "sss_accum.G", "sss_accum.R",
@@ -194,6 +194,9 @@ TEST(Output, ExrMetadataRoundTripsWithoutTimeOrHost) {
     };
     EXPECT_EQ(find("ohref:job"), job);
     EXPECT_EQ(find("ohref:version"), "0.1.0");
+    // The caller's strings are the header's only string attributes
+    const StringMetadata expected = {{"ohref:job", job}, {"ohref:version", "0.1.0"}};
+    EXPECT_EQ(contents.stringMetadata, expected);
     for (const char* forbidden : {"DateTime", "Software", "HostComputer", "capDate", "utcOffset", "owner"})
         EXPECT_FALSE(hasAttribute(contents, forbidden)) << forbidden;
     // The raw bytes too, whatever names OpenImageIO maps attributes to when reading
@@ -238,7 +241,7 @@ TEST(Output, MissingFolderThrowsAndLeavesNoFile) {
                 writePng(path, ldr);
             ADD_FAILURE() << "no error for " << path;
         } catch (const InputError& e) {
-            EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot write: ", 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()), path + ": cannot write: no such folder " + dir.file("missing"));
         }
         EXPECT_FALSE(fs::exists(path));
     }
@@ -267,6 +270,8 @@ TEST(Output, FailedWriteKeepsTheOldFile) {
     const ExrLayer twice[] = {{"hdr_color", &hdr}, {"hdr_color", &hdr}};
     EXPECT_THROW(writeExr(path, twice, {}), InputError);
     EXPECT_THROW(writeExr(path, std::span<const ExrLayer>{}, {}), InputError);
+    const ExrLayer badName[] = {{"hdr.color", &hdr}};
+    EXPECT_THROW(writeExr(path, badName, {}), InputError);
     const ExrLayer null[] = {{"hdr_color", static_cast<const Image<Rgba16f>*>(nullptr)}};
     EXPECT_THROW(writeExr(path, null, {}), InputError);
 
