@@ -177,6 +177,36 @@ TEST(Output, ExrChannelNamesFollowLayers) {
     EXPECT_EQ(names, expected);
 }
 
+// The EXR is an ordinary one to other tools: OpenImageIO reads it with the per-channel formats
+// output.h documents (HALF for 16F and RGBA8 layers, FLOAT, UINT) and the same half bits.
+TEST(Output, ExrReadsInOpenImageIO) {
+    TempDir dir;
+    const Image<Rgba16f> hdr = testHdr();
+    const Image<Rgba8> ldr(5, 3, Rgba8{255, 0, 128, 255});
+    const Image<float> depth(5, 3, 0.75f);
+    const Image<std::uint32_t> ids(5, 3, 42u);
+    const ExrLayer layers[] = {{"hdr_color", &hdr}, {"final", &ldr}, {"depth", &depth}, {"triangle_id", &ids}};
+    writeExr(dir.file("frame.exr"), layers, {});
+
+    auto in = OIIO::ImageInput::open(dir.file("frame.exr"));
+    ASSERT_TRUE(in) << OIIO::geterror();
+    const OIIO::ImageSpec& spec = in->spec();
+    ASSERT_EQ(spec.nchannels, 10);
+    for (int c = 0; c < spec.nchannels; ++c) {
+        const std::string& name = spec.channelnames[c];
+        const OIIO::TypeDesc expected = name == "depth.Y"         ? OIIO::TypeDesc::FLOAT
+                                        : name == "triangle_id.Y" ? OIIO::TypeDesc::UINT
+                                                                  : OIIO::TypeDesc::HALF;
+        EXPECT_EQ(spec.channelformat(c), expected) << name;
+    }
+    const auto r = std::find(spec.channelnames.begin(), spec.channelnames.end(), "hdr_color.R");
+    ASSERT_NE(r, spec.channelnames.end());
+    const int first = static_cast<int>(r - spec.channelnames.begin());
+    std::vector<std::uint16_t> bits(15);
+    ASSERT_TRUE(in->read_image(0, 0, first, first + 1, OIIO::TypeDesc::HALF, bits.data())) << in->geterror();
+    for (int i = 0; i < 15; ++i) EXPECT_EQ(bits[i], hdr.pixels[i].r.bits) << "pixel " << i;
+}
+
 // output.h: string metadata comes back as header attributes, and nothing time- or host-dependent
 // (DateTime, Software, HostComputer) is in the header (STYLE.md §7).
 TEST(Output, ExrMetadataRoundTripsWithoutTimeOrHost) {
