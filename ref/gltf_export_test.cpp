@@ -166,7 +166,8 @@ TEST(GltfExportAssets, RealAssetsRoundTripBitForBit) {
     const std::string assets = OHREF_SHARED_DIR "/assets";
     if (!std::filesystem::exists(assets)) GTEST_SKIP() << "no assets at " << assets;
     TempDir dir;
-    for (const char* name : {"facecap_arkit52/facecap_decoded.glb", "CesiumMan/CesiumMan.glb", "Fox/Fox.glb",
+    for (const char* name : {"facecap_arkit52/facecap_decoded.glb", "rpm_brunette_arkit52/brunette-t.glb",
+                             "LeePerrySmith_head/LeePerrySmith.glb", "CesiumMan/CesiumMan.glb", "Fox/Fox.glb",
                              "RobotExpressive/RobotExpressive.glb", "SimpleSkin/SimpleSkin.gltf",
                              "morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf"}) {
         SCOPED_TRACE(name);
