@@ -41,6 +41,8 @@ constexpr std::array<RingKey, 7> kRingKeys = {{
 }};
 static_assert(kHeadRows + kBlendRows + 4 + 3 + 4 + 3 + 3 + 3 == kRows);
 
+}  // namespace
+
 // Azimuth of a column: φ = π/2 + ψ (φ = π/2 is the face, +Z), ψ(s) = π·s - 0.6·sin(π·s) with
 // s = 2u - 1, so the columns are 4× denser at the face (dψ/ds = 0.4π) than at the back (1.6π).
 void columnDirection(double column, double& cx, double& sz) {
@@ -52,6 +54,8 @@ void columnDirection(double column, double& cx, double& sz) {
     cx = -sp;
     sz = cp;
 }
+
+namespace {
 
 // Polar angle of a head row: the crown and back get 30 rows for 65°, the face band 70 rows.
 double rowTheta(double row) {
@@ -93,6 +97,8 @@ glm::dvec3 ringPoint(int k, double t, double cx, double sz) {
     return {rx * cx, y, zc + rz * sz};
 }
 
+}  // namespace
+
 glm::dvec3 basePointDir(double row, double cx, double sz) {
     if (row <= kHeadRows) return headPoint(rowTheta(row), cx, sz);
     if (row <= kHeadRows + kBlendRows) {
@@ -109,6 +115,8 @@ glm::dvec3 basePointDir(double row, double cx, double sz) {
     }
     return ringPoint(5, 1.0, cx, sz);
 }
+
+namespace {
 
 // Outward direction of the head ellipsoid's level set through p (the displacement direction).
 glm::dvec3 headOutward(const glm::dvec3& p) {

@@ -46,6 +46,9 @@ double eyeCentreZ();
 
 // The undisplaced surface point at a fractional row (0..kRows) and column (0..kColumns).
 glm::dvec3 basePoint(double row, double column);
+// The same in two steps, so a caller can hoist the column's direction (cos φ, sin φ) in x, z.
+void columnDirection(double column, double& cosPhi, double& sinPhi);
+glm::dvec3 basePointDir(double row, double cosPhi, double sinPhi);
 
 // Feature masks in 0..1 at an undisplaced surface point (for textures).
 struct FaceMasks {

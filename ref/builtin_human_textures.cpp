@@ -27,12 +27,14 @@ struct Texel {
 // Every texel's undisplaced surface point and masks, row by row.
 std::vector<Texel> sampleSurface(int size) {
     std::vector<Texel> texels(static_cast<std::size_t>(size) * size);
+    std::vector<double> cosPhi(static_cast<std::size_t>(size)), sinPhi(static_cast<std::size_t>(size));
+    for (int x = 0; x < size; ++x)
+        columnDirection((x + 0.5) / size * kColumns, cosPhi[static_cast<std::size_t>(x)], sinPhi[static_cast<std::size_t>(x)]);
     for (int y = 0; y < size; ++y) {
         const double row = (y + 0.5) / size * kRows;
         for (int x = 0; x < size; ++x) {
-            const double column = (x + 0.5) / size * kColumns;
             Texel& t = texels[static_cast<std::size_t>(y) * size + x];
-            t.base = basePoint(row, column);
+            t.base = basePointDir(row, cosPhi[static_cast<std::size_t>(x)], sinPhi[static_cast<std::size_t>(x)]);
             t.masks = faceMasks(t.base);
         }
     }
@@ -90,7 +92,8 @@ SkinTextures buildSkinTextures() {
             r = mix(r, 0.72, m.lips);
             g = mix(g, 0.38, m.lips);
             b = mix(b, 0.37, m.lips);
-            const double brow = 0.75 * m.brows * (0.7 + 0.6 * det::valueNoise(x / 1.5, y / 4.0, static_cast<int>(n / 1.5), 7u));
+            const double brow =
+                m.brows > 0.0 ? 0.75 * m.brows * (0.7 + 0.6 * det::valueNoise(x / 1.5, y / 4.0, static_cast<int>(n / 1.5), 7u)) : 0.0;
             r = mix(r, 0.33, brow);
             g = mix(g, 0.24, brow);
             b = mix(b, 0.19, brow);

@@ -97,7 +97,7 @@ inline std::uint32_t hash32(std::uint32_t v) {
 }
 
 inline double hash01(std::int32_t x, std::int32_t y, std::uint32_t seed) {
-    const std::uint32_t h = hash32(static_cast<std::uint32_t>(x) ^ hash32(static_cast<std::uint32_t>(y) ^ hash32(seed)));
+    const std::uint32_t h = hash32(static_cast<std::uint32_t>(x) ^ hash32(static_cast<std::uint32_t>(y) + seed * 0x9E3779B9u));
     return static_cast<double>(h >> 8) * (1.0 / 16777216.0);
 }
 
