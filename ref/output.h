@@ -15,8 +15,10 @@
 // displayWindow, lineOrder, pixelAspectRatio, screenWindowCenter, screenWindowWidth) plus the
 // caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
 // the same inputs give the same bytes (STYLE.md §7). The file is written with OpenEXR itself,
-// because OpenImageIO 2.4's EXR writer always adds the current time as capDate. Writes are atomic (ref/atomic_file.h): a failed write leaves any old file at
-// the path untouched. PNG output is RGBA8, also atomic and without time or text chunks.
+// because OpenImageIO 2.4's EXR writer always adds the current time as capDate. Writes are
+// atomic (ref/atomic_file.h): a failed write leaves any old file at the path untouched. PNG
+// output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs, IDAT, IEND: no
+// time or text chunk), also atomic.
 //
 // Not here: choosing which buffers to write, flipping GL-order framebuffers, tonemapping.
 #pragma once
