@@ -13,13 +13,17 @@ namespace {
 int componentSize(int type) {
     switch (type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_INT:
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
     }
 }
 
@@ -27,14 +31,30 @@ int componentSize(int type) {
 void shapeOf(int type, int* rows, int* cols) {
     *cols = 1;
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: *rows = 1; break;
-        case TINYGLTF_TYPE_VEC2: *rows = 2; break;
-        case TINYGLTF_TYPE_VEC3: *rows = 3; break;
-        case TINYGLTF_TYPE_VEC4: *rows = 4; break;
-        case TINYGLTF_TYPE_MAT2: *rows = *cols = 2; break;
-        case TINYGLTF_TYPE_MAT3: *rows = *cols = 3; break;
-        case TINYGLTF_TYPE_MAT4: *rows = *cols = 4; break;
-        default: *rows = 0; break;
+        case TINYGLTF_TYPE_SCALAR:
+            *rows = 1;
+            break;
+        case TINYGLTF_TYPE_VEC2:
+            *rows = 2;
+            break;
+        case TINYGLTF_TYPE_VEC3:
+            *rows = 3;
+            break;
+        case TINYGLTF_TYPE_VEC4:
+            *rows = 4;
+            break;
+        case TINYGLTF_TYPE_MAT2:
+            *rows = *cols = 2;
+            break;
+        case TINYGLTF_TYPE_MAT3:
+            *rows = *cols = 3;
+            break;
+        case TINYGLTF_TYPE_MAT4:
+            *rows = *cols = 4;
+            break;
+        default:
+            *rows = 0;
+            break;
     }
 }
 
@@ -93,9 +113,9 @@ Span viewBytes(const tinygltf::Model& model, int index, const std::string& where
     const tinygltf::Buffer& buffer = model.buffers[view.buffer];
     const std::uint64_t end = static_cast<std::uint64_t>(view.byteOffset) + view.byteLength;
     if (end > buffer.data.size())
-        throw InputError(where + ": bufferView " + std::to_string(index) + " (bytes " + std::to_string(view.byteOffset) +
-                         ".." + std::to_string(end) + ") lies beyond buffer " + std::to_string(view.buffer) + " (" +
-                         std::to_string(buffer.data.size()) + " bytes)");
+        throw InputError(where + ": bufferView " + std::to_string(index) + " (bytes " +
+                         std::to_string(view.byteOffset) + ".." + std::to_string(end) + ") lies beyond buffer " +
+                         std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
     return {buffer.data.data() + view.byteOffset, view.byteLength};
 }
 
@@ -108,13 +128,14 @@ struct Layout {
 
 // Where `count` elements of `rows`×`cols` components of `type` lie in a view; throws when
 // offset + stride × (count - 1) + element size passes the end of the view.
-Layout checkElements(const tinygltf::Model& model, int viewIndex, std::uint64_t byteOffset, std::uint64_t count, int type,
-                     int rows, int cols, const std::string& where) {
+Layout checkElements(const tinygltf::Model& model, int viewIndex, std::uint64_t byteOffset, std::uint64_t count,
+                     int type, int rows, int cols, const std::string& where) {
     Layout l;
     l.span = viewBytes(model, viewIndex, where);
     const int size = componentSize(type);
     // Matrix columns start on 4-byte boundaries (glTF §3.6.2.4).
-    l.columnBytes = cols > 1 ? (static_cast<std::uint64_t>(rows) * size + 3) / 4 * 4 : static_cast<std::uint64_t>(rows) * size;
+    l.columnBytes =
+        cols > 1 ? (static_cast<std::uint64_t>(rows) * size + 3) / 4 * 4 : static_cast<std::uint64_t>(rows) * size;
     const std::uint64_t elementBytes = l.columnBytes * (cols - 1) + static_cast<std::uint64_t>(rows) * size;
     const int declaredStride = model.bufferViews[viewIndex].byteStride;
     l.stride = declaredStride > 0 ? declaredStride : l.columnBytes * cols;

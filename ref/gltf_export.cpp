@@ -26,7 +26,8 @@ class ModelBuilder {
     }
 
     // An accessor over `count` elements of `type` (TINYGLTF_TYPE_*) stored as `componentType`.
-    int addAccessor(const void* data, std::size_t bytes, std::size_t count, int componentType, int type, int target = 0) {
+    int addAccessor(const void* data, std::size_t bytes, std::size_t count, int componentType, int type,
+                    int target = 0) {
         std::vector<unsigned char>& buf = model.buffers[0].data;
         while (buf.size() % 4 != 0) buf.push_back(0);
         tinygltf::BufferView view;
@@ -82,15 +83,17 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
         std::vector<std::uint16_t> joints;
         for (const glm::uvec4& j : p.joints)
             for (int k = 0; k < 4; ++k) {
-                if (j[k] > 65535) throw InputError(path + ": cannot write: joint index " + std::to_string(j[k]) + " exceeds 65535");
+                if (j[k] > 65535)
+                    throw InputError(path + ": cannot write: joint index " + std::to_string(j[k]) + " exceeds 65535");
                 joints.push_back(static_cast<std::uint16_t>(j[k]));
             }
         out.attributes["JOINTS_0"] = b.addAccessor(joints.data(), joints.size() * 2, p.joints.size(),
                                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, kArray);
     }
     if (!p.weights.empty()) out.attributes["WEIGHTS_0"] = b.addFloats(p.weights, TINYGLTF_TYPE_VEC4, 4, kArray);
-    out.indices = b.addAccessor(p.indices.data(), p.indices.size() * 4, p.indices.size(),
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    out.indices =
+        b.addAccessor(p.indices.data(), p.indices.size() * 4, p.indices.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                      TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     for (const MorphTarget& t : p.targets) {
         std::map<std::string, int> target;
         if (!t.positions.empty()) target["POSITION"] = b.addFloats(t.positions, TINYGLTF_TYPE_VEC3, 3, kArray);
@@ -126,8 +129,9 @@ class TextureTable {
     template <class Info>
     void fill(const TextureRef& ref, Info& info) {
         if (!ref.valid()) return;
-        const auto key = std::make_tuple(ref.texture, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
-                                         static_cast<int>(ref.sampler.magFilter), static_cast<int>(ref.sampler.minFilter));
+        const auto key =
+            std::make_tuple(ref.texture, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
+                            static_cast<int>(ref.sampler.magFilter), static_cast<int>(ref.sampler.minFilter));
         auto it = textures_.find(key);
         if (it == textures_.end()) {
             tinygltf::Sampler s;
@@ -214,8 +218,7 @@ void exportNodes(ModelBuilder& b, const Scene& scene) {
         }
         out.mesh = n.mesh;
         out.skin = n.skin;
-        if (n.background)
-            out.extras = tinygltf::Value(tinygltf::Value::Object{{"background", tinygltf::Value(true)}});
+        if (n.background) out.extras = tinygltf::Value(tinygltf::Value::Object{{"background", tinygltf::Value(true)}});
         b.model.nodes.push_back(std::move(out));
     }
     tinygltf::Scene s;
@@ -247,7 +250,8 @@ void exportAnimations(ModelBuilder& b, const Scene& scene) {
             ch.sampler = c.sampler;
             ch.target_node = c.node;
             ch.target_path = kPaths[static_cast<int>(c.path)];
-            if (c.path == AnimPath::Weights && c.sampler >= 0 && c.sampler < static_cast<int>(weights.size())) weights[c.sampler] = true;
+            if (c.path == AnimPath::Weights && c.sampler >= 0 && c.sampler < static_cast<int>(weights.size()))
+                weights[c.sampler] = true;
             out.channels.push_back(ch);
         }
         for (std::size_t i = 0; i < a.samplers.size(); ++i) {
@@ -259,8 +263,9 @@ void exportAnimations(ModelBuilder& b, const Scene& scene) {
             b.model.accessors[ss.input].maxValues = {hi};
             // glTF §3.11: weights outputs are scalars; the others VEC3 or VEC4 (rotation).
             const bool vec = !weights[i] && (s.components == 3 || s.components == 4);
-            ss.output = b.addFloats(s.output, vec ? (s.components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4) : TINYGLTF_TYPE_SCALAR,
-                                    vec ? s.components : 1);
+            ss.output = b.addFloats(
+                s.output, vec ? (s.components == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4) : TINYGLTF_TYPE_SCALAR,
+                vec ? s.components : 1);
             ss.interpolation = kInterp[static_cast<int>(s.interpolation)];
             out.samplers.push_back(ss);
         }
@@ -277,9 +282,11 @@ class Compare {
     template <class T>
     void arrays(const std::string& what, const std::vector<T>& a, const std::vector<T>& b) {
         if (!ok) return;
-        if (a.size() != b.size()) return fail(what + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " elements");
+        if (a.size() != b.size())
+            return fail(what + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " elements");
         for (std::size_t i = 0; i < a.size(); ++i)
-            if (std::memcmp(&a[i], &b[i], sizeof(T)) != 0) return fail(what + ": element " + std::to_string(i) + " differs");
+            if (std::memcmp(&a[i], &b[i], sizeof(T)) != 0)
+                return fail(what + ": element " + std::to_string(i) + " differs");
     }
     template <class T>
     void bits(const std::string& what, const T& a, const T& b) {
@@ -350,7 +357,8 @@ void compareMeshes(Compare& c, const Scene& a, const Scene& b) {
         c.equal(p + "targetFacs", x.targetFacs == y.targetFacs);
         c.equal(p + "number of primitives", x.primitives.size() == y.primitives.size());
         for (std::size_t i = 0; c.ok && i < x.primitives.size(); ++i)
-            comparePrimitive(c, "mesh " + std::to_string(m) + " primitive " + std::to_string(i) + ": ", x.primitives[i], y.primitives[i]);
+            comparePrimitive(c, "mesh " + std::to_string(m) + " primitive " + std::to_string(i) + ": ", x.primitives[i],
+                             y.primitives[i]);
     }
 }
 
@@ -377,7 +385,8 @@ void compareRest(Compare& c, const Scene& a, const Scene& b) {
     c.equal("number of skins", a.skins.size() == b.skins.size());
     for (std::size_t i = 0; c.ok && i < a.skins.size(); ++i) {
         const std::string p = "skin " + std::to_string(i) + ": ";
-        c.equal(p + "joints or skeleton", a.skins[i].joints == b.skins[i].joints && a.skins[i].skeleton == b.skins[i].skeleton);
+        c.equal(p + "joints or skeleton",
+                a.skins[i].joints == b.skins[i].joints && a.skins[i].skeleton == b.skins[i].skeleton);
         c.arrays(p + "inverseBind", a.skins[i].inverseBind, b.skins[i].inverseBind);
     }
     c.equal("number of materials", a.materials.size() == b.materials.size());
@@ -386,7 +395,8 @@ void compareRest(Compare& c, const Scene& a, const Scene& b) {
     c.equal("number of textures", a.textures.size() == b.textures.size());
     for (std::size_t i = 0; c.ok && i < a.textures.size(); ++i) {
         const std::string p = "texture " + std::to_string(i) + ": ";
-        c.equal(p + "size", a.textures[i].image.width == b.textures[i].image.width && a.textures[i].image.height == b.textures[i].image.height);
+        c.equal(p + "size", a.textures[i].image.width == b.textures[i].image.width &&
+                                a.textures[i].image.height == b.textures[i].image.height);
         c.arrays(p + "pixels", a.textures[i].image.pixels, b.textures[i].image.pixels);
     }
     c.equal("number of animations", a.animations.size() == b.animations.size());
@@ -405,7 +415,8 @@ void compareRest(Compare& c, const Scene& a, const Scene& b) {
         c.equal(p + "number of channels", x.channels.size() == y.channels.size());
         for (std::size_t k = 0; c.ok && k < x.channels.size(); ++k)
             c.equal(p + "channel " + std::to_string(k), x.channels[k].sampler == y.channels[k].sampler &&
-                                                            x.channels[k].node == y.channels[k].node && x.channels[k].path == y.channels[k].path);
+                                                            x.channels[k].node == y.channels[k].node &&
+                                                            x.channels[k].path == y.channels[k].path);
     }
 }
 

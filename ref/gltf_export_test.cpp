@@ -37,7 +37,8 @@ Scene handMadeScene() {
     m.roughnessFactor = 0.55f;
     m.emissiveFactor = {0.1f, 0.2f, 0.3f};
     m.emissiveStrength = 2.5f;
-    m.baseColorTexture = {0, 0, Sampler{Wrap::ClampToEdge, Wrap::MirroredRepeat, Filter::Nearest, Filter::NearestMipmapLinear}, 1.0f};
+    m.baseColorTexture = {
+        0, 0, Sampler{Wrap::ClampToEdge, Wrap::MirroredRepeat, Filter::Nearest, Filter::NearestMipmapLinear}, 1.0f};
     m.normalTexture = {0, 1, Sampler{}, 0.5f};
     m.alphaMode = AlphaMode::Mask;
     m.alphaCutoff = 0.3f;
@@ -126,7 +127,8 @@ TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
     EXPECT_TRUE(sameGeometry(scene, back.scene, &diff)) << diff;
     // A few spot checks that do not rely on sameGeometry itself.
     const Primitive& p = back.scene.meshes[0].primitives[0];
-    EXPECT_EQ(std::memcmp(p.positions.data(), scene.meshes[0].primitives[0].positions.data(), 4 * sizeof(glm::vec3)), 0);
+    EXPECT_EQ(std::memcmp(p.positions.data(), scene.meshes[0].primitives[0].positions.data(), 4 * sizeof(glm::vec3)),
+              0);
     EXPECT_EQ(back.scene.meshes[0].targetFacs, std::vector<int>{24});
     EXPECT_EQ(back.scene.textures[0].image(3, 2), scene.textures[0].image(3, 2));
     EXPECT_TRUE(back.scene.nodes[3].background);

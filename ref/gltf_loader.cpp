@@ -34,8 +34,10 @@ std::uint32_t readU32(const std::string& bytes, std::size_t at) {
 // The JSON text of a .glb (glTF §4.4), its header and chunk lengths checked against the file;
 // `*binLength` is the BIN chunk's length (0 without one).
 std::string glbJson(const std::string& file, const std::string& bytes, std::uint64_t* binLength) {
-    if (bytes.size() < 20) throw InputError(file + ": truncated: " + std::to_string(bytes.size()) + " bytes, a .glb needs at least 20");
-    if (readU32(bytes, 4) != 2) throw InputError(file + ": GLB version " + std::to_string(readU32(bytes, 4)) + ", expected 2");
+    if (bytes.size() < 20)
+        throw InputError(file + ": truncated: " + std::to_string(bytes.size()) + " bytes, a .glb needs at least 20");
+    if (readU32(bytes, 4) != 2)
+        throw InputError(file + ": GLB version " + std::to_string(readU32(bytes, 4)) + ", expected 2");
     const std::uint64_t length = readU32(bytes, 8);
     if (length > bytes.size())
         throw InputError(file + ": truncated: the GLB header says " + std::to_string(length) + " bytes, the file has " +
@@ -43,8 +45,8 @@ std::string glbJson(const std::string& file, const std::string& bytes, std::uint
     const std::uint64_t jsonLength = readU32(bytes, 12);
     if (readU32(bytes, 16) != 0x4E4F534Au) throw InputError(file + ": GLB chunk 0 is not JSON");
     if (20 + jsonLength > length)
-        throw InputError(file + ": truncated: the JSON chunk (" + std::to_string(jsonLength) + " bytes) ends beyond the GLB length (" +
-                         std::to_string(length) + ")");
+        throw InputError(file + ": truncated: the JSON chunk (" + std::to_string(jsonLength) +
+                         " bytes) ends beyond the GLB length (" + std::to_string(length) + ")");
     std::uint64_t at = 20 + ((jsonLength + 3) & ~std::uint64_t{3});
     *binLength = 0;
     if (at + 8 <= length) {
@@ -64,7 +66,8 @@ struct BufferInfo {
 };
 
 // Returns each buffer's declared byteLength.
-std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText, std::vector<std::string>& warnings) {
+std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText,
+                                  std::vector<std::string>& warnings) {
     nlohmann::json json;
     try {
         json = nlohmann::json::parse(jsonText);
@@ -84,7 +87,8 @@ std::vector<BufferInfo> preflight(const std::string& file, const std::string& js
     if (!unsupported.empty()) {
         std::string list;
         for (const std::string& s : supported) list += (list.empty() ? "" : ", ") + s;
-        throw InputError(file + ": extensionsRequired: unsupported extensions " + unsupported + " (ohref supports " + list + ")");
+        throw InputError(file + ": extensionsRequired: unsupported extensions " + unsupported + " (ohref supports " +
+                         list + ")");
     }
     if (const auto it = json.find("extensionsUsed"); it != json.end() && it->is_array())
         for (const auto& e : *it)
@@ -131,8 +135,10 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
     std::string err, warn;
     const std::string baseDir = std::filesystem::path(file).parent_path().string();
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-    const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()), baseDir)
-                           : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), baseDir);
+    const bool ok =
+        binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()), baseDir)
+               : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()),
+                                            baseDir);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         // tinygltf's own size check on external files: say what it means.
@@ -144,7 +150,8 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
     for (std::size_t i = 0; i < model.buffers.size() && i < buffers.size(); ++i)
         if (model.buffers[i].data.size() < buffers[i].byteLength)
             throw InputError(file + ": truncated: buffer " + std::to_string(i) + " (\"" +
-                             (model.buffers[i].uri.rfind("data:", 0) == 0 ? "data URI" : model.buffers[i].uri) + "\") has " + std::to_string(model.buffers[i].data.size()) + " bytes, its byteLength is " +
+                             (model.buffers[i].uri.rfind("data:", 0) == 0 ? "data URI" : model.buffers[i].uri) +
+                             "\") has " + std::to_string(model.buffers[i].data.size()) + " bytes, its byteLength is " +
                              std::to_string(buffers[i].byteLength));
     return model;
 }
@@ -152,8 +159,8 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
 template <class T>
 void checkIndex(int index, const std::vector<T>& items, const std::string& place, const char* what) {
     if (index < 0 || index >= static_cast<int>(items.size()))
-        throw InputError(place + ": " + what + " " + std::to_string(index) + " does not exist (" + std::to_string(items.size()) +
-                         " " + what + "s)");
+        throw InputError(place + ": " + what + " " + std::to_string(index) + " does not exist (" +
+                         std::to_string(items.size()) + " " + what + "s)");
 }
 
 bool boolExtra(const tinygltf::Value& extras, const char* key, const std::string& place) {
@@ -197,9 +204,11 @@ void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& 
         const std::string place = file + ": image " + std::to_string(i) + " (\"" + label + "\")";
         tinygltf::Image decoded;
         std::string err, warn;
-        if (src.image.empty() || !tinygltf::LoadImageData(&decoded, static_cast<int>(i), &err, &warn, 0, 0, src.image.data(),
-                                                          static_cast<int>(src.image.size()), nullptr))
-            throw InputError(place + ": does not decode as PNG or JPEG (" + std::to_string(src.image.size()) + " bytes)");
+        if (src.image.empty() ||
+            !tinygltf::LoadImageData(&decoded, static_cast<int>(i), &err, &warn, 0, 0, src.image.data(),
+                                     static_cast<int>(src.image.size()), nullptr))
+            throw InputError(place + ": does not decode as PNG or JPEG (" + std::to_string(src.image.size()) +
+                             " bytes)");
         Texture t;
         t.name = label;
         t.image = toRgba8(decoded, place);
@@ -213,13 +222,16 @@ Sampler samplerOf(const tinygltf::Model& model, int index, const std::string& pl
     checkIndex(index, model.samplers, place, "sampler");
     const tinygltf::Sampler& src = model.samplers[index];
     const auto wrap = [&](int v) {
-        if (v != 10497 && v != 33071 && v != 33648) throw InputError(place + ": sampler " + std::to_string(index) + ": wrap mode " + std::to_string(v) + " is not a glTF wrap mode");
+        if (v != 10497 && v != 33071 && v != 33648)
+            throw InputError(place + ": sampler " + std::to_string(index) + ": wrap mode " + std::to_string(v) +
+                             " is not a glTF wrap mode");
         return static_cast<Wrap>(v);
     };
     const auto filter = [&](int v, Filter fallback, bool mag) {
         if (v < 0) return fallback;
         if (v != 9728 && v != 9729 && (mag || v < 9984 || v > 9987))
-            throw InputError(place + ": sampler " + std::to_string(index) + ": filter " + std::to_string(v) + " is not a glTF filter");
+            throw InputError(place + ": sampler " + std::to_string(index) + ": filter " + std::to_string(v) +
+                             " is not a glTF filter");
         return static_cast<Filter>(v);
     };
     s.wrapS = wrap(src.wrapS);
@@ -240,13 +252,15 @@ TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, dou
     checkIndex(tex.source, model.images, tplace, "image");
     ref.texture = tex.source;
     ref.texCoord = texCoord;
-    if (texCoord > 1) warnings.push_back(tplace + ": uses TEXCOORD_" + std::to_string(texCoord) + ", which ohref does not read");
+    if (texCoord > 1)
+        warnings.push_back(tplace + ": uses TEXCOORD_" + std::to_string(texCoord) + ", which ohref does not read");
     ref.sampler = samplerOf(model, tex.sampler, tplace);
     ref.scale = static_cast<float>(scale);
     return ref;
 }
 
-Material convertMaterial(const tinygltf::Model& model, int index, const std::string& file, std::vector<std::string>& warnings) {
+Material convertMaterial(const tinygltf::Model& model, int index, const std::string& file,
+                         std::vector<std::string>& warnings) {
     const tinygltf::Material& src = model.materials[index];
     const std::string place = file + ": material " + std::to_string(index) + " (\"" + src.name + "\")";
     const auto& pbr = src.pbrMetallicRoughness;
@@ -261,14 +275,22 @@ Material convertMaterial(const tinygltf::Model& model, int index, const std::str
     if (const auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end())
         if (it->second.IsObject() && it->second.Has("emissiveStrength"))
             m.emissiveStrength = static_cast<float>(it->second.Get("emissiveStrength").GetNumberAsDouble());
-    m.baseColorTexture = textureRef(model, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0, place, warnings);
-    m.metallicRoughnessTexture = textureRef(model, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, 1.0, place, warnings);
-    m.normalTexture = textureRef(model, src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.scale, place, warnings);
-    m.occlusionTexture = textureRef(model, src.occlusionTexture.index, src.occlusionTexture.texCoord, src.occlusionTexture.strength, place, warnings);
-    m.emissiveTexture = textureRef(model, src.emissiveTexture.index, src.emissiveTexture.texCoord, 1.0, place, warnings);
-    if (src.alphaMode == "MASK") m.alphaMode = AlphaMode::Mask;
-    else if (src.alphaMode == "BLEND") m.alphaMode = AlphaMode::Blend;
-    else if (!src.alphaMode.empty() && src.alphaMode != "OPAQUE") throw InputError(place + ": alphaMode \"" + src.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    m.baseColorTexture =
+        textureRef(model, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0, place, warnings);
+    m.metallicRoughnessTexture = textureRef(model, pbr.metallicRoughnessTexture.index,
+                                            pbr.metallicRoughnessTexture.texCoord, 1.0, place, warnings);
+    m.normalTexture = textureRef(model, src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.scale,
+                                 place, warnings);
+    m.occlusionTexture = textureRef(model, src.occlusionTexture.index, src.occlusionTexture.texCoord,
+                                    src.occlusionTexture.strength, place, warnings);
+    m.emissiveTexture =
+        textureRef(model, src.emissiveTexture.index, src.emissiveTexture.texCoord, 1.0, place, warnings);
+    if (src.alphaMode == "MASK")
+        m.alphaMode = AlphaMode::Mask;
+    else if (src.alphaMode == "BLEND")
+        m.alphaMode = AlphaMode::Blend;
+    else if (!src.alphaMode.empty() && src.alphaMode != "OPAQUE")
+        throw InputError(place + ": alphaMode \"" + src.alphaMode + "\" is not OPAQUE, MASK or BLEND");
     m.alphaCutoff = static_cast<float>(src.alphaCutoff);
     m.doubleSided = src.doubleSided;
     m.sss = boolExtra(src.extras, "sss", place);
@@ -286,7 +308,8 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
             for (int k = 0; k < 16; ++k) m[k / 4][k % 4] = static_cast<float>(src.matrix[k]);
             n.matrix = m;
         }
-        if (src.translation.size() == 3) n.translation = glm::vec3(src.translation[0], src.translation[1], src.translation[2]);
+        if (src.translation.size() == 3)
+            n.translation = glm::vec3(src.translation[0], src.translation[1], src.translation[2]);
         if (src.rotation.size() == 4)
             n.rotation = glm::quat(static_cast<float>(src.rotation[3]), static_cast<float>(src.rotation[0]),
                                    static_cast<float>(src.rotation[1]), static_cast<float>(src.rotation[2]));
@@ -313,7 +336,8 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
         int at = static_cast<int>(i);
         for (std::size_t steps = 0; at >= 0; ++steps) {
             if (steps > scene.nodes.size())
-                throw InputError(file + ": node hierarchy: node " + std::to_string(i) + " is its own ancestor (a cycle)");
+                throw InputError(file + ": node hierarchy: node " + std::to_string(i) +
+                                 " is its own ancestor (a cycle)");
             at = scene.nodes[at].parent;
         }
     }
@@ -333,8 +357,9 @@ void convertSkins(const tinygltf::Model& model, const std::string& file, Scene& 
         if (src.inverseBindMatrices >= 0) {
             const auto a = readAccessor(model, src.inverseBindMatrices, file, "inverseBindMatrices", 16);
             if (a.count < static_cast<int>(s.joints.size()))
-                throw InputError(place + ": accessor " + std::to_string(src.inverseBindMatrices) + " (inverseBindMatrices): " +
-                                 std::to_string(a.count) + " matrices for " + std::to_string(s.joints.size()) + " joints");
+                throw InputError(place + ": accessor " + std::to_string(src.inverseBindMatrices) +
+                                 " (inverseBindMatrices): " + std::to_string(a.count) + " matrices for " +
+                                 std::to_string(s.joints.size()) + " joints");
             for (std::size_t j = 0; j < s.joints.size(); ++j)
                 for (int k = 0; k < 16; ++k) s.inverseBind[j][k / 4][k % 4] = static_cast<float>(a.values[j * 16 + k]);
         }
@@ -352,9 +377,10 @@ void checkJoints(const std::vector<gltf::ConvertedMesh>& meshes, const std::stri
             for (const glm::uvec4& j : cm.mesh.primitives[p].joints)
                 for (int k = 0; k < 4; ++k)
                     if (j[k] >= jointCount)
-                        throw InputError(file + ": mesh " + std::to_string(node.mesh) + " (\"" + cm.mesh.name + "\"): accessor " +
-                                         std::to_string(cm.jointsAccessors[p]) + " (JOINTS_0): index " + std::to_string(j[k]) +
-                                         " exceeds skin joints (" + std::to_string(jointCount) + ")");
+                        throw InputError(file + ": mesh " + std::to_string(node.mesh) + " (\"" + cm.mesh.name +
+                                         "\"): accessor " + std::to_string(cm.jointsAccessors[p]) +
+                                         " (JOINTS_0): index " + std::to_string(j[k]) + " exceeds skin joints (" +
+                                         std::to_string(jointCount) + ")");
     }
 }
 
@@ -366,7 +392,8 @@ void convertRoots(const tinygltf::Model& model, const std::string& file, Scene& 
         return;
     }
     checkIndex(sceneIndex, model.scenes, file + ": scene", "scene");
-    for (int n : model.scenes[sceneIndex].nodes) checkIndex(n, scene.nodes, file + ": scene " + std::to_string(sceneIndex), "node");
+    for (int n : model.scenes[sceneIndex].nodes)
+        checkIndex(n, scene.nodes, file + ": scene " + std::to_string(sceneIndex), "node");
     scene.roots = model.scenes[sceneIndex].nodes;
 }
 
@@ -394,16 +421,22 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
         checkIndex(ch.sampler, src.samplers, cplace, "sampler");
         AnimationChannel out{ch.sampler, ch.target_node, AnimPath::Translation};
         int comps = 3;
-        if (ch.target_path == "rotation") out.path = AnimPath::Rotation, comps = 4;
-        else if (ch.target_path == "scale") out.path = AnimPath::Scale;
-        else if (ch.target_path == "weights") out.path = AnimPath::Weights, comps = targetCountOf(scene, ch.target_node);
+        if (ch.target_path == "rotation")
+            out.path = AnimPath::Rotation, comps = 4;
+        else if (ch.target_path == "scale")
+            out.path = AnimPath::Scale;
+        else if (ch.target_path == "weights")
+            out.path = AnimPath::Weights, comps = targetCountOf(scene, ch.target_node);
         else if (ch.target_path != "translation") {
             warnings.push_back(cplace + ": path \"" + ch.target_path + "\" is not animated by ohref: skipped");
             continue;
         }
-        if (comps == 0) throw InputError(cplace + ": animates weights of node " + std::to_string(ch.target_node) + ", which has no morph targets");
+        if (comps == 0)
+            throw InputError(cplace + ": animates weights of node " + std::to_string(ch.target_node) +
+                             ", which has no morph targets");
         if (components[ch.sampler] != 0 && components[ch.sampler] != comps)
-            throw InputError(cplace + ": sampler " + std::to_string(ch.sampler) + " is shared by channels of different widths");
+            throw InputError(cplace + ": sampler " + std::to_string(ch.sampler) +
+                             " is shared by channels of different widths");
         components[ch.sampler] = comps;
         anim.channels.push_back(out);
     }
@@ -411,22 +444,28 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
         const tinygltf::AnimationSampler& ss = src.samplers[s];
         const std::string splace = place + ": sampler " + std::to_string(s);
         AnimationSampler out;
-        if (ss.interpolation == "STEP") out.interpolation = Interpolation::Step;
-        else if (ss.interpolation == "CUBICSPLINE") out.interpolation = Interpolation::CubicSpline;
-        else if (!ss.interpolation.empty() && ss.interpolation != "LINEAR") throw InputError(splace + ": interpolation \"" + ss.interpolation + "\" is not LINEAR, STEP or CUBICSPLINE");
+        if (ss.interpolation == "STEP")
+            out.interpolation = Interpolation::Step;
+        else if (ss.interpolation == "CUBICSPLINE")
+            out.interpolation = Interpolation::CubicSpline;
+        else if (!ss.interpolation.empty() && ss.interpolation != "LINEAR")
+            throw InputError(splace + ": interpolation \"" + ss.interpolation +
+                             "\" is not LINEAR, STEP or CUBICSPLINE");
         const auto input = readAccessor(model, ss.input, file, "animation input", 1);
         for (double t : input.values) out.input.push_back(static_cast<float>(t));
         for (std::size_t k = 0; k < out.input.size(); ++k)
             if (!std::isfinite(out.input[k]) || (k > 0 && !(out.input[k] > out.input[k - 1])))
-                throw InputError(splace + ": accessor " + std::to_string(ss.input) + " (animation input): key " + std::to_string(k) +
-                                 " time " + std::to_string(out.input[k]) + " is not finite and strictly increasing");
+                throw InputError(splace + ": accessor " + std::to_string(ss.input) + " (animation input): key " +
+                                 std::to_string(k) + " time " + std::to_string(out.input[k]) +
+                                 " is not finite and strictly increasing");
         const auto output = readAccessor(model, ss.output, file, "animation output");
         out.components = components[s] != 0 ? components[s] : output.components;
-        const std::size_t perKey = static_cast<std::size_t>(out.components) * (out.interpolation == Interpolation::CubicSpline ? 3 : 1);
+        const std::size_t perKey =
+            static_cast<std::size_t>(out.components) * (out.interpolation == Interpolation::CubicSpline ? 3 : 1);
         if (output.values.size() != out.input.size() * perKey)
-            throw InputError(splace + ": accessor " + std::to_string(ss.output) + " (animation output): " +
-                             std::to_string(output.values.size()) + " floats for " + std::to_string(out.input.size()) +
-                             " keys of " + std::to_string(perKey));
+            throw InputError(splace + ": accessor " + std::to_string(ss.output) +
+                             " (animation output): " + std::to_string(output.values.size()) + " floats for " +
+                             std::to_string(out.input.size()) + " keys of " + std::to_string(perKey));
         for (double v : output.values) out.output.push_back(static_cast<float>(v));
         anim.samplers.push_back(std::move(out));
     }

@@ -31,7 +31,9 @@ std::string errorOf(F&& f) {
     return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+    return s.find(part) != std::string::npos;
+}
 
 // The builder's base file loads: the fixture itself is valid.
 TEST(GltfLoader, TinyTriangleLoads) {
@@ -118,21 +120,24 @@ GltfBuilder skinnedTriangle(std::vector<std::uint8_t> joints, std::vector<float>
 
 TEST(GltfLoader, JointIndexBeyondTheSkinIsAnInputError) {
     TempDir dir;
-    const std::string path = skinnedTriangle({0, 0, 0, 0, 1, 0, 0, 0, 5, 0, 0, 0},
-                                             {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}).writeGltf(dir);
+    const std::string path =
+        skinnedTriangle({0, 0, 0, 0, 1, 0, 0, 0, 5, 0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}).writeGltf(dir);
     const std::string msg = errorOf([&] { loadGltf(path); });
-    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\"): accessor 4 (JOINTS_0): index 5 exceeds skin joints (2)")) << msg;
+    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\"): accessor 4 (JOINTS_0): index 5 exceeds skin joints (2)"))
+        << msg;
 }
 
 // PIPELINE.md step 2: weights are not repaired, the loader reports count and first offender.
 TEST(GltfLoader, WeightsNotSummingToOneAreAWarning) {
     TempDir dir;
-    const std::string path = skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
-                                             {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 0.9f, 0, 0, 0}).writeGltf(dir);
+    const std::string path =
+        skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 0.9f, 0, 0, 0})
+            .writeGltf(dir);
     const LoadResult r = loadGltf(path);
     ASSERT_EQ(r.warnings.size(), 1u);
-    EXPECT_EQ(r.warnings[0], path + ": mesh 0 (\"Tri\") primitive 0: 2 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 "
-                                    "(first: vertex 1, sum 0.9000)");
+    EXPECT_EQ(r.warnings[0], path +
+                                 ": mesh 0 (\"Tri\") primitive 0: 2 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 "
+                                 "(first: vertex 1, sum 0.9000)");
     EXPECT_EQ(r.scene.meshes[0].primitives[0].weights[1].y, 0.4f);  // kept as stored
     EXPECT_EQ(r.scene.skins[0].joints, (std::vector<int>{1, 2}));
     EXPECT_EQ(r.scene.nodes[2].parent, 1);
@@ -146,7 +151,8 @@ TEST(GltfLoader, NonFinitePositionIsAnInputError) {
     std::memcpy(b.bin.data() + 7 * sizeof(float), &nan, sizeof nan);  // vertex 2, y
     const std::string path = b.writeGltf(dir);
     const std::string msg = errorOf([&] { loadGltf(path); });
-    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\") primitive 0: accessor 0 (POSITION): vertex 2 is not finite")) << msg;
+    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\") primitive 0: accessor 0 (POSITION): vertex 2 is not finite"))
+        << msg;
 }
 
 TEST(GltfLoader, UndecodableTextureIsAnInputErrorNamingTheImage) {
@@ -226,9 +232,8 @@ TEST(GltfLoader, SparseAccessorIsApplied) {
     const std::vector<std::uint16_t> idx = {1};
     const std::vector<float> val = {2.0f, 0.5f, 0.0f};
     const int iv = b.view(idx.data(), 2), vv = b.view(val.data(), 12);
-    b.json["accessors"][0]["sparse"] = {{"count", 1},
-                                        {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
-                                        {"values", {{"bufferView", vv}}}};
+    b.json["accessors"][0]["sparse"] = {
+        {"count", 1}, {"indices", {{"bufferView", iv}, {"componentType", kUShort}}}, {"values", {{"bufferView", vv}}}};
     const LoadResult r = loadGltf(b.writeGltf(dir));
     EXPECT_EQ(r.scene.meshes[0].primitives[0].positions[1], glm::vec3(2.0f, 0.5f, 0.0f));
     EXPECT_EQ(r.scene.meshes[0].primitives[0].positions[2], glm::vec3(0.0f, 1.0f, 0.0f));
@@ -260,7 +265,8 @@ TEST(GltfLoader, QuantizedAttributesAreDecoded) {
     // SHORT VEC3 positions padded to 8-byte elements, BYTE VEC3 normals padded to 4 bytes.
     attrs["POSITION"] = b.accessor(std::vector<std::int16_t>{0, 0, 0, 0, 300, 0, 0, 0, 0, -300, 0, 0}, 5122, "VEC3", 3);
     b.json["bufferViews"].back()["byteStride"] = 8;
-    attrs["NORMAL"] = b.accessor(std::vector<std::int8_t>{0, 0, 127, 0, 0, 0, -128, 0, 0, 0, -127, 0}, 5120, "VEC3", 3, true);
+    attrs["NORMAL"] =
+        b.accessor(std::vector<std::int8_t>{0, 0, 127, 0, 0, 0, -128, 0, 0, 0, -127, 0}, 5120, "VEC3", 3, true);
     b.json["bufferViews"].back()["byteStride"] = 4;
     b.json["extensionsUsed"] = {"KHR_mesh_quantization"};
     b.json["extensionsRequired"] = {"KHR_mesh_quantization"};
@@ -300,7 +306,8 @@ TEST(GltfLoader, FacsVariantNamesAreMapped) {
     EXPECT_EQ(m.weights, (std::vector<float>{0.5f, 0.0f}));
     EXPECT_EQ(m.primitives[0].targets[1].positions[2], glm::vec3(0.25f));
     ASSERT_EQ(r.warnings.size(), 1u);
-    EXPECT_TRUE(contains(r.warnings[0], "1 morph targets have no FACS name and are ignored: viseme_aa")) << r.warnings[0];
+    EXPECT_TRUE(contains(r.warnings[0], "1 morph targets have no FACS name and are ignored: viseme_aa"))
+        << r.warnings[0];
 }
 
 // glTF §3.7.2.1: strip triangle i is (p_i, p_{i+1+i%2}, p_{i+2-i%2}), as a list.
@@ -343,8 +350,8 @@ TEST(GltfLoader, MaterialFactorsAndExtras) {
 
 const std::string kAssets = OHREF_SHARED_DIR "/assets";
 
-#define SKIP_WITHOUT_ASSETS()                                                        \
-    do {                                                                             \
+#define SKIP_WITHOUT_ASSETS()                                                              \
+    do {                                                                                   \
         if (!std::filesystem::exists(kAssets)) GTEST_SKIP() << "no assets at " << kAssets; \
     } while (0)
 

@@ -45,8 +45,7 @@ bool readAttribute(const tinygltf::Model& model, const std::map<std::string, int
 std::vector<std::uint32_t> toTriangleList(int mode, const std::vector<std::uint32_t>& in, const std::string& place) {
     if (mode == TINYGLTF_MODE_TRIANGLES) {
         if (in.size() % 3 != 0)
-            throw InputError(place + ": TRIANGLES with " + std::to_string(in.size()) +
-                             " indices, not a multiple of 3");
+            throw InputError(place + ": TRIANGLES with " + std::to_string(in.size()) + " indices, not a multiple of 3");
         return in;
     }
     std::vector<std::uint32_t> out;
@@ -105,8 +104,9 @@ void checkWeights(const Primitive& p, const std::string& place, std::vector<std:
         }
     }
     if (bad > 0)
-        warnings.push_back(place + ": " + std::to_string(bad) + " vertices have WEIGHTS_0 not summing to 1 ± 1e-3 (first: vertex " +
-                           std::to_string(first) + ", sum " + fmt(firstSum) + ")");
+        warnings.push_back(place + ": " + std::to_string(bad) +
+                           " vertices have WEIGHTS_0 not summing to 1 ± 1e-3 (first: vertex " + std::to_string(first) +
+                           ", sum " + fmt(firstSum) + ")");
 }
 
 void readTargets(const tinygltf::Model& model, const tinygltf::Primitive& src, int n, const std::string& file,
@@ -171,11 +171,15 @@ Primitive convertPrimitive(const tinygltf::Model& model, const tinygltf::Primiti
         p.colors.resize(n);
         for (int v = 0; v < n; ++v)
             for (int k = 0; k < 4; ++k)
-                p.colors[v][k] = k < a.components ? static_cast<float>(a.values[static_cast<std::size_t>(v) * a.components + k]) : 1.0f;
+                p.colors[v][k] = k < a.components
+                                     ? static_cast<float>(a.values[static_cast<std::size_t>(v) * a.components + k])
+                                     : 1.0f;
     }
     if (const auto j = src.attributes.find("JOINTS_0"); j != src.attributes.end()) {
         const AccessorValues a = readAccessor(model, j->second, file, "JOINTS_0", 4);
-        if (a.count != n) throw InputError(place + ": accessor " + std::to_string(j->second) + " (JOINTS_0): count differs from POSITION");
+        if (a.count != n)
+            throw InputError(place + ": accessor " + std::to_string(j->second) +
+                             " (JOINTS_0): count differs from POSITION");
         if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
             a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
             a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
@@ -183,7 +187,8 @@ Primitive convertPrimitive(const tinygltf::Model& model, const tinygltf::Primiti
                              std::to_string(a.componentType) + " is not an unsigned integer");
         p.joints.resize(n);
         for (int v = 0; v < n; ++v)
-            for (int k = 0; k < 4; ++k) p.joints[v][k] = static_cast<std::uint32_t>(a.values[static_cast<std::size_t>(v) * 4 + k]);
+            for (int k = 0; k < 4; ++k)
+                p.joints[v][k] = static_cast<std::uint32_t>(a.values[static_cast<std::size_t>(v) * 4 + k]);
         *jointsAccessor = j->second;
     }
     readAttribute<glm::vec4, 4>(model, src.attributes, "WEIGHTS_0", n, file, place, &p.weights);
@@ -199,8 +204,10 @@ Primitive convertPrimitive(const tinygltf::Model& model, const tinygltf::Primiti
 
 std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, const std::string& place) {
     const tinygltf::Value* names = nullptr;
-    if (mesh.extras.IsObject() && mesh.extras.Has("targetNames")) names = &mesh.extras.Get("targetNames");
-    else if (!mesh.primitives.empty() && mesh.primitives[0].extras.IsObject() && mesh.primitives[0].extras.Has("targetNames"))
+    if (mesh.extras.IsObject() && mesh.extras.Has("targetNames"))
+        names = &mesh.extras.Get("targetNames");
+    else if (!mesh.primitives.empty() && mesh.primitives[0].extras.IsObject() &&
+             mesh.primitives[0].extras.Has("targetNames"))
         names = &mesh.primitives[0].extras.Get("targetNames");
     std::vector<std::string> out;
     if (!names) return out;
@@ -255,7 +262,8 @@ ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std
         const tinygltf::Primitive& prim = src.primitives[pi];
         const std::string pplace = place + " primitive " + std::to_string(pi);
         if (prim.mode >= TINYGLTF_MODE_POINTS && prim.mode <= TINYGLTF_MODE_LINE_STRIP) {
-            warnings.push_back(pplace + ": mode " + std::to_string(prim.mode) + " (points or lines) is not drawn: skipped");
+            warnings.push_back(pplace + ": mode " + std::to_string(prim.mode) +
+                               " (points or lines) is not drawn: skipped");
             continue;
         }
         if (prim.mode < TINYGLTF_MODE_TRIANGLES || prim.mode > TINYGLTF_MODE_TRIANGLE_FAN)
@@ -265,8 +273,8 @@ ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std
                              std::to_string(model.materials.size()) + " materials)");
         if (out.mesh.primitives.empty()) targetCount = prim.targets.size();
         if (prim.targets.size() != targetCount)
-            throw InputError(pplace + ": has " + std::to_string(prim.targets.size()) + " morph targets, the first primitive has " +
-                             std::to_string(targetCount));
+            throw InputError(pplace + ": has " + std::to_string(prim.targets.size()) +
+                             " morph targets, the first primitive has " + std::to_string(targetCount));
         int jointsAccessor = -1;
         out.mesh.primitives.push_back(convertPrimitive(model, prim, file, pplace, warnings, &jointsAccessor));
         out.jointsAccessors.push_back(jointsAccessor);

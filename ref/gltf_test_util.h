@@ -25,8 +25,8 @@ class TempDir {
     TempDir() {
         static int counter = 0;
         const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-        path_ = std::filesystem::temp_directory_path() /
-                ("ohref_gltf_" + std::to_string(::getpid()) + "_" + std::to_string(stamp) + "_" + std::to_string(counter++));
+        path_ = std::filesystem::temp_directory_path() / ("ohref_gltf_" + std::to_string(::getpid()) + "_" +
+                                                          std::to_string(stamp) + "_" + std::to_string(counter++));
         std::filesystem::create_directories(path_);
     }
     ~TempDir() {
@@ -75,7 +75,8 @@ struct GltfBuilder {
 
     // An accessor over a new bufferView holding `values`.
     template <class T>
-    int accessor(const std::vector<T>& values, int componentType, const char* type, int count, bool normalized = false) {
+    int accessor(const std::vector<T>& values, int componentType, const char* type, int count,
+                 bool normalized = false) {
         const int v = view(values.data(), values.size() * sizeof(T));
         nlohmann::json acc = {{"bufferView", v}, {"componentType", componentType}, {"type", type}, {"count", count}};
         if (normalized) acc["normalized"] = true;
@@ -86,7 +87,8 @@ struct GltfBuilder {
     nlohmann::json finalJson() const {
         nlohmann::json j = json;
         if (!bin.empty() && !j.contains("buffers"))
-            j["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
+            j["buffers"] = {
+                {{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
         return j;
     }
 
