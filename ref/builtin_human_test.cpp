@@ -5,6 +5,8 @@
 
 #include "ref/builtin_human_bust.h"
 #include "ref/facs.h"
+#include "ref/pose.h"
+#include "ref/skinning.h"
 
 #include <gtest/gtest.h>
 
@@ -410,6 +412,36 @@ TEST(BuiltinHuman, IdleAnimation) {
     EXPECT_TRUE(headRot);
     EXPECT_TRUE(jawRot);
     EXPECT_TRUE(weights);
+}
+
+// With ref/pose.h and ref/skinning.h: the idle clip at t = 0 is the bind pose (every palette
+// matrix is the identity, the skinned bust equals its bind positions to float rounding), and at
+// t = 1.5 s both eyes are closed and the jaw is a little open.
+TEST(BuiltinHuman, IdleClipPosesThroughThePipeline) {
+    const Scene& s = human();
+    PoseDesc desc;
+    desc.time = 0.0f;
+    const PoseFrame rest = evaluatePose(s, desc, "builtin_human_test");
+    ASSERT_EQ(rest.joints.size(), 7u);
+    for (const glm::mat4& m : rest.joints)
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) ASSERT_NEAR(m[c][r], c == r ? 1.0f : 0.0f, 1e-6f);
+    const PosedScene posed = skinScene(s, rest, MorphOrder::AfterSkinning);
+    const Primitive& p = bust();
+    for (const PosedMesh& pm : posed.meshes) {
+        if (s.nodes[static_cast<std::size_t>(pm.node)].name != "bust") continue;
+        for (std::size_t i = 0; i < p.positions.size(); ++i)
+            ASSERT_NEAR(glm::length(pm.primitives[0].positions[i] - p.positions[i]), 0.0f, 1e-5f) << "vertex " << i;
+    }
+
+    desc.time = 1.5f;
+    const PoseFrame blink = evaluatePose(s, desc, "builtin_human_test");
+    EXPECT_NEAR(blink.morphWeights[static_cast<std::size_t>(facsIndex("eyeBlinkLeft"))], 1.0f, 1e-6f);
+    EXPECT_NEAR(blink.morphWeights[static_cast<std::size_t>(facsIndex("eyeBlinkRight"))], 1.0f, 1e-6f);
+    EXPECT_GT(blink.morphWeights[static_cast<std::size_t>(facsIndex("jawOpen"))], 0.05f);
+    // The jaw joint rotates the chin down (palette of joint 4 applied to the chin's bind point).
+    const glm::vec4 chin(0.0f, 1.51f, 0.07f, 1.0f);
+    EXPECT_LT((blink.joints[human::kJaw] * chin).y, chin.y - 0.001f);
 }
 
 // Determinism: two builds give the same bits (positions, normals, tangents, a target, texels).

@@ -4,6 +4,7 @@
 #include "ref/facs.h"
 #include "ref/gltf_test_util.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -344,6 +345,60 @@ TEST(GltfLoader, MaterialFactorsAndExtras) {
     EXPECT_EQ(m.alphaMode, AlphaMode::Mask);
     EXPECT_TRUE(m.sss);
     EXPECT_TRUE(r.scene.nodes[0].background);
+}
+
+// docs/scene.md "Textures": grey expands to (g, g, g, 255) and 16 bits round to 8:
+// 32896 = 128·257 gives 128, 1000 gives round(1000/257) = 4, 65535 gives 255.
+TEST(GltfLoader, SixteenBitGreyPngBecomesRgba8) {
+    TempDir dir;
+    const std::string png = dir.file("grey16.png");
+    const std::vector<std::uint16_t> pixels = {32896, 1000, 65535};
+    auto out = OIIO::ImageOutput::create(png);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->open(png, OIIO::ImageSpec(3, 1, 1, OIIO::TypeDesc::UINT16)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, pixels.data()));
+    out->close();
+    GltfBuilder b = triangle();
+    b.json["images"] = {{{"uri", "grey16.png"}}};
+    b.json["textures"] = {{{"source", 0}}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    ASSERT_EQ(r.scene.textures.size(), 1u);
+    const auto& img = r.scene.textures[0].image;
+    ASSERT_EQ(img.width, 3);
+    EXPECT_EQ(img(0, 0), (raster::Rgba8{128, 128, 128, 255}));
+    EXPECT_EQ(img(1, 0), (raster::Rgba8{4, 4, 4, 255}));
+    EXPECT_EQ(img(2, 0), (raster::Rgba8{255, 255, 255, 255}));
+    EXPECT_EQ(r.scene.textures[0].name, "grey16.png");
+}
+
+// glTF §3.11: animation outputs may be normalized integers; rotations as SHORT decode by
+// max(c/32767, -1); weights take the target count as components; CUBICSPLINE keeps triples.
+TEST(GltfLoader, AnimationOutputsAreDecoded) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const std::vector<float> delta(9, 0.5f);
+    b.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", b.accessor(delta, kFloat, "VEC3", 3)}},
+                                                       {{"POSITION", b.accessor(delta, kFloat, "VEC3", 3)}}};
+    const int times = b.accessor(std::vector<float>{0.0f, 2.0f}, kFloat, "SCALAR", 2);
+    const int rot = b.accessor(std::vector<std::int16_t>{0, 0, 0, 32767, 0, -32768, 0, 16384}, 5122, "VEC4", 2, true);
+    const int wts = b.accessor(std::vector<float>(12, 0.25f), kFloat, "SCALAR", 12);
+    b.json["animations"] = {{{"name", "clip"},
+                             {"samplers", {{{"input", times}, {"output", rot}},
+                                           {{"input", times}, {"output", wts}, {"interpolation", "CUBICSPLINE"}}}},
+                             {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}},
+                                           {{"sampler", 1}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    ASSERT_EQ(r.scene.animations.size(), 1u);
+    const Animation& a = r.scene.animations[0];
+    EXPECT_EQ(a.samplers[0].components, 4);
+    EXPECT_EQ(a.samplers[0].output[3], 1.0f);
+    EXPECT_EQ(a.samplers[0].output[5], -1.0f);
+    EXPECT_EQ(a.samplers[0].output[7], 16384.0f / 32767.0f);
+    EXPECT_EQ(a.samplers[1].components, 2);
+    EXPECT_EQ(a.samplers[1].interpolation, Interpolation::CubicSpline);
+    EXPECT_EQ(a.samplers[1].output.size(), 12u);
+    EXPECT_EQ(a.duration(), 2.0f);
+    EXPECT_EQ(r.scene.findAnimation("clip"), 0);
 }
 
 // ---- Real assets (skipped when ../shared/assets is absent) ----
