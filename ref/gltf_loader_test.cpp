@@ -523,6 +523,25 @@ TEST(GltfLoaderAssets, FoxGetsFlatNormals) {
     EXPECT_EQ(p.normals[0], face);
 }
 
+// Files without TANGENT get generated ones (ref/tangents.h): unit, perpendicular to N, w = ±1.
+TEST(GltfLoaderAssets, GeneratedTangentsAreUnitAndPerpendicular) {
+    SKIP_WITHOUT_ASSETS();
+    for (const char* name : {"NormalTangentTest/NormalTangentTest.glb", "LeePerrySmith_head/LeePerrySmith.glb"}) {
+        SCOPED_TRACE(name);
+        const LoadResult r = loadGltf(kAssets + "/" + name);
+        int bad = 0;
+        for (const Mesh& m : r.scene.meshes)
+            for (const Primitive& p : m.primitives)
+                for (std::size_t v = 0; v < p.positions.size(); ++v) {
+                    const glm::vec3 t(p.tangents[v]);
+                    // Tolerance: float normalisation and one Gram-Schmidt step, a few ulps.
+                    bad += std::fabs(glm::length(t) - 1.0f) > 1e-5f || std::fabs(glm::dot(t, p.normals[v])) > 1e-4f ||
+                           std::fabs(p.tangents[v].w) != 1.0f;
+                }
+        EXPECT_EQ(bad, 0);
+    }
+}
+
 // KHR_texture_transform is optional there (extensionsUsed only): the file loads, the transform
 // is ignored with a warning naming it (ohref does not implement it; docs/scene.md).
 TEST(GltfLoaderAssets, TextureTransformTestLoadsWithAWarning) {
