@@ -4,6 +4,7 @@
 #include "ref/builtin_human.h"
 
 #include "ref/builtin_human_bust.h"
+#include "ref/det_math.h"
 #include "ref/facs.h"
 #include "ref/pose.h"
 #include "ref/skinning.h"
@@ -17,6 +18,31 @@
 
 namespace ohref::ref {
 namespace {
+
+// ref/det_math.h: the polynomial sin/cos agree with a correctly rounded libm to ~1e-16 (a
+// range-reduction error grows with |x|; 1e-15 over |x| <= 100), and exactly at 0.
+TEST(BuiltinHumanDetMath, SinCosMatchLibm) {
+    EXPECT_EQ(det::sin(0.0), 0.0);
+    EXPECT_EQ(det::cos(0.0), 1.0);
+    for (int i = -4000; i <= 4000; ++i) {
+        const double x = i * 0.025 + 0.0001 * (i % 7);
+        EXPECT_NEAR(det::sin(x), std::sin(x), 1e-15) << x;
+        EXPECT_NEAR(det::cos(x), std::cos(x), 1e-15) << x;
+    }
+}
+
+// The hash noise stays in [0, 1) and is periodic in x with the given period.
+TEST(BuiltinHumanDetMath, ValueNoiseRangeAndPeriod) {
+    for (int i = 0; i < 2000; ++i) {
+        const double x = i * 0.37, y = i * 0.11;
+        const double v = det::valueNoise(x, y, 16, 5u);
+        ASSERT_GE(v, 0.0);
+        ASSERT_LT(v, 1.0);
+        ASSERT_NEAR(v, det::valueNoise(x + 16.0, y, 16, 5u), 1e-9) << x;  // x + 16 rounds the fraction
+    }
+    EXPECT_EQ(det::smoothstep(0.0, 0.005, -0.0), 0.0);
+    EXPECT_EQ(det::smoothstep(0.0, 0.005, 0.01), 1.0);
+}
 
 // Built once: builtinHuman() is deterministic (tested below), so the tests can share it.
 const Scene& human() {
