@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(ohref LANGUAGES CXX)
+project(ohref VERSION 0.1.0 LANGUAGES CXX)
 
 # ohref: the CPU reference renderer of the OpenHuman frame. One library per folder
 # (ref/, raster/, shading/, post/), the `ohref` executable, GoogleTest suites in CTest.
@@ -80,6 +80,8 @@ ohref_folder_library(post post ohref_shading)
 ohref_folder_library(ref ref ohref_post ohref_shading ohref_raster
   TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
   nlohmann_json::nlohmann_json embree TBB::tbb glm::glm)
+
+target_compile_definitions(ohref_ref PUBLIC OHREF_VERSION="${PROJECT_VERSION}")
 
 add_executable(ohref ref/main.cpp)
 target_compile_options(ohref PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})

@@ -1,21 +1,316 @@
-// ref/main.cpp: the `ohref` command line.
+// ref/main.cpp: the `ohref` command line (docs/cli.md).
+//
+// Every command that takes a JOB uses the built-in default job (builtin:human in
+// builtin:studio) when none is given. Bad input ends as "ohref: <file>: <place>: <problem>"
+// on stderr and exit code 2; outputs are written atomically, so a failed run leaves no file.
+#include "ref/atomic_file.h"
+#include "ref/cpu_phase.h"
+#include "ref/environment.h"
 #include "ref/error.h"
+#include "ref/facs.h"
+#include "ref/frame.h"
+#include "ref/gltf_export.h"
+#include "ref/job.h"
+#include "ref/output.h"
+#include "ref/pose_file.h"
 
 #include <CLI/CLI.hpp>
+#include <tbb/task_arena.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <map>
+#include <string>
 
-int main(int argc, char** argv) {
+namespace ohref::ref {
+namespace {
+
+bool isSceneFile(const std::string& path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    return ext == ".gltf" || ext == ".glb" || path.rfind("builtin:human", 0) == 0;
+}
+
+// A JOB argument: a job file, nothing (the default job), or (for `info`) a scene file.
+Job jobFromArgument(const std::string& arg, bool sceneAllowed) {
+    if (arg.empty() || arg == "builtin:default") return defaultJob();
+    if (sceneAllowed && isSceneFile(arg)) {
+        Job job = defaultJob();
+        job.scene = arg;
+        return job;
+    }
+    return loadJob(arg);
+}
+
+LoadResult loadSceneReporting(const std::string& spec) {
+    LoadResult loaded = loadScene(spec);
+    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
+    return loaded;
+}
+
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+int commandPose(const std::string& jobArg, const std::string& out) {
+    const Job job = jobFromArgument(jobArg, false);
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const PoseFrame pose = poseForJob(loaded.scene, job);
+    writeFileAtomic(out, poseToJson(pose));
+    std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
+    return 0;
+}
+
+int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir) {
+    Job job = jobFromArgument(jobArg, false);
+    if (!sceneArg.empty()) job.scene = sceneArg;
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const EnvironmentImage env = loadEnvironment(job.environment);
+
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+    const std::string stem =
+        job.scene == "builtin:human" ? std::string("human") : std::filesystem::path(job.scene).stem().string();
+    const std::string envStem = job.environment == "builtin:studio"
+                                    ? std::string("studio")
+                                    : std::filesystem::path(job.environment).stem().string();
+    const std::filesystem::path folder(dir);
+    exportGlb(loaded.scene, (folder / (stem + ".glb")).string());
+    writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
+    // The exported job names the exported files, relative to itself; a pose file is inlined
+    // as the pose it gives, so the folder is self-contained.
+    Job exported = job;
+    exported.scene = stem + ".glb";
+    exported.environment = envStem + ".exr";
+    if (!job.pose.file.empty()) {
+        writeFileAtomic((folder / "pose.json").string(), poseToJson(poseForJob(loaded.scene, job)));
+        exported.pose.file = "pose.json";
+        exported.pose.morphWeights.clear();
+    }
+    writeFileAtomic((folder / "job.json").string(), jobToJson(exported));
+    std::printf("ohref: wrote %s/{%s.glb, %s.exr, job.json}\n", dir.c_str(), stem.c_str(), envStem.c_str());
+    return 0;
+}
+
+int commandInfo(const std::string& arg) {
+    const Job job = jobFromArgument(arg, true);
+    auto start = std::chrono::steady_clock::now();
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const double loadMs = msSince(start);
+    const Scene& scene = loaded.scene;
+
+    std::size_t prims = 0, tris = 0, verts = 0, targets = 0, facsMapped = 0;
+    for (const Mesh& m : scene.meshes) {
+        for (const Primitive& p : m.primitives) {
+            ++prims;
+            tris += p.indices.size() / 3;
+            verts += p.positions.size();
+        }
+        if (!m.primitives.empty()) targets += m.primitives[0].targets.size();
+        for (int f : m.targetFacs) facsMapped += f >= 0 ? 1 : 0;
+    }
+    std::size_t joints = 0, sss = 0;
+    for (const Skin& s : scene.skins) joints += s.joints.size();
+    for (const Material& m : scene.materials) sss += m.sss ? 1 : 0;
+    std::printf("scene        %s (loaded in %.1f ms)\n", scene.source.c_str(), loadMs);
+    std::printf("nodes        %zu\nmeshes       %zu (%zu primitives, %zu triangles, %zu vertices)\n", scene.nodes.size(),
+                scene.meshes.size(), prims, tris, verts);
+    std::printf("morphs       %zu targets, %zu mapped to FACS\n", targets, facsMapped);
+    std::printf("skins        %zu (%zu joints)\nmaterials    %zu (%zu skin)\ntextures     %zu\n", scene.skins.size(), joints,
+                scene.materials.size(), sss, scene.textures.size());
+    for (const Animation& a : scene.animations)
+        std::printf("animation    \"%s\" %.3f s, %zu channels\n", a.name.c_str(), a.duration(), a.channels.size());
+
+    start = std::chrono::steady_clock::now();
+    const CpuPhase cpu = runCpuPhase(scene, job);
+    const double cpuMs = msSince(start);
+    std::printf("cpu phase    %.1f ms (pose, skinning, culling) at t = %g s\n", cpuMs, cpu.pose.timestamp);
+    for (const PosedMesh& m : cpu.posed.meshes) {
+        const Aabb& b = m.worldBounds;
+        std::printf("  node %-3d %-24s %s%s [%.3f %.3f %.3f] .. [%.3f %.3f %.3f]\n", m.node,
+                    ("\"" + scene.nodes[m.node].name + "\"").c_str(), m.culled ? "culled " : "visible",
+                    m.background ? " background" : "", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    }
+    std::printf("culled       %d of %zu meshes\n", cpu.culledMeshes, cpu.posed.meshes.size());
+    return 0;
+}
+
+struct RenderOptions {
+    std::string job;
+    std::string exrOut;
+    std::string pngOut;
+    int threads = 0;  // 0: all cores
+    int width = 0, height = 0;  // 0: the job's
+    bool stats = false;
+    bool quiet = false;
+};
+
+// Runs `f` with at most `threads` worker threads (0: as many as the machine has).
+template <class F>
+void withThreads(int threads, F&& f) {
+    if (threads <= 0) return f();
+    tbb::task_arena(threads).execute(f);
+}
+
+// Fails early, before any rendering, when an output's folder does not exist.
+void checkOutputFolder(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+        throw InputError(path + ": cannot write: no such folder " + parent.string());
+}
+
+Job jobWithSize(const RenderOptions& o) {
+    Job job = jobFromArgument(o.job, false);
+    if (o.width > 0) job.width = o.width;
+    if (o.height > 0) job.height = o.height;
+    return job;
+}
+
+// The EXR's layers: every buffer of the frame that a backend can be diffed against.
+void writeFrameExr(const Frame& frame, const Job& job, const std::string& path) {
+    const FrameBuffers& fb = frame.buffers;
+    raster::Image<float> depth(fb.visibility.width, fb.visibility.height);
+    raster::Image<std::uint32_t> triangleId(fb.visibility.width, fb.visibility.height);
+    for (std::size_t i = 0; i < depth.pixels.size(); ++i) {
+        depth.pixels[i] = raster::fromDepth24(fb.visibility.depth[i]);
+        triangleId.pixels[i] = fb.visibility.triangle[i];
+    }
+    const ExrLayer layers[] = {{"hdr_color", &fb.hdrColor}, {"sss_accum", &fb.sssAccum}, {"depth", &depth},
+                               {"triangle_id", &triangleId}, {"ldr_tonemap", &fb.ldrTonemap}, {"final", &fb.finalImage}};
+    writeExr(path, layers, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
+}
+
+void printStats(const Frame& frame) {
+    double total = 0.0;
+    for (const PassTiming& t : frame.timings) {
+        std::fprintf(stderr, "  %-10s %8.2f ms\n", t.pass.c_str(), t.ms);
+        total += t.ms;
+    }
+    std::fprintf(stderr, "  %-10s %8.2f ms\n", "frame", total);
+}
+
+int commandRender(RenderOptions o) {
+    const Job job = jobWithSize(o);
+    if (o.exrOut.empty()) o.exrOut = "ohref.exr";
+    if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
+    checkOutputFolder(o.exrOut);
+    checkOutputFolder(o.pngOut);
+    const bool progress = !o.quiet && ::isatty(STDERR_FILENO);
+    if (progress) std::fprintf(stderr, "ohref: loading %s\r", job.scene.c_str());
+    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
+    Frame frame;
+    withThreads(o.threads, [&] { frame = renderFrame(loaded.scene, job); });
+    writeFrameExr(frame, job, o.exrOut);
+    writePng(o.pngOut, frame.buffers.finalImage);
+    if (o.stats) printStats(frame);
+    if (!o.quiet) std::printf("ohref: wrote %s and %s (%dx%d)\n", o.exrOut.c_str(), o.pngOut.c_str(), job.width, job.height);
+    return 0;
+}
+
+// `ohref bench`: renders the job's frame `frames` times after one warm-up and reports the
+// median wall time of each pass and of the whole frame.
+int commandBench(const RenderOptions& o, int frames) {
+    const Job job = jobWithSize(o);
+    const LoadResult loaded = loadScene(job.scene);
+    std::map<std::string, std::vector<double>> perPass;
+    std::vector<std::string> order;
+    std::vector<double> totals;
+    withThreads(o.threads, [&] {
+        for (int i = -1; i < frames; ++i) {
+            const auto start = std::chrono::steady_clock::now();
+            const Frame frame = renderFrame(loaded.scene, job);
+            const double ms = msSince(start);
+            if (i < 0) continue;  // warm-up
+            totals.push_back(ms);
+            for (const PassTiming& t : frame.timings) {
+                if (perPass[t.pass].empty() && i == 0) order.push_back(t.pass);
+                perPass[t.pass].push_back(t.ms);
+            }
+        }
+    });
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    std::printf("ohref bench: %s, %dx%d, %d frames, %s threads (median ms)\n", job.scene.c_str(), job.width, job.height,
+                frames, o.threads > 0 ? std::to_string(o.threads).c_str() : "all");
+    for (const std::string& pass : order) std::printf("  %-10s %8.2f\n", pass.c_str(), median(perPass[pass]));
+    std::printf("  %-10s %8.2f\n", "frame", median(totals));
+    return 0;
+}
+
+int run(int argc, char** argv) {
     CLI::App app{"ohref: the CPU reference renderer of the OpenHuman frame"};
     app.require_subcommand(1);
+
+    app.set_version_flag("--version", std::string("ohref ") + OHREF_VERSION);
+
+    RenderOptions ro;
+    const auto addRenderOptions = [&](CLI::App* cmd) {
+        cmd->add_option("job", ro.job, "Job file (default: the built-in default job)");
+        cmd->add_option("--threads", ro.threads, "Worker threads (default: all cores); the output is the same for any")
+            ->check(CLI::Range(1, 1024));
+        cmd->add_option("--width", ro.width, "Canvas width, overriding the job's")->check(CLI::Range(1, 16384));
+        cmd->add_option("--height", ro.height, "Canvas height, overriding the job's")->check(CLI::Range(1, 16384));
+    };
+    CLI::App* render = app.add_subcommand("render", "Render a job's frame into an EXR (every buffer as a layer) and a PNG");
+    addRenderOptions(render);
+    render->add_option("-o,--output", ro.exrOut, "Output EXR (default: ohref.exr)");
+    render->add_option("--png", ro.pngOut, "Output PNG of the final image (default: the EXR's name with .png)");
+    render->add_flag("--stats", ro.stats, "Print each pass's wall time");
+    render->add_flag("--quiet", ro.quiet, "Print nothing but errors");
+
+    int benchFrames = 5;
+    CLI::App* bench = app.add_subcommand("bench", "Render a job's frame repeatedly and report median ms per pass");
+    addRenderOptions(bench);
+    bench->add_option("--frames", benchFrames, "Timed frames after one warm-up (default 5)")->check(CLI::Range(1, 1000));
+
+    std::string poseJob, poseOut = "pose.json";
+    CLI::App* pose = app.add_subcommand("pose", "Evaluate a job's pose and write its PoseFrame as JSON");
+    pose->add_option("job", poseJob, "Job file (default: the built-in default job)");
+    pose->add_option("-o,--output", poseOut, "Output PoseFrame JSON");
+
+    std::string exportScene, exportJob, exportDir;
+    CLI::App* exportCmd = app.add_subcommand(
+        "export-scene", "Write a scene as .glb, its environment as .exr and job.json, for a GPU backend");
+    exportCmd->add_option("scene", exportScene, "builtin:human or a glTF file (default: the job's scene)");
+    exportCmd->add_option("--job", exportJob, "Job whose environment, camera and settings go into job.json");
+    exportCmd->add_option("-o,--output", exportDir, "Output folder")->required();
+
+    std::string infoArg;
+    CLI::App* info = app.add_subcommand("info", "Summarise a scene or job and run its CPU phase (pose, skinning, culling)");
+    info->add_option("job-or-scene", infoArg, "Job file, .gltf/.glb, or builtin:human (default: the built-in job)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : ohref::kExitBadInput;
+        return app.exit(e) == 0 ? 0 : kExitBadInput;
+    }
+    if (*render) return commandRender(ro);
+    if (*bench) return commandBench(ro, benchFrames);
+    if (*pose) return commandPose(poseJob, poseOut);
+    if (*exportCmd) return commandExportScene(exportScene, exportJob, exportDir);
+    if (*info) return commandInfo(infoArg);
+    return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace ohref::ref
+
+int main(int argc, char** argv) {
+    try {
+        return ohref::ref::run(argc, argv);
     } catch (const ohref::InputError& e) {
         std::fprintf(stderr, "ohref: %s\n", e.what());
         return ohref::kExitBadInput;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ohref: internal error: %s\n", e.what());
+        return ohref::kExitInternal;
     }
-    return 0;
 }

@@ -28,7 +28,9 @@ struct RunResult {
 };
 
 RunResult runOhref(const std::string& args) {
-    const fs::path log = fs::path(::testing::TempDir()) / "ohref_cli_test.log";
+    // One log per test: ctest runs the tests of this file in parallel processes.
+    const fs::path log = fs::path(::testing::TempDir()) /
+                         ("ohref_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".log");
     const std::string cmd = std::string(OHREF_BINARY) + " " + args + " > " + log.string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     RunResult r;
@@ -137,12 +139,20 @@ TEST(Cli, UnsupportedRequiredExtensionsAreNamed) {
     EXPECT_NE(r.output.find("KHR_texture_basisu"), std::string::npos) << r.output;
 }
 
-TEST(Cli, RenderSaysItIsNotYetThere) {
+// Issue 3: `ohref render` writes the EXR (every buffer a layer, the job in the header) and the
+// PNG; an unwritable output is exit 2 before any rendering, and leaves nothing.
+TEST(Cli, RenderWritesExrAndPngAndRefusesUnwritablePaths) {
     const fs::path dir = freshDir("render");
-    const RunResult r = runOhref("render -o " + (dir / "frame.exr").string());
-    EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.output.find("issue 3"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(dir / "frame.exr"));
+    const RunResult r = runOhref("render --width 64 --height 36 --quiet -o " + (dir / "frame.exr").string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(r.output.empty()) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "frame.exr"));
+    EXPECT_TRUE(fs::exists(dir / "frame.png"));
+
+    const RunResult bad = runOhref("render --width 64 --height 36 -o " + (dir / "missing" / "frame.exr").string());
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.output.find("no such folder"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "missing"));
 }
 
 }  // namespace
