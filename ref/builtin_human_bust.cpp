@@ -238,7 +238,12 @@ constexpr Term regionTerm(Region r, double dx, double dy, double dz, double dn) 
 }
 constexpr Term kNone{};
 
-// Amplitudes in metres, each a few millimetres (ARKit shapes at weight 1).
+// Amplitudes in metres, each a few millimetres (ARKit shapes at weight 1). Every name ending in
+// Left/Right is one-sided, jawLeft/jawRight and mouthLeft/mouthRight included: ARKit moves the
+// whole jaw or mouth sideways there, but ohref's contract for the built-in is that a *Left shape
+// moves no vertex with x < 0, so these shift only their own half (faded to 0 at the midline).
+// tongueOut has no tongue to move (the bust has no mouth cavity): it pushes the lower lip and
+// the area just below it forward and down.
 const std::array<Shape, 32> kShapes = {{
     {"browDownLeft", "browDownRight", {bumpTerm(0.030, 0.030, 0.026, 0.015, -0.0015, -0.004, 0, -0.001), kNone}, 1},
     {"browInnerUp", nullptr, {bumpTerm(0.013, 0.030, 0.018, 0.016, 0, 0.005, 0, 0.0005), kNone}, 1},
