@@ -7,7 +7,8 @@
 //                only (identity rotations), so each inverse bind matrix is a translation;
 //   node 7       "bust"        mesh 0, skin 0 (identity transform, as glTF skinned meshes);
 //   nodes 8, 9   "eye_L_mesh", "eye_R_mesh": meshes 1, 2, skin 0, rigid to eye_L / eye_R;
-//   nodes 10, 11 "backdrop" (wall at z = -0.6, x ±1.2, y 1.0–2.3), "floor" (y = 1.0, z -0.6–0.9):
+//   nodes 10, 11 "backdrop" (wall at z = -0.6, x ±1.2, y 1.25–2.3), "floor" (y = 1.25, the bust's cut,
+//                z -0.6–0.9: it reaches past the camera, so the near plane clips it):
 //                background, unskinned;
 //   node 12      "lamp": a 5 cm emissive panel behind the head, up and to the character's left.
 // Materials: 0 skin (sss), 1 eye, 2 backdrop, 3 lamp. Textures: 0 skin albedo, 1 skin normal,
@@ -188,8 +189,8 @@ void buildMeshes(Scene& scene) {
     Mesh eyeR{"eye_R", {eyeball({-kEyeX, kEyeY, ez}, kEyeR)}, {}, {}, {}};
     // Wide enough for a 16:9 frame from the default camera (±0.64 m at the wall) with margin, and
     // no larger: the shadow map is fitted to the bounding sphere of everything (PIPELINE.md step 3).
-    Mesh backdrop{"backdrop", {panel({-1.2f, 2.3f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, -1.3f, 0.0f}, {0.0f, 0.0f, 1.0f}, 8, 2)}, {}, {}, {}};
-    Mesh floor{"floor", {panel({-1.2f, 1.0f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.5f}, {0.0f, 1.0f, 0.0f}, 8, 2)}, {}, {}, {}};
+    Mesh backdrop{"backdrop", {panel({-1.2f, 2.3f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, -1.05f, 0.0f}, {0.0f, 0.0f, 1.0f}, 8, 2)}, {}, {}, {}};
+    Mesh floor{"floor", {panel({-1.2f, 1.25f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.5f}, {0.0f, 1.0f, 0.0f}, 8, 2)}, {}, {}, {}};
     Mesh lamp{"lamp", {panel({-0.025f, 0.025f, 0.0f}, {0.05f, 0.0f, 0.0f}, {0.0f, -0.05f, 0.0f}, {0.0f, 0.0f, 1.0f}, 1, 3)}, {}, {}, {}};
     scene.meshes = {std::move(bust), std::move(eyeL), std::move(eyeR), std::move(backdrop), std::move(floor), std::move(lamp)};
 
