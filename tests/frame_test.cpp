@@ -1,0 +1,98 @@
+// tests/frame_test.cpp: whole frames of the built-in human (PIPELINE.md "Passes, in order").
+#include "ref/builtin_human.h"
+#include "ref/frame.h"
+#include "ref/job.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cstring>
+
+namespace ohref::ref {
+namespace {
+
+Job smallJob() {
+    Job job = defaultJob();
+    job.width = 320;
+    job.height = 180;
+    return job;
+}
+
+Frame renderWithThreads(const Scene& scene, const Job& job, int threads) {
+    Frame frame;
+    tbb::task_arena(threads).execute([&] { frame = renderFrame(scene, job); });
+    return frame;
+}
+
+template <class T>
+bool sameBytes(const raster::Image<T>& a, const raster::Image<T>& b) {
+    return a.width == b.width && a.height == b.height &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(T)) == 0;
+}
+
+// STYLE.md §7: the same frame for 1, 2 and 7 threads, bit for bit, in every buffer.
+TEST(Frame, SameBitsForOneTwoAndSevenThreads) {
+    const Scene scene = builtinHuman();
+    const Job job = smallJob();
+    const Frame one = renderWithThreads(scene, job, 1);
+    for (int threads : {2, 7}) {
+        const Frame many = renderWithThreads(scene, job, threads);
+        EXPECT_EQ(many.buffers.visibility.triangle, one.buffers.visibility.triangle) << threads << " threads";
+        EXPECT_EQ(many.buffers.visibility.depth, one.buffers.visibility.depth) << threads << " threads";
+        EXPECT_TRUE(sameBytes(many.buffers.hdrColor, one.buffers.hdrColor)) << threads << " threads";
+        EXPECT_TRUE(sameBytes(many.buffers.sssAccum, one.buffers.sssAccum)) << threads << " threads";
+        EXPECT_TRUE(sameBytes(many.buffers.finalImage, one.buffers.finalImage)) << threads << " threads";
+    }
+}
+
+// The default frame: the bust covers the centre, skin pixels write SSS_ACCUM and non-skin pixels
+// do not, the backdrop fills the corners, the emissive lamp is brighter than the bloom threshold,
+// and the canvas has alpha 1 everywhere.
+TEST(Frame, DefaultFrameHasBustBackdropAndLamp) {
+    Scene scene = builtinHuman();
+    // The skin's metallic factor is 1 and its ORM texture's B channel 0; this build reads factors
+    // only (textures: issue 4), so make the skin dielectric as the texture would.
+    ASSERT_TRUE(scene.materials[0].sss);
+    scene.materials[0].metallicFactor = 0.0f;
+    const Job job = smallJob();
+    const Frame frame = renderWithThreads(scene, job, 2);
+    const FrameBuffers& fb = frame.buffers;
+    const auto meshAt = [&](int x, int y) {
+        const std::uint32_t id = fb.visibility.triangleAt(x, y);
+        if (id == raster::kNoTriangle) return std::string("none");
+        const DrawSource& src = frame.drawSources[fb.draws.drawOf(fb.draws.triangles[id].source)];
+        return scene.nodes[frame.cpu.posed.meshes[src.posedMesh].node].name;
+    };
+    EXPECT_EQ(meshAt(160, 90), "bust");  // the face, centre of the frame
+    EXPECT_EQ(meshAt(2, 2), "backdrop");
+    EXPECT_EQ(meshAt(318, 178), "floor");
+    // Skin writes its diffuse radiance to SSS_ACCUM; the backdrop writes 0.
+    EXPECT_GT(fb.sssAccum(160, 90).r.toFloat(), 0.0f);
+    EXPECT_EQ(fb.sssAccum(2, 2).r.toFloat(), 0.0f);
+    float lampMax = 0.0f;
+    for (int y = 0; y < job.height; ++y)
+        for (int x = 0; x < job.width; ++x)
+            if (meshAt(x, y) == "lamp") lampMax = std::max(lampMax, fb.hdrColor(x, y).r.toFloat());
+    EXPECT_GT(lampMax, 0.9f) << "the lamp must reach the bloom threshold";
+    for (const raster::Rgba8& p : fb.finalImage.pixels) ASSERT_EQ(p.a, 255);
+    // Every pass of kPasses that this build runs was timed, in order.
+    std::vector<std::string> ran;
+    for (const PassInfo& p : kPasses)
+        if (p.status.empty()) ran.push_back(std::string(p.name));
+    ASSERT_EQ(frame.timings.size(), ran.size());
+    for (std::size_t i = 0; i < ran.size(); ++i) EXPECT_EQ(frame.timings[i].pass, ran[i]);
+}
+
+// PIPELINE.md step 1: looking up above the bust culls it, and culled meshes make no draw calls.
+TEST(Frame, CulledMeshesAreNotDrawn) {
+    const Scene scene = builtinHuman();
+    Job job = smallJob();
+    job.camera.position = {0.0f, 2.0f, 0.75f};
+    job.camera.target = {0.0f, 2.2f, 0.0f};  // look up, above the bust: only the backdrop and maybe the lamp
+    const Frame frame = renderWithThreads(scene, job, 2);
+    EXPECT_GT(frame.cpu.culledMeshes, 0);
+    for (const DrawSource& d : frame.drawSources) EXPECT_FALSE(frame.cpu.posed.meshes[d.posedMesh].culled);
+}
+
+}  // namespace
+}  // namespace ohref::ref
