@@ -1,11 +1,11 @@
 // ref/facs.h: the 52 FACS (ARKit) blendshape names and how morph target names map onto them.
 //
 // PIPELINE.md "Inputs": morph targets are matched to the 52 FACS weights by name, in the ARKit
-// alphabetical order listed there. Matching (documented in docs/scene.md) ignores case and the
-// separators '_', '-', '.', ' ', accepts the side suffixes L/R/_L/_R/Left/Right/_left/_right
-// for Left/Right, and strips one common prefix ("blendShape1.", "BS_", "ARKit_", ...): anything
-// up to and including the last '.' and a leading "bs"/"arkit" word. `eyeBlink_L`,
-// `EyeBlinkLeft` and `blendShape1.eyeBlinkLeft` all name eyeBlinkLeft.
+// alphabetical order listed there. Matching (docs/scene.md) ignores case and the separators
+// '_', '-', '.', ' '; drops a namespace prefix up to the last '.' ("blendShape1.jawOpen"); then
+// tries the name as it is, then with a short side suffix spelled out (a trailing l/r, as in
+// "eyeBlink_L" or "eyeBlinkR", only when the name does not match as it is: "mouthFunnel" ends
+// in l itself), then the same without a leading "arkit" or "bs" ("BS_mouthSmile_L").
 #pragma once
 
 #include <array>
