@@ -13,6 +13,7 @@
 #include "ref/job.h"
 #include "ref/output.h"
 #include "ref/pose_file.h"
+#include "ref/visibility_check.h"
 
 #include <CLI/CLI.hpp>
 #include <tbb/task_arena.h>
@@ -245,6 +246,35 @@ int commandBench(const RenderOptions& o, int frames) {
     return 0;
 }
 
+// `ohref check-visibility`: renders the job's frame and compares its triangle-ID buffer with
+// Embree's camera rays (ref/visibility_check.h). Exit 0 when it passes, 1 when it does not.
+int commandCheckVisibility(const RenderOptions& o) {
+    const Job job = jobWithSize(o);
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    Frame frame;
+    VisibilityReport r;
+    double checkMs = 0.0;
+    withThreads(o.threads, [&] {
+        frame = renderFrame(loaded.scene, job);
+        const auto start = std::chrono::steady_clock::now();
+        r = checkVisibility(loaded.scene, job, frame);
+        checkMs = msSince(start);
+    });
+    const auto source = [](std::uint32_t s) { return s == raster::kNoTriangle ? std::string("none") : std::to_string(s); };
+    std::printf("ohref check-visibility: %s, %dx%d (Embree check %.1f ms)\n", job.scene.c_str(), job.width, job.height, checkMs);
+    std::printf("  pixels             %llu\n", static_cast<unsigned long long>(r.pixels));
+    std::printf("  covered            %llu\n", static_cast<unsigned long long>(r.coveredEither));
+    std::printf("  agreement          %.4f %% (%llu pixels)\n", 100.0 * r.agreement(), static_cast<unsigned long long>(r.agree));
+    std::printf("  disagree on edges  %llu\n", static_cast<unsigned long long>(r.disagree - r.disagreeOffEdge));
+    std::printf("  disagree off edges %llu\n", static_cast<unsigned long long>(r.disagreeOffEdge));
+    for (const VisibilityMismatch& m : r.firstOffEdge)
+        std::printf("    pixel (%d, %d): raster triangle %s, embree triangle %s\n", m.x, m.y, source(m.rasterSource).c_str(),
+                    source(m.embreeSource).c_str());
+    std::printf("ohref check-visibility: %s (needs >= %.1f %% and none off edges)\n", r.passes() ? "pass" : "FAIL",
+                100.0 * kVisibilityMinAgreement);
+    return r.passes() ? 0 : 1;
+}
+
 int run(int argc, char** argv) {
     CLI::App app{"ohref: the CPU reference renderer of the OpenHuman frame"};
     app.require_subcommand(1);
@@ -287,6 +317,10 @@ int run(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "Summarise a scene or job and run its CPU phase (pose, skinning, culling)");
     info->add_option("job-or-scene", infoArg, "Job file, .gltf/.glb, or builtin:human (default: the built-in job)");
 
+    CLI::App* checkVis = app.add_subcommand(
+        "check-visibility", "Compare the frame's triangle-ID buffer with Embree camera rays; print the agreement");
+    addRenderOptions(checkVis);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -297,6 +331,7 @@ int run(int argc, char** argv) {
     if (*pose) return commandPose(poseJob, poseOut);
     if (*exportCmd) return commandExportScene(exportScene, exportJob, exportDir);
     if (*info) return commandInfo(infoArg);
+    if (*checkVis) return commandCheckVisibility(ro);
     return kExitBadInput;
 }
 
