@@ -265,7 +265,12 @@ int commandCheckVisibility(const RenderOptions& o) {
     std::printf("  pixels             %llu\n", static_cast<unsigned long long>(r.pixels));
     std::printf("  covered            %llu\n", static_cast<unsigned long long>(r.coveredEither));
     std::printf("  agreement          %.4f %% (%llu pixels)\n", 100.0 * r.agreement(), static_cast<unsigned long long>(r.agree));
-    std::printf("  disagree on edges  %llu\n", static_cast<unsigned long long>(r.disagree - r.disagreeOffEdge));
+    std::printf("  disagree on edges  %llu", static_cast<unsigned long long>(r.disagree - r.disagreeOffEdge));
+    if (r.maxOnEdgeDistancePx > 0.0)
+        std::printf(" (farthest %.3f px from an edge, pixel (%d, %d): raster triangle %s, embree triangle %s)", r.maxOnEdgeDistancePx,
+                    r.farthestOnEdge.x, r.farthestOnEdge.y, source(r.farthestOnEdge.rasterSource).c_str(),
+                    source(r.farthestOnEdge.embreeSource).c_str());
+    std::printf("\n");
     std::printf("  disagree off edges %llu\n", static_cast<unsigned long long>(r.disagreeOffEdge));
     for (const VisibilityMismatch& m : r.firstOffEdge)
         std::printf("    pixel (%d, %d): raster triangle %s, embree triangle %s\n", m.x, m.y, source(m.rasterSource).c_str(),

@@ -8,6 +8,7 @@
 #include <tbb/partitioner.h>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -161,29 +162,32 @@ double segmentDistance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
     return glm::length(p - (a + t * ab));
 }
 
-// True when the centre of pixel (x, y) lies within one pixel of an edge of source triangle s,
-// in window coordinates (image orientation). A triangle with a vertex outside the near or far
-// plane (w <= 0 included) is clipped by both methods and its projected edges are not the edges
-// it is drawn with (the clip adds one), so every pixel of it counts as on an edge.
-bool nearEdge(const Oracle& o, std::uint32_t s, int x, int y) {
-    if (s == raster::kNoTriangle) return false;
+// Distance in pixels from the centre of pixel (x, y) to the nearest edge of source triangle s,
+// in window coordinates (image orientation); infinite for no triangle. A triangle with a vertex
+// outside the near or far plane (w <= 0 included) is clipped by both methods and its projected
+// edges are not the edges it is drawn with (the clip adds one), so every pixel of it counts as
+// on an edge (distance 0).
+double edgeDistancePx(const Oracle& o, std::uint32_t s, int x, int y) {
+    if (s == raster::kNoTriangle) return std::numeric_limits<double>::infinity();
     const std::uint32_t d = o.assembled->drawOf(s);
     const std::uint32_t t = s - o.assembled->drawBase[d];
     glm::dvec2 win[3];
     for (int k = 0; k < 3; ++k) {
         const glm::dvec4 clip = o.viewProjection * glm::dvec4((*o.draws)[d].vertex(t, k), 1.0);
-        if (clip.w <= 0.0 || clip.z < -clip.w || clip.z > clip.w) return true;
+        if (clip.w <= 0.0 || clip.z < -clip.w || clip.z > clip.w) return 0.0;
         win[k] = {(clip.x / clip.w + 1.0) * 0.5 * o.width, o.height - (clip.y / clip.w + 1.0) * 0.5 * o.height};
     }
     const glm::dvec2 p(x + 0.5, y + 0.5);
-    for (int k = 0; k < 3; ++k)
-        if (segmentDistance(p, win[k], win[(k + 1) % 3]) <= kVisibilityEdgeDistancePx) return true;
-    return false;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) nearest = std::min(nearest, segmentDistance(p, win[k], win[(k + 1) % 3]));
+    return nearest;
 }
 
 struct RowResult {
     std::uint64_t coveredEither = 0, agree = 0, disagreeOffEdge = 0;
     std::vector<VisibilityMismatch> firstOffEdge;  // at most kVisibilityMaxReported
+    double maxOnEdgeDistancePx = 0.0;
+    VisibilityMismatch farthestOnEdge;
 };
 
 void compareRow(const Oracle& o, const std::uint32_t* rasterRow, const std::uint32_t* rtRow, int y, RowResult& row) {
@@ -195,7 +199,14 @@ void compareRow(const Oracle& o, const std::uint32_t* rasterRow, const std::uint
             ++row.agree;
             continue;
         }
-        if (nearEdge(o, rasterSource, x, y) || nearEdge(o, rtSource, x, y)) continue;
+        const double distance = std::min(edgeDistancePx(o, rasterSource, x, y), edgeDistancePx(o, rtSource, x, y));
+        if (distance <= kVisibilityEdgeDistancePx) {
+            if (distance > row.maxOnEdgeDistancePx) {
+                row.maxOnEdgeDistancePx = distance;
+                row.farthestOnEdge = {x, y, rasterSource, rtSource};
+            }
+            continue;
+        }
         ++row.disagreeOffEdge;
         if (row.firstOffEdge.size() < kVisibilityMaxReported) row.firstOffEdge.push_back({x, y, rasterSource, rtSource});
     }
@@ -279,6 +290,10 @@ VisibilityReport checkVisibility(const Scene& scene, const Job& job, const Frame
         report.disagreeOffEdge += row.disagreeOffEdge;
         for (const VisibilityMismatch& m : row.firstOffEdge)
             if (report.firstOffEdge.size() < kVisibilityMaxReported) report.firstOffEdge.push_back(m);
+        if (row.maxOnEdgeDistancePx > report.maxOnEdgeDistancePx) {  // strictly: the first row wins ties
+            report.maxOnEdgeDistancePx = row.maxOnEdgeDistancePx;
+            report.farthestOnEdge = row.farthestOnEdge;
+        }
     }
     report.disagree = report.coveredEither - report.agree;
     return report;

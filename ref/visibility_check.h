@@ -34,8 +34,8 @@ inline constexpr std::size_t kVisibilityMaxReported = 10;
 // One pixel where the rasterizer and Embree see different source triangles.
 struct VisibilityMismatch {
     int x = 0, y = 0;              // pixel, image orientation (row 0 at the top)
-    std::uint32_t rasterSource;    // source triangle, or raster::kNoTriangle when none
-    std::uint32_t embreeSource;    // likewise
+    std::uint32_t rasterSource = 0;  // source triangle, or raster::kNoTriangle when none
+    std::uint32_t embreeSource = 0;  // likewise
 };
 
 struct VisibilityReport {
@@ -45,6 +45,10 @@ struct VisibilityReport {
     std::uint64_t disagree = 0;         // coveredEither − agree
     std::uint64_t disagreeOffEdge = 0;  // of those, farther than one pixel from every edge
     std::vector<VisibilityMismatch> firstOffEdge;  // up to kVisibilityMaxReported, in row order
+    // Of the disagreements on an edge, the largest distance from the pixel centre to the nearest
+    // edge of the two triangles (0 when none), and where: how close to the tolerance they come.
+    double maxOnEdgeDistancePx = 0.0;
+    VisibilityMismatch farthestOnEdge;
 
     double agreement() const { return coveredEither ? static_cast<double>(agree) / static_cast<double>(coveredEither) : 1.0; }
     bool passes() const { return agreement() >= kVisibilityMinAgreement && disagreeOffEdge == 0; }

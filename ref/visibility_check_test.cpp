@@ -21,7 +21,8 @@ constexpr std::uint32_t kNone = raster::kNoTriangle;
 std::string describe(const VisibilityReport& r) {
     std::ostringstream s;
     s << r.pixels << " pixels, " << r.coveredEither << " covered, " << r.agree << " agree, " << r.disagree
-      << " disagree, " << r.disagreeOffEdge << " off an edge";
+      << " disagree, " << r.disagreeOffEdge << " off an edge, farthest on an edge " << r.maxOnEdgeDistancePx << " px at ("
+      << r.farthestOnEdge.x << ", " << r.farthestOnEdge.y << ")";
     for (const VisibilityMismatch& m : r.firstOffEdge)
         s << "\n  pixel (" << m.x << ", " << m.y << "): raster " << static_cast<std::int64_t>(m.rasterSource == kNone ? -1 : m.rasterSource)
           << ", embree " << static_cast<std::int64_t>(m.embreeSource == kNone ? -1 : m.embreeSource);
@@ -184,6 +185,7 @@ TEST(VisibilityCheck, SameReportForOneAndThreeThreads) {
     EXPECT_EQ(one.agree, three.agree);
     EXPECT_EQ(one.disagreeOffEdge, three.disagreeOffEdge);
     EXPECT_EQ(one.firstOffEdge.size(), three.firstOffEdge.size());
+    EXPECT_EQ(one.maxOnEdgeDistancePx, three.maxOnEdgeDistancePx);
 }
 
 }  // namespace
