@@ -11,8 +11,12 @@
 // The two methods differ by construction only where a pixel centre lies on or very near an
 // edge (the rasterizer snaps vertices to 1/256 pixel and applies the top-left rule; Embree
 // intersects float triangles) and where two surfaces share a DEPTH_COMPONENT24 code (the first
-// submitted wins in the rasterizer, the nearest float t in Embree). A disagreement is "on an
-// edge" when the pixel centre lies within one pixel (screen space) of an edge of either triangle.
+// submitted wins in the rasterizer, the nearest float t in Embree), which also happens along the
+// curve where two surfaces interpenetrate (builtin:human's eyeballs and eyelids): a visibility
+// boundary that is no triangle's edge. A disagreement is "on an edge" when the pixel centre lies
+// within one pixel (screen space) of an edge of either triangle. At 1920×1080 the default frame
+// has one of the second kind, 0.64 px from an edge (eyeball vs eyelid, ~3 depth codes apart);
+// every other disagreement there and at 640×360 is within 0.002 px of an edge.
 // The issue's acceptance: agreement >= 99.9 % of the pixels either method covers, and no
 // disagreement off an edge. Does not render: the caller passes the frame (ref/frame.h).
 #pragma once
