@@ -16,7 +16,7 @@
 // boundary that is no triangle's edge. A disagreement is "on an edge" when the pixel centre lies
 // within one pixel (screen space) of an edge of either triangle. At 1920×1080 the default frame
 // has one of the second kind, 0.64 px from an edge (eyeball vs eyelid, ~3 depth codes apart);
-// every other disagreement there and at 640×360 is within 0.002 px of an edge.
+// every other disagreement there and at 640×360 is within 0.005 px of an edge.
 // The acceptance: agreement >= 99.9 % of the pixels either method covers, and no
 // disagreement off an edge. Does not render: the caller passes the frame (ref/frame.h).
 #pragma once
