@@ -47,6 +47,9 @@ Shaded shadePixel(const ForwardParams& params, const ForwardDraw& draw, std::uin
     Shaded out{glm::vec3(0.0f), glm::vec3(0.0f)};
     glm::vec3 specular(0.0f);
     for (const DirectionalLight& light : params.lights) {
+        // A light behind the surface adds exactly +0 (both parts end in ·max(n·l, 0) of finite,
+        // non-negative factors), so it is skipped without changing a bit.
+        if (!(glm::dot(n, light.toLight) > 0.0f)) continue;
         in.L = light.toLight;
         in.radiance = light.radiance;
         const BrdfResult r = cookTorrance(in);
