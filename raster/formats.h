@@ -26,7 +26,7 @@ float halfBitsToFloat(std::uint16_t bits);
 
 // A half as a render target stores it: rounded by kHalfRounding on store.
 struct Half {
-    std::uint16_t bits = 0;
+    std::uint16_t bits;  // trivial, as raster/image.h's pixel types; Half{} is 0
     static Half fromFloat(float v) { return Half{floatToHalfBits(v, kHalfRounding)}; }
     float toFloat() const { return halfBitsToFloat(bits); }
     Imath::half imath() const {

@@ -16,8 +16,8 @@ VisibilityBuffer::VisibilityBuffer(int w, int h)
 }
 
 void VisibilityBuffer::clear() {
-    std::fill(depth.begin(), depth.end(), kDepth24Max);
-    std::fill(triangle.begin(), triangle.end(), kNoTriangle);
+    parallelFill(depth.data(), depth.size(), kDepth24Max);
+    parallelFill(triangle.data(), triangle.size(), kNoTriangle);
 }
 
 namespace {

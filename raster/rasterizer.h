@@ -17,6 +17,7 @@
 // Does not clip, shade, blend, or do MSAA.
 #pragma once
 
+#include "raster/image.h"
 #include "raster/setup.h"
 
 #include <cstdint>
@@ -32,8 +33,8 @@ inline constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 struct VisibilityBuffer {
     int width = 0;
     int height = 0;
-    std::vector<std::uint32_t> depth;     // DEPTH_COMPONENT24 codes
-    std::vector<std::uint32_t> triangle;  // index into the rasterized triangle list, or kNoTriangle
+    PixelVector<std::uint32_t> depth;     // DEPTH_COMPONENT24 codes
+    PixelVector<std::uint32_t> triangle;  // index into the rasterized triangle list, or kNoTriangle
 
     VisibilityBuffer() = default;
     VisibilityBuffer(int w, int h);

@@ -4,6 +4,10 @@
 #include "shading/forward.h"
 #include "shading/lights.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
 #include <chrono>
 #include <utility>
 
@@ -41,12 +45,17 @@ std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
 // PIPELINE.md step 7 at 100 % internal resolution: the canvas is the LDR image with alpha 1.
 void blit(raster::ImageView<const raster::Rgba8> ldr, raster::Image<raster::Rgba8>& canvas) {
     canvas = raster::Image<raster::Rgba8>(ldr.width, ldr.height);
-    for (int y = 0; y < ldr.height; ++y)
-        for (int x = 0; x < ldr.width; ++x) {
-            raster::Rgba8 p = ldr(x, y);
-            p.a = 255;
-            canvas(x, y) = p;
-        }
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, ldr.height, 16),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < ldr.width; ++x) {
+                    raster::Rgba8 p = ldr(x, y);
+                    p.a = 255;
+                    canvas(x, y) = p;
+                }
+        },
+        tbb::simple_partitioner());
 }
 
 }  // namespace

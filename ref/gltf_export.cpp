@@ -279,8 +279,8 @@ class Compare {
     bool ok = true;
     std::string where;
 
-    template <class T>
-    void arrays(const std::string& what, const std::vector<T>& a, const std::vector<T>& b) {
+    template <class T, class A>
+    void arrays(const std::string& what, const std::vector<T, A>& a, const std::vector<T, A>& b) {
         if (!ok) return;
         if (a.size() != b.size())
             return fail(what + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " elements");

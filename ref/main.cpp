@@ -16,6 +16,7 @@
 #include "ref/visibility_check.h"
 
 #include <CLI/CLI.hpp>
+#include <OpenEXR/ImfThreading.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -151,8 +152,12 @@ struct RenderOptions {
 };
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
+// Also sizes OpenEXR's compression threads: EXR line blocks are compressed independently, so
+// the file's bytes do not depend on it (tested by the determinism tests of ref/output).
 template <class F>
 void withThreads(int threads, F&& f) {
+    const int n = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
+    Imf::setGlobalThreadCount(n > 1 ? n : 0);
     if (threads <= 0) return f();
     tbb::task_arena(threads).execute(f);
 }
@@ -203,13 +208,23 @@ int commandRender(RenderOptions o) {
     checkOutputFolder(o.pngOut);
     const bool progress = !o.quiet && ::isatty(STDERR_FILENO);
     if (progress) std::fprintf(stderr, "ohref: loading %s\r", job.scene.c_str());
+    auto start = std::chrono::steady_clock::now();
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    const double loadMs = msSince(start);
     if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
     Frame frame;
     withThreads(o.threads, [&] { frame = renderFrame(loaded.scene, job); });
+    if (progress) std::fprintf(stderr, "ohref: writing %s          \r", o.exrOut.c_str());
+    start = std::chrono::steady_clock::now();
     writeFrameExr(frame, job, o.exrOut);
     writePng(o.pngOut, frame.buffers.finalImage);
-    if (o.stats) printStats(frame);
+    const double writeMs = msSince(start);
+    if (progress) std::fprintf(stderr, "%60s\r", "");
+    if (o.stats) {
+        std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "load", loadMs);
+        printStats(frame);
+        std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "write", writeMs);
+    }
     if (!o.quiet) std::printf("ohref: wrote %s and %s (%dx%d)\n", o.exrOut.c_str(), o.pngOut.c_str(), job.width, job.height);
     return 0;
 }

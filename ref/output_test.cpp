@@ -149,7 +149,8 @@ TEST(Output, ExrUintLayerRoundTripsExactly) {
     const ExrLayer layers[] = {{"depth", &depth}, {"triangle_id", &ids}};
     writeExr(dir.file("ids.exr"), layers, {});
 
-    EXPECT_EQ(readExrUintChannel(dir.file("ids.exr"), "triangle_id"), ids.pixels);
+    EXPECT_EQ(readExrUintChannel(dir.file("ids.exr"), "triangle_id"),
+              std::vector<std::uint32_t>(ids.pixels.begin(), ids.pixels.end()));
     EXPECT_THROW(readExrUintChannel(dir.file("ids.exr"), "depth"), InputError);
 }
 
