@@ -157,3 +157,29 @@ TEST(Cli, RenderWritesExrAndPngAndRefusesUnwritablePaths) {
 
 }  // namespace
 }  // namespace ohref
+
+namespace ohref {
+namespace {
+
+// Issue 3: `ohref check-visibility` compares the rasterizer's triangle IDs with Embree's camera
+// rays and exits 0 when they agree on at least 99.9 % of covered pixels, all others on edges.
+TEST(Cli, CheckVisibilityAgreesOnTheDefaultFrame) {
+    const RunResult r = runOhref("check-visibility --width 320 --height 180");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("agree"), std::string::npos) << r.output;
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+    const RunResult help = runOhref("--help");
+    EXPECT_EQ(help.exitCode, 0);
+    for (const char* cmd : {"render", "bench", "pose", "export-scene", "info", "check-visibility"})
+        EXPECT_NE(help.output.find(cmd), std::string::npos) << cmd << " missing from --help:\n" << help.output;
+    const RunResult version = runOhref("--version");
+    EXPECT_EQ(version.exitCode, 0);
+    EXPECT_NE(version.output.find("ohref 0."), std::string::npos) << version.output;
+    EXPECT_EQ(runOhref("render --threads 0").exitCode, 2);
+    EXPECT_EQ(runOhref("frobnicate").exitCode, 2);
+}
+
+}  // namespace
+}  // namespace ohref
