@@ -148,9 +148,32 @@ class TextureTable {
         }
         info.index = it->second;
         info.texCoord = ref.texCoord;
+        if (ref.hasTransform) writeTransform(ref, info);
     }
 
+    bool usedTransform = false;  // some textureInfo carries KHR_texture_transform
+
   private:
+    // KHR_texture_transform back as the loader read it: every value written, and the texCoord
+    // override with the file's own textureInfo.texCoord as the fallback.
+    template <class Info>
+    void writeTransform(const TextureRef& ref, Info& info) {
+        const auto vec2 = [](glm::vec2 v) {
+            return tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(static_cast<double>(v.x)),
+                                                          tinygltf::Value(static_cast<double>(v.y))});
+        };
+        tinygltf::Value::Object ext;
+        ext["offset"] = vec2(ref.offset);
+        ext["rotation"] = tinygltf::Value(static_cast<double>(ref.rotation));
+        ext["scale"] = vec2(ref.transformScale);
+        if (ref.texCoordFallback >= 0) {
+            ext["texCoord"] = tinygltf::Value(ref.texCoord);
+            info.texCoord = ref.texCoordFallback;
+        }
+        info.extensions["KHR_texture_transform"] = tinygltf::Value(ext);
+        usedTransform = true;
+    }
+
     ModelBuilder& b_;
     std::map<std::tuple<int, int, int, int, int>, int> textures_;
 };
@@ -186,6 +209,7 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
         b.model.materials.push_back(std::move(out));
     }
     if (strength) b.model.extensionsUsed.push_back("KHR_materials_emissive_strength");
+    if (table.usedTransform) b.model.extensionsUsed.push_back("KHR_texture_transform");
 }
 
 void exportTextures(ModelBuilder& b, const Scene& scene) {
@@ -306,6 +330,11 @@ class Compare {
 void compareTextureRef(Compare& c, const std::string& what, const TextureRef& a, const TextureRef& b) {
     c.equal(what + " texture", a.texture == b.texture && a.texCoord == b.texCoord && a.sampler == b.sampler);
     c.bits(what + " scale", a.scale, b.scale);
+    c.equal(what + " KHR_texture_transform",
+            a.hasTransform == b.hasTransform && a.texCoordFallback == b.texCoordFallback);
+    c.bits(what + " transform offset", a.offset, b.offset);
+    c.bits(what + " transform rotation", a.rotation, b.rotation);
+    c.bits(what + " transform scale", a.transformScale, b.transformScale);
 }
 
 void compareMaterial(Compare& c, const std::string& p, const Material& a, const Material& b) {

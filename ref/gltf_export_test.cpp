@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 namespace ohref::ref {
@@ -40,6 +41,15 @@ Scene handMadeScene() {
     m.baseColorTexture = {
         0, 0, Sampler{Wrap::ClampToEdge, Wrap::MirroredRepeat, Filter::Nearest, Filter::NearestMipmapLinear}, 1.0f};
     m.normalTexture = {0, 1, Sampler{}, 0.5f};
+    // KHR_texture_transform with a texCoord override (TEXCOORD_1 over the textureInfo's 0).
+    m.baseColorTexture.hasTransform = true;
+    m.baseColorTexture.offset = {0.25f, -0.125f};
+    m.baseColorTexture.rotation = 0.3f;
+    m.baseColorTexture.transformScale = {1.5f, 0.7f};
+    m.baseColorTexture.texCoord = 1;
+    m.baseColorTexture.texCoordFallback = 0;
+    // An identity transform written in the file is kept too.
+    m.normalTexture.hasTransform = true;
     m.alphaMode = AlphaMode::Mask;
     m.alphaCutoff = 0.3f;
     m.doubleSided = true;
@@ -133,6 +143,26 @@ TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
     EXPECT_EQ(back.scene.textures[0].image(3, 2), scene.textures[0].image(3, 2));
     EXPECT_TRUE(back.scene.nodes[3].background);
     EXPECT_EQ(back.scene.materials[0].emissiveStrength, 2.5f);
+    const TextureRef& base = back.scene.materials[0].baseColorTexture;
+    EXPECT_EQ(base.rotation, 0.3f);
+    EXPECT_EQ(base.transformScale, glm::vec2(1.5f, 0.7f));
+    EXPECT_EQ(base.texCoord, 1);
+    EXPECT_EQ(base.texCoordFallback, 0);
+    EXPECT_TRUE(back.scene.materials[0].normalTexture.hasTransform);
+}
+
+// sameGeometry counts KHR_texture_transform: a rotation one float ulp away differs.
+TEST(GltfExport, SameGeometryComparesTextureTransforms) {
+    const Scene a = handMadeScene();
+    Scene b = a;
+    b.materials[0].baseColorTexture.rotation = std::nextafter(0.3f, 1.0f);
+    std::string diff;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "material 0: baseColorTexture transform rotation differs");
+    b = a;
+    b.materials[0].normalTexture.hasTransform = false;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "material 0: normalTexture KHR_texture_transform differs");
 }
 
 // sameGeometry names the first difference.
@@ -171,7 +201,8 @@ TEST(GltfExportAssets, RealAssetsRoundTripBitForBit) {
     for (const char* name : {"facecap_arkit52/facecap_decoded.glb", "rpm_brunette_arkit52/brunette-t.glb",
                              "LeePerrySmith_head/LeePerrySmith.glb", "CesiumMan/CesiumMan.glb", "Fox/Fox.glb",
                              "RobotExpressive/RobotExpressive.glb", "SimpleSkin/SimpleSkin.gltf",
-                             "morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf"}) {
+                             "morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
+                             "TextureTransformTest/TextureTransformTest.gltf"}) {
         SCOPED_TRACE(name);
         const LoadResult first = loadGltf(assets + "/" + name);
         const std::string path = dir.file("roundtrip.glb");

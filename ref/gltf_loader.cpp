@@ -17,7 +17,9 @@ namespace ohref::ref {
 
 const std::vector<std::string>& supportedGltfExtensions() {
     // KHR_mesh_quantization needs nothing beyond integer attributes, which gltf_accessor decodes.
-    static const std::vector<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+    // KHR_texture_transform is read on every textureInfo into TextureRef (textureTransform below).
+    static const std::vector<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_mesh_quantization",
+                                                        "KHR_texture_transform"};
     return kSupported;
 }
 
@@ -241,7 +243,42 @@ Sampler samplerOf(const tinygltf::Model& model, int index, const std::string& pl
     return s;
 }
 
-TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, double scale, const std::string& place,
+// A number of KHR_texture_transform, as float (the precision the shader uses).
+float transformNumber(const tinygltf::Value& v, const std::string& place) {
+    if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble()))
+        throw InputError(place + ": expected a finite number");
+    return static_cast<float>(v.GetNumberAsDouble());
+}
+
+glm::vec2 transformVec2(const tinygltf::Value& v, const std::string& place) {
+    if (!v.IsArray() || v.ArrayLen() != 2) throw InputError(place + ": expected an array of 2 numbers");
+    return {transformNumber(v.Get(0), place + "[0]"), transformNumber(v.Get(1), place + "[1]")};
+}
+
+// KHR_texture_transform on one textureInfo: offset [0, 0], rotation 0, scale [1, 1] by default,
+// and texCoord, when given, overriding the textureInfo's (the textureInfo's own value is kept
+// in texCoordFallback for the export). Malformed values are errors, never repaired.
+void textureTransform(const tinygltf::ExtensionMap& extensions, const std::string& place, TextureRef& ref) {
+    const auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end()) return;
+    const std::string xplace = place + ": KHR_texture_transform";
+    const tinygltf::Value& ext = it->second;
+    if (!ext.IsObject()) throw InputError(xplace + ": expected an object");
+    ref.hasTransform = true;
+    if (ext.Has("offset")) ref.offset = transformVec2(ext.Get("offset"), xplace + ": offset");
+    if (ext.Has("rotation")) ref.rotation = transformNumber(ext.Get("rotation"), xplace + ": rotation");
+    if (ext.Has("scale")) ref.transformScale = transformVec2(ext.Get("scale"), xplace + ": scale");
+    if (ext.Has("texCoord")) {
+        const tinygltf::Value& t = ext.Get("texCoord");
+        if (!t.IsInt() || t.GetNumberAsInt() < 0)
+            throw InputError(xplace + ": texCoord: expected a non-negative integer");
+        ref.texCoordFallback = ref.texCoord;
+        ref.texCoord = t.GetNumberAsInt();
+    }
+}
+
+TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, double scale,
+                      const tinygltf::ExtensionMap& extensions, const std::string& place,
                       std::vector<std::string>& warnings) {
     TextureRef ref;
     if (index < 0) return ref;
@@ -252,8 +289,9 @@ TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, dou
     checkIndex(tex.source, model.images, tplace, "image");
     ref.texture = tex.source;
     ref.texCoord = texCoord;
-    if (texCoord > 1)
-        warnings.push_back(tplace + ": uses TEXCOORD_" + std::to_string(texCoord) + ", which ohref does not read");
+    textureTransform(extensions, tplace, ref);
+    if (ref.texCoord > 1)
+        warnings.push_back(tplace + ": uses TEXCOORD_" + std::to_string(ref.texCoord) + ", which ohref does not read");
     ref.sampler = samplerOf(model, tex.sampler, tplace);
     ref.scale = static_cast<float>(scale);
     return ref;
@@ -275,16 +313,18 @@ Material convertMaterial(const tinygltf::Model& model, int index, const std::str
     if (const auto it = src.extensions.find("KHR_materials_emissive_strength"); it != src.extensions.end())
         if (it->second.IsObject() && it->second.Has("emissiveStrength"))
             m.emissiveStrength = static_cast<float>(it->second.Get("emissiveStrength").GetNumberAsDouble());
-    m.baseColorTexture =
-        textureRef(model, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0, place, warnings);
-    m.metallicRoughnessTexture = textureRef(model, pbr.metallicRoughnessTexture.index,
-                                            pbr.metallicRoughnessTexture.texCoord, 1.0, place, warnings);
+    m.baseColorTexture = textureRef(model, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, 1.0,
+                                    pbr.baseColorTexture.extensions, place + ": baseColorTexture", warnings);
+    m.metallicRoughnessTexture =
+        textureRef(model, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, 1.0,
+                   pbr.metallicRoughnessTexture.extensions, place + ": metallicRoughnessTexture", warnings);
     m.normalTexture = textureRef(model, src.normalTexture.index, src.normalTexture.texCoord, src.normalTexture.scale,
-                                 place, warnings);
-    m.occlusionTexture = textureRef(model, src.occlusionTexture.index, src.occlusionTexture.texCoord,
-                                    src.occlusionTexture.strength, place, warnings);
-    m.emissiveTexture =
-        textureRef(model, src.emissiveTexture.index, src.emissiveTexture.texCoord, 1.0, place, warnings);
+                                 src.normalTexture.extensions, place + ": normalTexture", warnings);
+    m.occlusionTexture =
+        textureRef(model, src.occlusionTexture.index, src.occlusionTexture.texCoord, src.occlusionTexture.strength,
+                   src.occlusionTexture.extensions, place + ": occlusionTexture", warnings);
+    m.emissiveTexture = textureRef(model, src.emissiveTexture.index, src.emissiveTexture.texCoord, 1.0,
+                                   src.emissiveTexture.extensions, place + ": emissiveTexture", warnings);
     if (src.alphaMode == "MASK")
         m.alphaMode = AlphaMode::Mask;
     else if (src.alphaMode == "BLEND")

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace ohref::ref {
 namespace {
@@ -371,6 +373,76 @@ TEST(GltfLoader, SixteenBitGreyPngBecomesRgba8) {
     EXPECT_EQ(r.scene.textures[0].name, "grey16.png");
 }
 
+// A 1×1 RGBA8 PNG in `dir`, for materials that need a decodable texture.
+std::string writeTinyPng(const TempDir& dir) {
+    const std::string png = dir.file("tiny.png");
+    const std::uint8_t pixel[4] = {10, 20, 30, 255};
+    auto out = OIIO::ImageOutput::create(png);
+    EXPECT_TRUE(out && out->open(png, OIIO::ImageSpec(1, 1, 4, OIIO::TypeDesc::UINT8)) &&
+                out->write_image(OIIO::TypeDesc::UINT8, pixel));
+    if (out) out->close();
+    return "tiny.png";
+}
+
+// KHR_texture_transform on every textureInfo (docs/scene.md "Extensions"): offset, rotation and
+// scale as float, defaults where absent, and its texCoord overriding the textureInfo's (kept as
+// texCoordFallback). A required KHR_texture_transform is accepted.
+TEST(GltfLoader, TextureTransformOnEveryTextureInfo) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["images"] = {{{"uri", writeTinyPng(dir)}}};
+    b.json["textures"] = {{{"source", 0}}};
+    const nlohmann::json full = {{"offset", {0.25, -0.5}}, {"rotation", 1.5}, {"scale", {2, 3}}, {"texCoord", 1}};
+    b.json["materials"] = {
+        {{"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", full}}}}},
+           {"metallicRoughnessTexture",
+            {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {0.5, 0.5}}}}}}}}}},
+         {"normalTexture", {{"index", 0}, {"scale", 0.5}, {"extensions", {{"KHR_texture_transform", {{"rotation", 0.1}}}}}}},
+         {"occlusionTexture",
+          {{"index", 0}, {"texCoord", 1}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 0}}}}}}},
+         {"emissiveTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", nlohmann::json::object()}}}}}}};
+    b.json["extensionsUsed"] = {"KHR_texture_transform"};
+    b.json["extensionsRequired"] = {"KHR_texture_transform"};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+    const Material& m = r.scene.materials[0];
+    EXPECT_TRUE(m.baseColorTexture.hasTransform);
+    EXPECT_EQ(m.baseColorTexture.offset, glm::vec2(0.25f, -0.5f));
+    EXPECT_EQ(m.baseColorTexture.rotation, 1.5f);
+    EXPECT_EQ(m.baseColorTexture.transformScale, glm::vec2(2.0f, 3.0f));
+    EXPECT_EQ(m.baseColorTexture.texCoord, 1);
+    EXPECT_EQ(m.baseColorTexture.texCoordFallback, 0);
+    EXPECT_EQ(m.metallicRoughnessTexture.transformScale, glm::vec2(0.5f));
+    EXPECT_EQ(m.metallicRoughnessTexture.offset, glm::vec2(0.0f));
+    EXPECT_EQ(m.metallicRoughnessTexture.texCoordFallback, -1);
+    EXPECT_EQ(m.normalTexture.rotation, 0.1f);
+    EXPECT_EQ(m.normalTexture.scale, 0.5f);
+    EXPECT_EQ(m.occlusionTexture.texCoord, 0);
+    EXPECT_EQ(m.occlusionTexture.texCoordFallback, 1);
+    EXPECT_TRUE(m.emissiveTexture.hasTransform);
+    EXPECT_EQ(m.emissiveTexture.transformScale, glm::vec2(1.0f));
+}
+
+// A malformed KHR_texture_transform is an InputError naming the slot and the value, not repaired.
+TEST(GltfLoader, MalformedTextureTransformIsAnInputError) {
+    TempDir dir;
+    for (const auto& [ext, what] : std::vector<std::pair<nlohmann::json, std::string>>{
+             {{{"offset", {1}}}, "KHR_texture_transform: offset: expected an array of 2 numbers"},
+             {{{"scale", {1, "x"}}}, "KHR_texture_transform: scale[1]: expected a finite number"},
+             {{{"rotation", "half"}}, "KHR_texture_transform: rotation: expected a finite number"},
+             {{{"texCoord", -1}}, "KHR_texture_transform: texCoord: expected a non-negative integer"}}) {
+        GltfBuilder b = triangle();
+        b.json["images"] = {{{"uri", writeTinyPng(dir)}}};
+        b.json["textures"] = {{{"source", 0}}};
+        b.json["materials"] = {
+            {{"name", "m"}, {"emissiveTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", ext}}}}}}};
+        const std::string path = b.writeGltf(dir);
+        const std::string msg = errorOf([&] { loadGltf(path); });
+        EXPECT_TRUE(contains(msg, path + ": material 0 (\"m\"): emissiveTexture: texture 0: " + what)) << msg;
+    }
+}
+
 // glTF §3.11: animation outputs may be normalized integers; rotations as SHORT decode by
 // max(c/32767, -1); weights take the target count as components; CUBICSPLINE keeps triples.
 TEST(GltfLoader, AnimationOutputsAreDecoded) {
@@ -542,16 +614,31 @@ TEST(GltfLoaderAssets, GeneratedTangentsAreUnitAndPerpendicular) {
     }
 }
 
-// KHR_texture_transform is optional there (extensionsUsed only): the file loads, the transform
-// is ignored with a warning naming it (ohref does not implement it; docs/scene.md).
-TEST(GltfLoaderAssets, TextureTransformTestLoadsWithAWarning) {
+// KHR_texture_transform is implemented (docs/scene.md "Extensions"): TextureTransformTest loads
+// without a warning, and each textureInfo carries the sample's transform as float.
+TEST(GltfLoaderAssets, TextureTransformTestLoadsItsTransforms) {
     SKIP_WITHOUT_ASSETS();
     const std::string path = kAssets + "/TextureTransformTest/TextureTransformTest.gltf";
     const LoadResult r = loadGltf(path);
-    EXPECT_EQ(r.scene.materials.size(), 9u);
-    bool warned = false;
-    for (const std::string& w : r.warnings) warned |= contains(w, "KHR_texture_transform is not supported");
-    EXPECT_TRUE(warned);
+    ASSERT_EQ(r.scene.materials.size(), 9u);
+    for (const std::string& w : r.warnings) EXPECT_FALSE(contains(w, "KHR_texture_transform")) << w;
+    const auto tex = [&](int m) { return r.scene.materials[static_cast<std::size_t>(m)].baseColorTexture; };
+    EXPECT_EQ(r.scene.materials[0].name, "Offset U");
+    EXPECT_TRUE(tex(0).hasTransform);
+    EXPECT_EQ(tex(0).offset, glm::vec2(0.5f, 0.0f));
+    EXPECT_EQ(tex(0).transformScale, glm::vec2(1.0f));
+    EXPECT_EQ(tex(0).rotation, 0.0f);
+    EXPECT_EQ(tex(2).offset, glm::vec2(0.5f, 0.5f));  // "Offset UV"
+    EXPECT_EQ(tex(3).rotation, static_cast<float>(0.39269908169872414));  // "Rotation": 22.5°
+    EXPECT_EQ(tex(3).offset, glm::vec2(0.0f));
+    EXPECT_EQ(tex(4).transformScale, glm::vec2(1.5f, 1.5f));  // "Scale"
+    EXPECT_EQ(tex(5).offset, glm::vec2(-0.2f, -0.1f));  // "All"
+    EXPECT_EQ(tex(5).rotation, 0.3f);
+    EXPECT_EQ(tex(5).transformScale, glm::vec2(1.5f, 1.5f));
+    EXPECT_EQ(tex(5).texCoord, 0);
+    EXPECT_EQ(tex(5).texCoordFallback, -1);
+    EXPECT_EQ(r.scene.materials[6].name, "Correct");
+    EXPECT_FALSE(tex(6).hasTransform);
 }
 
 }  // namespace

@@ -57,6 +57,17 @@ struct TextureRef {
     int texCoord = 0;   // TEXCOORD_n; ohref reads TEXCOORD_0 and TEXCOORD_1
     Sampler sampler;
     float scale = 1.0f;  // normalTexture.scale or occlusionTexture.strength; 1 otherwise
+    // KHR_texture_transform on this textureInfo (docs/scene.md): uv' = T(offset)·R(rotation)·
+    // S(transformScale)·uv, shading/texture.h applyTextureTransform. (`scale` is taken by the
+    // normal scale above, hence the longer name.) `hasTransform` says the file gave the
+    // extension (even with identity values), so the export writes it back.
+    glm::vec2 offset{0.0f}, transformScale{1.0f};
+    float rotation = 0.0f;  // radians
+    bool hasTransform = false;
+    // The extension's texCoord overrides textureInfo.texCoord: `texCoord` above is already the
+    // set to read, and this keeps the textureInfo's own value (the fallback for readers without
+    // the extension) for the export; -1 when the extension gives no texCoord.
+    int texCoordFallback = -1;
     bool valid() const { return texture >= 0; }
 };
 
