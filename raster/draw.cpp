@@ -55,8 +55,10 @@ AssembledDraws assembleDraws(std::span<const DrawCall> draws, const glm::mat4& v
                     const std::uint32_t d = out.drawOf(s);
                     const std::uint32_t t = s - out.drawBase[d];
                     const std::span<const std::uint32_t> idx = draws[d].indices;
+                    const std::size_t first = part.size();
                     assembleTriangle(clip[d][idx[3 * t]], clip[d][idx[3 * t + 1]], clip[d][idx[3 * t + 2]], s, width, height,
                                      draws[d].cull, part);
+                    for (std::size_t i = first; i < part.size(); ++i) part[i].alphaTested = draws[d].alphaTested;
                 }
             }
         },

@@ -22,6 +22,7 @@ struct DrawCall {
     std::span<const glm::vec3> positions;   // world space
     std::span<const std::uint32_t> indices;  // triangle list
     CullMode cull = CullMode::Back;
+    bool alphaTested = false;  // glTF alphaMode MASK: fragments pass a coverage test (rasterizer.h)
 };
 
 struct AssembledDraws {

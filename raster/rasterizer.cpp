@@ -41,7 +41,7 @@ void rowSpan(const TriangleSetup& t, int py, int& xl, int& xr) {
     xr = static_cast<int>(hi);
 }
 
-void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuffer& vis) {
+void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuffer& vis, const CoverageTest& coverage) {
     const int bands = (vis.height + kBandHeight - 1) / kBandHeight;
     // Bin every triangle, in submission order, into the bands its pixel box touches.
     std::vector<std::vector<std::uint32_t>> bins(bands);
@@ -73,7 +73,8 @@ void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuf
                                               static_cast<double>(e1) * inv * t.z[1]) +
                                              static_cast<double>(e2) * inv * t.z[2];
                             const std::uint32_t code = toDepth24(static_cast<float>(z));
-                            if (code < depthRow[x]) {  // GL_LESS
+                            if (code < depthRow[x] &&  // GL_LESS, after the fragment's discard
+                                (!t.alphaTested || !coverage.covered || coverage.covered(coverage.context, index, x, y))) {
                                 depthRow[x] = code;
                                 triRow[x] = index;
                             }

@@ -46,9 +46,19 @@ struct VisibilityBuffer {
 // The covered span of row py: pixels [xl, xr] (xl > xr when empty), within the triangle's box.
 void rowSpan(const TriangleSetup& t, int py, int& xl, int& xr);
 
+// The fragment discard of alpha-tested (glTF MASK) triangles: called before the depth test for
+// each covered pixel of a triangle whose `alphaTested` is set, with the index of that triangle;
+// false discards the fragment (no depth write), as a shader's `discard` does. A plain function
+// pointer and context: it is called per fragment, but only for the few masked draws.
+struct CoverageTest {
+    bool (*covered)(const void* context, std::uint32_t triangle, int x, int y) = nullptr;
+    const void* context = nullptr;
+};
+
 // Rasterizes `triangles` in order into `vis` (cleared by the caller). Runs on the oneTBB arena
 // the caller is in; the result is the same for any number of threads.
-void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuffer& vis);
+void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuffer& vis,
+                         const CoverageTest& coverage = {});
 
 // Calls f(px) for every covered pixel of row py, in increasing x (a test and debugging aid).
 template <class F>

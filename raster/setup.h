@@ -39,6 +39,7 @@ struct TriangleSetup {
     int minX = 0, minY = 0, maxX = -1, maxY = -1;  // covered pixel box, inclusive, in the viewport
     std::uint32_t source = 0;  // the caller's index of the source triangle
     bool frontFacing = true;   // counter-clockwise in GL window coordinates
+    bool alphaTested = false;  // its fragments must pass the rasterizer's coverage test
 };
 
 // Edge value at the centre of pixel (px, py): X = 256·px + 128, Y = 256·py + 128.

@@ -9,6 +9,7 @@
 #include <tbb/partitioner.h>
 
 #include <chrono>
+#include <memory>
 #include <utility>
 
 namespace ohref::ref {
@@ -23,18 +24,93 @@ void timed(std::vector<PassTiming>& timings, std::string_view pass, F&& f) {
     timings.push_back({std::string(pass), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
 }
 
-shading::SurfaceMaterial surfaceMaterial(const Scene& scene, int material) {
+shading::WrapMode wrapMode(Wrap w) {
+    switch (w) {
+        case Wrap::ClampToEdge: return shading::WrapMode::ClampToEdge;
+        case Wrap::MirroredRepeat: return shading::WrapMode::MirroredRepeat;
+        default: return shading::WrapMode::Repeat;
+    }
+}
+
+shading::SamplerState samplerState(const Sampler& s) {
+    shading::SamplerState out;
+    out.wrapS = wrapMode(s.wrapS);
+    out.wrapT = wrapMode(s.wrapT);
+    out.magLinear = s.magFilter != Filter::Nearest;
+    switch (s.minFilter) {
+        case Filter::Nearest: out.minFilter = shading::MinFilter::Nearest; break;
+        case Filter::Linear: out.minFilter = shading::MinFilter::Linear; break;
+        case Filter::NearestMipmapNearest: out.minFilter = shading::MinFilter::NearestMipmapNearest; break;
+        case Filter::LinearMipmapNearest: out.minFilter = shading::MinFilter::LinearMipmapNearest; break;
+        case Filter::NearestMipmapLinear: out.minFilter = shading::MinFilter::NearestMipmapLinear; break;
+        case Filter::LinearMipmapLinear: out.minFilter = shading::MinFilter::LinearMipmapLinear; break;
+    }
+    return out;
+}
+
+// The frame's mipmapped textures: one per (scene texture, colour space) that a drawn material
+// uses, built once per frame, in a fixed order.
+class TextureSet {
+  public:
+    explicit TextureSet(const Scene& scene) : scene_(scene), built_(scene.textures.size() * 2) {}
+    void require(const TextureRef& ref, bool srgb) {
+        if (ref.valid()) wanted_.push_back(ref.texture * 2 + (srgb ? 1 : 0));
+    }
+    void build() {
+        for (int key : wanted_)
+            if (!built_[key]) built_[key] = std::make_unique<shading::Texture2D>(shading::makeTexture(scene_.textures[key / 2].image, key % 2));
+    }
+    shading::TextureBinding bind(const TextureRef& ref, bool srgb) const {
+        shading::TextureBinding b;
+        if (!ref.valid()) return b;
+        b.texture = built_[ref.texture * 2 + (srgb ? 1 : 0)].get();
+        b.sampler = samplerState(ref.sampler);
+        b.texCoord = ref.texCoord == 1 ? 1 : 0;
+        b.hasTransform = ref.hasTransform;
+        if (ref.hasTransform) b.transform = shading::makeTextureTransform(ref.offset, ref.rotation, ref.transformScale);
+        return b;
+    }
+
+  private:
+    const Scene& scene_;
+    std::vector<std::unique_ptr<shading::Texture2D>> built_;
+    std::vector<int> wanted_;
+};
+
+void requireTextures(const Scene& scene, int material, TextureSet& set) {
+    if (material < 0) return;
+    const Material& m = scene.materials[material];
+    set.require(m.baseColorTexture, true);
+    set.require(m.metallicRoughnessTexture, false);
+    set.require(m.normalTexture, false);
+    set.require(m.occlusionTexture, false);
+    set.require(m.emissiveTexture, true);
+}
+
+shading::SurfaceMaterial surfaceMaterial(const Scene& scene, int material, const TextureSet& textures) {
     shading::SurfaceMaterial s;  // glTF's default material: white, metallic 1, roughness 1
     if (material < 0) return s;
     const Material& m = scene.materials[material];
-    s.baseColor = glm::vec3(m.baseColorFactor);
+    s.baseColorFactor = m.baseColorFactor;
     s.metallic = m.metallicFactor;
     s.roughness = m.roughnessFactor;
     s.emissive = m.emissiveFactor * m.emissiveStrength;
+    s.normalScale = m.normalTexture.scale;
+    s.occlusionStrength = m.occlusionTexture.scale;
+    s.baseColorTexture = textures.bind(m.baseColorTexture, true);
+    s.metallicRoughnessTexture = textures.bind(m.metallicRoughnessTexture, false);
+    s.normalTexture = textures.bind(m.normalTexture, false);
+    s.occlusionTexture = textures.bind(m.occlusionTexture, false);
+    s.emissiveTexture = textures.bind(m.emissiveTexture, true);
+    // BLEND is drawn as MASK (the frame is opaque; docs/scene.md).
+    s.alphaMask = m.alphaMode != AlphaMode::Opaque;
+    s.alphaCutoff = m.alphaMode == AlphaMode::Blend ? 0.5f : m.alphaCutoff;
     s.sss = m.sss;
     s.doubleSided = m.doubleSided;
     return s;
 }
+
+int qualityIndex(Quality q) { return q == Quality::High ? 0 : q == Quality::Medium ? 1 : 2; }
 
 std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
     return {shading::makeDirectionalLight(l.key.direction, l.key.color, l.key.intensity),
@@ -60,7 +136,7 @@ void blit(raster::ImageView<const raster::Rgba8> ldr, raster::Image<raster::Rgba
 
 }  // namespace
 
-Frame renderFrame(const Scene& scene, const Job& job) {
+Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl) {
     Frame frame;
     FrameBuffers& fb = frame.buffers;
     const int width = job.width, height = job.height;
@@ -68,35 +144,68 @@ Frame renderFrame(const Scene& scene, const Job& job) {
     timed(frame.timings, "cpu", [&] { frame.cpu = runCpuPhase(scene, job); });
 
     // Draw calls: every primitive of every mesh the CPU phase did not cull, in node order.
+    TextureSet textures(scene);
     std::vector<raster::DrawCall> draws;
-    std::vector<shading::ForwardDraw> forwardDraws;
+    Aabb drawnBounds;
     for (std::size_t m = 0; m < frame.cpu.posed.meshes.size(); ++m) {
         const PosedMesh& mesh = frame.cpu.posed.meshes[m];
         if (mesh.culled) continue;
+        drawnBounds.extend(mesh.worldBounds);
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const PosedPrimitive& posed = mesh.primitives[p];
             const Primitive& prim = scene.meshes[mesh.mesh].primitives[p];
-            const shading::SurfaceMaterial material = surfaceMaterial(scene, prim.material);
-            draws.push_back({posed.positions, prim.indices, material.doubleSided ? raster::CullMode::None : raster::CullMode::Back});
-            forwardDraws.push_back({posed.positions, posed.normals, prim.uv0, prim.indices, material});
+            requireTextures(scene, prim.material, textures);
+            const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
+            const bool masked = prim.material >= 0 && scene.materials[prim.material].alphaMode != AlphaMode::Opaque;
+            draws.push_back({mesh.primitives[p].positions, prim.indices, doubleSided ? raster::CullMode::None : raster::CullMode::Back,
+                             masked});
             frame.drawSources.push_back({static_cast<int>(m), static_cast<int>(p)});
         }
+    }
+
+    // The key light's shadow map; culled meshes are skipped by the shadow pass too.
+    const int quality = qualityIndex(job.quality);
+    timed(frame.timings, "shadow", [&] {
+        std::vector<raster::DrawCall> casters = draws;
+        for (raster::DrawCall& d : casters) {
+            d.cull = raster::CullMode::None;  // PIPELINE.md step 3: no back-face culling
+            d.alphaTested = false;            // (masked texels cast shadows: no alpha test here)
+        }
+        if (drawnBounds.empty()) drawnBounds.extend(glm::vec3(0.0f));
+        fb.shadowFit = shading::fitShadow(drawnBounds.min, drawnBounds.max, job.lighting.key.direction);
+        fb.shadowMap = shading::renderShadowMap(casters, fb.shadowFit, shading::shadowMapSize(quality));
+    });
+
+    timed(frame.timings, "textures", [&] { textures.build(); });
+    std::vector<shading::ForwardDraw> forwardDraws;
+    for (const DrawSource& src : frame.drawSources) {
+        const PosedPrimitive& posed = frame.cpu.posed.meshes[src.posedMesh].primitives[src.primitive];
+        const Primitive& prim = scene.meshes[frame.cpu.posed.meshes[src.posedMesh].mesh].primitives[src.primitive];
+        forwardDraws.push_back({posed.positions, posed.normals, posed.tangents, prim.uv0, prim.uv1, prim.indices,
+                                surfaceMaterial(scene, prim.material, textures)});
     }
 
     timed(frame.timings, "raster", [&] {
         fb.draws = raster::assembleDraws(draws, frame.cpu.camera.viewProjection(), width, height);
         fb.visibility = raster::VisibilityBuffer(width, height);
-        raster::rasterizeVisibility(fb.draws.triangles, fb.visibility);
+        const shading::ForwardCoverage coverage{forwardDraws, &fb.draws, height};
+        raster::rasterizeVisibility(fb.draws.triangles, fb.visibility, {&shading::alphaCovered, &coverage});
     });
 
     timed(frame.timings, "forward", [&] {
         fb.hdrColor = raster::Image<raster::Rgba16f>(width, height);
         fb.sssAccum = raster::Image<raster::Rgb16f>(width, height);
+        fb.skinMask = raster::Image<std::uint8_t>(width, height);
+        fb.viewDepth = raster::Image<float>(width, height);
         shading::ForwardParams params;
         params.cameraPosWorld = job.camera.position;
+        params.view = frame.cpu.camera.view;
         params.lights = lightRig(job.lighting);
         params.clearColor = job.background;
-        shading::forwardPass(params, forwardDraws, fb.draws, fb.visibility, fb.hdrColor.view(), fb.sssAccum.view());
+        params.shadowMap = &fb.shadowMap;
+        params.shadow = {shading::pcfKernel(quality), fb.shadowFit.viewProjection()};
+        params.ibl = ibl;
+        shading::forwardPass(params, forwardDraws, fb.draws, fb.visibility,
+                             {fb.hdrColor.view(), fb.sssAccum.view(), fb.skinMask.view(), fb.viewDepth.view()});
     });
 
     timed(frame.timings, "tonemap", [&] {

@@ -13,6 +13,8 @@
 #include "ref/cpu_phase.h"
 #include "ref/job.h"
 #include "ref/scene.h"
+#include "shading/ibl.h"
+#include "shading/shadow.h"
 
 #include <array>
 #include <string>
@@ -29,11 +31,12 @@ struct PassInfo {
 };
 
 // PIPELINE.md's passes in order.
-inline constexpr std::array<PassInfo, 10> kPasses = {{
+inline constexpr std::array<PassInfo, 11> kPasses = {{
     {"cpu", "scene, job", "pose, posed meshes, culling", ""},
-    {"shadow", "posed meshes", "shadow_depth", "issue 4"},
-    {"raster", "posed meshes, camera", "visibility (depth, triangle_id)", ""},
-    {"forward", "visibility, materials, lights", "hdr_color, sss_accum", ""},
+    {"shadow", "posed meshes", "shadow_depth", ""},
+    {"textures", "scene textures", "mip chains", ""},
+    {"raster", "posed meshes, camera, mip chains (alpha test)", "visibility (depth, triangle_id)", ""},
+    {"forward", "visibility, materials, lights, shadow_depth, ibl", "hdr_color, sss_accum, skin_mask, view_depth", ""},
     {"sss", "hdr_color, sss_accum, depth", "hdr_color", "issue 5"},
     {"bloom", "hdr_color", "hdr_color, bloom levels", "issue 5"},
     {"dof", "hdr_color, depth", "hdr_color", "issue 5"},
@@ -54,10 +57,14 @@ struct DrawSource {
 };
 
 struct FrameBuffers {
+    shading::ShadowFit shadowFit;         // the key light's orthographic fit (PIPELINE.md step 3)
+    shading::ShadowMap shadowMap;         // DEPTH_COMPONENT24, the preset's size
     raster::AssembledDraws draws;        // the rasterized triangles, in submission order
     raster::VisibilityBuffer visibility;  // depth (DEPTH_COMPONENT24) and triangle_id
     raster::Image<raster::Rgba16f> hdrColor;
     raster::Image<raster::Rgb16f> sssAccum;
+    raster::Image<std::uint8_t> skinMask;  // 1 where a skin material won the pixel
+    raster::Image<float> viewDepth;        // linear view depth, metres (0: nothing drawn)
     raster::Image<raster::Rgba8> ldrTonemap;
     raster::Image<raster::Rgba8> finalImage;  // canvas size, alpha 1
 };
@@ -69,8 +76,9 @@ struct Frame {
     std::vector<PassTiming> timings;  // wall time of each pass that ran, in order
 };
 
-// Renders the job's frame of `scene`. The job's width/height are the canvas (and, for now, the
-// internal) size. Runs in the caller's oneTBB arena; the result does not depend on its size.
-Frame renderFrame(const Scene& scene, const Job& job);
+// Renders the job's frame of `scene` lit by `ibl` (the job's environment, ref/ibl_cache.h; null:
+// no image-based light). The job's width/height are the canvas (and, for now, the internal)
+// size. Runs in the caller's oneTBB arena; the result does not depend on its size.
+Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl = nullptr);
 
 }  // namespace ohref::ref

@@ -32,7 +32,7 @@ struct LoadResult {
 };
 
 // The glTF extensions ohref implements (and so accepts in extensionsRequired):
-// KHR_materials_emissive_strength, KHR_mesh_quantization. Not KHR_texture_transform.
+// KHR_materials_emissive_strength, KHR_mesh_quantization, KHR_texture_transform.
 const std::vector<std::string>& supportedGltfExtensions();
 
 LoadResult loadGltf(const std::string& path);

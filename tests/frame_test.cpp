@@ -49,11 +49,8 @@ TEST(Frame, SameBitsForOneTwoAndSevenThreads) {
 // do not, the backdrop fills the corners, the emissive lamp is brighter than the bloom threshold,
 // and the canvas has alpha 1 everywhere.
 TEST(Frame, DefaultFrameHasBustBackdropAndLamp) {
-    Scene scene = builtinHuman();
-    // The skin's metallic factor is 1 and its ORM texture's B channel 0; this build reads factors
-    // only (textures: issue 4), so make the skin dielectric as the texture would.
+    const Scene scene = builtinHuman();
     ASSERT_TRUE(scene.materials[0].sss);
-    scene.materials[0].metallicFactor = 0.0f;
     const Job job = smallJob();
     const Frame frame = renderWithThreads(scene, job, 2);
     const FrameBuffers& fb = frame.buffers;
