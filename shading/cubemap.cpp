@@ -18,6 +18,13 @@ constexpr float kIblPi = 3.14159265359f;
 
 glm::vec3 toVec(const raster::Rgb32f& c) { return {c.r, c.g, c.b}; }
 
+// floor(x) for the texel coordinates here (|x| < 2^23, so the int conversion is exact). Same value
+// as std::floor, which without SSE4.1 is a libm call in the innermost loop of the convolutions.
+inline float floorSmall(float x) {
+    const float t = static_cast<float>(static_cast<int>(x));
+    return t > x ? t - 1.0f : t;
+}
+
 // GLSL mix(x, y, a) = x·(1 − a) + y·a.
 glm::vec3 mixVec(glm::vec3 x, glm::vec3 y, float a) { return (x * (1.0f - a)) + (y * a); }
 
@@ -28,8 +35,8 @@ glm::vec3 texelSeamless(const CubeMap& cube, int face, int level, int W, int i, 
     const float tc = ((2.0f * (static_cast<float>(j) + 0.5f)) / static_cast<float>(W)) - 1.0f;
     float s = 0.0f, t = 0.0f;
     const int f = selectFace(faceDirection(face, sc, tc), s, t);
-    const int i2 = std::clamp(static_cast<int>(std::floor(s * static_cast<float>(W))), 0, W - 1);
-    const int j2 = std::clamp(static_cast<int>(std::floor(t * static_cast<float>(W))), 0, W - 1);
+    const int i2 = std::clamp(static_cast<int>(floorSmall(s * static_cast<float>(W))), 0, W - 1);
+    const int j2 = std::clamp(static_cast<int>(floorSmall(t * static_cast<float>(W))), 0, W - 1);
     return toVec(cube.faces[f][level](i2, j2));
 }
 
@@ -38,7 +45,7 @@ glm::vec3 bilinearFace(const CubeMap& cube, int face, float s, float t, int leve
     const int W = cube.levelSize(level);
     const float x = (s * static_cast<float>(W)) - 0.5f;
     const float y = (t * static_cast<float>(W)) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
+    const float fx = floorSmall(x), fy = floorSmall(y);
     const float a = x - fx, b = y - fy;
     const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
     glm::vec3 t00, t10, t01, t11;
@@ -134,7 +141,7 @@ glm::vec3 sampleCubeLevel(const CubeMap& cube, glm::vec3 dir, int level) {
 // exactly for finite c1, so the result is the same bits.
 glm::vec3 sampleCube(const CubeMap& cube, glm::vec3 dir, float lod) {
     const float lambda = std::clamp(lod, 0.0f, static_cast<float>(cube.levels - 1));
-    const float fl = std::floor(lambda);
+    const float fl = floorSmall(lambda);
     const int l0 = static_cast<int>(fl);
     const float frac = lambda - fl;
     float s = 0.0f, t = 0.0f;
@@ -177,7 +184,7 @@ glm::vec3 SeamlessCube::bilinear(int face, float s, float t, int level) const {
     const int W = (size_ >> level) > 0 ? (size_ >> level) : 1;
     const float x = (s * static_cast<float>(W)) - 0.5f;
     const float y = (t * static_cast<float>(W)) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
+    const float fx = floorSmall(x), fy = floorSmall(y);
     const float a = x - fx, b = y - fy;
     const std::size_t stride = static_cast<std::size_t>(W + 2) * 3;
     const float* r0 = texels_.data() + offsets_[static_cast<std::size_t>(level) * 6 + face] +
@@ -198,7 +205,7 @@ glm::vec3 SeamlessCube::sampleLevel(glm::vec3 dir, int level) const {
 // sampleCube's steps, on the padded faces.
 glm::vec3 SeamlessCube::sample(glm::vec3 dir, float lod) const {
     const float lambda = std::clamp(lod, 0.0f, static_cast<float>(levels_ - 1));
-    const float fl = std::floor(lambda);
+    const float fl = floorSmall(lambda);
     const int l0 = static_cast<int>(fl);
     const float frac = lambda - fl;
     float s = 0.0f, t = 0.0f;
@@ -217,7 +224,7 @@ raster::Rgb32f sampleEquirect(const raster::Image<raster::Rgb32f>& equirect, glm
     const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / kIblPi;
     const float x = (u * static_cast<float>(W)) - 0.5f;
     const float y = (v * static_cast<float>(H)) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
+    const float fx = floorSmall(x), fy = floorSmall(y);
     const float a = x - fx, b = y - fy;
     const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
     const int ia = ((i0 % W) + W) % W, ib = (((i0 + 1) % W) + W) % W;
