@@ -13,6 +13,7 @@
 #include "ref/job.h"
 #include "ref/output.h"
 #include "ref/pose_file.h"
+#include "ref/shadow_check.h"
 #include "ref/visibility_check.h"
 
 #include <CLI/CLI.hpp>
@@ -295,6 +296,44 @@ int commandCheckVisibility(const RenderOptions& o) {
     return r.passes() ? 0 : 1;
 }
 
+// `ohref check-shadows`: renders the job's frame and its shadow map and compares the map's 1×1
+// term with Embree shadow rays at every lit surface pixel (ref/shadow_check.h). Exit 0 when the
+// agreement away from shadow edges is at least 99 %, 1 when it is not.
+int commandCheckShadows(const RenderOptions& o) {
+    const Job job = jobWithSize(o);
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    Frame frame;
+    FrameShadow shadow;
+    ShadowCheckReport r;
+    double shadowMs = 0.0, checkMs = 0.0;
+    withThreads(o.threads, [&] {
+        frame = renderFrame(loaded.scene, job);
+        auto start = std::chrono::steady_clock::now();
+        shadow = renderFrameShadow(loaded.scene, job, frame);
+        shadowMs = msSince(start);
+        start = std::chrono::steady_clock::now();
+        r = checkShadows(loaded.scene, frame, shadow);
+        checkMs = msSince(start);
+    });
+    const auto count = [](std::uint64_t n) { return static_cast<unsigned long long>(n); };
+    std::printf("ohref check-shadows: %s, %dx%d, shadow map %dx%d, r = %.4f (shadow pass %.1f ms, Embree check %.1f ms)\n",
+                job.scene.c_str(), job.width, job.height, shadow.map.size, shadow.map.size, shadow.fit.radius, shadowMs, checkMs);
+    std::printf("  covered pixels       %llu\n", count(r.covered));
+    std::printf("  facing away (N.L<=0) %llu (not compared: both unlit)\n", count(r.facingAway));
+    std::printf("  compared             %llu (map 1x1 shadows %llu, rays shadow %llu)\n", count(r.compared), count(r.mapShadowed),
+                count(r.rayShadowed));
+    std::printf("  away from edges      %llu, agreement %.4f %% (map only %llu, ray only %llu, of which %llu within the bias)\n",
+                count(r.offEdge()), 100.0 * r.agreementOffEdge(), count(r.mapOnlyOffEdge), count(r.rayOnlyOffEdge),
+                count(r.rayOnlyWithinBiasOffEdge));
+    std::printf("  at edges (0<3x3<1)   %llu, agreement %.4f %%\n", count(r.edge), 100.0 * r.agreementAtEdge());
+    for (const ShadowMismatch& m : r.firstOffEdge)
+        std::printf("    pixel (%d, %d): %s, 3x3 term %.3f\n", m.x, m.y,
+                    m.mapShadowed ? "map shadowed, ray lit" : "map lit, ray shadowed", m.pcf3x3);
+    std::printf("ohref check-shadows: %s (needs >= %.1f %% away from edges)\n", r.passes() ? "pass" : "FAIL",
+                100.0 * kShadowMinAgreementOffEdge);
+    return r.passes() ? 0 : 1;
+}
+
 int run(int argc, char** argv) {
     CLI::App app{"ohref: the CPU reference renderer of the OpenHuman frame"};
     app.require_subcommand(1);
@@ -341,6 +380,10 @@ int run(int argc, char** argv) {
         "check-visibility", "Compare the frame's triangle-ID buffer with Embree camera rays; print the agreement");
     addRenderOptions(checkVis);
 
+    CLI::App* checkShadowsCmd = app.add_subcommand(
+        "check-shadows", "Compare the shadow map's hard term with Embree shadow rays; print the agreement");
+    addRenderOptions(checkShadowsCmd);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -352,6 +395,7 @@ int run(int argc, char** argv) {
     if (*exportCmd) return commandExportScene(exportScene, exportJob, exportDir);
     if (*info) return commandInfo(infoArg);
     if (*checkVis) return commandCheckVisibility(ro);
+    if (*checkShadowsCmd) return commandCheckShadows(ro);
     return kExitBadInput;
 }
 

@@ -1,113 +1,16 @@
 #include "ref/visibility_check.h"
 
+#include "ref/embree_scene.h"
 #include "ref/error.h"
 
 #include <embree3/rtcore.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <limits>
-#include <memory>
-#include <span>
-#include <stdexcept>
-#include <string>
 
 namespace ohref::ref {
 
 namespace {
-
-constexpr int kRowGrain = 4;  // rows per task: a constant, so the partition is too
-
-// A draw's world-space triangles, as the frame submitted them (the filter reads them).
-struct DrawTriangles {
-    std::span<const glm::vec3> positions;
-    std::span<const std::uint32_t> indices;
-    bool cullBack = true;
-
-    glm::dvec3 vertex(std::uint32_t triangle, int k) const { return glm::dvec3(positions[indices[3 * triangle + k]]); }
-};
-
-// Every draw of the frame, in draw order: the same positions, indices and cull rule as
-// renderFrame (ref/frame.cpp: CullMode::None for doubleSided materials, else Back).
-std::vector<DrawTriangles> frameDraws(const Scene& scene, const Frame& frame) {
-    std::vector<DrawTriangles> draws;
-    draws.reserve(frame.drawSources.size());
-    for (const DrawSource& src : frame.drawSources) {
-        const PosedMesh& mesh = frame.cpu.posed.meshes[src.posedMesh];
-        const Primitive& prim = scene.meshes[mesh.mesh].primitives[src.primitive];
-        const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
-        draws.push_back({mesh.primitives[src.primitive].positions, prim.indices, !doubleSided});
-    }
-    return draws;
-}
-
-// Front-facing test in world space. A triangle is front-facing when it is counter-clockwise in
-// GL window coordinates; a right-handed view and a GL projection keep the orientation seen by
-// the viewer, so that is: its right-hand normal (v1 − v0) × (v2 − v0) points back along the ray.
-// Double, so that the sign is exact for all but triangles seen exactly edge-on (which cover no
-// pixel centre in the rasterizer either; those count as back faces).
-bool frontFacing(const DrawTriangles& d, std::uint32_t triangle, const glm::dvec3& dir) {
-    const glm::dvec3 v0 = d.vertex(triangle, 0), v1 = d.vertex(triangle, 1), v2 = d.vertex(triangle, 2);
-    return glm::dot(glm::cross(v1 - v0, v2 - v0), dir) < 0.0;
-}
-
-// Intersection filter of a draw culled with CullMode::Back: rejects hits on back faces, so that
-// Embree goes on to the next nearest hit as the rasterizer's depth test would.
-void cullBackFaces(const RTCFilterFunctionNArguments* args) {
-    const auto* draw = static_cast<const DrawTriangles*>(args->geometryUserPtr);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        const glm::dvec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
-                             RTCRayN_dir_z(args->ray, args->N, i));
-        if (!frontFacing(*draw, RTCHitN_primID(args->hit, args->N, i), dir)) args->valid[i] = 0;
-    }
-}
-
-struct DeviceDeleter {
-    void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }
-};
-struct SceneDeleter {
-    void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
-};
-using DevicePtr = std::unique_ptr<RTCDeviceTy, DeviceDeleter>;
-using ScenePtr = std::unique_ptr<RTCSceneTy, SceneDeleter>;
-
-void checkEmbree(RTCDevice device, const char* step) {
-    const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("check-visibility: Embree failed to ") + step + " (error " + std::to_string(e) + ")");
-}
-
-// One triangle geometry per draw, attached with geomID = draw index. The vertices are copied
-// into Embree's own (padded) buffers, bit for bit.
-ScenePtr buildScene(RTCDevice device, const std::vector<DrawTriangles>& draws) {
-    ScenePtr scene(rtcNewScene(device));
-    rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_ROBUST);  // no accuracy-reducing shortcuts at edges
-    for (std::size_t d = 0; d < draws.size(); ++d) {
-        const DrawTriangles& draw = draws[d];
-        const std::size_t triangles = draw.indices.size() / 3;
-        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* verts = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                  3 * sizeof(float), draw.positions.size()));
-        for (std::size_t v = 0; v < draw.positions.size(); ++v)
-            for (int c = 0; c < 3; ++c) verts[3 * v + c] = draw.positions[v][c];
-        auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                   3 * sizeof(unsigned), triangles));
-        for (std::size_t i = 0; i < 3 * triangles; ++i) {
-            OHREF_CHECK(draw.indices[i] < draw.positions.size(), "check-visibility: index out of range");
-            idx[i] = draw.indices[i];
-        }
-        rtcSetGeometryUserData(geom, const_cast<DrawTriangles*>(&draw));
-        if (draw.cullBack) rtcSetGeometryIntersectFilterFunction(geom, cullBackFaces);
-        rtcCommitGeometry(geom);
-        rtcAttachGeometryByID(scene.get(), geom, static_cast<unsigned>(d));
-        rtcReleaseGeometry(geom);
-    }
-    rtcCommitScene(scene.get());
-    checkEmbree(device, "build the scene");
-    return scene;
-}
 
 // What one pixel needs besides the Embree scene: the frame's triangles and the camera.
 struct Oracle {
@@ -212,29 +115,6 @@ void compareRow(const Oracle& o, const std::uint32_t* rasterRow, const std::uint
     }
 }
 
-// Runs f(y) for every row in fixed chunks of kRowGrain rows (the partition is a constant).
-template <class F>
-void forEachRow(int height, F&& f) {
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, height, kRowGrain),
-        [&](const tbb::blocked_range<int>& r) {
-            for (int y = r.begin(); y != r.end(); ++y) f(y);
-        },
-        tbb::simple_partitioner());
-}
-
-// The Embree device, with the two properties the check relies on verified.
-DevicePtr newDevice() {
-    DevicePtr device(rtcNewDevice(nullptr));
-    if (!device) throw std::runtime_error("check-visibility: Embree could not create a device");
-    // Hits on back faces are needed for doubleSided draws; a build with culling compiled in would drop them.
-    OHREF_CHECK(rtcGetDeviceProperty(device.get(), RTC_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED) == 0,
-                "check-visibility: Embree was built with back-face culling");
-    OHREF_CHECK(rtcGetDeviceProperty(device.get(), RTC_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED) != 0,
-                "check-visibility: Embree was built without filter functions");
-    return device;
-}
-
 Oracle makeOracle(RTCScene scene, const std::vector<DrawTriangles>& draws, const Frame& frame) {
     const glm::dmat4 viewProjection(frame.cpu.camera.viewProjection());
     return Oracle{scene, &draws, &frame.buffers.draws, viewProjection, glm::inverse(viewProjection),
@@ -245,17 +125,17 @@ Oracle makeOracle(RTCScene scene, const std::vector<DrawTriangles>& draws, const
 
 std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame) {
     OHREF_CHECK(frame.buffers.draws.drawBase.size() == frame.drawSources.size() + 1, "check-visibility: draws and sources differ");
-    const DevicePtr device = newDevice();
-    const std::vector<DrawTriangles> draws = frameDraws(scene, frame);
-    const ScenePtr rtScene = buildScene(device.get(), draws);
+    const EmbreeDevicePtr device = newEmbreeDevice("check-visibility");
+    const std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
+    const EmbreeScenePtr rtScene = buildEmbreeScene(device.get(), draws, "check-visibility");
     const Oracle oracle = makeOracle(rtScene.get(), draws, frame);
 
     std::vector<std::uint32_t> sources(static_cast<std::size_t>(oracle.width) * oracle.height);
-    forEachRow(oracle.height, [&](int y) {
+    forEachCheckRow(oracle.height, [&](int y) {
         std::uint32_t* row = sources.data() + static_cast<std::size_t>(y) * oracle.width;
         for (int x = 0; x < oracle.width; ++x) row[x] = embreeSource(oracle, x, y);
     });
-    checkEmbree(device.get(), "trace");
+    checkEmbree(device.get(), "check-visibility", "trace");
     return sources;
 }
 
@@ -274,10 +154,10 @@ VisibilityReport checkVisibility(const Scene& scene, const Job& job, const Frame
     const std::vector<std::uint32_t> ras = rasterSources(frame);
 
     // Compare per row; the rows' results are stored by row and summed in row order.
-    const std::vector<DrawTriangles> draws = frameDraws(scene, frame);
+    const std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
     const Oracle oracle = makeOracle(nullptr, draws, frame);  // edges only: no rays from here on
     std::vector<RowResult> rows(static_cast<std::size_t>(vis.height));
-    forEachRow(vis.height, [&](int y) {
+    forEachCheckRow(vis.height, [&](int y) {
         const std::size_t start = static_cast<std::size_t>(y) * vis.width;
         compareRow(oracle, ras.data() + start, rt.data() + start, y, rows[y]);
     });

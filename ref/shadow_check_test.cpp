@@ -1,0 +1,157 @@
+// ref/shadow_check_test.cpp: the shadow map's hard term against Embree shadow rays.
+#include "ref/shadow_check.h"
+
+#include "ref/builtin_human.h"
+#include "ref/frame.h"
+#include "ref/job.h"
+#include "ref/test_scene_util.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+namespace ohref::ref {
+namespace {
+
+std::string describe(const ShadowCheckReport& r) {
+    std::ostringstream s;
+    s << r.covered << " covered, " << r.facingAway << " facing away, " << r.compared << " compared (map shadows " << r.mapShadowed
+      << ", rays shadow " << r.rayShadowed << "), " << r.offEdge() << " off edges agree " << 100.0 * r.agreementOffEdge()
+      << " % (map only " << r.mapOnlyOffEdge << ", ray only " << r.rayOnlyOffEdge << ", of which " << r.rayOnlyWithinBiasOffEdge
+      << " within the bias), " << r.edge << " at edges agree "
+      << 100.0 * r.agreementAtEdge() << " %";
+    for (const ShadowMismatch& m : r.firstOffEdge)
+        s << "\n  pixel (" << m.x << ", " << m.y << "): " << (m.mapShadowed ? "map shadowed, ray lit" : "map lit, ray shadowed")
+          << ", 3x3 term " << m.pcf3x3 << ", occluder at " << m.occluderDistance;
+    return s.str();
+}
+
+// A 64×64 job looking down −Z at the origin from z = 1, the key light travelling (1, 0, −1).
+Job synthJob() {
+    Job job = defaultJob();
+    job.width = 64;
+    job.height = 64;
+    job.camera.position = {0.0f, 0.0f, 1.0f};
+    job.camera.target = {0.0f, 0.0f, 0.0f};
+    job.camera.fovYDegrees = 60.0f;
+    job.lighting.key.direction = {1.0f, 0.0f, -1.0f};
+    return job;
+}
+
+// A receiver at z = −0.2 and, optionally, a small occluder at z = 0 whose shadow falls 0.2 to +x,
+// beside it, where the camera sees the receiver. Both face +Z (and the light).
+Scene occluderScene(bool withOccluder) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    Primitive receiver = testing::triangle({0.0f, 0.0f, -0.2f}, 0.45f);
+    receiver.material = 0;
+    testing::addMeshNode(scene, "receiver", receiver);
+    if (withOccluder) {
+        Primitive occluder = testing::triangle({-0.12f, 0.0f, 0.0f}, 0.08f);
+        occluder.material = 0;
+        testing::addMeshNode(scene, "occluder", occluder);
+    }
+    return scene;
+}
+
+// The fit covers the non-culled meshes' boxes only.
+TEST(ShadowCheck, CasterBoundsSkipCulledMeshes) {
+    PosedScene posed;
+    posed.meshes.resize(2);
+    posed.meshes[0].worldBounds.extend(glm::vec3(0.0f));
+    posed.meshes[0].worldBounds.extend(glm::vec3(1.0f));
+    posed.meshes[1].worldBounds.extend(glm::vec3(5.0f));
+    posed.meshes[1].culled = true;
+    const Aabb b = shadowCasterBounds(posed);
+    EXPECT_EQ(b.min, glm::vec3(0.0f));
+    EXPECT_EQ(b.max, glm::vec3(1.0f));
+    posed.meshes[0].culled = true;
+    EXPECT_TRUE(shadowCasterBounds(posed).empty());
+}
+
+// A visible shadow: both methods find it, and they agree away from its edges.
+TEST(ShadowCheck, OccluderShadowFoundByBoth) {
+    const Scene scene = occluderScene(true);
+    const Job job = synthJob();
+    const Frame frame = renderFrame(scene, job);
+    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+    EXPECT_EQ(shadow.map.size, 2048);
+    const ShadowCheckReport r = checkShadows(scene, frame, shadow);
+    EXPECT_GT(r.compared, 500u) << describe(r);
+    EXPECT_EQ(r.facingAway, 0u) << describe(r);
+    EXPECT_GT(r.rayShadowed, 20u) << describe(r);
+    EXPECT_GT(r.mapShadowed, 20u) << describe(r);
+    EXPECT_GE(r.agreementOffEdge(), kShadowMinAgreementOffEdge) << describe(r);
+    EXPECT_TRUE(r.passes()) << describe(r);
+}
+
+// Without the occluder nothing is shadowed, by either method (no self-shadowing of the receiver).
+TEST(ShadowCheck, NoOccluderNoShadow) {
+    const Scene scene = occluderScene(false);
+    const Job job = synthJob();
+    const Frame frame = renderFrame(scene, job);
+    const ShadowCheckReport r = checkShadows(scene, frame, renderFrameShadow(scene, job, frame));
+    EXPECT_GT(r.compared, 500u) << describe(r);
+    EXPECT_EQ(r.rayShadowed, 0u) << describe(r);
+    EXPECT_EQ(r.mapShadowed, 0u) << describe(r);
+    EXPECT_EQ(r.edge, 0u) << describe(r);
+    EXPECT_EQ(r.agreementOffEdge(), 1.0) << describe(r);
+}
+
+// A receiver facing away from the light is not compared (both methods say unlit).
+TEST(ShadowCheck, FacingAwayIsSkipped) {
+    const Scene scene = occluderScene(false);
+    Job job = synthJob();
+    job.lighting.key.direction = {1.0f, 0.0f, 1.0f};  // from behind the receiver
+    const Frame frame = renderFrame(scene, job);
+    const ShadowCheckReport r = checkShadows(scene, frame, renderFrameShadow(scene, job, frame));
+    EXPECT_GT(r.covered, 500u);
+    EXPECT_EQ(r.facingAway, r.covered) << describe(r);
+    EXPECT_EQ(r.compared, 0u) << describe(r);
+}
+
+// The acceptance on the built-in frame at 640×360: >= 99 % agreement away from edges.
+TEST(ShadowCheck, DefaultFrameAt640x360) {
+    const Scene scene = builtinHuman();
+    Job job = defaultJob();
+    job.width = 640;
+    job.height = 360;
+    const Frame frame = renderFrame(scene, job);
+    const auto start = std::chrono::steady_clock::now();
+    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+    const double shadowMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const ShadowCheckReport r = checkShadows(scene, frame, shadow);
+    EXPECT_GT(r.covered, 640u * 360u / 4) << describe(r);
+    EXPECT_GT(r.rayShadowed, 0u) << describe(r);
+    EXPECT_GT(r.mapShadowed, 0u) << describe(r);
+    EXPECT_GE(r.agreementOffEdge(), kShadowMinAgreementOffEdge) << describe(r);
+    EXPECT_TRUE(r.passes()) << describe(r);
+    std::printf("[ info     ] 640x360, shadow map %d^2 in %.1f ms: %s\n", shadow.map.size, shadowMs, describe(r).c_str());
+}
+
+// STYLE.md §7: the report does not depend on the thread count.
+TEST(ShadowCheck, SameReportForOneAndThreeThreads) {
+    const Scene scene = builtinHuman();
+    Job job = defaultJob();
+    job.width = 320;
+    job.height = 180;
+    job.quality = Quality::Low;  // 512²: keeps the test fast
+    const Frame frame = renderFrame(scene, job);
+    ShadowCheckReport one, three;
+    tbb::task_arena(1).execute([&] { one = checkShadows(scene, frame, renderFrameShadow(scene, job, frame)); });
+    tbb::task_arena(3).execute([&] { three = checkShadows(scene, frame, renderFrameShadow(scene, job, frame)); });
+    EXPECT_EQ(one.compared, three.compared);
+    EXPECT_EQ(one.mapShadowed, three.mapShadowed);
+    EXPECT_EQ(one.rayShadowed, three.rayShadowed);
+    EXPECT_EQ(one.edge, three.edge);
+    EXPECT_EQ(one.agreeOffEdge, three.agreeOffEdge);
+    EXPECT_EQ(one.agreeAtEdge, three.agreeAtEdge);
+    EXPECT_EQ(one.firstOffEdge.size(), three.firstOffEdge.size());
+}
+
+}  // namespace
+}  // namespace ohref::ref
