@@ -11,11 +11,15 @@
 //    says, from the frame's non-culled meshes, at the job's preset size (2048² at high), with the
 //    dynamic bias of §6.1; shadowed when the term is 1;
 //  - Embree's: rtcOccluded1 from the point moved kShadowRayOffset × r along the normal (r the
-//    fitted sphere's radius; 1e-4·r is 0.1 mm on builtin:human, far below a 2048² texel of ~1 mm)
+//    fitted sphere's radius, 1.509 on builtin:human: 1e-4·r is 0.15 mm, a tenth of a 2048² texel)
 //    towards L = −normalize(key direction), up to the light's eye plane (tfar = the point's depth
 //    from the eye, at most 2r), against all triangles with no culling, as the shadow pass draws them.
 // A pixel is on a shadow edge when its 3×3 PCF term is strictly between 0 and 1: the difference
 // there is what PCF is for. The acceptance: agreement >= 99 % away from edges.
+// Measured on the default job at 640×360: 99.296 % away from edges (1582 of 224760 pixels), 86.76 %
+// at edges (302 pixels); at 1920×1080 99.294 % and 84.57 % (docs/shadows.md). Every disagreement
+// away from edges is a ray blocked by an occluder nearer than the bias (bias·2r + the offset):
+// the light leak the dynamic bias accepts by design; the map never shadows a point the ray finds free.
 // Does not render the frame: the caller passes it (ref/frame.h).
 #pragma once
 

@@ -130,6 +130,9 @@ TEST(ShadowCheck, DefaultFrameAt640x360) {
     EXPECT_GT(r.mapShadowed, 0u) << describe(r);
     EXPECT_GE(r.agreementOffEdge(), kShadowMinAgreementOffEdge) << describe(r);
     EXPECT_TRUE(r.passes()) << describe(r);
+    // Every disagreement away from edges is the bias's light leak, never a false shadow.
+    EXPECT_EQ(r.mapOnlyOffEdge, 0u) << describe(r);
+    EXPECT_EQ(r.rayOnlyWithinBiasOffEdge, r.rayOnlyOffEdge) << describe(r);
     std::printf("[ info     ] 640x360, shadow map %d^2 in %.1f ms: %s\n", shadow.map.size, shadowMs, describe(r).c_str());
 }
 
