@@ -25,6 +25,9 @@ constexpr std::size_t kHeaderBytes = sizeof(kMagic) + 4 + kKeyChars + 7 * 4 + 8 
 std::mutex gMutex;
 std::map<std::string, std::shared_ptr<const shading::IblMaps>> gMemory;  // key → maps
 std::atomic<bool> gWarnedNoDisk{false};
+// The BRDF LUT does not depend on the environment: built once per process (per size and sample
+// count) and copied into each environment's maps.
+std::map<std::pair<int, int>, raster::Image<shading::Rg32f>> gLuts;
 
 // FNV-1a 64 (Fowler–Noll–Vo) over bytes.
 struct Fnv1a64 {
@@ -262,6 +265,7 @@ std::optional<shading::IblMaps> deserializeIbl(const std::string& bytes, const s
 void clearIblMemoryCache() {
     const std::lock_guard<std::mutex> lock(gMutex);
     gMemory.clear();
+    gLuts.clear();
 }
 
 IblCacheResult iblForEnvironment(const std::string& environmentSpec, const EnvironmentImage& image,
@@ -284,7 +288,17 @@ IblCacheResult iblForEnvironment(const std::string& environmentSpec, const Envir
     if (maps) {
         result.source = IblSource::Disk;
     } else {
-        maps = shading::buildIbl(image, sizes);
+        // shading::buildIbl's steps, with the LUT taken from the per-process copy (same bits).
+        auto lut = gLuts.find({sizes.brdfLut, sizes.sampleCount});
+        if (lut == gLuts.end())
+            lut = gLuts.emplace(std::pair{sizes.brdfLut, sizes.sampleCount},
+                                shading::buildBrdfLut(sizes.brdfLut, sizes.sampleCount)).first;
+        maps.emplace();
+        maps->environment = shading::equirectToCube(image, sizes.environment);
+        maps->irradiance = shading::convolveIrradiance(maps->environment, sizes.irradiance);
+        maps->prefiltered = shading::prefilterSpecular(maps->environment, sizes.prefiltered, sizes.prefilteredLevels,
+                                                       sizes.sampleCount);
+        maps->brdfLut = lut->second;
         result.source = IblSource::Built;
         if (!result.cacheFile.empty()) {
             try {

@@ -5,7 +5,8 @@
 // the bytes plus a 64-bit multiply-xorshift over 8-byte words) of the equirect's size and float32
 // pixels and of kIblVersion with the map sizes; the spec string is used only in messages. Two
 // levels:
-//   - in process: a map from key to shared maps (clearIblMemoryCache() empties it, for tests);
+//   - in process: a map from key to shared maps, and the environment-independent BRDF LUT built
+//     once per process (clearIblMemoryCache() empties both, for tests);
 //   - on disk: "<dir>/ibl-<key>.bin", dir = $OHREF_CACHE_DIR, else $XDG_CACHE_HOME/ohref, else
 //     ~/.cache/ohref. Files are written atomically (ref/atomic_file.h). Format (native little
 //     endian): magic "OHREFIBL", u32 format version, the 32-hex-digit key, seven i32 sizes
@@ -45,7 +46,7 @@ struct IblCacheResult {
 IblCacheResult iblForEnvironment(const std::string& environmentSpec, const EnvironmentImage& image,
                                  const shading::IblSizes& sizes = {});
 
-// Empties the in-process cache (the disk cache is kept).
+// Empties the in-process cache and LUT (the disk cache is kept).
 void clearIblMemoryCache();
 
 // The content key: 32 lowercase hex digits.
