@@ -38,7 +38,7 @@ enum class IblSource { Memory, Disk, Built };
 struct IblCacheResult {
     std::shared_ptr<const shading::IblMaps> maps;
     IblSource source = IblSource::Built;
-    std::string cacheFile;  // the disk cache file, empty when the disk cache is off
+    std::string cacheFile;  // the disk cache file; empty for a Memory hit or when the disk cache is off
 };
 
 // The maps of `image` (spec only names it in messages). Thread-safe; a second call with the same
