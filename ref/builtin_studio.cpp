@@ -3,12 +3,12 @@
 // Pixel (x, y) of a W × W/2 image looks along the direction of its centre, inverting the
 // mapping of ALGORITHMS.md §9.8 (u = 0.5 + atan2(d.z, d.x)/2π, v = acos(d.y)/π from the top):
 //     θ = v·π, φ = (u - 0.5)·2π, d = (sin θ cos φ, cos θ, sin θ sin φ).
-// The radiance there is a grey room (0.05 at the floor, 0.15 at the horizon, 0.3 overhead) plus
+// The radiance there is a grey room (0.015 at the floor, 0.04 at the horizon, 0.08 overhead) plus
 // three soft-edged rectangular light boxes, each given by the direction it lies in and its
 // half-sizes in the tangent plane of that direction (gnomonic coordinates a/c, b/c):
-//   key    towards (+1, +1, +1) (the default key light travels (-1,-1,-1)), 0.45 × 0.30, 20;
-//   strip  towards (-1, 0.5, 1) (where the fill light comes from), 0.07 × 0.55, 12, cool;
-//   rim    towards (0, 0.35, -1) (the rim light travels (0,0,1)), 0.30 × 0.18, 15.
+//   key    towards (+1, +1, +1) (the default key light travels (-1,-1,-1)), 0.45 × 0.30, 4 (irradiance about as strong as the key light);
+//   strip  towards (-1, 0.5, 1) (where the fill light comes from), 0.07 × 0.55, 2.4, cool;
+//   rim    towards (0, 0.35, -1) (the rim light travels (0,0,1)), 0.30 × 0.18, 3.
 // Deterministic: sin/cos from ref/det_math.h, otherwise only +, -, *, /, sqrt in double.
 #include "ref/builtin_studio.h"
 
@@ -32,9 +32,9 @@ struct LightBox {
 };
 
 const std::array<LightBox, 3> kBoxes = {{
-    {{1.0, 1.0, 1.0}, 0.45, 0.30, 0.10, {20.0, 19.4, 18.4}},
-    {{-1.0, 0.5, 1.0}, 0.07, 0.55, 0.04, {11.0, 11.8, 12.6}},
-    {{0.0, 0.35, -1.0}, 0.30, 0.18, 0.06, {15.0, 15.0, 15.0}},
+    {{1.0, 1.0, 1.0}, 0.45, 0.30, 0.10, {4.0, 3.88, 3.68}},
+    {{-1.0, 0.5, 1.0}, 0.07, 0.55, 0.04, {2.2, 2.36, 2.52}},
+    {{0.0, 0.35, -1.0}, 0.30, 0.18, 0.06, {3.0, 3.0, 3.0}},
 }};
 
 glm::dvec3 normalized(const glm::dvec3& v) { return v / std::sqrt(glm::dot(v, v)); }
@@ -63,8 +63,8 @@ double boxMask(const LightBox& box, const BoxFrame& f, const glm::dvec3& d) {
 
 // The room: darker floor, brighter ceiling, a smooth gradient through the horizon.
 double roomRadiance(double dy) {
-    if (dy < 0.0) return det::mix(0.15, 0.05, det::smoothstep(0.0, -0.5, dy));
-    return det::mix(0.15, 0.30, det::smoothstep(0.0, 0.9, dy));
+    if (dy < 0.0) return det::mix(0.04, 0.015, det::smoothstep(0.0, -0.5, dy));
+    return det::mix(0.04, 0.08, det::smoothstep(0.0, 0.9, dy));
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 //
 // An equirectangular image (2:1) of a dim grey studio with a vertical gradient, a large soft
 // box key above-left-front, a strip light on the right and a rim box behind, with values well
-// above 1 (the soft boxes reach ~20). Deterministic; the same bits on every machine.
+// above 1 (the soft boxes reach 4). Deterministic; the same bits on every machine.
 #pragma once
 
 #include "ref/environment.h"

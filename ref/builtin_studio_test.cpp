@@ -36,18 +36,18 @@ TEST(BuiltinStudio, SizeRangeAndPeak) {
             low = std::min(low, c);
         }
     }
-    EXPECT_GT(peak, 5.0f);
-    EXPECT_LT(peak, 40.0f);
-    EXPECT_GE(low, 0.04f);  // the dim room, never black
+    EXPECT_GT(peak, 3.0f);
+    EXPECT_LT(peak, 10.0f);
+    EXPECT_GE(low, 0.012f);  // the dim room, never black
 }
 
 // The key soft box sits where the default key light comes from, -(-1,-1,-1); the rim box
 // behind (-Z); the strip where the fill comes from, (-1, 0.5, 1).
 TEST(BuiltinStudio, LightsWhereTheDefaultLightsComeFrom) {
     const EnvironmentImage env = builtinStudio(512);
-    EXPECT_GT(luminance(lookup(env, 1, 1, 1)), 15.0);
-    EXPECT_GT(luminance(lookup(env, 0, 0.35, -1)), 10.0);
-    EXPECT_GT(luminance(lookup(env, -1, 0.5, 1)), 8.0);
+    EXPECT_GT(luminance(lookup(env, 1, 1, 1)), 3.0);
+    EXPECT_GT(luminance(lookup(env, 0, 0.35, -1)), 2.0);
+    EXPECT_GT(luminance(lookup(env, -1, 0.5, 1)), 1.5);
     // Away from the boxes: the room only.
     EXPECT_LT(luminance(lookup(env, -1, 0.2, -0.3)), 0.35);
 }
@@ -59,7 +59,7 @@ TEST(BuiltinStudio, DownIsDimmerThanUp) {
                  down = luminance(lookup(env, 0.01, -1, 0));
     EXPECT_GT(up, horizon);
     EXPECT_GT(horizon, down);
-    EXPECT_NEAR(down, 0.05, 0.01);
+    EXPECT_NEAR(down, 0.015, 0.003);
 }
 
 // Determinism: the same bits twice (the CI compares g++ and clang++ builds too).

@@ -10,6 +10,7 @@
 #include "ref/facs.h"
 #include "ref/frame.h"
 #include "ref/gltf_export.h"
+#include "ref/ibl_cache.h"
 #include "ref/job.h"
 #include "ref/output.h"
 #include "ref/pose_file.h"
@@ -178,18 +179,34 @@ Job jobWithSize(const RenderOptions& o) {
     return job;
 }
 
-// The EXR's layers: every buffer of the frame that a backend can be diffed against.
+// The EXR: every buffer of the frame that a backend can be diffed against, as layers of part 0
+// ("frame"), and the shadow map, whose size is the preset's, as part 1 ("shadow").
 void writeFrameExr(const Frame& frame, const Job& job, const std::string& path) {
     const FrameBuffers& fb = frame.buffers;
     raster::Image<float> depth(fb.visibility.width, fb.visibility.height);
     raster::Image<std::uint32_t> triangleId(fb.visibility.width, fb.visibility.height);
+    raster::Image<float> skinMask(fb.visibility.width, fb.visibility.height);
     for (std::size_t i = 0; i < depth.pixels.size(); ++i) {
         depth.pixels[i] = raster::fromDepth24(fb.visibility.depth[i]);
         triangleId.pixels[i] = fb.visibility.triangle[i];
+        skinMask.pixels[i] = fb.skinMask.pixels[i];
     }
-    const ExrLayer layers[] = {{"hdr_color", &fb.hdrColor}, {"sss_accum", &fb.sssAccum}, {"depth", &depth},
-                               {"triangle_id", &triangleId}, {"ldr_tonemap", &fb.ldrTonemap}, {"final", &fb.finalImage}};
-    writeExr(path, layers, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
+    const int shadowSize = fb.shadowMap.size;
+    raster::Image<float> shadowDepth(shadowSize, shadowSize);
+    for (std::size_t i = 0; i < shadowDepth.pixels.size(); ++i) shadowDepth.pixels[i] = raster::fromDepth24(fb.shadowMap.depth[i]);
+    const ExrPart parts[] = {
+        {"frame",
+         {{"hdr_color", &fb.hdrColor}, {"sss_accum", &fb.sssAccum}, {"skin_mask", &skinMask}, {"view_depth", &fb.viewDepth},
+          {"depth", &depth}, {"triangle_id", &triangleId}, {"ldr_tonemap", &fb.ldrTonemap}, {"final", &fb.finalImage}}},
+        {"shadow", {{"shadow_depth", &shadowDepth}}},
+    };
+    writeExrParts(path, parts, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
+}
+
+// The job's environment and its image-based light (cached: ref/ibl_cache.h).
+std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {
+    const EnvironmentImage env = loadEnvironment(job.environment);
+    return iblForEnvironment(job.environment, env).maps;
 }
 
 void printStats(const Frame& frame) {
@@ -214,7 +231,12 @@ int commandRender(RenderOptions o) {
     const double loadMs = msSince(start);
     if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
     Frame frame;
-    withThreads(o.threads, [&] { frame = renderFrame(loaded.scene, job); });
+    std::shared_ptr<const shading::IblMaps> ibl;
+    withThreads(o.threads, [&] {
+        ibl = loadIbl(job);
+        if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
+        frame = renderFrame(loaded.scene, job, ibl.get());
+    });
     if (progress) std::fprintf(stderr, "ohref: writing %s          \r", o.exrOut.c_str());
     start = std::chrono::steady_clock::now();
     writeFrameExr(frame, job, o.exrOut);
@@ -235,13 +257,14 @@ int commandRender(RenderOptions o) {
 int commandBench(const RenderOptions& o, int frames) {
     const Job job = jobWithSize(o);
     const LoadResult loaded = loadScene(job.scene);
+    const std::shared_ptr<const shading::IblMaps> ibl = loadIbl(job);
     std::map<std::string, std::vector<double>> perPass;
     std::vector<std::string> order;
     std::vector<double> totals;
     withThreads(o.threads, [&] {
         for (int i = -1; i < frames; ++i) {
             const auto start = std::chrono::steady_clock::now();
-            const Frame frame = renderFrame(loaded.scene, job);
+            const Frame frame = renderFrame(loaded.scene, job, ibl.get());
             const double ms = msSince(start);
             if (i < 0) continue;  // warm-up
             totals.push_back(ms);

@@ -7,6 +7,9 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfMultiPartOutputFile.h>
+#include <OpenEXR/ImfOutputPart.h>
+#include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
@@ -205,27 +208,63 @@ void readChannels(const std::string& path, Imf::InputFile& file, const std::vect
 }  // namespace
 
 void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata) {
-    validateExr(path, layers, metadata);
+    const ExrPart part{"", std::vector<ExrLayer>(layers.begin(), layers.end())};
+    writeExrParts(path, std::span<const ExrPart>(&part, 1), metadata);
+}
+
+void writeExrParts(const std::string& path, std::span<const ExrPart> parts, const StringMetadata& metadata) {
+    if (parts.empty()) cannotWrite(path, "no parts");
+    std::set<std::string> partNames;
+    for (const ExrPart& part : parts) {
+        validateExr(path, part.layers, metadata);
+        if (parts.size() > 1 && !(isSnakeCase(part.name) && partNames.insert(part.name).second))
+            cannotWrite(path, "part name '" + part.name + "' is not a unique snake_case name");
+    }
     checkFolder(path);
-    const ExrChannels data = gatherChannels(layers);
+    std::vector<ExrChannels> data;
+    for (const ExrPart& part : parts) data.push_back(gatherChannels(part.layers));
     // OpenEXR directly, not OpenImageIO: OIIO 2.4's EXR writer always adds a capDate attribute
     // (the current time), which would make the bytes depend on when the frame was rendered.
     // Imf::Header holds only the required attributes; zip compression and increasing-Y order.
-    Imf::Header header(data.width, data.height);
-    header.compression() = Imf::ZIP_COMPRESSION;
-    header.lineOrder() = Imf::INCREASING_Y;
-    for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
-    Imf::FrameBuffer frameBuffer;
-    for (const ExrChannel& channel : data.channels) {
-        header.channels().insert(channel.name, Imf::Channel(channel.type));
-        frameBuffer.insert(channel.name, Imf::Slice(channel.type, const_cast<char*>(channel.base), channel.xStride,
-                                                    channel.xStride * static_cast<std::size_t>(data.width)));
+    // Buffers of another size (the shadow map) go in parts of their own (OpenEXR 2 multi-part);
+    // a single part is written as a plain scanline file.
+    std::vector<Imf::Header> headers;
+    std::vector<Imf::FrameBuffer> frameBuffers(parts.size());
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+        Imf::Header header(data[p].width, data[p].height);
+        // Multi-part files share one display window (OpenEXR's rule): part 0's; each part keeps
+        // its own data window.
+        if (p > 0) header.displayWindow() = headers[0].displayWindow();
+        header.compression() = Imf::ZIP_COMPRESSION;
+        header.lineOrder() = Imf::INCREASING_Y;
+        if (parts.size() > 1) {
+            header.setName(parts[p].name);
+            header.setType(Imf::SCANLINEIMAGE);
+        }
+        if (p == 0)
+            for (const auto& [key, value] : metadata) header.insert(key, Imf::StringAttribute(value));
+        for (const ExrChannel& channel : data[p].channels) {
+            header.channels().insert(channel.name, Imf::Channel(channel.type));
+            frameBuffers[p].insert(channel.name,
+                                   Imf::Slice(channel.type, const_cast<char*>(channel.base), channel.xStride,
+                                              channel.xStride * static_cast<std::size_t>(data[p].width)));
+        }
+        headers.push_back(header);
     }
     writeAtomically(path, [&](const std::string& tmp) {
         try {
-            Imf::OutputFile file(tmp.c_str(), header);
-            file.setFrameBuffer(frameBuffer);
-            file.writePixels(data.height);
+            if (parts.size() == 1) {
+                Imf::OutputFile file(tmp.c_str(), headers[0]);
+                file.setFrameBuffer(frameBuffers[0]);
+                file.writePixels(data[0].height);
+                return;
+            }
+            Imf::MultiPartOutputFile file(tmp.c_str(), headers.data(), static_cast<int>(headers.size()));
+            for (std::size_t p = 0; p < parts.size(); ++p) {
+                Imf::OutputPart part(file, static_cast<int>(p));
+                part.setFrameBuffer(frameBuffers[p]);
+                part.writePixels(data[p].height);
+            }
         } catch (const std::exception& e) {
             // OpenEXR's messages name the temporary; name the path the caller asked for
             cannotWrite(path, e.what());

@@ -57,6 +57,15 @@ using StringMetadata = std::vector<std::pair<std::string, std::string>>;
 void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata);
 
 // Writes an RGBA8 PNG (row 0 on top). Throws InputError as writeExr does.
+// Several parts of possibly different sizes in one OpenEXR 2 multi-part file: part 0 (the
+// frame's buffers, with the metadata) first, then e.g. the shadow map. Part names are snake_case
+// and unique. Readers that see only part 0 (readExrHeader, readExrChannels) read the first part.
+struct ExrPart {
+    std::string name;
+    std::vector<ExrLayer> layers;
+};
+void writeExrParts(const std::string& path, std::span<const ExrPart> parts, const StringMetadata& metadata);
+
 void writePng(const std::string& path, const raster::Image<raster::Rgba8>& image);
 
 // What readExrHeader reports: the data window's size, the channel names in the file's order
