@@ -131,6 +131,31 @@ TEST(Ibl, ConstantEnvironmentFurnace) {
     }
 }
 
+// Analytic orientation check through the whole chain: for L(d) = 1 + d.y (brighter up; row 0 of the
+// equirect is up, §9.8) the cosine-weighted mean is E(N)/π = 1 + (2/3)·N.y, times the Riemann
+// factor 0.997211; the mirror level (roughness 0) returns L itself. The tolerances are the blur of
+// the levels read at these small sizes: the irradiance reads LOD log2(64/8) = 3, 8² texels whose
+// box average of d.y at the poles is ~0.016 below the centre value; the mirror level's bilinear
+// fetches of a 64² cube are within 0.005.
+TEST(Ibl, LinearEnvironmentGivesAnalyticIrradiance) {
+    const int W = 256, H = 128;
+    raster::Image<raster::Rgb32f> eq(W, H);
+    for (int y = 0; y < H; ++y) {
+        const float dy = std::cos(3.14159265f * (static_cast<float>(y) + 0.5f) / static_cast<float>(H));
+        for (int x = 0; x < W; ++x) eq(x, y) = {1.0f + dy, 1.0f + dy, 1.0f + dy};
+    }
+    IblSizes sizes = smallSizes();
+    sizes.environment = 64;
+    sizes.irradiance = 8;
+    const IblMaps maps = buildIbl(eq, sizes);
+    for (glm::vec3 N : {glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, -1),
+                        glm::normalize(glm::vec3(0.3f, 0.8f, -0.5f))}) {
+        const float expected = 0.997211f * (1.0f + (2.0f / 3.0f) * N.y);
+        EXPECT_NEAR(sampleCube(maps.irradiance, N, 0.0f).x, expected, 0.025f) << N.x << " " << N.y << " " << N.z;
+        EXPECT_NEAR(sampleCube(maps.prefiltered, N, 0.0f).x, 1.0f + N.y, 0.005f) << N.x << " " << N.y << " " << N.z;
+    }
+}
+
 // STYLE.md §7: 1 thread and the default thread count give the same bits.
 TEST(Ibl, OneThreadAndManyThreadsGiveTheSameBits) {
     raster::Image<raster::Rgb32f> eq(64, 32);
