@@ -24,7 +24,10 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace ohref::shading {
@@ -47,6 +50,7 @@ int fullMipLevels(int size);
 CubeMap makeCubeMap(int size, int levels);
 
 // ALGORITHMS.md §7.5: the face of direction d (major axis, ties x > y > z) and its s, t in [0, 1].
+// Inline (below): it is in the innermost loop of the IBL convolutions.
 int selectFace(glm::vec3 d, float& s, float& t);
 
 // The inverse: the (unnormalised) direction of face coordinates sc = 2s − 1, tc = 2t − 1, also
@@ -97,5 +101,86 @@ void generateBoxMips(CubeMap& cube);
 
 // Rounds a float through RGB16F storage (kHalfRounding).
 raster::Rgb32f roundToRgb16f(glm::vec3 v);
+
+
+// ---- Inline definitions of the hot lookups ----
+
+namespace detail {
+
+// floor(x) for the texel coordinates here (|x| < 2^23, so the int conversion is exact). Same value
+// as std::floor, which without SSE4.1 is a libm call in the innermost loop of the convolutions.
+inline float floorSmall(float x) {
+    const float t = static_cast<float>(static_cast<int>(x));
+    return t > x ? t - 1.0f : t;
+}
+
+// GLSL mix(x, y, a) = x·(1 − a) + y·a.
+inline glm::vec3 mixVec(glm::vec3 x, glm::vec3 y, float a) { return (x * (1.0f - a)) + (y * a); }
+
+}  // namespace detail
+
+// ALGORITHMS.md §7.5: major axis ma = max |component| with ties x > y > z; s = ½(sc/|ma| + 1),
+// t = ½(tc/|ma| + 1) with the table's sc, tc per face.
+inline int selectFace(glm::vec3 d, float& s, float& t) {
+    const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+    int face;
+    float sc, tc, ma;
+    if (ax >= ay && ax >= az) {
+        face = d.x >= 0.0f ? kPosX : kNegX;
+        sc = d.x >= 0.0f ? -d.z : d.z;
+        tc = -d.y;
+        ma = ax;
+    } else if (ay >= az) {
+        face = d.y >= 0.0f ? kPosY : kNegY;
+        sc = d.x;
+        tc = d.y >= 0.0f ? d.z : -d.z;
+        ma = ay;
+    } else {
+        face = d.z >= 0.0f ? kPosZ : kNegZ;
+        sc = d.z >= 0.0f ? d.x : -d.x;
+        tc = -d.y;
+        ma = az;
+    }
+    s = 0.5f * ((sc / ma) + 1.0f);
+    t = 0.5f * ((tc / ma) + 1.0f);
+    return face;
+}
+
+// bilinearFace on the padded face: i0, j0 ∈ [−1, W − 1] for s, t ∈ [0, 1], so i0 + 1 and i0 + 2
+// are inside the (W + 2)² padded face.
+inline glm::vec3 SeamlessCube::bilinear(int face, float s, float t, int level) const {
+    const int W = (size_ >> level) > 0 ? (size_ >> level) : 1;
+    const float x = (s * static_cast<float>(W)) - 0.5f;
+    const float y = (t * static_cast<float>(W)) - 0.5f;
+    const float fx = detail::floorSmall(x), fy = detail::floorSmall(y);
+    const float a = x - fx, b = y - fy;
+    const std::size_t stride = static_cast<std::size_t>(W + 2) * 3;
+    const float* r0 = texels_.data() + offsets_[static_cast<std::size_t>(level) * 6 + face] +
+                      static_cast<std::size_t>(static_cast<int>(fy) + 1) * stride +
+                      static_cast<std::size_t>(static_cast<int>(fx) + 1) * 3;
+    const float* r1 = r0 + stride;
+    const glm::vec3 t00(r0[0], r0[1], r0[2]), t10(r0[3], r0[4], r0[5]);
+    const glm::vec3 t01(r1[0], r1[1], r1[2]), t11(r1[3], r1[4], r1[5]);
+    return detail::mixVec(detail::mixVec(t00, t10, a), detail::mixVec(t01, t11, a), b);
+}
+
+inline glm::vec3 SeamlessCube::sampleLevel(glm::vec3 dir, int level) const {
+    float s = 0.0f, t = 0.0f;
+    const int face = selectFace(dir, s, t);
+    return bilinear(face, s, t, level);
+}
+
+// sampleCube's steps, on the padded faces.
+inline glm::vec3 SeamlessCube::sample(glm::vec3 dir, float lod) const {
+    const float lambda = std::clamp(lod, 0.0f, static_cast<float>(levels_ - 1));
+    const float fl = detail::floorSmall(lambda);
+    const int l0 = static_cast<int>(fl);
+    const float frac = lambda - fl;
+    float s = 0.0f, t = 0.0f;
+    const int face = selectFace(dir, s, t);
+    const glm::vec3 c0 = bilinear(face, s, t, l0);
+    if (frac == 0.0f || l0 + 1 >= levels_) return c0;
+    return detail::mixVec(c0, bilinear(face, s, t, l0 + 1), frac);
+}
 
 }  // namespace ohref::shading
