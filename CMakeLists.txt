@@ -45,6 +45,9 @@ foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
 endforeach()
 
 enable_testing()
+# Tests share one IBL cache (ref/ibl_cache.h) inside the build tree's Testing folder, so the
+# environment's maps are built once per test run, not once per test process.
+set(OHREF_TEST_CACHE "${CMAKE_BINARY_DIR}/Testing/ibl-cache")
 include(GoogleTest)
 
 # ohref_folder_library(NAME DIR DEPS...): every DIR/*.cpp except *_test.cpp and main.cpp is the
@@ -70,7 +73,7 @@ function(ohref_folder_library name dir)
     target_compile_definitions(${name}_tests PRIVATE
       OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
       OHREF_BINARY="$<TARGET_FILE:ohref>")
-    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
   endif()
 endfunction()
 
@@ -97,5 +100,5 @@ if(frame_tests)
     OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OHREF_BINARY="$<TARGET_FILE:ohref>")
   add_dependencies(frame_tests ohref)
-  gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
 endif()

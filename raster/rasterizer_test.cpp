@@ -218,3 +218,39 @@ TEST(Rasterizer, ThreadCountDoesNotChangeTheResult) {
 
 }  // namespace
 }  // namespace ohref::raster
+
+namespace ohref::raster {
+namespace {
+
+// glTF MASK: a fragment that fails the coverage test is discarded before the depth write, so
+// the triangle behind shows through; unmasked triangles never call the test.
+TEST(Rasterizer, AlphaTestedFragmentsAreDiscardedBeforeTheDepthWrite) {
+    constexpr int kSize = 8;
+    const auto quad = [&](float z, std::uint32_t source, bool masked, std::vector<TriangleSetup>& out) {
+        const std::size_t first = out.size();
+        assembleTriangle(px(0, 0, kSize, kSize, z), px(0, 16, kSize, kSize, z), px(16, 0, kSize, kSize, z), source, kSize,
+                         kSize, CullMode::None, out);
+        for (std::size_t i = first; i < out.size(); ++i) out[i].alphaTested = masked;
+    };
+    std::vector<TriangleSetup> tris;
+    quad(0.5f, 0, false, tris);  // behind
+    quad(-0.5f, 1, true, tris);  // in front, masked with a checkerboard
+    struct Counter {
+        int calls = 0;
+    };
+    Counter counter;
+    const CoverageTest checker{[](const void* ctx, std::uint32_t triangle, int x, int y) {
+                                   ++const_cast<Counter*>(static_cast<const Counter*>(ctx))->calls;
+                                   EXPECT_EQ(triangle, 1u);
+                                   return (x + y) % 2 == 0;
+                               },
+                               &counter};
+    VisibilityBuffer vis(kSize, kSize);
+    rasterizeVisibility(tris, vis, checker);
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) EXPECT_EQ(vis.triangleAt(x, y), (x + y) % 2 == 0 ? 1u : 0u) << x << ", " << y;
+    EXPECT_EQ(counter.calls, kSize * kSize);
+}
+
+}  // namespace
+}  // namespace ohref::raster
