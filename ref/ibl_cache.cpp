@@ -161,6 +161,39 @@ std::string usableCacheDirectory() {
     return dir;
 }
 
+// The LUT's own file: magic "OHREFLUT", u32 version, 32-char key, i32 size, u64 payload bytes,
+// u64 FNV-1a 64 of the payload, payload = rows of RG fp16 bits.
+constexpr char kLutMagic[8] = {'O', 'H', 'R', 'E', 'F', 'L', 'U', 'T'};
+constexpr std::size_t kLutHeaderBytes = sizeof(kLutMagic) + 4 + kKeyChars + 4 + 8 + 8;
+
+// The LUT of (size, sampleCount) from memory, else from disk, else built (and written).
+const raster::Image<shading::Rg32f>& lutFor(const shading::IblSizes& sizes, const std::string& dir) {
+    const std::pair<int, int> id{sizes.brdfLut, sizes.sampleCount};
+    if (auto it = gLuts.find(id); it != gLuts.end()) return it->second;
+    const std::string key = brdfLutCacheKey(sizes);
+    const std::string file = dir.empty() ? std::string() : dir + "/brdf-lut-" + key + ".bin";
+    std::optional<raster::Image<shading::Rg32f>> lut;
+    std::error_code ec;
+    if (!file.empty() && std::filesystem::is_regular_file(file, ec)) {
+        try {
+            lut = deserializeBrdfLut(readFile(file), key, sizes.brdfLut);
+        } catch (const InputError&) {
+            lut.reset();  // unreadable: rebuilt and rewritten below
+        }
+    }
+    if (!lut) {
+        lut = shading::buildBrdfLut(sizes.brdfLut, sizes.sampleCount);
+        if (!file.empty()) {
+            try {
+                writeFileAtomic(file, serializeBrdfLut(*lut, key));
+            } catch (const InputError& e) {
+                warnNoDiskOnce(e.what());
+            }
+        }
+    }
+    return gLuts.emplace(id, std::move(*lut)).first->second;
+}
+
 std::optional<shading::IblMaps> loadFromDisk(const std::string& file, const std::string& key,
                                              const shading::IblSizes& sizes) {
     std::error_code ec;
@@ -189,6 +222,63 @@ std::string iblCacheKey(const EnvironmentImage& image, const shading::IblSizes& 
     a.add(image.pixels.data(), image.pixels.size() * sizeof(raster::Rgb32f));
     b.add(image.pixels.data(), image.pixels.size() * sizeof(raster::Rgb32f));
     return hex64(a.h) + hex64(b.h);
+}
+
+std::string brdfLutCacheKey(const shading::IblSizes& sizes) {
+    Fnv1a64 a;
+    WordHash64 b;
+    const std::string tag = std::string("brdf-lut;") + kIblVersion;
+    const int header[3] = {sizes.brdfLut, sizes.sampleCount, static_cast<int>(raster::kHalfRounding)};
+    a.add(tag.data(), tag.size());
+    b.add(tag.data(), tag.size());
+    a.add(header, sizeof header);
+    b.add(header, sizeof header);
+    return hex64(a.h) + hex64(b.h);
+}
+
+std::string serializeBrdfLut(const raster::Image<shading::Rg32f>& lut, const std::string& key) {
+    OHREF_CHECK(key.size() == kKeyChars, "IBL cache key is 32 hex digits");
+    std::string payload;
+    payload.reserve(lut.pixels.size() * 4);
+    for (const shading::Rg32f& t : lut.pixels) {
+        putHalf(payload, t.r);
+        putHalf(payload, t.g);
+    }
+    Fnv1a64 checksum;
+    checksum.add(payload.data(), payload.size());
+    std::string out;
+    out.append(kLutMagic, sizeof kLutMagic);
+    putPod(out, kFormatVersion);
+    out.append(key);
+    putPod(out, static_cast<std::int32_t>(lut.width));
+    putPod(out, static_cast<std::uint64_t>(payload.size()));
+    putPod(out, checksum.h);
+    out.append(payload);
+    return out;
+}
+
+std::optional<raster::Image<shading::Rg32f>> deserializeBrdfLut(const std::string& bytes, const std::string& key,
+                                                                int size) {
+    if (bytes.size() < kLutHeaderBytes || std::memcmp(bytes.data(), kLutMagic, sizeof kLutMagic) != 0)
+        return std::nullopt;
+    const char* p = bytes.data() + sizeof kLutMagic;
+    if (getPod<std::uint32_t>(p) != kFormatVersion) return std::nullopt;
+    if (key.size() != kKeyChars || std::memcmp(p, key.data(), kKeyChars) != 0) return std::nullopt;
+    p += kKeyChars;
+    if (getPod<std::int32_t>(p) != size) return std::nullopt;
+    const auto length = getPod<std::uint64_t>(p);
+    const auto sum = getPod<std::uint64_t>(p);
+    const std::size_t expected = static_cast<std::size_t>(size) * static_cast<std::size_t>(size) * 4;
+    if (length != expected || bytes.size() - kLutHeaderBytes != length) return std::nullopt;
+    Fnv1a64 checksum;
+    checksum.add(p, static_cast<std::size_t>(length));
+    if (checksum.h != sum) return std::nullopt;
+    raster::Image<shading::Rg32f> lut(size, size);
+    for (shading::Rg32f& t : lut.pixels) {
+        t.r = getHalf(p);
+        t.g = getHalf(p);
+    }
+    return lut;
 }
 
 std::string iblCacheDirectory() {
@@ -288,17 +378,14 @@ IblCacheResult iblForEnvironment(const std::string& environmentSpec, const Envir
     if (maps) {
         result.source = IblSource::Disk;
     } else {
-        // shading::buildIbl's steps, with the LUT taken from the per-process copy (same bits).
-        auto lut = gLuts.find({sizes.brdfLut, sizes.sampleCount});
-        if (lut == gLuts.end())
-            lut = gLuts.emplace(std::pair{sizes.brdfLut, sizes.sampleCount},
-                                shading::buildBrdfLut(sizes.brdfLut, sizes.sampleCount)).first;
+        // shading::buildIbl's steps, with the LUT from the per-process copy or its own cache
+        // file (same bits).
         maps.emplace();
         maps->environment = shading::equirectToCube(image, sizes.environment);
         maps->irradiance = shading::convolveIrradiance(maps->environment, sizes.irradiance);
         maps->prefiltered = shading::prefilterSpecular(maps->environment, sizes.prefiltered, sizes.prefilteredLevels,
                                                        sizes.sampleCount);
-        maps->brdfLut = lut->second;
+        maps->brdfLut = lutFor(sizes, dir);
         result.source = IblSource::Built;
         if (!result.cacheFile.empty()) {
             try {

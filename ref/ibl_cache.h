@@ -56,6 +56,15 @@ std::string iblCacheKey(const EnvironmentImage& image, const shading::IblSizes& 
 // $HOME/.cache/ohref), not yet created; empty when none can be named.
 std::string iblCacheDirectory();
 
+// The BRDF LUT does not depend on the environment: it also has its own file,
+// "<dir>/brdf-lut-<key>.bin" (magic "OHREFLUT", u32 version, key, i32 size, u64 payload bytes,
+// u64 FNV-1a 64, rows of RG fp16 bits), so a new environment reuses it. Its key hashes
+// kIblVersion, the LUT size, the sample count and the fp16 rounding.
+std::string brdfLutCacheKey(const shading::IblSizes& sizes);
+std::string serializeBrdfLut(const raster::Image<shading::Rg32f>& lut, const std::string& key);
+std::optional<raster::Image<shading::Rg32f>> deserializeBrdfLut(const std::string& bytes, const std::string& key,
+                                                                int size);
+
 // The file format above, exposed for tests. deserializeIbl returns nothing for any mismatch.
 std::string serializeIbl(const shading::IblMaps& maps, const std::string& key);
 std::optional<shading::IblMaps> deserializeIbl(const std::string& bytes, const std::string& key,

@@ -73,6 +73,36 @@ TEST(IblCache, BuildOnceThenMemoryThenDisk) {
     expectSameBits(*loaded.maps, shading::buildIbl(img, smallSizes()));
 }
 
+// The BRDF LUT has its own file: a new environment in a fresh process state reads it (same bits
+// as a build), and a corrupt LUT file is rebuilt and rewritten.
+TEST(IblCache, BrdfLutFileIsSharedAcrossEnvironments) {
+    const std::string dir = freshCacheDir("lut");
+    clearIblMemoryCache();
+    iblForEnvironment("test:first", gradient(1.0f), smallSizes());
+    const std::string lutFile = dir + "/brdf-lut-" + brdfLutCacheKey(smallSizes()) + ".bin";
+    ASSERT_TRUE(std::filesystem::is_regular_file(lutFile));
+    const raster::Image<shading::Rg32f> built = shading::buildBrdfLut(smallSizes().brdfLut, smallSizes().sampleCount);
+
+    clearIblMemoryCache();
+    const IblCacheResult second = iblForEnvironment("test:second", gradient(3.0f), smallSizes());
+    EXPECT_EQ(second.source, IblSource::Built);
+    EXPECT_EQ(second.maps->brdfLut.pixels, built.pixels);
+
+    const auto size = std::filesystem::file_size(lutFile);
+    std::filesystem::resize_file(lutFile, size - 1);
+    clearIblMemoryCache();
+    EXPECT_EQ(iblForEnvironment("test:third", gradient(4.0f), smallSizes()).maps->brdfLut.pixels, built.pixels);
+    EXPECT_EQ(std::filesystem::file_size(lutFile), size);
+
+    const std::string key = brdfLutCacheKey(smallSizes());
+    const std::string bytes = serializeBrdfLut(built, key);
+    ASSERT_TRUE(deserializeBrdfLut(bytes, key, smallSizes().brdfLut).has_value());
+    EXPECT_FALSE(deserializeBrdfLut(bytes, key, 16).has_value());
+    std::string flipped = bytes;
+    flipped[flipped.size() - 3] ^= 0x10;
+    EXPECT_FALSE(deserializeBrdfLut(flipped, key, smallSizes().brdfLut).has_value());
+}
+
 // The key is the content: same pixels give the same key, one changed pixel or other sizes do not.
 TEST(IblCache, KeyIsContentAndSizes) {
     const EnvironmentImage a = gradient(0.25f);

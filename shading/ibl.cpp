@@ -37,12 +37,16 @@ std::vector<glm::vec3> brdfHalfVectors(float roughness, int sampleCount) {
     return H;
 }
 
+// shading::geometrySchlickGGX's formula, x/(x(1 − k) + k), here so that it inlines into the LUT's
+// 268M-iteration loop (brdf.cpp is another translation unit); same operations, same bits.
+inline float schlickG1(float NdotX, float k) { return NdotX / ((NdotX * (1.0f - k)) + k); }
+
 // ALGORITHMS.md §4.2 IntegrateBRDF given the half vectors (see integrateBrdf for the derivation).
 glm::vec2 integrateBrdfWith(float NdotV, float roughness, const std::vector<glm::vec3>& halfVectors) {
     const glm::vec3 V(std::sqrt(1.0f - (NdotV * NdotV)), 0.0f, NdotV);
     const float k = (roughness * roughness) / 2.0f;  // the IBL k = α/2 (Karis 2013)
     // G1(n·v) does not depend on the sample: computed once (same bits as in the loop).
-    const float ggxV = geometrySchlickGGX(std::max(V.z, 0.0f), k);
+    const float ggxV = schlickG1(std::max(V.z, 0.0f), k);
     float A = 0.0f, B = 0.0f;
     for (const glm::vec3& H : halfVectors) {
         const glm::vec3 L = glm::normalize(((2.0f * glm::dot(V, H)) * H) - V);
@@ -51,7 +55,7 @@ glm::vec2 integrateBrdfWith(float NdotV, float roughness, const std::vector<glm:
         const float VdotH = std::max(glm::dot(V, H), 0.0f);
         if (NdotL > 0.0f) {
             // GeometrySmith: ggx1 (light) · ggx2 (view), both with the IBL k.
-            const float G = geometrySchlickGGX(NdotL, k) * ggxV;
+            const float G = schlickG1(NdotL, k) * ggxV;
             const float G_Vis = (G * VdotH) / (NdotH * NdotV);
             // pow(1 − VdotH, 5) as the exact product (x²·x²)·x, as shading/brdf.cpp does.
             const float x = 1.0f - VdotH, x2 = x * x;
