@@ -319,28 +319,29 @@ int commandCheckVisibility(const RenderOptions& o) {
     return r.passes() ? 0 : 1;
 }
 
-// `ohref check-shadows`: renders the job's frame and its shadow map and compares the map's 1×1
-// term with Embree shadow rays at every lit surface pixel (ref/shadow_check.h). Exit 0 when the
-// agreement away from shadow edges is at least 99 %, 1 when it is not.
+// `ohref check-shadows`: renders the job's frame (its shadow pass included) and compares the
+// frame's shadow map's 1×1 term with Embree shadow rays at every lit surface pixel
+// (ref/shadow_check.h). Exit 0 when the agreement away from shadow edges is at least 99 %, 1 when
+// it is not.
 int commandCheckShadows(const RenderOptions& o) {
     const Job job = jobWithSize(o);
     const LoadResult loaded = loadSceneReporting(job.scene);
     Frame frame;
-    FrameShadow shadow;
     ShadowCheckReport r;
-    double shadowMs = 0.0, checkMs = 0.0;
+    double checkMs = 0.0;
     withThreads(o.threads, [&] {
         frame = renderFrame(loaded.scene, job);
-        auto start = std::chrono::steady_clock::now();
-        shadow = renderFrameShadow(loaded.scene, job, frame);
-        shadowMs = msSince(start);
-        start = std::chrono::steady_clock::now();
-        r = checkShadows(loaded.scene, frame, shadow);
+        const auto start = std::chrono::steady_clock::now();
+        r = checkShadows(loaded.scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
         checkMs = msSince(start);
     });
+    double shadowMs = 0.0;
+    for (const PassTiming& t : frame.timings)
+        if (t.pass == "shadow") shadowMs = t.ms;
     const auto count = [](std::uint64_t n) { return static_cast<unsigned long long>(n); };
+    const int size = frame.buffers.shadowMap.size;
     std::printf("ohref check-shadows: %s, %dx%d, shadow map %dx%d, r = %.4f (shadow pass %.1f ms, Embree check %.1f ms)\n",
-                job.scene.c_str(), job.width, job.height, shadow.map.size, shadow.map.size, shadow.fit.radius, shadowMs, checkMs);
+                job.scene.c_str(), job.width, job.height, size, size, frame.buffers.shadowFit.radius, shadowMs, checkMs);
     std::printf("  covered pixels       %llu\n", count(r.covered));
     std::printf("  facing away (N.L<=0) %llu (not compared: both unlit)\n", count(r.facingAway));
     std::printf("  compared             %llu (map 1x1 shadows %llu, rays shadow %llu)\n", count(r.compared), count(r.mapShadowed),

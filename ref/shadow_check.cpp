@@ -30,7 +30,8 @@ struct Oracle {
     RTCScene scene;
     const Scene* gltf;
     const Frame* frame;
-    const FrameShadow* shadow;
+    const shading::ShadowFit* fit;
+    const shading::ShadowMap* map;
     glm::vec3 toLight;  // L = −normalize(key direction), as shading/lights.h makes it
     float rayOffset;    // kShadowRayOffset × r
 };
@@ -64,7 +65,7 @@ Surface surfaceAt(const Oracle& o, std::uint32_t setupIndex, int x, int y) {
 // Embree's answer: is the segment from the offset point towards the light, up to the light's eye
 // plane, blocked by any triangle?
 void shadowRay(const Oracle& o, const Surface& s, RTCRay& ray) {
-    const shading::ShadowFit& fit = o.shadow->fit;
+    const shading::ShadowFit& fit = *o.fit;
     const glm::vec3 org = s.posWorld + s.normal * o.rayOffset;
     ray.org_x = org.x;
     ray.org_y = org.y;
@@ -104,8 +105,8 @@ float occluderDistance(const Oracle& o, const Surface& s) {
 
 void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
     const raster::VisibilityBuffer& vis = o.frame->buffers.visibility;
-    const shading::ShadowMap& map = o.shadow->map;
-    const glm::mat4 lightViewProjection = o.shadow->fit.viewProjection();
+    const shading::ShadowMap& map = *o.map;
+    const glm::mat4 lightViewProjection = o.fit->viewProjection();
     for (int x = 0; x < vis.width; ++x) {
         const std::uint32_t setupIndex = vis.triangleAt(x, y);
         if (setupIndex == raster::kNoTriangle) continue;
@@ -140,7 +141,7 @@ void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
             // than bias·2r (plus the ray offset) is one the dynamic bias hides by design.
             ++row.rayOnlyOffEdge;
             distance = occluderDistance(o, s);
-            const float biasWorld = shading::shadowBias(NdotL) * 2.0f * o.shadow->fit.radius + o.rayOffset;
+            const float biasWorld = shading::shadowBias(NdotL) * 2.0f * o.fit->radius + o.rayOffset;
             row.rayOnlyWithinBiasOffEdge += distance <= biasWorld ? 1 : 0;
         }
         if (row.firstOffEdge.size() < kShadowMaxReported) row.firstOffEdge.push_back({x, y, mapShadowed, pcf, distance});
@@ -158,8 +159,8 @@ Aabb shadowCasterBounds(const PosedScene& posed) {
 
 FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& frame) {
     const Aabb bounds = shadowCasterBounds(frame.cpu.posed);
-    OHREF_CHECK(!bounds.empty(), "check-shadows: every mesh is culled, there is nothing to shadow");
     FrameShadow shadow;
+    if (bounds.empty()) return shadow;  // every mesh culled: no map, and no pixel to look it up
     shadow.fit = shading::fitShadow(bounds.min, bounds.max, job.lighting.key.direction);
     // The frame's draws (its non-culled meshes), in draw order; renderShadowMap ignores the cull modes.
     const std::vector<DrawTriangles> triangles = frameDrawTriangles(scene, frame);
@@ -170,14 +171,15 @@ FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& f
     return shadow;
 }
 
-ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const FrameShadow& shadow) {
+ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map) {
     OHREF_CHECK(frame.buffers.draws.drawBase.size() == frame.drawSources.size() + 1, "check-shadows: draws and sources differ");
+    OHREF_CHECK(map.size > 0 || frame.drawSources.empty(), "check-shadows: the frame has draws but no shadow map");
     const EmbreeDevicePtr device = newEmbreeDevice(kCommand);
     // All triangles, no culling: the shadow pass draws both faces.
     std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
     for (DrawTriangles& d : draws) d.cullBack = false;
     const EmbreeScenePtr rtScene = buildEmbreeScene(device.get(), draws, kCommand);
-    const Oracle oracle{rtScene.get(), &scene, &frame, &shadow, -shadow.fit.dir, kShadowRayOffset * shadow.fit.radius};
+    const Oracle oracle{rtScene.get(), &scene, &frame, &fit, &map, -fit.dir, kShadowRayOffset * fit.radius};
 
     // Per row, then summed in row order.
     const int height = frame.buffers.visibility.height;

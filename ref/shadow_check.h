@@ -1,8 +1,8 @@
 // ref/shadow_check.h: an independent oracle for the key light's shadow map (PIPELINE.md step 3,
 // ALGORITHMS.md §6): shadow rays cast with Embree 3 against the frame's triangles.
 //
-// The forward pass does not read the shadow term yet, so the check works from the frame's
-// visibility buffer. For every pixel covered by a mesh it reconstructs the visible surface point
+// The check works from the frame's visibility buffer and the frame's own shadow pass
+// (FrameBuffers::shadowFit, shadowMap). For every pixel covered by a mesh it reconstructs the visible surface point
 // as shading/forward.cpp does (perspective-correct barycentrics of the winning triangle's source,
 // raster::sourceBarycentrics, applied to the posed positions and normals; the normal reversed on
 // the back face of a doubleSided material) and skips it when N·L <= 0 (the surface faces away from
@@ -43,8 +43,11 @@ inline constexpr std::size_t kShadowMaxReported = 10;
 // fitted to (PIPELINE.md step 3). Empty when every mesh is culled.
 Aabb shadowCasterBounds(const PosedScene& posed);
 
-// The frame's shadow pass: the fit to shadowCasterBounds and the key direction, and the map of
-// every draw of the frame at shadowMapSize(job quality).
+// The shadow pass redone from the frame's pieces, independently of ref/frame.cpp: the fit to
+// shadowCasterBounds and the key direction, and the map of every draw of the frame at
+// shadowMapSize(job quality). It must equal the frame's own shadow_depth bit for bit (tested).
+// When every mesh is culled there is nothing to fit: the map is empty (size 0), and the frame
+// has no pixel to look it up.
 struct FrameShadow {
     shading::ShadowFit fit;
     shading::ShadowMap map;
@@ -80,9 +83,10 @@ struct ShadowCheckReport {
     bool passes() const { return agreementOffEdge() >= kShadowMinAgreementOffEdge; }
 };
 
-// Compares, for every pixel of `frame` (rendered from `scene` by renderFrame), the map's 1×1 term
-// with an Embree shadow ray, as the header says. Runs on the caller's oneTBB arena, parallel
-// over rows; the report does not depend on the thread count.
-ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const FrameShadow& shadow);
+// Compares, for every pixel of `frame` (rendered from `scene` by renderFrame), the 1×1 term of
+// `map` (fitted by `fit`; normally the frame's own) with an Embree shadow ray, as the header
+// says. Runs on the caller's oneTBB arena, parallel over rows; the report does not depend on the
+// thread count.
+ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map);
 
 }  // namespace ohref::ref

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -78,9 +77,8 @@ TEST(ShadowCheck, OccluderShadowFoundByBoth) {
     const Scene scene = occluderScene(true);
     const Job job = synthJob();
     const Frame frame = renderFrame(scene, job);
-    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
-    EXPECT_EQ(shadow.map.size, 2048);
-    const ShadowCheckReport r = checkShadows(scene, frame, shadow);
+    EXPECT_EQ(frame.buffers.shadowMap.size, 2048);
+    const ShadowCheckReport r = checkShadows(scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
     EXPECT_GT(r.compared, 500u) << describe(r);
     EXPECT_EQ(r.facingAway, 0u) << describe(r);
     EXPECT_GT(r.rayShadowed, 20u) << describe(r);
@@ -94,7 +92,7 @@ TEST(ShadowCheck, NoOccluderNoShadow) {
     const Scene scene = occluderScene(false);
     const Job job = synthJob();
     const Frame frame = renderFrame(scene, job);
-    const ShadowCheckReport r = checkShadows(scene, frame, renderFrameShadow(scene, job, frame));
+    const ShadowCheckReport r = checkShadows(scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
     EXPECT_GT(r.compared, 500u) << describe(r);
     EXPECT_EQ(r.rayShadowed, 0u) << describe(r);
     EXPECT_EQ(r.mapShadowed, 0u) << describe(r);
@@ -108,10 +106,46 @@ TEST(ShadowCheck, FacingAwayIsSkipped) {
     Job job = synthJob();
     job.lighting.key.direction = {1.0f, 0.0f, 1.0f};  // from behind the receiver
     const Frame frame = renderFrame(scene, job);
-    const ShadowCheckReport r = checkShadows(scene, frame, renderFrameShadow(scene, job, frame));
+    const ShadowCheckReport r = checkShadows(scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
     EXPECT_GT(r.covered, 500u);
     EXPECT_EQ(r.facingAway, r.covered) << describe(r);
     EXPECT_EQ(r.compared, 0u) << describe(r);
+}
+
+// Every mesh culled: nothing to fit, so no map, nothing compared, and the check passes. The frame
+// is built by hand (a culled mesh, no draws, an empty visibility buffer).
+TEST(ShadowCheck, EverythingCulledHasNoMap) {
+    const Scene scene = occluderScene(true);
+    const Job job = synthJob();
+    Frame frame;
+    frame.cpu.posed.meshes.resize(1);
+    frame.cpu.posed.meshes[0].worldBounds.extend(glm::vec3(1.0f));
+    frame.cpu.posed.meshes[0].culled = true;
+    frame.buffers.draws.drawBase = {0};
+    frame.buffers.visibility = raster::VisibilityBuffer(8, 8);
+    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+    EXPECT_EQ(shadow.map.size, 0);
+    const ShadowCheckReport r = checkShadows(scene, frame, shadow.fit, shadow.map);
+    EXPECT_EQ(r.covered, 0u);
+    EXPECT_TRUE(r.passes());
+}
+
+// The frame's own shadow pass (ref/frame.cpp) is the one PIPELINE.md step 3 describes: redone here
+// from the frame's posed meshes, the fit and the map are the same, bit for bit.
+TEST(ShadowCheck, FrameShadowPassMatchesAnIndependentRender) {
+    const Scene scene = builtinHuman();
+    Job job = defaultJob();
+    job.width = 320;
+    job.height = 180;
+    job.quality = Quality::Medium;  // 1024²
+    const Frame frame = renderFrame(scene, job);
+    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+    EXPECT_EQ(shadow.map.size, 1024);
+    EXPECT_EQ(frame.buffers.shadowMap.size, shadow.map.size);
+    EXPECT_EQ(frame.buffers.shadowFit.centre, shadow.fit.centre);
+    EXPECT_EQ(frame.buffers.shadowFit.radius, shadow.fit.radius);
+    EXPECT_TRUE(frame.buffers.shadowFit.viewProjection() == shadow.fit.viewProjection());
+    EXPECT_TRUE(frame.buffers.shadowMap.depth == shadow.map.depth);
 }
 
 // The acceptance on the built-in frame at 640×360: >= 99 % agreement away from edges.
@@ -121,10 +155,10 @@ TEST(ShadowCheck, DefaultFrameAt640x360) {
     job.width = 640;
     job.height = 360;
     const Frame frame = renderFrame(scene, job);
-    const auto start = std::chrono::steady_clock::now();
-    const FrameShadow shadow = renderFrameShadow(scene, job, frame);
-    const double shadowMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const ShadowCheckReport r = checkShadows(scene, frame, shadow);
+    double shadowMs = 0.0;
+    for (const PassTiming& t : frame.timings)
+        if (t.pass == "shadow") shadowMs = t.ms;
+    const ShadowCheckReport r = checkShadows(scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
     EXPECT_GT(r.covered, 640u * 360u / 4) << describe(r);
     EXPECT_GT(r.rayShadowed, 0u) << describe(r);
     EXPECT_GT(r.mapShadowed, 0u) << describe(r);
@@ -133,7 +167,8 @@ TEST(ShadowCheck, DefaultFrameAt640x360) {
     // Every disagreement away from edges is the bias's light leak, never a false shadow.
     EXPECT_EQ(r.mapOnlyOffEdge, 0u) << describe(r);
     EXPECT_EQ(r.rayOnlyWithinBiasOffEdge, r.rayOnlyOffEdge) << describe(r);
-    std::printf("[ info     ] 640x360, shadow map %d^2 in %.1f ms: %s\n", shadow.map.size, shadowMs, describe(r).c_str());
+    std::printf("[ info     ] 640x360, shadow map %d^2 (shadow pass %.1f ms): %s\n", frame.buffers.shadowMap.size, shadowMs,
+                describe(r).c_str());
 }
 
 // STYLE.md §7: the report does not depend on the thread count.
@@ -145,8 +180,14 @@ TEST(ShadowCheck, SameReportForOneAndThreeThreads) {
     job.quality = Quality::Low;  // 512²: keeps the test fast
     const Frame frame = renderFrame(scene, job);
     ShadowCheckReport one, three;
-    tbb::task_arena(1).execute([&] { one = checkShadows(scene, frame, renderFrameShadow(scene, job, frame)); });
-    tbb::task_arena(3).execute([&] { three = checkShadows(scene, frame, renderFrameShadow(scene, job, frame)); });
+    tbb::task_arena(1).execute([&] {
+        const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+        one = checkShadows(scene, frame, shadow.fit, shadow.map);
+    });
+    tbb::task_arena(3).execute([&] {
+        const FrameShadow shadow = renderFrameShadow(scene, job, frame);
+        three = checkShadows(scene, frame, shadow.fit, shadow.map);
+    });
     EXPECT_EQ(one.compared, three.compared);
     EXPECT_EQ(one.mapShadowed, three.mapShadowed);
     EXPECT_EQ(one.rayShadowed, three.rayShadowed);
