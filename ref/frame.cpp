@@ -170,7 +170,8 @@ Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ib
             d.cull = raster::CullMode::None;  // PIPELINE.md step 3: no back-face culling
             d.alphaTested = false;            // (masked texels cast shadows: no alpha test here)
         }
-        if (drawnBounds.empty()) drawnBounds.extend(glm::vec3(0.0f));
+        // Nothing drawn: no shadow map (size 0); no pixel will look it up.
+        if (drawnBounds.empty()) return;
         fb.shadowFit = shading::fitShadow(drawnBounds.min, drawnBounds.max, job.lighting.key.direction);
         fb.shadowMap = shading::renderShadowMap(casters, fb.shadowFit, shading::shadowMapSize(quality));
     });
@@ -201,7 +202,7 @@ Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ib
         params.view = frame.cpu.camera.view;
         params.lights = lightRig(job.lighting);
         params.clearColor = job.background;
-        params.shadowMap = &fb.shadowMap;
+        params.shadowMap = fb.shadowMap.size > 0 ? &fb.shadowMap : nullptr;
         params.shadow = {shading::pcfKernel(quality), fb.shadowFit.viewProjection()};
         params.ibl = ibl;
         shading::forwardPass(params, forwardDraws, fb.draws, fb.visibility,

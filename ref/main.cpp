@@ -191,9 +191,10 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path) 
         triangleId.pixels[i] = fb.visibility.triangle[i];
         skinMask.pixels[i] = fb.skinMask.pixels[i];
     }
-    const int shadowSize = fb.shadowMap.size;
-    raster::Image<float> shadowDepth(shadowSize, shadowSize);
-    for (std::size_t i = 0; i < shadowDepth.pixels.size(); ++i) shadowDepth.pixels[i] = raster::fromDepth24(fb.shadowMap.depth[i]);
+    // Nothing drawn: the shadow part holds one texel at the clear depth 1.
+    const int shadowSize = std::max(1, fb.shadowMap.size);
+    raster::Image<float> shadowDepth(shadowSize, shadowSize, 1.0f);
+    for (std::size_t i = 0; i < fb.shadowMap.depth.size(); ++i) shadowDepth.pixels[i] = raster::fromDepth24(fb.shadowMap.depth[i]);
     const ExrPart parts[] = {
         {"frame",
          {{"hdr_color", &fb.hdrColor}, {"sss_accum", &fb.sssAccum}, {"skin_mask", &skinMask}, {"view_depth", &fb.viewDepth},

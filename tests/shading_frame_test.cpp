@@ -18,10 +18,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 
 namespace ohref::ref {
 namespace {
+
+// Run outside ctest (which sets OHREF_CACHE_DIR to the build's Testing folder), these tests and
+// the `ohref` processes they start keep the IBL cache in the temporary folder, not ~/.cache.
+const bool kCacheInTemp = [] {
+    ::setenv("OHREF_CACHE_DIR", (::testing::TempDir() + "ohref-ibl-cache").c_str(), /*overwrite=*/0);
+    return true;
+}();
 
 // A constant white environment, its IBL from the shared cache.
 std::shared_ptr<const shading::IblMaps> whiteIbl() {
