@@ -327,8 +327,11 @@ Material convertMaterial(const tinygltf::Model& model, int index, const std::str
                                    src.emissiveTexture.extensions, place + ": emissiveTexture", warnings);
     if (src.alphaMode == "MASK")
         m.alphaMode = AlphaMode::Mask;
-    else if (src.alphaMode == "BLEND")
+    else if (src.alphaMode == "BLEND") {
         m.alphaMode = AlphaMode::Blend;
+        // The OpenHuman frame is opaque (PIPELINE.md step 4): the forward pass draws BLEND as MASK.
+        warnings.push_back(place + ": alphaMode BLEND is drawn as MASK with alphaCutoff 0.5 (ohref does not blend)");
+    }
     else if (!src.alphaMode.empty() && src.alphaMode != "OPAQUE")
         throw InputError(place + ": alphaMode \"" + src.alphaMode + "\" is not OPAQUE, MASK or BLEND");
     m.alphaCutoff = static_cast<float>(src.alphaCutoff);

@@ -4,11 +4,13 @@
 #include "ref/gltf_export.h"
 #include "ref/gltf_loader.h"
 #include "ref/job.h"
+#include "ref/output.h"
 #include "ref/pose.h"
 #include "ref/pose_file.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -179,6 +181,38 @@ TEST(Cli, HelpAndVersionExitZero) {
     EXPECT_NE(version.output.find("ohref 0."), std::string::npos) << version.output;
     EXPECT_EQ(runOhref("render --threads 0").exitCode, 2);
     EXPECT_EQ(runOhref("frobnicate").exitCode, 2);
+}
+
+}  // namespace
+}  // namespace ohref
+
+namespace ohref {
+namespace {
+
+// Issue 4: `ohref check-shadows` compares the shadow map's hard term with Embree shadow rays and
+// exits 0 when they agree on at least 99 % of the lit pixels away from shadow edges.
+TEST(Cli, CheckShadowsAgreesOnTheDefaultFrame) {
+    const RunResult r = runOhref("check-shadows --width 320 --height 180");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("edges"), std::string::npos) << r.output;
+}
+
+// The EXR of `ohref render` holds every buffer of PIPELINE.md step 4 as a layer, the job in its
+// header, and the shadow map in a second part.
+TEST(Cli, RenderExrHasTheForwardPassLayers) {
+    const fs::path dir = freshDir("layers");
+    const RunResult r = runOhref("render --width 48 --height 27 --quiet -o " + (dir / "f.exr").string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const ref::ExrContents exr = ref::readExrHeader((dir / "f.exr").string());
+    EXPECT_EQ(exr.width, 48);
+    for (const char* channel : {"hdr_color.R", "sss_accum.G", "skin_mask.Y", "view_depth.Y", "depth.Y", "triangle_id.Y",
+                                "ldr_tonemap.A", "final.B"})
+        EXPECT_NE(std::find(exr.channelNames.begin(), exr.channelNames.end(), channel), exr.channelNames.end()) << channel;
+    bool hasJob = false;
+    for (const auto& [key, value] : exr.stringMetadata) hasJob |= key == "ohref:job" && value.find("\"lighting\"") != std::string::npos;
+    EXPECT_TRUE(hasJob);
+    const std::vector<float> skin = ref::readExrChannels((dir / "f.exr").string(), "skin_mask", 1);
+    EXPECT_GT(*std::max_element(skin.begin(), skin.end()), 0.5f);  // the face is skin
 }
 
 }  // namespace
