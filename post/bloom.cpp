@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <utility>
+#include <vector>
 
 namespace ohref::post {
 
@@ -59,11 +60,29 @@ Rgba16f store(glm::vec4 c) {
     return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b), Half::fromFloat(c.a)};
 }
 
+// A level being read, widened to float32 once per pass: every half is a float32, so the taps read
+// the same values as from the fp16 texels, without converting each texel 8 to 20 times.
+struct FloatTexture {
+    std::vector<glm::vec4> texels;
+    int width = 0;
+    int height = 0;
+
+    explicit FloatTexture(ImageView<const Rgba16f> src)
+        : texels(static_cast<std::size_t>(src.width) * src.height), width(src.width), height(src.height) {
+        forEachRow(height, [&](int y) {
+            const Rgba16f* in = src.row(y).data();
+            glm::vec4* out = texels.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) out[x] = load(in[x]);
+        });
+    }
+    const glm::vec4& operator()(int x, int y) const { return texels[static_cast<std::size_t>(y) * width + x]; }
+};
+
 // ALGORITHMS.md §7.5, LINEAR with CLAMP_TO_EDGE (the engine's ping-pong sampler):
 // x = u·W − 0.5, i0 = floor(x), α = x − i0, texels clamp(i0, 0, W − 1) and clamp(i0 + 1, 0, W − 1);
 // the same in y with β. Blended as mix(mix(t00, t10, α), mix(t01, t11, α), β), mix(a, b, t) =
 // a·(1 − t) + b·t, float32 weights without the 8-bit quantization of some GPUs (§9.10).
-glm::vec4 sampleLinearClamp(ImageView<const Rgba16f> src, glm::vec2 uv) {
+glm::vec4 sampleLinearClamp(const FloatTexture& src, glm::vec2 uv) {
     const float x = (uv.x * static_cast<float>(src.width)) - 0.5f;
     const float y = (uv.y * static_cast<float>(src.height)) - 0.5f;
     const float fx = std::floor(x), fy = std::floor(y);
@@ -71,10 +90,8 @@ glm::vec4 sampleLinearClamp(ImageView<const Rgba16f> src, glm::vec2 uv) {
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
     const int x0 = std::clamp(ix, 0, src.width - 1), x1 = std::clamp(ix + 1, 0, src.width - 1);
     const int y0 = std::clamp(iy, 0, src.height - 1), y1 = std::clamp(iy + 1, 0, src.height - 1);
-    const glm::vec4 t00 = load(src(x0, y0)), t10 = load(src(x1, y0));
-    const glm::vec4 t01 = load(src(x0, y1)), t11 = load(src(x1, y1));
-    const glm::vec4 top = (t00 * (1.0f - alpha)) + (t10 * alpha);
-    const glm::vec4 bottom = (t01 * (1.0f - alpha)) + (t11 * alpha);
+    const glm::vec4 top = (src(x0, y0) * (1.0f - alpha)) + (src(x1, y0) * alpha);
+    const glm::vec4 bottom = (src(x0, y1) * (1.0f - alpha)) + (src(x1, y1) * alpha);
     return (top * (1.0f - beta)) + (bottom * beta);
 }
 
@@ -91,16 +108,16 @@ glm::vec2 texelCentreUv(int x, int y, int width, int height) {
 
 // ALGORITHMS.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
 // taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12.
-glm::vec4 kawaseUpTaps(ImageView<const Rgba16f> src, glm::vec2 uv, glm::vec2 h) {
+glm::vec4 kawaseUpTaps(const FloatTexture& texture, glm::vec2 uv, glm::vec2 h) {
     const glm::vec2 h2 = 2.0f * h;
-    glm::vec4 axis = sampleLinearClamp(src, uv + glm::vec2(-h2.x, 0.0f));
-    axis += sampleLinearClamp(src, uv + glm::vec2(h2.x, 0.0f));
-    axis += sampleLinearClamp(src, uv + glm::vec2(0.0f, h2.y));
-    axis += sampleLinearClamp(src, uv + glm::vec2(0.0f, -h2.y));
-    glm::vec4 diagonal = sampleLinearClamp(src, uv + glm::vec2(-h.x, h.y));
-    diagonal += sampleLinearClamp(src, uv + glm::vec2(h.x, h.y));
-    diagonal += sampleLinearClamp(src, uv + glm::vec2(h.x, -h.y));
-    diagonal += sampleLinearClamp(src, uv + glm::vec2(-h.x, -h.y));
+    glm::vec4 axis = sampleLinearClamp(texture, uv + glm::vec2(-h2.x, 0.0f));
+    axis += sampleLinearClamp(texture, uv + glm::vec2(h2.x, 0.0f));
+    axis += sampleLinearClamp(texture, uv + glm::vec2(0.0f, h2.y));
+    axis += sampleLinearClamp(texture, uv + glm::vec2(0.0f, -h2.y));
+    glm::vec4 diagonal = sampleLinearClamp(texture, uv + glm::vec2(-h.x, h.y));
+    diagonal += sampleLinearClamp(texture, uv + glm::vec2(h.x, h.y));
+    diagonal += sampleLinearClamp(texture, uv + glm::vec2(h.x, -h.y));
+    diagonal += sampleLinearClamp(texture, uv + glm::vec2(-h.x, -h.y));
     return (axis + (2.0f * diagonal)) / 12.0f;
 }
 
@@ -135,15 +152,16 @@ void bloomBrightPass(float threshold, ImageView<const Rgba16f> src, ImageView<Rg
 void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("down source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
+    const FloatTexture texture(src);
     forEachRow(dst.height, [&](int y) {
         Rgba16f* out = dst.row(y).data();
         for (int x = 0; x < dst.width; ++x) {
             const glm::vec2 uv = texelCentreUv(x, y, dst.width, dst.height);
-            glm::vec4 sum = sampleLinearClamp(src, uv) * 4.0f;
-            sum += sampleLinearClamp(src, uv - h);
-            sum += sampleLinearClamp(src, uv + h);
-            sum += sampleLinearClamp(src, uv + glm::vec2(h.x, -h.y));
-            sum += sampleLinearClamp(src, uv + glm::vec2(-h.x, h.y));
+            glm::vec4 sum = sampleLinearClamp(texture, uv) * 4.0f;
+            sum += sampleLinearClamp(texture, uv - h);
+            sum += sampleLinearClamp(texture, uv + h);
+            sum += sampleLinearClamp(texture, uv + glm::vec2(h.x, -h.y));
+            sum += sampleLinearClamp(texture, uv + glm::vec2(-h.x, h.y));
             out[x] = store(sum / 8.0f);
         }
     });
@@ -153,10 +171,11 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
 void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("up source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
+    const FloatTexture texture(src);
     forEachRow(dst.height, [&](int y) {
         Rgba16f* out = dst.row(y).data();
         for (int x = 0; x < dst.width; ++x)
-            out[x] = store(kawaseUpTaps(src, texelCentreUv(x, y, dst.width, dst.height), h));
+            out[x] = store(kawaseUpTaps(texture, texelCentreUv(x, y, dst.width, dst.height), h));
     });
 }
 
@@ -167,11 +186,12 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
     checkNotEmpty("up source", src.width, src.height);
     checkSameSize("up addend", add.width, add.height, dst.width, dst.height);
     const glm::vec2 h = halfpixel(src, offset);
+    const FloatTexture texture(src);
     forEachRow(dst.height, [&](int y) {
         const Rgba16f* level = add.row(y).data();
         Rgba16f* out = dst.row(y).data();
         for (int x = 0; x < dst.width; ++x)
-            out[x] = store(kawaseUpTaps(src, texelCentreUv(x, y, dst.width, dst.height), h) + load(level[x]));
+            out[x] = store(kawaseUpTaps(texture, texelCentreUv(x, y, dst.width, dst.height), h) + load(level[x]));
     });
 }
 
