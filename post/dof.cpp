@@ -1,0 +1,174 @@
+#include "post/dof.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
+
+namespace ohref::post {
+
+namespace {
+
+using raster::Half;
+using raster::ImageView;
+using raster::Rgba16f;
+using raster::Rgba32f;
+
+// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
+constexpr int kRowsPerTask = 16;
+
+// GLSL clamp(x, 0, 1) with GPU minNum/maxNum: NaN saturates to 0 (as post/tonemap).
+float saturate(float x) {
+    return std::fmin(std::fmax(x, 0.0f), 1.0f);
+}
+
+// GLSL mix(a, b, t) = a·(1 − t) + b·t, per channel.
+glm::vec4 mix(glm::vec4 a, glm::vec4 b, float t) {
+    const float s = 1.0f - t;
+    return {(a.r * s) + (b.r * t), (a.g * s) + (b.g * t), (a.b * s) + (b.b * t), (a.a * s) + (b.a * t)};
+}
+
+glm::vec4 toVec(const Rgba32f& c) {
+    return {c.r, c.g, c.b, c.a};
+}
+
+// ALGORITHMS.md §7.5 bilinear with CLAMP_TO_EDGE at the pixel position p (= u·W, v·H).
+glm::vec4 bilinearClamp(ImageView<const Rgba32f> img, float px, float py) {
+    const float x = px - 0.5f, y = py - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float a = x - fx, b = y - fy;
+    const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
+    const int xa = std::clamp(i0, 0, img.width - 1), xb = std::clamp(i0 + 1, 0, img.width - 1);
+    const int ya = std::clamp(j0, 0, img.height - 1), yb = std::clamp(j0 + 1, 0, img.height - 1);
+    const glm::vec4 top = mix(toVec(img(xa, ya)), toVec(img(xb, ya)), a);
+    const glm::vec4 bottom = mix(toVec(img(xa, yb)), toVec(img(xb, yb)), a);
+    return mix(top, bottom, b);
+}
+
+// ALGORITHMS.md §7.5 NEAREST with CLAMP_TO_EDGE at the pixel position p: floor(p) clamped.
+bool nearestIsBackground(ImageView<const std::uint8_t> mask, float px, float py) {
+    const int x = std::clamp(static_cast<int>(std::floor(px)), 0, mask.width - 1);
+    const int y = std::clamp(static_cast<int>(std::floor(py)), 0, mask.height - 1);
+    return mask(x, y) != 0;
+}
+
+// The unit spiral (radius 1): sqrt((i + 0.5)/32) and θ_i's cos and sin, which do not depend on
+// the pixel. r_i·cos θ_i is then (sqrt(...)·coc)·cos θ_i, the order of goldenSpiralTap.
+struct UnitSpiral {
+    std::array<float, kDofTaps> radius, cosTheta, sinTheta;
+};
+
+UnitSpiral unitSpiral() {
+    UnitSpiral s;
+    for (int i = 0; i < kDofTaps; ++i) {
+        s.radius[i] = std::sqrt((static_cast<float>(i) + 0.5f) / static_cast<float>(kDofTaps));
+        const float theta = static_cast<float>(i) * kGoldenAngle;
+        s.cosTheta[i] = std::cos(theta);
+        s.sinTheta[i] = std::sin(theta);
+    }
+    return s;
+}
+
+Rgba16f store(glm::vec4 c) {
+    return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b), Half::fromFloat(c.a)};
+}
+
+// ALGORITHMS.md §9.6: the gathered colour of background pixel (x, y) with CoC coc > 0. The
+// centre tap is the texel itself (bilinear at a texel centre, α = β = 0, is that texel exactly).
+glm::vec4 gather(const UnitSpiral& spiral, ImageView<const Rgba32f> hdr, ImageView<const std::uint8_t> mask, int x,
+                 int y, float coc) {
+    const float cx = static_cast<float>(x) + 0.5f, cy = static_cast<float>(y) + 0.5f;
+    glm::vec4 sum = toVec(hdr(x, y));
+    float weight = 1.0f;
+    for (int i = 0; i < kDofTaps; ++i) {
+        const float r = spiral.radius[i] * coc;
+        const float px = cx + (r * spiral.cosTheta[i]), py = cy + (r * spiral.sinTheta[i]);
+        if (!nearestIsBackground(mask, px, py)) continue;
+        const glm::vec4 t = bilinearClamp(hdr, px, py);
+        sum = {sum.r + t.r, sum.g + t.g, sum.b + t.b, sum.a + t.a};
+        weight += 1.0f;
+    }
+    return {sum.r / weight, sum.g / weight, sum.b / weight, sum.a / weight};
+}
+
+[[noreturn]] void fail(const char* what) {
+    std::fprintf(stderr, "ohref: dof: %s\n", what);
+    std::abort();
+}
+
+template <class A, class B>
+bool sameSize(const ImageView<A>& a, const ImageView<B>& b) {
+    return a.width == b.width && a.height == b.height;
+}
+
+}  // namespace
+
+// ALGORITHMS.md §9.6.
+float circleOfConfusion(const DofParams& params, float viewDepthMetres) {
+    const float outside = std::fabs(viewDepthMetres - params.focalDistance) - params.focalRange;
+    return params.maxBlur * saturate(outside / params.focalRange);
+}
+
+// ALGORITHMS.md §8.2 (Vogel's golden-angle spiral), float32 in the formula's order.
+glm::vec2 goldenSpiralTap(int i, int n, float radiusPx) {
+    const float r = std::sqrt((static_cast<float>(i) + 0.5f) / static_cast<float>(n)) * radiusPx;
+    const float theta = static_cast<float>(i) * kGoldenAngle;
+    return {r * std::cos(theta), r * std::sin(theta)};
+}
+
+void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
+         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
+    if (!sameSize(hdrIn, backgroundMask) || !sameSize(hdrIn, viewDepth) || !sameSize(hdrIn, hdrOut)) {
+        std::fprintf(stderr, "ohref: dof: sizes differ: hdrIn %dx%d, backgroundMask %dx%d, viewDepth %dx%d, hdrOut %dx%d\n",
+                     hdrIn.width, hdrIn.height, backgroundMask.width, backgroundMask.height, viewDepth.width,
+                     viewDepth.height, hdrOut.width, hdrOut.height);
+        std::abort();
+    }
+    if (hdrIn.width == 0 || hdrIn.height == 0) return;
+    if (static_cast<const void*>(hdrIn.data) == static_cast<const void*>(hdrOut.data))
+        fail("hdrOut must not be hdrIn (the gather reads neighbours)");
+    if (!std::isfinite(params.focalDistance) || !std::isfinite(params.focalRange) || !std::isfinite(params.maxBlur) ||
+        !(params.focalRange > 0.0f) || !(params.maxBlur >= 0.0f) || !std::isfinite(clearDepthMetres))
+        fail("parameters must be finite with focalRange > 0 and maxBlur >= 0");
+
+    // One float32 copy of hdrIn (exact: every half is a float), so the 33·4 fetches per pixel do
+    // not convert halves.
+    raster::Image<Rgba32f> hdr(hdrIn.width, hdrIn.height);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < hdrIn.width; ++x) {
+                    const Rgba16f& c = hdrIn(x, y);
+                    hdr(x, y) = {c.r.toFloat(), c.g.toFloat(), c.b.toFloat(), c.a.toFloat()};
+                }
+        },
+        tbb::simple_partitioner());
+
+    // Gather each background pixel; copy character pixels and pixels in focus. One writer per pixel.
+    const UnitSpiral spiral = unitSpiral();
+    const ImageView<const Rgba32f> hdrView = std::as_const(hdr).view();
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < hdrIn.width; ++x) {
+                    hdrOut(x, y) = hdrIn(x, y);
+                    if (backgroundMask(x, y) == 0) continue;
+                    const float d = viewDepth(x, y);
+                    const bool drawn = std::isfinite(d) && d > 0.0f;
+                    const float coc = circleOfConfusion(params, drawn ? d : clearDepthMetres);
+                    if (!(coc > 0.0f)) continue;
+                    hdrOut(x, y) = store(gather(spiral, hdrView, backgroundMask, x, y, coc));
+                }
+        },
+        tbb::simple_partitioner());
+}
+
+}  // namespace ohref::post
