@@ -38,12 +38,18 @@ glm::vec4 toVec(const Rgba32f& c) {
     return {c.r, c.g, c.b, c.a};
 }
 
+// floor(x) as an int for |x| < 2³¹, without a libm call in the tap loop: truncation, then one
+// step down for negative non-integers. Same value as std::floor.
+int floorToInt(float x) {
+    const int i = static_cast<int>(x);
+    return x < static_cast<float>(i) ? i - 1 : i;
+}
+
 // ALGORITHMS.md §7.5 bilinear with CLAMP_TO_EDGE at the pixel position p (= u·W, v·H).
 glm::vec4 bilinearClamp(ImageView<const Rgba32f> img, float px, float py) {
     const float x = px - 0.5f, y = py - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float a = x - fx, b = y - fy;
-    const int i0 = static_cast<int>(fx), j0 = static_cast<int>(fy);
+    const int i0 = floorToInt(x), j0 = floorToInt(y);
+    const float a = x - static_cast<float>(i0), b = y - static_cast<float>(j0);
     const int xa = std::clamp(i0, 0, img.width - 1), xb = std::clamp(i0 + 1, 0, img.width - 1);
     const int ya = std::clamp(j0, 0, img.height - 1), yb = std::clamp(j0 + 1, 0, img.height - 1);
     const glm::vec4 top = mix(toVec(img(xa, ya)), toVec(img(xb, ya)), a);
@@ -53,8 +59,8 @@ glm::vec4 bilinearClamp(ImageView<const Rgba32f> img, float px, float py) {
 
 // ALGORITHMS.md §7.5 NEAREST with CLAMP_TO_EDGE at the pixel position p: floor(p) clamped.
 bool nearestIsBackground(ImageView<const std::uint8_t> mask, float px, float py) {
-    const int x = std::clamp(static_cast<int>(std::floor(px)), 0, mask.width - 1);
-    const int y = std::clamp(static_cast<int>(std::floor(py)), 0, mask.height - 1);
+    const int x = std::clamp(floorToInt(px), 0, mask.width - 1);
+    const int y = std::clamp(floorToInt(py), 0, mask.height - 1);
     return mask(x, y) != 0;
 }
 

@@ -170,26 +170,27 @@ double referenceRed(const Frame& f, int x, int y, double coc) {
 TEST(Dof, TapsOnCharacterExcluded) {
     Frame f(16, 16, hdr(0.0f, 0.0f, 0.0f), 100.0f);
     for (int y = 0; y < 16; ++y)
-        for (int x = 8; x < 16; ++x) {
+        for (int x = 10; x < 16; ++x) {
             f.colour(x, y) = hdr(1000.0f, 1000.0f, 1000.0f);
             f.mask(x, y) = 0;
             f.depth(x, y) = 1.2f;
         }
     const Image<Rgba16f> out = run(kExact, f);
-    for (int x : {4, 6, 7}) {
+    for (int x : {6, 8, 9}) {
         const double want = referenceRed(f, x, 8, 8.0);
         EXPECT_NEAR(out(x, 8).r.toFloat(), want, 1.0 + 1e-3 * want) << "pixel (" << x << ", 8)";
     }
     // The pixel beside the block: with the character's taps counted, about a third of the 33 taps
-    // (those right of x = 8) would each bring ~1000.
+    // (those right of x = 10) would each bring ~1000.
     Frame all = f;
     for (int y = 0; y < 16; ++y)
-        for (int x = 8; x < 16; ++x) all.mask(x, y) = 1;
-    const double counted = referenceRed(all, 7, 8, 8.0);
+        for (int x = 10; x < 16; ++x) all.mask(x, y) = 1;
+    const double counted = referenceRed(all, 9, 8, 8.0);
     EXPECT_GT(counted, 200.0);
-    EXPECT_LT(out(7, 8).r.toFloat(), 0.5 * counted);
-    // A pixel whose taps cannot reach the block's neighbourhood (x + 0.5 + 8 < 7.5) stays black.
-    EXPECT_EQ(out(0, 8).r.toFloat(), 0.0f);
+    EXPECT_LT(out(9, 8).r.toFloat(), 0.5 * counted);
+    // Pixel 1's farthest tap is at 1.5 + 8·sqrt(31.5/32) ≈ 9.44 < 9.5: no bilinear footprint
+    // reaches column 10, so it stays exactly black.
+    EXPECT_EQ(out(1, 8).r.toFloat(), 0.0f);
 }
 
 // STYLE.md §7: one thread and the default arena give the same bits.

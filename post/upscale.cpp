@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 namespace ohref::post {
 
@@ -38,9 +39,20 @@ Axis axis(int i, int dstSize, int srcSize) {
     return {std::clamp(i0, 0, srcSize - 1), std::clamp(i0 + 1, 0, srcSize - 1), x - fx};
 }
 
-float channel(const Rgba8& c, int k) {
-    const std::uint8_t codes[4] = {c.r, c.g, c.b, c.a};
-    return raster::fromUnorm8(codes[k]);
+// code/255 for every code (raster::fromUnorm8's values, looked up instead of divided per tap).
+struct Unorm8Table {
+    float value[256];
+    Unorm8Table() {
+        for (int c = 0; c < 256; ++c) value[c] = raster::fromUnorm8(static_cast<std::uint8_t>(c));
+    }
+};
+
+// ALGORITHMS.md §7.5: mix(mix(t00, t10, α), mix(t01, t11, α), β) of one channel's codes.
+std::uint8_t blend(const Unorm8Table& t, std::uint8_t c00, std::uint8_t c10, std::uint8_t c01, std::uint8_t c11,
+                   float alpha, float beta) {
+    const float top = mix(t.value[c00], t.value[c10], alpha);
+    const float bottom = mix(t.value[c01], t.value[c11], alpha);
+    return raster::toUnorm8(mix(top, bottom, beta));
 }
 
 }  // namespace
@@ -53,6 +65,10 @@ void upscaleBilinear(raster::ImageView<const Rgba8> src, raster::ImageView<Rgba8
         std::abort();
     }
     const bool copy = src.width == dst.width && src.height == dst.height;
+    // The column axes are the same for every row: computed once per pass.
+    std::vector<Axis> columns(static_cast<std::size_t>(dst.width));
+    for (int x = 0; x < dst.width; ++x) columns[static_cast<std::size_t>(x)] = axis(x, dst.width, src.width);
+    const Unorm8Table table;
     // Filter (or copy) each row chunk; every pixel has one writer.
     tbb::parallel_for(
         tbb::blocked_range<int>(0, dst.height, kRowsPerTask),
@@ -65,17 +81,15 @@ void upscaleBilinear(raster::ImageView<const Rgba8> src, raster::ImageView<Rgba8
                     continue;
                 }
                 const Axis ay = axis(y, dst.height, src.height);
+                const Rgba8* row0 = src.row(ay.i0).data();
+                const Rgba8* row1 = src.row(ay.i1).data();
                 for (int x = 0; x < dst.width; ++x) {
-                    const Axis ax = axis(x, dst.width, src.width);
-                    const Rgba8 &t00 = src(ax.i0, ay.i0), &t10 = src(ax.i1, ay.i0);
-                    const Rgba8 &t01 = src(ax.i0, ay.i1), &t11 = src(ax.i1, ay.i1);
-                    std::uint8_t c[4];
-                    for (int k = 0; k < 4; ++k) {
-                        const float top = mix(channel(t00, k), channel(t10, k), ax.alpha);
-                        const float bottom = mix(channel(t01, k), channel(t11, k), ax.alpha);
-                        c[k] = raster::toUnorm8(mix(top, bottom, ay.alpha));
-                    }
-                    out[x] = {c[0], c[1], c[2], opaque ? std::uint8_t{255} : c[3]};
+                    const Axis& ax = columns[static_cast<std::size_t>(x)];
+                    const Rgba8 &t00 = row0[ax.i0], &t10 = row0[ax.i1], &t01 = row1[ax.i0], &t11 = row1[ax.i1];
+                    const float a = ax.alpha, b = ay.alpha;
+                    out[x] = {blend(table, t00.r, t10.r, t01.r, t11.r, a, b), blend(table, t00.g, t10.g, t01.g, t11.g, a, b),
+                              blend(table, t00.b, t10.b, t01.b, t11.b, a, b),
+                              opaque ? std::uint8_t{255} : blend(table, t00.a, t10.a, t01.a, t11.a, a, b)};
                 }
             }
         },
