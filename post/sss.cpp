@@ -1,0 +1,266 @@
+#include "post/sss.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace ohref::post {
+
+namespace {
+
+using raster::Half;
+using raster::ImageView;
+using raster::Rgb16f;
+using raster::Rgba16f;
+
+// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
+constexpr int kRowsPerTask = 16;
+
+// GLSL clamp(x, 0, 1) / HLSL saturate with the minNum/maxNum behaviour of GPUs (NaN gives 0).
+float saturate(float x) {
+    return std::fmin(std::fmax(x, 0.0f), 1.0f);
+}
+
+// SeparableSSS::gaussian: per channel, rr = r/(0.001 + falloff), exp(−rr²/(2v))/(2·3.14·v), in
+// that float32 order; the literal 3.14 is the original's (ALGORITHMS.md §2.2 step 3).
+glm::vec3 gaussian(float variance, float r, glm::vec3 falloff) {
+    glm::vec3 g;
+    for (int c = 0; c < 3; ++c) {
+        const float rr = r / (0.001f + falloff[c]);
+        g[c] = std::exp((-(rr * rr)) / (2.0f * variance)) / ((2.0f * 3.14f) * variance);
+    }
+    return g;
+}
+
+// SeparableSSS::profile: d'Eon 2007's red profile without its 0.233·G(0.0064) term
+// (ALGORITHMS.md §2.2 step 4), summed left to right as the original's expression.
+glm::vec3 profile(float r, glm::vec3 falloff) {
+    return (((0.100f * gaussian(0.0484f, r, falloff) + 0.118f * gaussian(0.187f, r, falloff)) +
+             0.113f * gaussian(0.567f, r, falloff)) +
+            0.358f * gaussian(1.99f, r, falloff)) +
+           0.078f * gaussian(7.41f, r, falloff);
+}
+
+void checkSize(const char* pass, const char* name, int w, int h, int width, int height) {
+    if (w != width || h != height) {
+        std::fprintf(stderr, "ohref: %s: %s is %dx%d but SSS_ACCUM is %dx%d\n", pass, name, w, h, width, height);
+        std::abort();
+    }
+}
+
+glm::vec3 load(const Rgb16f& p) {
+    return {p.r.toFloat(), p.g.toFloat(), p.b.toFloat()};
+}
+
+Rgb16f store(glm::vec3 c) {
+    return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b)};
+}
+
+// The inputs of one SSSSBlurPS pass: the colour it blurs (SSS_ACCUM, then the temp RT), the
+// skin mask in the stencil's place, and the linear view depth.
+struct BlurInputs {
+    ImageView<const Rgb16f> colour;
+    ImageView<const std::uint8_t> skinMask;
+    ImageView<const float> viewDepth;
+};
+
+struct BlurConstants {
+    const std::vector<glm::vec4>* kernel;
+    float sssWidth;
+    float d2pw;
+    bool followSurface;
+    bool vertical;
+};
+
+// ALGORITHMS.md §2.3 SSSSBlurPS for one skin pixel, in pixel space with the §9.7 step and the
+// per-texel skin substitution described in post/sss.h.
+glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int y) {
+    const glm::vec3 colorM = load(in.colour(x, y));
+    const float depthM = in.viewDepth(x, y);
+    if (!(depthM > 0.0f) || !std::isfinite(depthM)) {
+        std::fprintf(stderr, "ohref: sss: skin pixel (%d, %d) has view depth %g; expected a finite depth > 0\n", x,
+                     y, static_cast<double>(depthM));
+        std::abort();
+    }
+    const float stepPx = sssStepPx(k.sssWidth, k.d2pw, depthM, in.colour.height);
+    const int extent = k.vertical ? in.colour.height : in.colour.width;
+    const float centre = static_cast<float>(k.vertical ? y : x);
+    const std::vector<glm::vec4>& kernel = *k.kernel;
+
+    // Accumulate the centre sample
+    glm::vec3 blurred = colorM * glm::vec3(kernel[0]);
+    // Accumulate the other samples: bilinear fetch (CLAMP_TO_EDGE) of colour and depth, with
+    // non-skin texels replaced by the centre's colour and depth
+    for (std::size_t i = 1; i < kernel.size(); ++i) {
+        // Clamping to [−1, extent] changes no fetch (both texels clamp to the edge beyond it) and
+        // keeps floor() of a huge step in int range.
+        const float p = std::clamp(centre + kernel[i].a * stepPx, -1.0f, static_cast<float>(extent));
+        const float fp = std::floor(p);
+        const float alpha = p - fp;
+        const int i0 = static_cast<int>(fp);
+        const int ia = std::clamp(i0, 0, extent - 1);
+        const int ib = std::clamp(i0 + 1, 0, extent - 1);
+        const int xa = k.vertical ? x : ia, ya = k.vertical ? ia : y;
+        const int xb = k.vertical ? x : ib, yb = k.vertical ? ib : y;
+        const bool skinA = in.skinMask(xa, ya) != 0;
+        const bool skinB = in.skinMask(xb, yb) != 0;
+        const glm::vec3 ca = skinA ? load(in.colour(xa, ya)) : colorM;
+        const glm::vec3 cb = skinB ? load(in.colour(xb, yb)) : colorM;
+        glm::vec3 colour = ca * (1.0f - alpha) + cb * alpha;
+
+        // If the difference in depth is huge, lerp the colour back to colorM
+        if (k.followSurface) {
+            const float da = skinA ? in.viewDepth(xa, ya) : depthM;
+            const float db = skinB ? in.viewDepth(xb, yb) : depthM;
+            const float depth = da * (1.0f - alpha) + db * alpha;
+            const float s = sssFollowSurface(k.d2pw, k.sssWidth, depthM, depth);
+            colour = colour * (1.0f - s) + colorM * s;
+        }
+        blurred += glm::vec3(kernel[i]) * colour;
+    }
+    return blurred;
+}
+
+// One pass over the image: skin pixels blurred, every other pixel a copy of the pass's input.
+void ssssBlurPass(const BlurConstants& k, const BlurInputs& in, ImageView<Rgb16f> out) {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, in.colour.height, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < in.colour.width; ++x)
+                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel(k, in, x, y)) : in.colour(x, y);
+        },
+        tbb::simple_partitioner());
+}
+
+}  // namespace
+
+// ALGORITHMS.md §2.2: port exactly, including the constant 3.14 (SeparableSSS::calculateKernel).
+//   offsets  o_i = −RANGE + i·step, step = 2·RANGE/(n − 1); off_i = RANGE·sign(o_i)·|o_i²|/RANGE²
+//   weights  w_i = area_i·P(off_i), area_i = (|off_i − off_{i−1}| + |off_i − off_{i+1}|)/2
+//   then the centre moves to index 0, each channel is divided by its sum, and strength s gives
+//   w_0 ← (1 − s)·1 + s·w_0, w_i ← s·w_i, so each channel still sums to 1.
+std::vector<glm::vec4> sssKernel(int taps, glm::vec3 falloff, glm::vec3 strength) {
+    if (taps < 3 || taps % 2 == 0) {
+        std::fprintf(stderr, "ohref: sss: kernel of %d taps; expected an odd count >= 3\n", taps);
+        std::abort();
+    }
+    const float range = taps > 20 ? 3.0f : 2.0f;
+    const float exponent = 2.0f;
+    std::vector<glm::vec4> kernel(static_cast<std::size_t>(taps), glm::vec4(0.0f));
+
+    // Calculate the offsets
+    const float step = 2.0f * range / static_cast<float>(taps - 1);
+    for (int i = 0; i < taps; ++i) {
+        const float o = -range + static_cast<float>(i) * step;
+        const float sign = o < 0.0f ? -1.0f : 1.0f;
+        kernel[i].a = ((range * sign) * std::fabs(std::pow(o, exponent))) / std::pow(range, exponent);
+    }
+    // Calculate the weights
+    for (int i = 0; i < taps; ++i) {
+        const float w0 = i > 0 ? std::fabs(kernel[i].a - kernel[i - 1].a) : 0.0f;
+        const float w1 = i < taps - 1 ? std::fabs(kernel[i].a - kernel[i + 1].a) : 0.0f;
+        const float area = (w0 + w1) / 2.0f;
+        const glm::vec3 t = area * profile(kernel[i].a, falloff);
+        kernel[i] = glm::vec4(t, kernel[i].a);
+    }
+    // The offset 0 comes first
+    const glm::vec4 centre = kernel[taps / 2];
+    for (int i = taps / 2; i > 0; --i) kernel[i] = kernel[i - 1];
+    kernel[0] = centre;
+
+    // Normalise each channel by its sum, summed in the new order
+    glm::vec3 sum(0.0f);
+    for (const glm::vec4& k : kernel) sum += glm::vec3(k);
+    for (glm::vec4& k : kernel) k = glm::vec4(glm::vec3(k) / sum, k.a);
+
+    // Tweak by strength: lerp(1, w_0, s) for the centre, lerp(0, w_i, s) for the others
+    kernel[0] = glm::vec4((1.0f - strength) * 1.0f + strength * glm::vec3(kernel[0]), kernel[0].a);
+    for (int i = 1; i < taps; ++i) kernel[i] = glm::vec4(glm::vec3(kernel[i]) * strength, kernel[i].a);
+    return kernel;
+}
+
+// ALGORITHMS.md §2.3: 1.0/tan(0.5·radians(SSSS_FOVY)), radians as GLSL's π/180 in float32.
+float sssDistanceToProjectionWindow(float fovYDegrees) {
+    constexpr float kRadiansPerDegree = 0.017453292519943295f;
+    return 1.0f / std::tan(0.5f * (fovYDegrees * kRadiansPerDegree));
+}
+
+// ALGORITHMS.md §2.3: finalStep = sssWidth·scale·dir, ·= strength source, ·= 1.0/3.0 (the shader's
+// folded constant, "as the kernels range from −3 to 3", applied for every tap count).
+float sssFinalStep(float sssWidth, float distanceToProjectionWindow, float depthM, float strengthSource) {
+    const float scale = distanceToProjectionWindow / depthM;
+    float finalStep = sssWidth * scale;
+    finalStep *= strengthSource;
+    finalStep *= 1.0f / 3.0f;
+    return finalStep;
+}
+
+// ALGORITHMS.md §9.7: step_px = width·(d2pw/depthM)·H/3, the UV step scaled by the height for
+// both directions (isotropic in pixels).
+float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, int height) {
+    return sssFinalStep(sssWidth, distanceToProjectionWindow, depthM, 1.0f) * static_cast<float>(height);
+}
+
+// ALGORITHMS.md §2.3 SSSS_FOLLOW_SURFACE: saturate(300·d2pw·sssWidth·|depthM − depth|), left to right.
+float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth) {
+    return saturate(((kSssFollowSurfaceScale * distanceToProjectionWindow) * sssWidth) * std::fabs(depthM - depth));
+}
+
+void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageView<const std::uint8_t> skinMask,
+             ImageView<const float> viewDepth, SssScratch& scratch, ImageView<Rgb16f> sssBlurred) {
+    const int w = sssAccum.width, h = sssAccum.height;
+    checkSize("sss", "skin_mask", skinMask.width, skinMask.height, w, h);
+    checkSize("sss", "view_depth", viewDepth.width, viewDepth.height, w, h);
+    checkSize("sss", "sss_blurred", sssBlurred.width, sssBlurred.height, w, h);
+    if (scratch.horizontal.width != w || scratch.horizontal.height != h)
+        scratch.horizontal = raster::Image<Rgb16f>(w, h);
+
+    const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
+    BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
+                    params.followSurface, false};
+    // dir = (1, 0) into the temp RT, then (0, 1) from it into SSS_BLURRED (§2.3)
+    ssssBlurPass(k, {sssAccum, skinMask, viewDepth}, scratch.horizontal.view());
+    k.vertical = true;
+    const raster::Image<Rgb16f>& horizontal = scratch.horizontal;
+    ssssBlurPass(k, {horizontal.view(), skinMask, viewDepth}, sssBlurred);
+}
+
+// PIPELINE.md step 5: HDR_COLOR += strength·(blurred − SSS_ACCUM) on skin pixels, per channel
+// hdr + (strength·(blurred − accum)) in float32, one RGBA16F store.
+void sssComposite(const SssParams& params, ImageView<const Rgba16f> hdrIn, ImageView<const Rgb16f> sssAccum,
+                  ImageView<const Rgb16f> sssBlurred, ImageView<const std::uint8_t> skinMask,
+                  ImageView<Rgba16f> hdrOut) {
+    const int w = sssAccum.width, h = sssAccum.height;
+    checkSize("sss composite", "hdr_color", hdrIn.width, hdrIn.height, w, h);
+    checkSize("sss composite", "sss_blurred", sssBlurred.width, sssBlurred.height, w, h);
+    checkSize("sss composite", "skin_mask", skinMask.width, skinMask.height, w, h);
+    checkSize("sss composite", "hdr_color out", hdrOut.width, hdrOut.height, w, h);
+    const float strength = params.strength;
+    const auto mixChannel = [strength](Half hdr, Half blurred, Half accum) {
+        return Half::fromFloat(hdr.toFloat() + strength * (blurred.toFloat() - accum.toFloat()));
+    };
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, h, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < w; ++x) {
+                    const Rgba16f in = hdrIn(x, y);
+                    if (skinMask(x, y) == 0) {
+                        hdrOut(x, y) = in;
+                        continue;
+                    }
+                    const Rgb16f b = sssBlurred(x, y), a = sssAccum(x, y);
+                    hdrOut(x, y) = {mixChannel(in.r, b.r, a.r), mixChannel(in.g, b.g, a.g),
+                                    mixChannel(in.b, b.b, a.b), in.a};
+                }
+        },
+        tbb::simple_partitioner());
+}
+
+}  // namespace ohref::post

@@ -1,0 +1,102 @@
+// post/sss.h: the separable subsurface-scattering blur of skin and its lighting composite.
+//
+// PIPELINE.md step 5, ALGORITHMS.md §2 (Jimenez et al., iryoku/separable-sss) with the decisions
+// of ALGORITHMS.md §9.7. SSS_ACCUM (RGB16F, the diffuse radiance of skin pixels) is blurred with
+// the sum-of-Gaussians skin kernel (sssKernel, a port of SeparableSSS::calculateKernel, §2.2):
+// horizontally into SssScratch::horizontal (RGB16F, a store rounds as the GPU's), then vertically
+// into SSS_BLURRED (RGB16F), each pass as SSSSBlurPS (§2.3) with follow-surface on. Then
+// sssComposite adds strength·(blurred − SSS_ACCUM) to HDR_COLOR on skin pixels.
+//
+// Decisions (beyond §9.7, and how §9.7 is read):
+//   - Pixel space. The step is isotropic in pixels, step_px = finalStep·H, with finalStep the
+//     shader's UV step (sssFinalStep) and H the image height (§9.7). A tap of offset a from the
+//     pixel (x, y) is read at texel coordinate x + a·step_px (horizontal pass; y likewise in the
+//     vertical pass), i.e. the sampler's u·W − 0.5 with u = (x + 0.5 + a·step_px)/W, computed in
+//     pixels rather than through u. The other axis is exactly on a pixel centre.
+//   - Bilinear fetch (LINEAR, CLAMP_TO_EDGE, §7.5): texels i0 = floor(p) and i0 + 1, clamped to
+//     the image, weighted (1 − α) and α, α = p − i0, full float weights (§9.10).
+//   - Skin-only reads combined with bilinear: the test is per texel of the footprint. Each of the
+//     two texels that is not skin contributes the centre pixel's colour (colorM) and depth
+//     (depthM) instead of its own. So a tap wholly on non-skin takes the centre colour, as §9.7
+//     says, and a tap straddling the skin's edge blends towards the centre colour instead of
+//     reading the zeros SSS_ACCUM holds off skin.
+//   - Follow surface (§2.3, on by §9.7): the tap's depth is the same bilinear fetch of
+//     view_depth (with the substitution above); s = saturate(300·d2pw·width·|depthM − depth|);
+//     C ← mix(C, colorM, s), GLSL's mix x·(1 − a) + y·a (the engine is WebGL2).
+//   - Strength source (colorM.a or a strength texture in the original) is 1 on every skin
+//     pixel: the skin mask plays the stencil, and the job's strength is the composite's mix
+//     factor instead (§9.7).
+//   - Non-skin pixels of the scratch and of SSS_BLURRED are copies of SSS_ACCUM, so
+//     blurred − SSS_ACCUM is exactly 0 there.
+//   - A skin pixel must have a finite view depth > 0 (checked; abort with the pixel).
+//
+// Not here: the forward pass that writes SSS_ACCUM, the skin mask and view_depth
+// (shading/forward.h), transmittance (SSSSTransmittance is not part of the frame). Every pixel is
+// independent within a pass; rows are split into fixed chunks, so the output does not depend on
+// the thread count.
+#pragma once
+
+#include "raster/formats.h"
+#include "raster/image.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace ohref::post {
+
+// ALGORITHMS.md §2.1: the SeparableSSS constructor's defaults.
+inline constexpr glm::vec3 kSssDefaultFalloff{1.0f, 0.37f, 0.3f};
+inline constexpr glm::vec3 kSssDefaultKernelStrength{0.48f, 0.41f, 0.28f};
+// ALGORITHMS.md §2.3: SSSS_FOLLOW_SURFACE's constant, 300·d2pw·width·|Δdepth|.
+inline constexpr float kSssFollowSurfaceScale = 300.0f;
+
+// ALGORITHMS.md §2.2, SeparableSSS::calculateKernel in float32: taps entries, each rgb = the
+// per-channel weight and a = the offset (in units of finalStep), in the original's order
+// [0, −RANGE, …, +RANGE]; each channel sums to 1. taps must be odd and ≥ 3 (abort otherwise).
+std::vector<glm::vec4> sssKernel(int taps, glm::vec3 falloff = kSssDefaultFalloff,
+                                 glm::vec3 strength = kSssDefaultKernelStrength);
+
+struct SssParams {
+    int taps = 25;                  // 25 at high, 17 at medium (§9.7); odd, ≥ 3
+    float widthMetres = 0.012f;     // the job's sss.width (sssWidth, §2.1)
+    float strength = 0.6f;          // the job's sss.strength: the composite's mix factor (§9.7)
+    float fovYDegrees = 20.0f;      // the job camera's vertical fov; 20° is SSSS_FOVY's default
+    glm::vec3 falloff = kSssDefaultFalloff;                 // kernel falloff (§2.1)
+    glm::vec3 kernelStrength = kSssDefaultKernelStrength;   // kernel strength (§2.1)
+    bool followSurface = true;      // SSSS_FOLLOW_SURFACE (§9.7: on)
+};
+
+struct SssScratch {
+    raster::Image<raster::Rgb16f> horizontal;  // the temp RT; (re)sized by sssBlur
+};
+
+// ALGORITHMS.md §2.3: distanceToProjectionWindow = 1/tan(0.5·radians(fovY)), float32.
+float sssDistanceToProjectionWindow(float fovYDegrees);
+
+// ALGORITHMS.md §2.3, in the shader's order: ((sssWidth·(d2pw/depthM))·strengthSource)·(1.0/3.0),
+// the step in UV units.
+float sssFinalStep(float sssWidth, float distanceToProjectionWindow, float depthM, float strengthSource = 1.0f);
+
+// ALGORITHMS.md §9.7: the step in pixels, sssFinalStep(...)·H with H the image height.
+float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, int height);
+
+// ALGORITHMS.md §2.3 follow surface: saturate(300·d2pw·sssWidth·|depthM − depth|).
+float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth);
+
+// The blur: horizontal pass into scratch.horizontal, vertical pass into sssBlurred. All views
+// have the same size (checked; abort on mismatch); sssBlurred must not alias sssAccum's rows
+// read by another pixel (use a separate buffer).
+void sssBlur(const SssParams& params, raster::ImageView<const raster::Rgb16f> sssAccum,
+             raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
+             SssScratch& scratch, raster::ImageView<raster::Rgb16f> sssBlurred);
+
+// PIPELINE.md step 5: on skin pixels rgb = hdr + strength·(blurred − accum), per channel in
+// float32, stored RGBA16F; alpha and every non-skin pixel are copied bit for bit. Same sizes
+// (checked). hdrOut may be hdrIn (each pixel reads only itself).
+void sssComposite(const SssParams& params, raster::ImageView<const raster::Rgba16f> hdrIn,
+                  raster::ImageView<const raster::Rgb16f> sssAccum, raster::ImageView<const raster::Rgb16f> sssBlurred,
+                  raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<raster::Rgba16f> hdrOut);
+
+}  // namespace ohref::post
