@@ -1,0 +1,343 @@
+#include "post/fxaa.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+
+namespace ohref::post {
+
+namespace {
+
+// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
+constexpr int kRowsPerTask = 16;
+
+// ALGORITHMS.md §1.2: FXAA_QUALITY__PS and P0…P(PS−1) of the two presets ohref uses.
+struct Preset15 {
+    static constexpr int kPS = 8;
+    static constexpr std::array<float, kPS> kP = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 12.0f};
+};
+struct Preset29 {
+    static constexpr int kPS = 12;
+    static constexpr std::array<float, kPS> kP = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f,
+                                                  2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 8.0f};
+};
+
+struct Float2 {
+    float x, y;
+};
+
+// The RGBA8 input as the shader's sampler sees it: codes read as code/255 (a 256-entry table of
+// raster::fromUnorm8, built once per pass), size in float for the texel-coordinate transform.
+struct Sampler {
+    raster::ImageView<const raster::Rgba8> image;
+    float width, height;
+    const std::array<float, 256>* unorm;
+};
+
+// The four texels and GL ES 3.0 eq. 3.23 weights of one bilinear fetch.
+struct Footprint {
+    const raster::Rgba8 *t00, *t10, *t01, *t11;
+    float w00, w10, w01, w11;
+};
+
+// ALGORITHMS.md §7.5 bilinear, CLAMP_TO_EDGE: x = u·W − 0.5, i0 = floor(x), α = frac(x), same in
+// y; no weight quantization (§9.10). (u, v) are GL texture coordinates, v = 0 at the bottom, so
+// GL texel row j is image row H − 1 − j (§7.1). The search never goes further than 30.5 texels
+// off the image, so the float → int conversions cannot overflow.
+Footprint footprint(const Sampler& s, Float2 uv) {
+    const float x = (uv.x * s.width) - 0.5f;
+    const float y = (uv.y * s.height) - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float a = x - fx, b = y - fy;
+    const int w = s.image.width, h = s.image.height;
+    const int i0 = std::clamp(static_cast<int>(fx), 0, w - 1);
+    const int i1 = std::clamp(static_cast<int>(fx) + 1, 0, w - 1);
+    const int r0 = h - 1 - std::clamp(static_cast<int>(fy), 0, h - 1);
+    const int r1 = h - 1 - std::clamp(static_cast<int>(fy) + 1, 0, h - 1);
+    const raster::Rgba8* row0 = s.image.row(r0).data();
+    const raster::Rgba8* row1 = s.image.row(r1).data();
+    return {row0 + i0,           row0 + i1,         row1 + i0,          row1 + i1,
+            (1.0f - a) * (1.0f - b), a * (1.0f - b), (1.0f - a) * b, a * b};
+}
+
+// One channel of a bilinear fetch, summed in eq. 3.23's order.
+float blend(const Sampler& s, const Footprint& f, std::uint8_t raster::Rgba8::*channel) {
+    const std::array<float, 256>& u = *s.unorm;
+    return (((f.w00 * u[f.t00->*channel]) + (f.w10 * u[f.t10->*channel])) + (f.w01 * u[f.t01->*channel])) +
+           (f.w11 * u[f.t11->*channel]);
+}
+
+// FxaaTexTop: the whole RGBA fetch.
+raster::Rgba32f fxaaTexTop(const Sampler& s, Float2 uv) {
+    const Footprint f = footprint(s, uv);
+    return {blend(s, f, &raster::Rgba8::r), blend(s, f, &raster::Rgba8::g), blend(s, f, &raster::Rgba8::b),
+            blend(s, f, &raster::Rgba8::a)};
+}
+
+// FxaaLuma(FxaaTexTop(tex, uv)): only the luma channel is blended (the same bits as that channel
+// of the whole fetch, each channel being independent).
+template <bool kGreenLuma>
+float fetchLuma(const Sampler& s, Float2 uv) {
+    return blend(s, footprint(s, uv), kGreenLuma ? &raster::Rgba8::g : &raster::Rgba8::a);
+}
+
+// FxaaTexOff(tex, pos, int2(ox, oy), rcpFrame): the header's portable form p + o·r (§1.1).
+template <bool kGreenLuma>
+float fetchLumaOff(const Sampler& s, Float2 pos, int ox, int oy, Float2 rcp) {
+    return fetchLuma<kGreenLuma>(s, {pos.x + (static_cast<float>(ox) * rcp.x), pos.y + (static_cast<float>(oy) * rcp.y)});
+}
+
+// GLSL saturate with min/max's NaN behaviour (a NaN gives 0; cannot happen here since range > 0).
+float fxaaSat(float x) {
+    return std::fmin(std::fmax(x, 0.0f), 1.0f);
+}
+
+// Lottes, FXAA 3.11 FxaaPixelShader, quality path (ALGORITHMS.md §1.3), line for line in the
+// header's order and association; the header's unrolled search is the loop over Preset::kP.
+template <class Preset, bool kGreenLuma>
+raster::Rgba32f fxaaPixelShader(const FxaaParams& params, const Sampler& tex, Float2 pos, Float2 rcp,
+                                FxaaTrace* trace) {
+    // Centre and the four direct neighbours; early exit on low contrast.
+    Float2 posM = pos;
+    const raster::Rgba32f rgbyM = fxaaTexTop(tex, posM);
+    const float lumaM = kGreenLuma ? rgbyM.g : rgbyM.a;
+    float lumaS = fetchLumaOff<kGreenLuma>(tex, posM, 0, 1, rcp);
+    const float lumaE = fetchLumaOff<kGreenLuma>(tex, posM, 1, 0, rcp);
+    float lumaN = fetchLumaOff<kGreenLuma>(tex, posM, 0, -1, rcp);
+    const float lumaW = fetchLumaOff<kGreenLuma>(tex, posM, -1, 0, rcp);
+    const float maxSM = std::max(lumaS, lumaM);
+    const float minSM = std::min(lumaS, lumaM);
+    const float maxESM = std::max(lumaE, maxSM);
+    const float minESM = std::min(lumaE, minSM);
+    const float maxWN = std::max(lumaN, lumaW);
+    const float minWN = std::min(lumaN, lumaW);
+    const float rangeMax = std::max(maxWN, maxESM);
+    const float rangeMin = std::min(minWN, minESM);
+    const float rangeMaxScaled = rangeMax * params.edgeThreshold;
+    const float range = rangeMax - rangeMin;
+    const float rangeMaxClamped = std::max(params.edgeThresholdMin, rangeMaxScaled);
+    const bool earlyExit = range < rangeMaxClamped;
+    if (trace) *trace = FxaaTrace{.earlyExit = earlyExit};
+    if (earlyExit) return rgbyM;
+
+    // Corners, then the edge direction and the subpixel amount.
+    const float lumaNW = fetchLumaOff<kGreenLuma>(tex, posM, -1, -1, rcp);
+    const float lumaSE = fetchLumaOff<kGreenLuma>(tex, posM, 1, 1, rcp);
+    const float lumaNE = fetchLumaOff<kGreenLuma>(tex, posM, 1, -1, rcp);
+    const float lumaSW = fetchLumaOff<kGreenLuma>(tex, posM, -1, 1, rcp);
+    const float lumaNS = lumaN + lumaS;
+    const float lumaWE = lumaW + lumaE;
+    const float subpixRcpRange = 1.0f / range;
+    const float subpixNSWE = lumaNS + lumaWE;
+    const float edgeHorz1 = (-2.0f * lumaM) + lumaNS;
+    const float edgeVert1 = (-2.0f * lumaM) + lumaWE;
+    const float lumaNESE = lumaNE + lumaSE;
+    const float lumaNWNE = lumaNW + lumaNE;
+    const float edgeHorz2 = (-2.0f * lumaE) + lumaNESE;
+    const float edgeVert2 = (-2.0f * lumaN) + lumaNWNE;
+    const float lumaNWSW = lumaNW + lumaSW;
+    const float lumaSWSE = lumaSW + lumaSE;
+    const float edgeHorz4 = (std::fabs(edgeHorz1) * 2.0f) + std::fabs(edgeHorz2);
+    const float edgeVert4 = (std::fabs(edgeVert1) * 2.0f) + std::fabs(edgeVert2);
+    const float edgeHorz3 = (-2.0f * lumaW) + lumaNWSW;
+    const float edgeVert3 = (-2.0f * lumaS) + lumaSWSE;
+    const float edgeHorz = std::fabs(edgeHorz3) + edgeHorz4;
+    const float edgeVert = std::fabs(edgeVert3) + edgeVert4;
+    const float subpixNWSWNESE = lumaNWSW + lumaNESE;
+    float lengthSign = rcp.x;
+    const bool horzSpan = edgeHorz >= edgeVert;
+    const float subpixA = (subpixNSWE * 2.0f) + subpixNWSWNESE;
+
+    // The pair (N or S after the swap) with the steeper gradient.
+    if (!horzSpan) lumaN = lumaW;
+    if (!horzSpan) lumaS = lumaE;
+    if (horzSpan) lengthSign = rcp.y;
+    const float subpixB = (subpixA * (1.0f / 12.0f)) - lumaM;
+    const float gradientN = lumaN - lumaM;
+    const float gradientS = lumaS - lumaM;
+    float lumaNN = lumaN + lumaM;
+    const float lumaSS = lumaS + lumaM;
+    const bool pairN = std::fabs(gradientN) >= std::fabs(gradientS);
+    const float gradient = std::max(std::fabs(gradientN), std::fabs(gradientS));
+    if (pairN) lengthSign = -lengthSign;
+    const float subpixC = fxaaSat(std::fabs(subpixB) * subpixRcpRange);
+
+    // Start of the search: half a texel across the edge, one step P0 each way along it.
+    Float2 posB = posM;
+    Float2 offNP;
+    offNP.x = (!horzSpan) ? 0.0f : rcp.x;
+    offNP.y = (horzSpan) ? 0.0f : rcp.y;
+    if (!horzSpan) posB.x += lengthSign * 0.5f;
+    if (horzSpan) posB.y += lengthSign * 0.5f;
+    Float2 posN{posB.x - (offNP.x * Preset::kP[0]), posB.y - (offNP.y * Preset::kP[0])};
+    Float2 posP{posB.x + (offNP.x * Preset::kP[0]), posB.y + (offNP.y * Preset::kP[0])};
+    const float subpixD = ((-2.0f) * subpixC) + 3.0f;
+    float lumaEndN = fetchLuma<kGreenLuma>(tex, posN);
+    const float subpixE = subpixC * subpixC;
+    float lumaEndP = fetchLuma<kGreenLuma>(tex, posP);
+    if (!pairN) lumaNN = lumaSS;
+    const float gradientScaled = (gradient * 1.0f) / 4.0f;
+    const float lumaMM = lumaM - (lumaNN * 0.5f);
+    const float subpixF = subpixD * subpixE;
+    const bool lumaMLTZero = lumaMM < 0.0f;
+
+    // The end-of-edge search: the header's unrolled steps P1…P(PS−1). The last advance is never
+    // re-sampled (§1.3 step 10).
+    lumaEndN -= lumaNN * 0.5f;
+    lumaEndP -= lumaNN * 0.5f;
+    bool doneN = std::fabs(lumaEndN) >= gradientScaled;
+    bool doneP = std::fabs(lumaEndP) >= gradientScaled;
+    if (!doneN) posN.x -= offNP.x * Preset::kP[1];
+    if (!doneN) posN.y -= offNP.y * Preset::kP[1];
+    bool doneNP = (!doneN) || (!doneP);
+    if (!doneP) posP.x += offNP.x * Preset::kP[1];
+    if (!doneP) posP.y += offNP.y * Preset::kP[1];
+    for (int k = 2; k < Preset::kPS && doneNP; ++k) {
+        if (!doneN) lumaEndN = fetchLuma<kGreenLuma>(tex, posN);
+        if (!doneP) lumaEndP = fetchLuma<kGreenLuma>(tex, posP);
+        if (!doneN) lumaEndN = lumaEndN - (lumaNN * 0.5f);
+        if (!doneP) lumaEndP = lumaEndP - (lumaNN * 0.5f);
+        doneN = std::fabs(lumaEndN) >= gradientScaled;
+        doneP = std::fabs(lumaEndP) >= gradientScaled;
+        if (!doneN) posN.x -= offNP.x * Preset::kP[k];
+        if (!doneN) posN.y -= offNP.y * Preset::kP[k];
+        doneNP = (!doneN) || (!doneP);
+        if (!doneP) posP.x += offNP.x * Preset::kP[k];
+        if (!doneP) posP.y += offNP.y * Preset::kP[k];
+    }
+
+    // Offset across the edge: towards the nearer end if its span is good, at least subpixH.
+    float dstN = posM.x - posN.x;
+    float dstP = posP.x - posM.x;
+    if (!horzSpan) dstN = posM.y - posN.y;
+    if (!horzSpan) dstP = posP.y - posM.y;
+    const bool goodSpanN = (lumaEndN < 0.0f) != lumaMLTZero;
+    const float spanLength = dstP + dstN;
+    const bool goodSpanP = (lumaEndP < 0.0f) != lumaMLTZero;
+    const float spanLengthRcp = 1.0f / spanLength;
+    const bool directionN = dstN < dstP;
+    const float dst = std::min(dstN, dstP);
+    const bool goodSpan = directionN ? goodSpanN : goodSpanP;
+    const float subpixG = subpixF * subpixF;
+    const float pixelOffset = (dst * (-spanLengthRcp)) + 0.5f;
+    const float subpixH = subpixG * params.subpix;
+    const float pixelOffsetGood = goodSpan ? pixelOffset : 0.0f;
+    const float pixelOffsetSubpix = std::max(pixelOffsetGood, subpixH);
+    if (!horzSpan) posM.x += pixelOffsetSubpix * lengthSign;
+    if (horzSpan) posM.y += pixelOffsetSubpix * lengthSign;
+
+    if (trace) {
+        const float texelsAlong = horzSpan ? tex.width : tex.height;
+        *trace = FxaaTrace{.earlyExit = false,
+                           .horzSpan = horzSpan,
+                           .pairN = pairN,
+                           .goodSpan = goodSpan,
+                           .subpixC = subpixC,
+                           .subpixH = subpixH,
+                           .dstNTexels = dstN * texelsAlong,
+                           .dstPTexels = dstP * texelsAlong,
+                           .pixelOffset = pixelOffset,
+                           .pixelOffsetSubpix = pixelOffsetSubpix};
+    }
+    // FXAA_DISCARD == 0: float4(FxaaTexTop(tex, posM).xyz, lumaM).
+    const raster::Rgba32f out = fxaaTexTop(tex, posM);
+    return {out.r, out.g, out.b, lumaM};
+}
+
+// code/255 for every code: raster::fromUnorm8, hoisted out of the fetches.
+std::array<float, 256> unormTable() {
+    std::array<float, 256> t{};
+    for (int c = 0; c < 256; ++c) t[c] = raster::fromUnorm8(static_cast<std::uint8_t>(c));
+    return t;
+}
+
+// §1.1: pos = pixel-centre UV in GL's orientation, rcpFrame = (1/W, 1/H), float32.
+Float2 pixelCentreUv(int x, int y, int width, int height) {
+    const int jGl = height - 1 - y;
+    return {(static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+            (static_cast<float>(jGl) + 0.5f) / static_cast<float>(height)};
+}
+
+Float2 rcpFrame(int width, int height) {
+    return {1.0f / static_cast<float>(width), 1.0f / static_cast<float>(height)};
+}
+
+template <class Preset, bool kGreenLuma>
+void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
+    const Float2 rcp = rcpFrame(ldrOut.width, ldrOut.height);
+    // Filter each row chunk; every pixel has one writer, and the input is never written.
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, ldrOut.height, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y) {
+                raster::Rgba8* out = ldrOut.row(y).data();
+                for (int x = 0; x < ldrOut.width; ++x) {
+                    const raster::Rgba32f c = fxaaPixelShader<Preset, kGreenLuma>(
+                        params, tex, pixelCentreUv(x, y, ldrOut.width, ldrOut.height), rcp, nullptr);
+                    out[x] = {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b),
+                              raster::toUnorm8(c.a)};
+                }
+            }
+        },
+        tbb::simple_partitioner());
+}
+
+// The preset and the luma channel, chosen once per call (STYLE.md §8).
+template <class Fn>
+auto dispatch(const FxaaParams& params, Fn&& fn) {
+    if (params.preset == FxaaPreset::P15)
+        return params.lumaFromGreen ? fn.template operator()<Preset15, true>()
+                                    : fn.template operator()<Preset15, false>();
+    return params.lumaFromGreen ? fn.template operator()<Preset29, true>()
+                                : fn.template operator()<Preset29, false>();
+}
+
+}  // namespace
+
+raster::Rgba32f fxaaPixel(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn, int x, int y,
+                          FxaaTrace* trace) {
+    if (x < 0 || y < 0 || x >= ldrIn.width || y >= ldrIn.height) {
+        std::fprintf(stderr, "ohref: fxaa: pixel (%d, %d) outside the %dx%d image\n", x, y, ldrIn.width,
+                     ldrIn.height);
+        std::abort();
+    }
+    const std::array<float, 256> unorm = unormTable();
+    const Sampler tex{ldrIn, static_cast<float>(ldrIn.width), static_cast<float>(ldrIn.height), &unorm};
+    const Float2 pos = pixelCentreUv(x, y, ldrIn.width, ldrIn.height);
+    const Float2 rcp = rcpFrame(ldrIn.width, ldrIn.height);
+    return dispatch(params, [&]<class Preset, bool kGreenLuma>() {
+        return fxaaPixelShader<Preset, kGreenLuma>(params, tex, pos, rcp, trace);
+    });
+}
+
+void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
+          raster::ImageView<raster::Rgba8> ldrOut) {
+    if (ldrIn.width != ldrOut.width || ldrIn.height != ldrOut.height) {
+        std::fprintf(stderr, "ohref: fxaa: LDR input is %dx%d but the output is %dx%d\n", ldrIn.width,
+                     ldrIn.height, ldrOut.width, ldrOut.height);
+        std::abort();
+    }
+    if (ldrIn.width == 0 || ldrIn.height == 0) return;
+    // FXAA reads neighbours (up to 31 texels away), so it cannot run in place.
+    const raster::Rgba8* inBegin = ldrIn.data;
+    const raster::Rgba8* inEnd = ldrIn.data + (ldrIn.height - 1) * ldrIn.stride + ldrIn.width;
+    const raster::Rgba8* outBegin = ldrOut.data;
+    const raster::Rgba8* outEnd = ldrOut.data + (ldrOut.height - 1) * ldrOut.stride + ldrOut.width;
+    if (std::less<const raster::Rgba8*>()(inBegin, outEnd) && std::less<const raster::Rgba8*>()(outBegin, inEnd)) {
+        std::fprintf(stderr, "ohref: fxaa: the output overlaps the input (the pass cannot run in place)\n");
+        std::abort();
+    }
+    const std::array<float, 256> unorm = unormTable();
+    const Sampler tex{ldrIn, static_cast<float>(ldrIn.width), static_cast<float>(ldrIn.height), &unorm};
+    dispatch(params, [&]<class Preset, bool kGreenLuma>() { fxaaRows<Preset, kGreenLuma>(params, tex, ldrOut); });
+}
+
+}  // namespace ohref::post
