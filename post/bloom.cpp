@@ -107,7 +107,9 @@ glm::vec2 texelCentreUv(int x, int y, int width, int height) {
 }
 
 // ALGORITHMS.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
-// taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12.
+// taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12. (KWin's
+// shader interleaves axis and diagonal taps around the circle; the engine's shader is not in the
+// spec, so §3.1's grouping is the reference. The orders differ by float32 round-off only.)
 glm::vec4 kawaseUpTaps(const FloatTexture& texture, glm::vec2 uv, glm::vec2 h) {
     const glm::vec2 h2 = 2.0f * h;
     glm::vec4 axis = sampleLinearClamp(texture, uv + glm::vec2(-h2.x, 0.0f));
