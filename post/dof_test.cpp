@@ -124,9 +124,9 @@ TEST(Dof, InFocusBackgroundUnchanged) {
     EXPECT_NE(out(5, 2), f.colour(5, 2));
 }
 
-// A mean of equal taps is the tap: a constant background stays constant. Tolerance one fp16 ulp:
-// mix(c, c, α) = c·(1 − α) + c·α may round one float ulp below c, and the toward-zero store
-// (§9.5) then drops to the half below.
+// A mean of equal taps is the tap: a constant background stays constant. Tolerance one fp16 ulp
+// below: mix(c, c, α) = c·(1 − α) + c·α may round one float ulp below c, and the toward-zero
+// store (§9.5) then drops to the half below (not observed on these values, but not excluded).
 TEST(Dof, ConstantBackgroundStaysConstant) {
     const Rgba16f c = hdr(0.3f, 0.7f, 2.5f, 1.0f);
     Frame f(12, 10, c, 100.0f);

@@ -9,8 +9,8 @@
 // quantized (§9.10). Float32 in that order.
 //
 // Decisions:
-//  * Equal sizes are an exact copy (no filtering: u·W − 0.5 is then the texel centre, up to
-//    float rounding that could only move a code by rounding noise; the copy makes it exact).
+//  * Equal sizes are an exact copy: u·W − 0.5 is then the texel itself, up to float32 round-off
+//    in (x + 0.5)/W·W; the copy makes "same size = same bytes" hold by construction.
 //  * opaque = true stores alpha 255 (the canvas image has alpha 1, §9.1: the LDR alpha holds the
 //    FXAA luma, which must not reach the canvas); opaque = false filters alpha like the colour.
 //  * A smaller destination is filtered the same way (no mips): the pipeline never downscales.
