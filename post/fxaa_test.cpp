@@ -280,5 +280,30 @@ TEST(Fxaa, OneThreadEqualsManyAndThePassEqualsThePixel) {
     }
 }
 
+// §1.2: the presets differ only in the search's reach. On a shallow staircase (slope 1/64, 128×16)
+// the pixel at the start of a step, (32, 6), finds the N end 1 texel away and the P end beyond
+// either reach, so dstP = ΣP: 26.5 for preset 15, 30.5 for preset 29, and the offsets
+// 0.5 − 1/27.5 and 0.5 − 1/31.5 differ.
+TEST(Fxaa, PresetsDifferInTheirReach) {
+    const Image<Rgba8> img = fromGlRows(128, 16, [](int i, int j) {
+        const bool white = (j + 0.5) < 6.0 + (i + 0.5) / 64.0;
+        return white ? Rgb{1, 1, 1} : Rgb{0, 0, 0};
+    });
+    FxaaTrace t15, t29;
+    const Rgba32f c15 = pixelGl(withPreset(FxaaPreset::P15), img, 32, 6, &t15);
+    const Rgba32f c29 = pixelGl(withPreset(FxaaPreset::P29), img, 32, 6, &t29);
+    EXPECT_TRUE(t15.horzSpan);
+    EXPECT_EQ(t15.dstNTexels, 1.0f);
+    EXPECT_EQ(t29.dstNTexels, 1.0f);
+    EXPECT_EQ(t15.dstPTexels, 26.5f);
+    EXPECT_EQ(t29.dstPTexels, 30.5f);
+    EXPECT_TRUE(t15.goodSpan);
+    EXPECT_NEAR(t15.pixelOffset, 0.5f - 1.0f / 27.5f, kTol);
+    EXPECT_NEAR(t29.pixelOffset, 0.5f - 1.0f / 31.5f, kTol);
+    // White blended towards the black row below in GL (S): 1 − pixelOffset.
+    EXPECT_NEAR(c15.r, 0.5f + 1.0f / 27.5f, kTol);
+    EXPECT_NEAR(c29.r, 0.5f + 1.0f / 31.5f, kTol);
+}
+
 }  // namespace
 }  // namespace ohref::post
