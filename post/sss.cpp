@@ -53,10 +53,6 @@ void checkSize(const char* pass, const char* name, int w, int h, int width, int 
     }
 }
 
-glm::vec3 load(const Rgb16f& p) {
-    return {p.r.toFloat(), p.g.toFloat(), p.b.toFloat()};
-}
-
 Rgb16f store(glm::vec3 c) {
     return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b)};
 }
@@ -64,10 +60,36 @@ Rgb16f store(glm::vec3 c) {
 // The inputs of one SSSSBlurPS pass: the colour it blurs (SSS_ACCUM, then the temp RT), the
 // skin mask in the stencil's place, and the linear view depth.
 struct BlurInputs {
-    ImageView<const Rgb16f> colour;
+    ImageView<const raster::Rgb32f> colour;  // the RGB16F input decoded (exactly) to float32
     ImageView<const std::uint8_t> skinMask;
     ImageView<const float> viewDepth;
 };
+
+glm::vec3 load(const raster::Rgb32f& p) {
+    return {p.r, p.g, p.b};
+}
+
+// floor(p) for p in [−1, extent] without a libm call: truncation, then one down for negatives.
+int floorToInt(float p) {
+    const int i = static_cast<int>(p);
+    return p < static_cast<float>(i) ? i - 1 : i;
+}
+
+// Decodes an RGB16F image into float32 (every half is a float32, so this is exact), once per
+// pass, so the taps do not decode halves.
+void decode(ImageView<const Rgb16f> in, raster::Image<raster::Rgb32f>& out) {
+    if (out.width != in.width || out.height != in.height) out = raster::Image<raster::Rgb32f>(in.width, in.height);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, in.height, kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < in.width; ++x) {
+                    const Rgb16f p = in(x, y);
+                    out(x, y) = {p.r.toFloat(), p.g.toFloat(), p.b.toFloat()};
+                }
+        },
+        tbb::simple_partitioner());
+}
 
 struct BlurConstants {
     const std::vector<glm::vec4>* kernel;
@@ -100,9 +122,8 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
         // Clamping to [−1, extent] changes no fetch (both texels clamp to the edge beyond it) and
         // keeps floor() of a huge step in int range.
         const float p = std::clamp(centre + kernel[i].a * stepPx, -1.0f, static_cast<float>(extent));
-        const float fp = std::floor(p);
-        const float alpha = p - fp;
-        const int i0 = static_cast<int>(fp);
+        const int i0 = floorToInt(p);
+        const float alpha = p - static_cast<float>(i0);
         const int ia = std::clamp(i0, 0, extent - 1);
         const int ib = std::clamp(i0 + 1, 0, extent - 1);
         const int xa = k.vertical ? x : ia, ya = k.vertical ? ia : y;
@@ -127,13 +148,14 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
 }
 
 // One pass over the image: skin pixels blurred, every other pixel a copy of the pass's input.
-void ssssBlurPass(const BlurConstants& k, const BlurInputs& in, ImageView<Rgb16f> out) {
+void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in,
+                  ImageView<Rgb16f> out) {
     tbb::parallel_for(
-        tbb::blocked_range<int>(0, in.colour.height, kRowsPerTask),
+        tbb::blocked_range<int>(0, colour.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < in.colour.width; ++x)
-                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel(k, in, x, y)) : in.colour(x, y);
+                for (int x = 0; x < colour.width; ++x)
+                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel(k, in, x, y)) : colour(x, y);
         },
         tbb::simple_partitioner());
 }
@@ -225,10 +247,13 @@ void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageVie
     BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
                     params.followSurface, false};
     // dir = (1, 0) into the temp RT, then (0, 1) from it into SSS_BLURRED (§2.3)
-    ssssBlurPass(k, {sssAccum, skinMask, viewDepth}, scratch.horizontal.view());
+    const raster::Image<raster::Rgb32f>& decoded = scratch.decoded;
+    decode(sssAccum, scratch.decoded);
+    ssssBlurPass(k, sssAccum, {decoded.view(), skinMask, viewDepth}, scratch.horizontal.view());
     k.vertical = true;
     const raster::Image<Rgb16f>& horizontal = scratch.horizontal;
-    ssssBlurPass(k, {horizontal.view(), skinMask, viewDepth}, sssBlurred);
+    decode(horizontal.view(), scratch.decoded);
+    ssssBlurPass(k, horizontal.view(), {decoded.view(), skinMask, viewDepth}, sssBlurred);
 }
 
 // PIPELINE.md step 5: HDR_COLOR += strength·(blurred − SSS_ACCUM) on skin pixels, per channel

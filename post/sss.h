@@ -70,6 +70,7 @@ struct SssParams {
 
 struct SssScratch {
     raster::Image<raster::Rgb16f> horizontal;  // the temp RT; (re)sized by sssBlur
+    raster::Image<raster::Rgb32f> decoded;     // each pass's input decoded to float32 (exact)
 };
 
 // ALGORITHMS.md §2.3: distanceToProjectionWindow = 1/tan(0.5·radians(fovY)), float32.
@@ -86,8 +87,8 @@ float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, 
 float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth);
 
 // The blur: horizontal pass into scratch.horizontal, vertical pass into sssBlurred. All views
-// have the same size (checked; abort on mismatch); sssBlurred must not alias sssAccum's rows
-// read by another pixel (use a separate buffer).
+// have the same size (checked; abort on mismatch). sssBlurred may be sssAccum's buffer: the
+// vertical pass reads only the scratch, the mask and the depth.
 void sssBlur(const SssParams& params, raster::ImageView<const raster::Rgb16f> sssAccum,
              raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
              SssScratch& scratch, raster::ImageView<raster::Rgb16f> sssBlurred);
