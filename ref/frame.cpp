@@ -1,6 +1,11 @@
 #include "ref/frame.h"
 
+#include "post/bloom.h"
+#include "post/dof.h"
+#include "post/fxaa.h"
+#include "post/sss.h"
 #include "post/tonemap.h"
+#include "post/upscale.h"
 #include "shading/forward.h"
 #include "shading/lights.h"
 
@@ -8,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <utility>
@@ -112,34 +118,58 @@ shading::SurfaceMaterial surfaceMaterial(const Scene& scene, int material, const
 
 int qualityIndex(Quality q) { return q == Quality::High ? 0 : q == Quality::Medium ? 1 : 2; }
 
+template <class T>
+raster::ImageView<const T> cview(const raster::Image<T>& image) {
+    return image.view();
+}
+
+// 1 where DoF may blur: nothing drawn (the clear colour) or a mesh whose node or an ancestor is
+// `extras.background` (PIPELINE.md step 6).
+void backgroundMask(const Frame& frame, raster::Image<std::uint8_t>& mask) {
+    const FrameBuffers& fb = frame.buffers;
+    mask = raster::Image<std::uint8_t>(fb.visibility.width, fb.visibility.height);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, fb.visibility.height, 16),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < fb.visibility.width; ++x) {
+                    const std::uint32_t id = fb.visibility.triangleAt(x, y);
+                    bool background = id == raster::kNoTriangle;
+                    if (!background) {
+                        const DrawSource& src = frame.drawSources[fb.draws.drawOf(fb.draws.triangles[id].source)];
+                        background = frame.cpu.posed.meshes[src.posedMesh].background;
+                    }
+                    mask(x, y) = background ? 1 : 0;
+                }
+        },
+        tbb::simple_partitioner());
+}
+
 std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
     return {shading::makeDirectionalLight(l.key.direction, l.key.color, l.key.intensity),
             shading::makeDirectionalLight(l.fill.direction, l.fill.color, l.fill.intensity),
             shading::makeDirectionalLight(l.rim.direction, l.rim.color, l.rim.intensity)};
 }
 
-// PIPELINE.md step 7 at 100 % internal resolution: the canvas is the LDR image with alpha 1.
-void blit(raster::ImageView<const raster::Rgba8> ldr, raster::Image<raster::Rgba8>& canvas) {
-    canvas = raster::Image<raster::Rgba8>(ldr.width, ldr.height);
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, ldr.height, 16),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < ldr.width; ++x) {
-                    raster::Rgba8 p = ldr(x, y);
-                    p.a = 255;
-                    canvas(x, y) = p;
-                }
-        },
-        tbb::simple_partitioner());
+}  // namespace
+
+bool Frame::ran(std::string_view pass) const {
+    for (const PassTiming& t : timings)
+        if (t.pass == pass) return true;
+    return false;
 }
 
-}  // namespace
+void internalSize(Quality q, int canvasWidth, int canvasHeight, int& width, int& height) {
+    const bool half = q == Quality::Low;
+    width = half ? std::max(1, canvasWidth / 2) : canvasWidth;
+    height = half ? std::max(1, canvasHeight / 2) : canvasHeight;
+}
 
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl) {
     Frame frame;
     FrameBuffers& fb = frame.buffers;
-    const int width = job.width, height = job.height;
+    internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
+    const int width = frame.internalWidth, height = frame.internalHeight;
 
     timed(frame.timings, "cpu", [&] { frame.cpu = runCpuPhase(scene, job); });
 
@@ -209,12 +239,54 @@ Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ib
                              {fb.hdrColor.view(), fb.sssAccum.view(), fb.skinMask.view(), fb.viewDepth.view()});
     });
 
-    timed(frame.timings, "tonemap", [&] {
-        fb.ldrTonemap = raster::Image<raster::Rgba8>(width, height);
-        post::tonemap(post::TonemapParams{}, std::as_const(fb.hdrColor).view(), fb.ldrTonemap.view());
+    // PIPELINE.md steps 5–7; a pass the preset disables does not run (kPasses).
+    const bool high = job.quality == Quality::High, low = job.quality == Quality::Low;
+    const raster::Image<raster::Rgba16f>* hdr = &fb.hdrColor;
+    if (!low) timed(frame.timings, "sss", [&] {
+        post::SssParams p;
+        p.taps = high ? 25 : 17;
+        p.widthMetres = job.sss.widthMetres;
+        p.strength = job.sss.strength;
+        p.fovYDegrees = job.camera.fovYDegrees;
+        fb.sssBlurred = raster::Image<raster::Rgb16f>(width, height);
+        fb.hdrSss = raster::Image<raster::Rgba16f>(width, height);
+        post::SssScratch scratch;
+        post::sssBlur(p, cview(fb.sssAccum), cview(fb.skinMask), cview(fb.viewDepth), scratch, fb.sssBlurred.view());
+        post::sssComposite(p, cview(*hdr), cview(fb.sssAccum), cview(fb.sssBlurred), cview(fb.skinMask), fb.hdrSss.view());
+        hdr = &fb.hdrSss;
+    });
+    if (!low) timed(frame.timings, "bloom", [&] {
+        fb.hdrBloom = raster::Image<raster::Rgba16f>(width, height);
+        post::bloom(post::BloomParams{job.bloom.threshold, job.bloom.intensity, job.bloom.radius}, cview(*hdr), fb.bloom,
+                    fb.hdrBloom.view());
+        hdr = &fb.hdrBloom;
+    });
+    if (high && job.dof.enabled) timed(frame.timings, "dof", [&] {
+        backgroundMask(frame, fb.backgroundMask);
+        fb.hdrDof = raster::Image<raster::Rgba16f>(width, height);
+        post::dof(post::DofParams{job.dof.focalDistance, job.dof.focalRange, job.dof.maxBlur}, job.camera.far, cview(*hdr),
+                  cview(fb.backgroundMask), cview(fb.viewDepth), fb.hdrDof.view());
+        hdr = &fb.hdrDof;
     });
 
-    timed(frame.timings, "blit", [&] { blit(std::as_const(fb.ldrTonemap).view(), fb.finalImage); });
+    timed(frame.timings, "tonemap", [&] {
+        fb.ldrTonemap = raster::Image<raster::Rgba8>(width, height);
+        post::tonemap(post::TonemapParams{}, cview(*hdr), fb.ldrTonemap.view());
+    });
+    const raster::Image<raster::Rgba8>* ldr = &fb.ldrTonemap;
+    if (!low) timed(frame.timings, "fxaa", [&] {
+        post::FxaaParams p;
+        p.preset = high ? post::FxaaPreset::P29 : post::FxaaPreset::P15;
+        fb.ldrFxaa = raster::Image<raster::Rgba8>(width, height);
+        post::fxaa(p, cview(fb.ldrTonemap), fb.ldrFxaa.view());
+        ldr = &fb.ldrFxaa;
+    });
+
+    // PIPELINE.md step 7: to the canvas, bilinear when the internal resolution is lower; alpha 1.
+    timed(frame.timings, "blit", [&] {
+        fb.finalImage = raster::Image<raster::Rgba8>(job.width, job.height);
+        post::upscaleBilinear(cview(*ldr), fb.finalImage.view(), /*opaque=*/true);
+    });
     return frame;
 }
 

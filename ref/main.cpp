@@ -9,6 +9,7 @@
 #include "ref/error.h"
 #include "ref/facs.h"
 #include "ref/frame.h"
+#include "ref/frame_output.h"
 #include "ref/gltf_export.h"
 #include "ref/ibl_cache.h"
 #include "ref/job.h"
@@ -151,6 +152,8 @@ struct RenderOptions {
     int width = 0, height = 0;  // 0: the job's
     bool stats = false;
     bool quiet = false;
+    std::vector<std::string> aovs;  // empty: all
+    std::string passesSheet;
 };
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
@@ -179,31 +182,6 @@ Job jobWithSize(const RenderOptions& o) {
     return job;
 }
 
-// The EXR: every buffer of the frame that a backend can be diffed against, as layers of part 0
-// ("frame"), and the shadow map, whose size is the preset's, as part 1 ("shadow").
-void writeFrameExr(const Frame& frame, const Job& job, const std::string& path) {
-    const FrameBuffers& fb = frame.buffers;
-    raster::Image<float> depth(fb.visibility.width, fb.visibility.height);
-    raster::Image<std::uint32_t> triangleId(fb.visibility.width, fb.visibility.height);
-    raster::Image<float> skinMask(fb.visibility.width, fb.visibility.height);
-    for (std::size_t i = 0; i < depth.pixels.size(); ++i) {
-        depth.pixels[i] = raster::fromDepth24(fb.visibility.depth[i]);
-        triangleId.pixels[i] = fb.visibility.triangle[i];
-        skinMask.pixels[i] = fb.skinMask.pixels[i];
-    }
-    // Nothing drawn: the shadow part holds one texel at the clear depth 1.
-    const int shadowSize = std::max(1, fb.shadowMap.size);
-    raster::Image<float> shadowDepth(shadowSize, shadowSize, 1.0f);
-    for (std::size_t i = 0; i < fb.shadowMap.depth.size(); ++i) shadowDepth.pixels[i] = raster::fromDepth24(fb.shadowMap.depth[i]);
-    const ExrPart parts[] = {
-        {"frame",
-         {{"hdr_color", &fb.hdrColor}, {"sss_accum", &fb.sssAccum}, {"skin_mask", &skinMask}, {"view_depth", &fb.viewDepth},
-          {"depth", &depth}, {"triangle_id", &triangleId}, {"ldr_tonemap", &fb.ldrTonemap}, {"final", &fb.finalImage}}},
-        {"shadow", {{"shadow_depth", &shadowDepth}}},
-    };
-    writeExrParts(path, parts, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
-}
-
 // The job's environment and its image-based light (cached: ref/ibl_cache.h).
 std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {
     const EnvironmentImage env = loadEnvironment(job.environment);
@@ -225,6 +203,7 @@ int commandRender(RenderOptions o) {
     if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
     checkOutputFolder(o.exrOut);
     checkOutputFolder(o.pngOut);
+    if (!o.passesSheet.empty()) checkOutputFolder(o.passesSheet);
     const bool progress = !o.quiet && ::isatty(STDERR_FILENO);
     if (progress) std::fprintf(stderr, "ohref: loading %s\r", job.scene.c_str());
     auto start = std::chrono::steady_clock::now();
@@ -240,8 +219,9 @@ int commandRender(RenderOptions o) {
     });
     if (progress) std::fprintf(stderr, "ohref: writing %s          \r", o.exrOut.c_str());
     start = std::chrono::steady_clock::now();
-    writeFrameExr(frame, job, o.exrOut);
+    writeFrameExr(frame, job, o.exrOut, o.aovs);
     writePng(o.pngOut, frame.buffers.finalImage);
+    if (!o.passesSheet.empty()) writePassesSheet(frame, o.passesSheet);
     const double writeMs = msSince(start);
     if (progress) std::fprintf(stderr, "%60s\r", "");
     if (o.stats) {
@@ -379,6 +359,8 @@ int run(int argc, char** argv) {
     render->add_option("--png", ro.pngOut, "Output PNG of the final image (default: the EXR's name with .png)");
     render->add_flag("--stats", ro.stats, "Print each pass's wall time");
     render->add_flag("--quiet", ro.quiet, "Print nothing but errors");
+    render->add_option("--aov", ro.aovs, "Buffers (EXR layers) to write, comma-separated (default: all)")->delimiter(',');
+    render->add_option("--passes-sheet", ro.passesSheet, "Also write a labelled PNG of every pass's buffer side by side");
 
     int benchFrames = 5;
     CLI::App* bench = app.add_subcommand("bench", "Render a job's frame repeatedly and report median ms per pass");

@@ -13,6 +13,7 @@ packages=(
   libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
 )
 if [[ "${CXX:-}" == *clang* ]]; then packages+=(clang); fi
 

@@ -72,10 +72,10 @@ TEST(Frame, DefaultFrameHasBustBackdropAndLamp) {
             if (meshAt(x, y) == "lamp") lampMax = std::max(lampMax, fb.hdrColor(x, y).r.toFloat());
     EXPECT_GT(lampMax, 0.9f) << "the lamp must reach the bloom threshold";
     for (const raster::Rgba8& p : fb.finalImage.pixels) ASSERT_EQ(p.a, 255);
-    // Every pass of kPasses that this build runs was timed, in order.
+    // At high with DoF off, every pass of kPasses but dof ran, in the table's order.
     std::vector<std::string> ran;
     for (const PassInfo& p : kPasses)
-        if (p.status.empty()) ran.push_back(std::string(p.name));
+        if (p.name != "dof") ran.push_back(std::string(p.name));
     ASSERT_EQ(frame.timings.size(), ran.size());
     for (std::size_t i = 0; i < ran.size(); ++i) EXPECT_EQ(frame.timings[i].pass, ran[i]);
 }
@@ -89,6 +89,77 @@ TEST(Frame, CulledMeshesAreNotDrawn) {
     const Frame frame = renderWithThreads(scene, job, 2);
     EXPECT_GT(frame.cpu.culledMeshes, 0);
     for (const DrawSource& d : frame.drawSources) EXPECT_FALSE(frame.cpu.posed.meshes[d.posedMesh].culled);
+}
+
+}  // namespace
+}  // namespace ohref::ref
+
+namespace ohref::ref {
+namespace {
+
+// PIPELINE.md "Quality presets": low renders at 50 % and upscales, with no SSS, bloom or FXAA;
+// medium runs no DoF and FXAA preset 15; high with dof.enabled runs DoF. Skipped passes do not
+// run at all (their buffers stay empty).
+TEST(Frame, PresetsRunTheirPasses) {
+    const Scene scene = builtinHuman();
+    Job job = smallJob();
+    job.dof.enabled = true;
+    job.quality = Quality::Low;
+    const Frame low = renderWithThreads(scene, job, 2);
+    EXPECT_EQ(low.internalWidth, 160);
+    EXPECT_EQ(low.internalHeight, 90);
+    EXPECT_EQ(low.buffers.hdrColor.width, 160);
+    EXPECT_EQ(low.buffers.finalImage.width, 320);
+    EXPECT_EQ(low.buffers.shadowMap.size, 512);
+    for (const char* pass : {"sss", "bloom", "dof", "fxaa"}) EXPECT_FALSE(low.ran(pass)) << pass;
+    EXPECT_TRUE(low.buffers.hdrSss.empty());
+    EXPECT_TRUE(low.buffers.ldrFxaa.empty());
+    EXPECT_TRUE(low.ran("blit"));
+
+    job.quality = Quality::Medium;
+    const Frame medium = renderWithThreads(scene, job, 2);
+    EXPECT_EQ(medium.internalWidth, 320);
+    EXPECT_EQ(medium.buffers.shadowMap.size, 1024);
+    EXPECT_TRUE(medium.ran("sss") && medium.ran("bloom") && medium.ran("fxaa"));
+    EXPECT_FALSE(medium.ran("dof"));
+
+    job.quality = Quality::High;
+    job.dof.focalDistance = 0.75f;  // the face; the backdrop (1.35 m) is out of focus
+    job.dof.focalRange = 0.1f;
+    const Frame high = renderWithThreads(scene, job, 2);
+    EXPECT_TRUE(high.ran("dof"));
+    // DoF never changes a character pixel (the face), and does change some background pixel.
+    int changed = 0;
+    for (int y = 0; y < job.height; ++y)
+        for (int x = 0; x < job.width; ++x) {
+            const bool background = high.buffers.backgroundMask(x, y) == 1;
+            const bool same = high.buffers.hdrDof(x, y) == high.buffers.hdrBloom(x, y);
+            if (!background) {
+                ASSERT_TRUE(same) << "character pixel (" << x << ", " << y << ") changed by DoF";
+            }
+            changed += background && !same;
+        }
+    EXPECT_GT(changed, 100);
+}
+
+// STYLE.md §7: the whole frame, every preset, 1, 2 and 7 threads: the same bytes.
+TEST(Frame, EveryPresetGivesTheSameBytesForOneTwoAndSevenThreads) {
+    const Scene scene = builtinHuman();
+    for (Quality q : {Quality::High, Quality::Medium, Quality::Low}) {
+        Job job = smallJob();
+        job.quality = q;
+        job.dof.enabled = true;
+        const Frame one = renderWithThreads(scene, job, 1);
+        for (int threads : {2, 7}) {
+            const Frame many = renderWithThreads(scene, job, threads);
+            EXPECT_TRUE(sameBytes(many.buffers.finalImage, one.buffers.finalImage)) << threads << " threads";
+            EXPECT_TRUE(sameBytes(many.buffers.ldrTonemap, one.buffers.ldrTonemap)) << threads << " threads";
+            if (q != Quality::Low) {
+                EXPECT_TRUE(sameBytes(many.buffers.hdrBloom, one.buffers.hdrBloom)) << threads << " threads";
+                EXPECT_TRUE(sameBytes(many.buffers.sssBlurred, one.buffers.sssBlurred)) << threads << " threads";
+            }
+        }
+    }
 }
 
 }  // namespace
