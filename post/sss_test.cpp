@@ -266,6 +266,57 @@ TEST(SssBlur, FollowSurfaceStopsBleedAcrossDepthStep) {
     EXPECT_LT(bleedOn, 0.1f * bleedOff);
 }
 
+// ALGORITHMS.md §9.7 "only skin pixels are read" (post/sss.h: per texel of the bilinear
+// footprint): changing the colour and depth of non-skin pixels changes no skin pixel's result.
+TEST(SssBlur, NonSkinPixelsAreNeverRead) {
+    constexpr int kSize = 20;
+    Scene a(kSize, kSize);
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            a.skin(x, y) = (x / 3 + y / 2) % 3 != 0;
+            a.depth(x, y) = 1.0f + 0.003f * static_cast<float>(x);
+            a.accum(x, y) = rgb(0.1f * static_cast<float>(x % 5), 0.2f, 0.05f * static_cast<float>(y % 7));
+        }
+    Scene b(kSize, kSize);
+    b.skin = a.skin;
+    b.depth = a.depth;
+    b.accum = a.accum;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x)
+            if (!b.skin(x, y)) {
+                b.accum(x, y) = rgb(100.0f, 50.0f, 25.0f);
+                b.depth(x, y) = 0.0f;
+            }
+    SssParams params;
+    params.widthMetres = 0.025f;
+    const Image<Rgb16f> outA = blur(params, a), outB = blur(params, b);
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x)
+            if (a.skin(x, y)) {
+                EXPECT_EQ(outA(x, y), outB(x, y)) << "skin pixel (" << x << ", " << y << ")";
+            }
+}
+
+// post/sss.h: sssBlurred may be SSS_ACCUM's own buffer (the vertical pass reads only the scratch).
+TEST(SssBlur, InPlaceEqualsSeparateOutput) {
+    constexpr int kSize = 16;
+    Scene s(kSize, kSize);
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            s.skin(x, y) = (x + 2 * y) % 5 != 0;
+            s.depth(x, y) = 0.6f;
+            s.accum(x, y) = rgb(0.03f * static_cast<float>(x), 0.04f * static_cast<float>(y), 0.5f);
+        }
+    const Image<Rgb16f> separate = blur(SssParams{}, s);
+    Image<Rgb16f> inPlace = s.accum;
+    SssScratch scratch;
+    const Image<Rgb16f>& input = inPlace;
+    const Scene& cs = s;
+    sssBlur(SssParams{}, input.view(), cs.skin.view(), cs.depth.view(), scratch, inPlace.view());
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) EXPECT_EQ(inPlace(x, y), separate(x, y)) << "pixel (" << x << ", " << y << ")";
+}
+
 // Determinism (STYLE.md §7): one thread and many give the same bits.
 TEST(SssBlur, ThreadCountDoesNotChangeBits) {
     constexpr int kW = 40, kH = 37;
@@ -316,10 +367,11 @@ TEST(SssComposite, NonSkinPixelsUntouched) {
     const Image<Rgba16f> out = s.run(0.6f);
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) {
-            if (!s.skin(x, y))
+            if (!s.skin(x, y)) {
                 EXPECT_EQ(out(x, y), s.hdr(x, y)) << "pixel (" << x << ", " << y << ")";
-            else
+            } else {
                 EXPECT_EQ(out(x, y).a, s.hdr(x, y).a) << "pixel (" << x << ", " << y << ")";
+            }
         }
 }
 
