@@ -114,7 +114,9 @@ float fetchLumaOff(const Sampler& s, Float2 pos, int ox, int oy, Float2 rcp) {
     return fetchLuma<kGreenLuma>(s, {pos.x + (static_cast<float>(ox) * rcp.x), pos.y + (static_cast<float>(oy) * rcp.y)});
 }
 
-// GLSL saturate with min/max's NaN behaviour (a NaN gives 0; cannot happen here since range > 0).
+// GLSL saturate with min/max's NaN behaviour: a NaN gives 0. subpixC is NaN when range = 0 passes
+// the early exit (edgeThresholdMin = 0, as the header advises with green luma, on a black
+// neighbourhood): |subpixB|·(1/0) = 0·∞.
 float fxaaSat(float x) {
     return std::fmin(std::fmax(x, 0.0f), 1.0f);
 }

@@ -221,6 +221,25 @@ TEST(Fxaa, ConstantImageIsUnchanged) {
     }
 }
 
+// With edgeThresholdMin = 0 (the header's advice for green luma) a black neighbourhood passes the
+// early exit with range 0; subpixC = 0·∞ = NaN saturates to 0, and the pixel is unchanged.
+TEST(Fxaa, ZeroRangeWithZeroThresholdMinIsUnchanged) {
+    const Image<Rgba8> img(8, 8, Rgba8{0, 0, 0, 0});
+    for (FxaaPreset preset : kPresets) {
+        FxaaParams p = withPreset(preset);
+        p.edgeThresholdMin = 0.0f;
+        FxaaTrace t;
+        const Rgba32f c = fxaaPixel(p, img.view(), 3, 3, &t);
+        EXPECT_FALSE(t.earlyExit);
+        EXPECT_EQ(t.subpixC, 0.0f);
+        EXPECT_EQ(c.r, 0.0f);
+        const Image<Rgba8> out = runPass(p, img);
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x)
+                ASSERT_EQ(out(x, y), (Rgba8{0, 0, 0, 0})) << "pixel (" << x << ", " << y << ")";
+    }
+}
+
 // Metamorphic: a near-vertical staircase edge (image A transposed, 16×32) mirrored left-right
 // gives the mirrored output. The span is vertical, so mirroring swaps the N/S pair only, and the
 // edge has no pixel with |gradientN| = |gradientS| where pairN's ≥ would break the symmetry.
