@@ -217,3 +217,32 @@ TEST(Cli, RenderExrHasTheForwardPassLayers) {
 
 }  // namespace
 }  // namespace ohref
+
+namespace ohref {
+namespace {
+
+// Issue 5: `--aov` writes only the named buffers (an unknown one is exit 2 naming the available
+// ones, and no file); `--passes-sheet` writes a PNG of every pass's buffer; bloom levels and the
+// shadow map are parts of their own.
+TEST(Cli, AovSelectionAndPassesSheet) {
+    const fs::path dir = freshDir("aov");
+    const RunResult r = runOhref("render --width 64 --height 36 --quiet --aov hdr_bloom,final -o " +
+                                 (dir / "a.exr").string() + " --passes-sheet " + (dir / "sheet.png").string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const ref::ExrContents exr = ref::readExrHeader((dir / "a.exr").string());
+    std::vector<std::string> layers;
+    for (const std::string& c : exr.channelNames) layers.push_back(c.substr(0, c.find('.')));
+    layers.erase(std::unique(layers.begin(), layers.end()), layers.end());
+    EXPECT_EQ(layers, (std::vector<std::string>{"final", "hdr_bloom"}));
+    EXPECT_TRUE(fs::exists(dir / "sheet.png"));
+    EXPECT_GT(fs::file_size(dir / "sheet.png"), 1000u);
+
+    const RunResult bad = runOhref("render --width 64 --height 36 --quiet --aov hdr_colour -o " + (dir / "b.exr").string());
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.output.find("hdr_colour"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("hdr_color"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "b.exr"));
+}
+
+}  // namespace
+}  // namespace ohref
