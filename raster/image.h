@@ -51,10 +51,17 @@ struct ImageView {
     T& operator()(int x, int y) const { return data[y * stride + x]; }
 };
 
+// Large pixel buffers (a 1080p RGBA16F image is 16 MiB) come from 2 MiB-aligned memory marked
+// for transparent huge pages: a fresh frame's buffers then cost a few hundred page faults
+// instead of tens of thousands. Contents and results are unaffected.
+void* allocatePixels(std::size_t bytes);
+void freePixels(void* p, std::size_t bytes) noexcept;
+
 // An allocator whose construct() default-initialises: a vector of a trivial type is allocated
 // without being written, so its pages are first touched by whoever fills them.
 template <class T>
 struct DefaultInitAllocator : std::allocator<T> {
+    using value_type = T;
     template <class U>
     struct rebind {
         using other = DefaultInitAllocator<U>;
@@ -62,6 +69,8 @@ struct DefaultInitAllocator : std::allocator<T> {
     DefaultInitAllocator() = default;
     template <class U>
     DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) { return static_cast<T*>(allocatePixels(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t n) noexcept { freePixels(p, n * sizeof(T)); }
     template <class U>
     void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
         ::new (static_cast<void*>(p)) U;
