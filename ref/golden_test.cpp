@@ -202,6 +202,20 @@ TEST(GoldenCheck, NeedsSharedSceneSkippedWhenSharedAbsent) {
     ASSERT_GE(lines.size(), 1u);
     EXPECT_NE(lines[0].find("small: skipped (needs ../shared"), std::string::npos) << lines[0];
     EXPECT_NE(lines.back().find("1 skipped"), std::string::npos) << lines.back();
+
+    // The default shared folder, <golden>/../../shared, is absent beside a temporary folder too.
+    lines.clear();
+    o.sharedDir.clear();
+    EXPECT_EQ(goldenCheck(o), 0);
+    ASSERT_GE(lines.size(), 1u);
+    EXPECT_NE(lines[0].find("skipped"), std::string::npos) << lines[0];
+
+    // update keeps a skipped scene's hashes and writes no reference for it.
+    EXPECT_EQ(goldenUpdate(o), 0);
+    const GoldenManifest m = parseGoldenManifest(readFile((g.dir / "manifest.json").string()), "manifest.json");
+    ASSERT_EQ(m.scenes.size(), 1u);
+    EXPECT_EQ(m.scenes[0].layers, (LayerHashes{{"final", std::string(64, '0')}}));
+    EXPECT_FALSE(fs::exists(g.dir / "refs" / "small.exr"));
 }
 
 // An unknown scene name is an error listing the manifest's scenes.
