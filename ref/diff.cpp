@@ -299,7 +299,16 @@ std::array<int, 3> rgbIndices(const LoadedLayer& l) {
 
 // The values compared: HDR colour through post/tonemap's ACESFilm and gamma in float32, as the
 // pipeline computes them before the unorm8 store (which is left out: it would hide small errors).
-std::vector<double> comparedValues(const LoadedLayer& l, bool tonemapped) {
+// LDR buffers of an EXR (HALF of code/255, ref/output.h) are compared as their codes, and a
+// difference is |code − code'|/255, so one code is exactly 1.0/255 apart (the halfs' own rounding
+// would add up to 2⁻¹¹, and code/255 − code'/255 in double is not exactly 1.0/255 either).
+std::vector<double> comparedValues(const LoadedLayer& l, bool tonemapped, bool ldrCodes) {
+    if (ldrCodes) {
+        std::vector<double> v = l.values;
+        for (double& x : v)
+            if (std::isfinite(x)) x = std::round(x * 255.0);
+        return v;
+    }
     if (!tonemapped) return l.values;
     std::vector<double> v = l.values;
     const std::array<int, 3> rgb = rgbIndices(l);
@@ -328,6 +337,7 @@ struct Comparison {
     const LoadedLayer& ref;
     std::vector<double> tv, rv;
     Tolerance tol;
+    double unit;  // 255 for LDR codes, else 1: a difference is |a − b|/unit
 
     // Does test pixel p match reference pixel q within `threshold` (and the ulp allowance)?
     bool matches(std::size_t p, std::size_t q, double threshold, bool testIsA) const {
@@ -337,7 +347,7 @@ struct Comparison {
         const LoadedLayer& la = testIsA ? test : ref;
         const LoadedLayer& lb = testIsA ? ref : test;
         for (std::size_t c = 0; c < nc; ++c) {
-            if (!(absDiff(a[p * nc + c], b[q * nc + c]) > threshold)) continue;
+            if (!(absDiff(a[p * nc + c], b[q * nc + c]) / unit > threshold)) continue;
             if (la.isHalf[c] && lb.isHalf[c]) {
                 const std::uint16_t ha = la.halfBits[p * nc + c], hb = lb.halfBits[q * nc + c];
                 const bool nan = isHalfNan(ha) || isHalfNan(hb);
@@ -389,7 +399,7 @@ void measure(const Comparison& cmp, LayerReport& report) {
     for (std::size_t p = 0; p < n; ++p) {
         double pixelMax = 0.0;
         for (std::size_t c = 0; c < nc; ++c) {
-            const double d = absDiff(cmp.tv[p * nc + c], cmp.rv[p * nc + c]);
+            const double d = absDiff(cmp.tv[p * nc + c], cmp.rv[p * nc + c]) / cmp.unit;
             sumAbs[c] += d;
             sumSq[c] += d * d;
             maxAbs[c] = std::max(maxAbs[c], d);
@@ -462,7 +472,9 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
     const bool colour = rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0;
     const bool hdr = colour && t.allHalf() && r.allHalf() && !isLdrName(name) && t.name != "image";
     const bool tonemapped = hdr && !tol.raw;
-    Comparison cmp{t, r, comparedValues(t, tonemapped), comparedValues(r, tonemapped), tol};
+    const bool ldrCodes = isLdrName(name) && t.allHalf() && r.allHalf();
+    Comparison cmp{t, r, comparedValues(t, tonemapped, ldrCodes), comparedValues(r, tonemapped, ldrCodes), tol,
+                   ldrCodes ? 255.0 : 1.0};
     measure(cmp, report);
     report.failShare = share(cmp.failMask(std::isnan(tol.fail) ? 0.0 : tol.fail));
     if (!std::isnan(tol.warn)) report.warnShare = share(cmp.failMask(tol.warn));
@@ -473,8 +485,8 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
         std::vector<float> a(3 * n), b(3 * n);
         for (std::size_t p = 0; p < n; ++p)
             for (int k = 0; k < 3; ++k) {
-                a[3 * p + k] = static_cast<float>(cmp.tv[p * nc + rgb[k]]);
-                b[3 * p + k] = static_cast<float>(cmp.rv[p * nc + rgb[k]]);
+                a[3 * p + k] = static_cast<float>(cmp.tv[p * nc + rgb[k]] / cmp.unit);
+                b[3 * p + k] = static_cast<float>(cmp.rv[p * nc + rgb[k]] / cmp.unit);
             }
         report.errorMap = flipErrorMap(FlipParams{ppd}, a, b, t.width, t.height);
         report.flipMean = flipMean(report.errorMap);

@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <unistd.h>
 
@@ -208,6 +210,31 @@ TEST(Diff, FailAndWarnThresholds) {
     EXPECT_TRUE(report.pass);
     EXPECT_EQ(report.layers[0].failShare, 0.0);
     EXPECT_EQ(report.layers[0].warnShare, 1.0);
+}
+
+// LDR buffers in an EXR are compared as codes: every one-code step (c against c + 1) is exactly
+// 1/255 apart and passes --fail 1/255 (docs/backends.md's LDR tolerance), two codes do not.
+TEST(Diff, LdrLayersCompareAsCodes) {
+    TempDir dir;
+    Image<Rgba8> ref(255, 1), one(255, 1), two(255, 1);
+    for (int c = 0; c < 255; ++c) {
+        const auto code = static_cast<std::uint8_t>(c);
+        ref(c, 0) = Rgba8{code, code, code, 255};
+        one(c, 0) = Rgba8{static_cast<std::uint8_t>(c + 1), code, code, 255};
+        two(c, 0) = Rgba8{static_cast<std::uint8_t>(std::min(c + 2, 255)), code, code, 255};
+    }
+    auto write = [&](const std::string& name, const Image<Rgba8>& image) {
+        const ExrLayer layers[] = {{"ldr_tonemap", &image}};
+        writeExr(dir.file(name), layers, {});
+        return dir.file(name);
+    };
+    DiffOptions o = options(write("one.exr", one), write("ref.exr", ref));
+    o.fail = 1.0 / 255.0;
+    const DiffReport report = diffImages(o);
+    EXPECT_TRUE(report.pass) << report.layers[0].summary;
+    EXPECT_DOUBLE_EQ(report.layers[0].channels[0].maxAbs, 1.0 / 255.0);
+    o.test = write("two.exr", two);
+    EXPECT_FALSE(diffImages(o).pass);
 }
 
 // Any part of a multi-part EXR: a layer of the "shadow" part is found by name.
