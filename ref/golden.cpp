@@ -299,6 +299,14 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
                         " (layers changed: " + joinNames(r.divergence.changedLayers) + ")";
             const std::string exr = writeReport(o, scene, job, frame, actual, r.divergence);
             if (!exr.empty()) r.message += "; wrote " + exr;
+            const fs::path ref = fs::path(o.goldenDir) / "refs" / (scene.name + ".exr");
+            std::error_code ec;
+            const std::vector<std::string> committed = committedAovs(frame);
+            if (!exr.empty() && fs::exists(ref, ec) &&
+                std::find(committed.begin(), committed.end(), r.divergence.changedLayers.front()) != committed.end())
+                r.message += "\n  compare: ohref diff " + exr + " " + ref.string() + " --layer " +
+                             r.divergence.changedLayers.front() + " --heatmap " +
+                             (fs::path(o.reportDir) / (scene.name + "-" + r.divergence.changedLayers.front() + ".png")).string();
         }
         printLine(o, r.message);
         results.push_back(r);

@@ -30,7 +30,7 @@ struct GoldenOptions {
     std::vector<std::string> scenes;  // empty: all; an unknown name is an InputError
     std::string reportDir;            // where a mismatching scene's EXR and report go; empty: none written
     std::string sharedDir;            // the ../shared folder; empty: <goldenDir>/../../shared
-    std::function<void(const std::string&)> print;  // one line per call; empty: stdout
+    std::function<void(const std::string&)> print;  // one message per call (a mismatch adds a second line); empty: stdout
 };
 
 // One manifest entry.
