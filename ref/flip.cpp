@@ -39,19 +39,30 @@ int borderIndex(int i, int n, Border border) {
     return i;
 }
 
-// One separable pass: out = in * k along x (horizontal) or y, k indexed from −r to r.
+// One separable pass: out = in * k along x (horizontal) or y, k indexed from −r to r. Each
+// output is Σ_t k[t]·in[i + t] in tap order in both directions; the border is resolved once per
+// row (a padded copy) or once per source row, so the inner loops are plain dot products.
 Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal, Border border) {
-    Plane out{in.width, in.height, std::vector<double>(in.v.size())};
-    const int r = static_cast<int>(k.size() / 2);
+    Plane out{in.width, in.height, std::vector<double>(in.v.size(), 0.0)};
+    const int r = static_cast<int>(k.size() / 2), w = in.width;
     tbb::parallel_for(tbb::blocked_range<int>(0, in.height, 16), [&](const tbb::blocked_range<int>& rows) {
-        for (int y = rows.begin(); y < rows.end(); ++y)
-            for (int x = 0; x < in.width; ++x) {
-                double sum = 0.0;
-                for (int t = -r; t <= r; ++t)
-                    sum += k[t + r] * (horizontal ? in.at(borderIndex(x + t, in.width, border), y)
-                                                  : in.at(x, borderIndex(y + t, in.height, border)));
-                out.at(x, y) = sum;
+        std::vector<double> padded(horizontal ? static_cast<std::size_t>(w + 2 * r) : 0);
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+            double* dst = &out.at(0, y);
+            if (horizontal) {
+                for (int i = 0; i < w + 2 * r; ++i) padded[i] = in.at(borderIndex(i - r, w, border), y);
+                for (int x = 0; x < w; ++x) {
+                    double sum = 0.0;
+                    for (int t = 0; t <= 2 * r; ++t) sum += k[t] * padded[x + t];
+                    dst[x] = sum;
+                }
+            } else {
+                for (int t = 0; t <= 2 * r; ++t) {
+                    const double* src = in.v.data() + static_cast<std::size_t>(borderIndex(y + t - r, in.height, border)) * w;
+                    for (int x = 0; x < w; ++x) dst[x] += k[t] * src[x];
+                }
             }
+        }
     });
     return out;
 }
