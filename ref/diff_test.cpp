@@ -131,9 +131,24 @@ TEST(Diff, RunDiffReturnsZeroOrOneAndThrowsOnTrouble) {
     EXPECT_EQ(runDiff(options(ref, ref)), 0);
     EXPECT_EQ(runDiff(options(test, ref)), 1);
     EXPECT_THROW(runDiff(options(dir.file("missing.exr"), ref)), InputError);
+    writeFileAtomic(dir.file("garbage.png"), "not an image");
+    EXPECT_THROW(runDiff(options(dir.file("garbage.png"), ref)), InputError);
     DiffOptions bad = options(test, ref);
     bad.ulp = -1;
     EXPECT_THROW(runDiff(bad), InputError);
+}
+
+// Layers of the same name with other channels (RGB against RGBA) fail, saying so.
+TEST(Diff, ChannelMismatchFails) {
+    TempDir dir;
+    const Image<Rgba16f> rgba(4, 4);
+    const Image<raster::Rgb16f> rgb(4, 4);
+    const ExrLayer a[] = {{"sss_accum", &rgba}}, b[] = {{"sss_accum", &rgb}};
+    writeExr(dir.file("a.exr"), a, {});
+    writeExr(dir.file("b.exr"), b, {});
+    const DiffReport report = diffImages(options(dir.file("a.exr"), dir.file("b.exr")));
+    EXPECT_FALSE(report.pass);
+    EXPECT_NE(report.layers[0].summary.find("channels differ"), std::string::npos) << report.layers[0].summary;
 }
 
 // A layer that is not in the files is an InputError naming it and listing what there is.
