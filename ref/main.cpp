@@ -9,7 +9,9 @@
 #include "ref/error.h"
 #include "ref/facs.h"
 #include "ref/frame.h"
+#include "ref/diff.h"
 #include "ref/frame_output.h"
+#include "ref/golden.h"
 #include "ref/gltf_export.h"
 #include "ref/ibl_cache.h"
 #include "ref/job.h"
@@ -391,6 +393,34 @@ int run(int argc, char** argv) {
         "check-shadows", "Compare the shadow map's hard term with Embree shadow rays; print the agreement");
     addRenderOptions(checkShadowsCmd);
 
+    DiffOptions diffOptions;
+    CLI::App* diff = app.add_subcommand("diff", "Compare a test image (EXR layers, PNG, ...) with a reference: exit 0 within tolerance, 1 not, 2 trouble");
+    diff->add_option("test", diffOptions.test, "Test image")->required();
+    diff->add_option("reference", diffOptions.reference, "Reference image")->required();
+    diff->add_option("--layer", diffOptions.layers, "Layer to compare (repeatable; `all`: every shared layer, the default)");
+    diff->add_flag("--raw", diffOptions.raw, "Compare HDR layers as stored, not after ACES + gamma");
+    diff->add_option("--ulp", diffOptions.ulp, "Half-float layers: accept up to N half steps")->check(CLI::Range(0, 1 << 15));
+    diff->add_option("--shift", diffOptions.shift, "Accept a pixel matched within N pixels in the other image")->check(CLI::Range(0, 64));
+    diff->add_option("--fail", diffOptions.fail, "Per-channel absolute error above which a pixel fails (default: exact)");
+    diff->add_option("--warn", diffOptions.warn, "Per-channel absolute error to report the share of");
+    diff->add_option("--allowed-fail-share", diffOptions.allowedFailShare, "Share of failing pixels a layer may have")->check(CLI::Range(0.0, 1.0));
+    diff->add_option("--tolerances", diffOptions.tolerancesFile, "Tolerance file (JSON, per layer; docs/diff.md)");
+    diff->add_option("--heatmap", diffOptions.heatmapPng, "Write a heatmap PNG of the error");
+    diff->add_option("--json", diffOptions.jsonOut, "Write every metric as JSON");
+    diff->add_option("--flip-ppd", diffOptions.flipPpd, "FLIP pixels per degree (default 67)");
+
+    GoldenOptions goldenOptions;
+    CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it");
+    golden->require_subcommand(1);
+    CLI::App* goldenCheckCmd = golden->add_subcommand("check", "Render every golden scene and compare with the manifest");
+    CLI::App* goldenUpdateCmd = golden->add_subcommand("update", "Re-render and rewrite the manifest and references");
+    for (CLI::App* cmd : {goldenCheckCmd, goldenUpdateCmd}) {
+        cmd->add_option("scene", goldenOptions.scenes, "Scene names (default: all)");
+        cmd->add_option("--golden", goldenOptions.goldenDir, "Golden folder (default: golden)");
+        cmd->add_option("--shared", goldenOptions.sharedDir, "The shared folder (default: <golden>/../../shared)");
+    }
+    goldenCheckCmd->add_option("--report", goldenOptions.reportDir, "Folder for the EXR and report of a mismatching scene");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -401,6 +431,9 @@ int run(int argc, char** argv) {
     if (*pose) return commandPose(poseJob, poseOut);
     if (*exportCmd) return commandExportScene(exportScene, exportJob, exportDir);
     if (*info) return commandInfo(infoArg);
+    if (*diff) return runDiff(diffOptions);
+    if (*goldenCheckCmd) return goldenCheck(goldenOptions);
+    if (*goldenUpdateCmd) return goldenUpdate(goldenOptions);
     if (*checkVis) return commandCheckVisibility(ro);
     if (*checkShadowsCmd) return commandCheckShadows(ro);
     return kExitBadInput;

@@ -178,7 +178,10 @@ PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order
             skinPrimitive(prim, skinned ? pose.joints.data() + offset : &nodeWorld,
                           skinned ? jointNormal.data() + offset : &nodeNormal,
                           skinned ? jointTangent.data() + offset : &nodeTangent, skinned,
-                          activeMorphs(mesh, prim, pose.morphWeights), order, out);
+                          activeMorphs(mesh, prim, pose.morphWeights),
+                          // Without a skin there is no skinned space to add deltas in: an unskinned
+                          // mesh is morphed in its own space, then placed (docs/pose.md).
+                          skinned ? order : MorphOrder::BeforeSkinning, out);
             for (const glm::vec3& v : out.positions) pm.worldBounds.extend(v);
             pm.primitives.push_back(std::move(out));
         }
