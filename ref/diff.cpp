@@ -41,6 +41,7 @@ struct LoadedLayer {
     std::vector<bool> isHalf;
     std::vector<double> values;
     std::vector<std::uint16_t> halfBits;
+    bool eightBit = false;  // read from an 8-bit file (PNG, JPEG): values are code/255
     bool allHalf() const { return std::all_of(isHalf.begin(), isHalf.end(), [](bool h) { return h; }); }
 };
 
@@ -151,6 +152,7 @@ LoadedImage loadOther(const std::string& path) {
         layer.channels.push_back(spec.nchannels == 1 ? "Y" : spec.channel_name(c));
         layer.isHalf.push_back(false);
     }
+    layer.eightBit = spec.format == OIIO::TypeDesc::UINT8;
     return LoadedImage{path, false, {std::move(layer)}};
 }
 
@@ -472,7 +474,9 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
     const bool colour = rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0;
     const bool hdr = colour && t.allHalf() && r.allHalf() && !isLdrName(name) && t.name != "image";
     const bool tonemapped = hdr && !tol.raw;
-    const bool ldrCodes = isLdrName(name) && t.allHalf() && r.allHalf();
+    // 8-bit data on both sides (an EXR's LDR buffer or an 8-bit file) compares as codes.
+    const auto eightBitData = [&](const LoadedLayer& l) { return l.eightBit || (isLdrName(name) && l.allHalf()); };
+    const bool ldrCodes = eightBitData(t) && eightBitData(r);
     Comparison cmp{t, r, comparedValues(t, tonemapped, ldrCodes), comparedValues(r, tonemapped, ldrCodes), tol,
                    ldrCodes ? 255.0 : 1.0};
     measure(cmp, report);

@@ -246,3 +246,28 @@ TEST(Cli, AovSelectionAndPassesSheet) {
 
 }  // namespace
 }  // namespace ohref
+
+namespace ohref {
+namespace {
+
+// Issue 6: `ohref diff` exits like diff(1): 0 within tolerance, 1 out of it or sizes differ, 2 trouble.
+TEST(Cli, DiffExitCodes) {
+    const fs::path dir = freshDir("diff");
+    ASSERT_EQ(runOhref("render --width 48 --height 27 --quiet -o " + (dir / "a.exr").string()).exitCode, 0);
+    ASSERT_EQ(runOhref("render --width 48 --height 27 --quiet -o " + (dir / "b.exr").string() +
+                       " --png " + (dir / "b.png").string()).exitCode, 0);
+    ASSERT_EQ(runOhref("render --width 50 --height 27 --quiet -o " + (dir / "c.exr").string()).exitCode, 0);
+    const std::string a = (dir / "a.exr").string(), b = (dir / "b.exr").string(), c = (dir / "c.exr").string();
+    const RunResult same = runOhref("diff " + a + " " + b + " --layer final --layer hdr_color");
+    EXPECT_EQ(same.exitCode, 0) << same.output;
+    EXPECT_NE(same.output.find("final: PASS"), std::string::npos) << same.output;
+    const RunResult sizes = runOhref("diff " + a + " " + c + " --layer final");
+    EXPECT_EQ(sizes.exitCode, 1) << sizes.output;
+    EXPECT_NE(sizes.output.find("size"), std::string::npos) << sizes.output;
+    EXPECT_EQ(runOhref("diff " + a + " " + (dir / "b.png").string() + " --layer final").exitCode, 0);
+    EXPECT_EQ(runOhref("diff " + a + " " + b + " --layer no_such_layer").exitCode, 2);
+    EXPECT_EQ(runOhref("diff " + a + " " + (dir / "missing.exr").string()).exitCode, 2);
+}
+
+}  // namespace
+}  // namespace ohref
