@@ -1,4 +1,5 @@
 #include "post/dof.h"
+#include "post/gpu_math.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -23,10 +24,6 @@ using raster::Rgba32f;
 // Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
 constexpr int kRowsPerTask = 16;
 
-// GLSL clamp(x, 0, 1) with GPU minNum/maxNum: NaN saturates to 0 (as post/tonemap).
-float saturate(float x) {
-    return std::fmin(std::fmax(x, 0.0f), 1.0f);
-}
 
 // GLSL mix(a, b, t) = a·(1 − t) + b·t, per channel.
 glm::vec4 mix(glm::vec4 a, glm::vec4 b, float t) {

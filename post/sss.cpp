@@ -1,4 +1,5 @@
 #include "post/sss.h"
+#include "post/gpu_math.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -21,10 +22,6 @@ using raster::Rgba16f;
 // Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
 constexpr int kRowsPerTask = 16;
 
-// GLSL clamp(x, 0, 1) / HLSL saturate with the minNum/maxNum behaviour of GPUs (NaN gives 0).
-float saturate(float x) {
-    return std::fmin(std::fmax(x, 0.0f), 1.0f);
-}
 
 // SeparableSSS::gaussian: per channel, rr = r/(0.001 + falloff), exp(−rr²/(2v))/(2·3.14·v), in
 // that float32 order; the literal 3.14 is the original's (ALGORITHMS.md §2.2 step 3).

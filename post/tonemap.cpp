@@ -1,4 +1,5 @@
 #include "post/tonemap.h"
+#include "post/gpu_math.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,11 +16,6 @@ namespace {
 // Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
 constexpr int kRowsPerTask = 16;
 
-// GLSL clamp(x, 0, 1) with the IEEE 754-2008 minNum/maxNum behaviour GPUs implement: a NaN
-// argument gives the other operand, so NaN saturates to 0. (glm::clamp keeps the NaN.)
-float saturate(float x) {
-    return std::fmin(std::fmax(x, 0.0f), 1.0f);
-}
 
 // Narkowicz 2016, one channel, in the seed's order: (x*(a*x + b)) / (x*(c*x + d) + e).
 float acesFilmChannel(float x) {

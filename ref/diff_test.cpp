@@ -1,4 +1,5 @@
 #include "ref/diff.h"
+#include "ref/test_temp_dir.h"
 
 #include "raster/formats.h"
 #include "raster/image.h"
@@ -24,21 +25,7 @@ using raster::Rgba16f;
 using raster::Rgba8;
 
 // A fresh folder under the system temp directory, removed at the end of the test.
-class TempDir {
-  public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("ohref_diff_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() { fs::remove_all(path_); }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-  private:
-    fs::path path_;
-};
+using testing::TempDir;
 
 std::string writeFloatLayer(const TempDir& dir, const std::string& file, const std::string& layer, const Image<float>& image) {
     const std::string path = dir.file(file);

@@ -6,6 +6,8 @@
 // temporary directory, removed at the end of the test. Test-only: no library code uses it.
 #pragma once
 
+#include "ref/test_temp_dir.h"
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -20,25 +22,7 @@
 
 namespace ohref::ref::testutil {
 
-class TempDir {
-  public:
-    TempDir() {
-        static int counter = 0;
-        const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-        path_ = std::filesystem::temp_directory_path() / ("ohref_gltf_" + std::to_string(::getpid()) + "_" +
-                                                          std::to_string(stamp) + "_" + std::to_string(counter++));
-        std::filesystem::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    const std::filesystem::path& path() const { return path_; }
-
-  private:
-    std::filesystem::path path_;
-};
+using TempDir = ::ohref::ref::testing::TempDir;
 
 inline std::string base64(const std::string& in) {
     static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -1,4 +1,5 @@
 #include "ref/job.h"
+#include "ref/test_temp_dir.h"
 
 #include "ref/atomic_file.h"
 #include "ref/error.h"
@@ -31,24 +32,7 @@ void expectError(const std::string& text, const std::string& expected) {
 }
 
 // A fresh folder under the system temporary directory, removed at the end of the test.
-class TempDir {
-  public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = std::filesystem::temp_directory_path() /
-                ("ohref_job_test_" + std::to_string(::getpid()) + "_" + info->name());
-        std::filesystem::remove_all(path_);
-        std::filesystem::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    const std::filesystem::path& path() const { return path_; }
-
-  private:
-    std::filesystem::path path_;
-};
+using testing::TempDir;
 
 void expectLightsEqual(const LightDesc& a, const LightDesc& b, const std::string& which) {
     EXPECT_EQ(a.direction, b.direction) << which;

@@ -1,4 +1,5 @@
 #include "ref/output.h"
+#include "ref/test_temp_dir.h"
 
 #include "ref/atomic_file.h"
 #include "ref/error.h"
@@ -23,30 +24,7 @@ using raster::Rgba16f;
 using raster::Rgba8;
 
 // A fresh folder under the system temp directory, removed at the end of the test.
-class TempDir {
-  public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("ohref_output_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-    std::vector<std::string> entries() const {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    }
-
-  private:
-    fs::path path_;
-};
+using testing::TempDir;
 
 Half halfBits(std::uint16_t bits) { return Half{bits}; }
 
