@@ -51,14 +51,18 @@ AssembledDraws assembleDraws(std::span<const DrawCall> draws, const glm::mat4& v
                 const std::uint32_t begin = chunk * kTriangleChunk, end = std::min(total, begin + kTriangleChunk);
                 std::vector<TriangleSetup>& part = parts[chunk];
                 part.reserve(end - begin);
+                std::uint32_t d = out.drawOf(begin);
                 for (std::uint32_t s = begin; s < end; ++s) {
-                    const std::uint32_t d = out.drawOf(s);
+                    while (s >= out.drawBase[d + 1]) ++d;  // next draw (skipping empty ones)
                     const std::uint32_t t = s - out.drawBase[d];
                     const std::span<const std::uint32_t> idx = draws[d].indices;
                     const std::size_t first = part.size();
                     assembleTriangle(clip[d][idx[3 * t]], clip[d][idx[3 * t + 1]], clip[d][idx[3 * t + 2]], s, width, height,
                                      draws[d].cull, part);
-                    for (std::size_t i = first; i < part.size(); ++i) part[i].alphaTested = draws[d].alphaTested;
+                    for (std::size_t i = first; i < part.size(); ++i) {
+                        part[i].alphaTested = draws[d].alphaTested;
+                        part[i].draw = d;
+                    }
                 }
             }
         },

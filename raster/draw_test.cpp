@@ -22,6 +22,8 @@ TEST(Draw, SourcesAreNumberedAcrossDrawsInOrder) {
     EXPECT_EQ(out.triangles[3].source, 4u);
     EXPECT_TRUE(out.triangles[2].frontFacing);
     EXPECT_FALSE(out.triangles[3].frontFacing);
+    EXPECT_EQ(out.triangles[1].draw, 1u);
+    EXPECT_EQ(out.triangles[3].draw, 2u);
     EXPECT_EQ(out.drawOf(0), 0u);
     EXPECT_EQ(out.drawOf(2), 1u);
     EXPECT_EQ(out.drawOf(4), 2u);

@@ -40,6 +40,7 @@ struct TriangleSetup {
     std::uint32_t source = 0;  // the caller's index of the source triangle
     bool frontFacing = true;   // counter-clockwise in GL window coordinates
     bool alphaTested = false;  // its fragments must pass the rasterizer's coverage test
+    std::uint32_t draw = 0;    // the draw call of `source` (raster/draw.h), so shading needs no lookup
 };
 
 // Edge value at the centre of pixel (px, py): X = 256·px + 128, Y = 256·py + 128.

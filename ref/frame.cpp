@@ -116,7 +116,6 @@ shading::SurfaceMaterial surfaceMaterial(const Scene& scene, int material, const
     return s;
 }
 
-int qualityIndex(Quality q) { return q == Quality::High ? 0 : q == Quality::Medium ? 1 : 2; }
 
 template <class T>
 raster::ImageView<const T> cview(const raster::Image<T>& image) {
@@ -136,7 +135,7 @@ void backgroundMask(const Frame& frame, raster::Image<std::uint8_t>& mask) {
                     const std::uint32_t id = fb.visibility.triangleAt(x, y);
                     bool background = id == raster::kNoTriangle;
                     if (!background) {
-                        const DrawSource& src = frame.drawSources[fb.draws.drawOf(fb.draws.triangles[id].source)];
+                        const DrawSource& src = frame.drawSources[fb.draws.triangles[id].draw];
                         background = frame.cpu.posed.meshes[src.posedMesh].background;
                     }
                     mask(x, y) = background ? 1 : 0;
@@ -152,6 +151,8 @@ std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
 }
 
 }  // namespace
+
+int qualityIndex(Quality q) { return q == Quality::High ? 0 : q == Quality::Medium ? 1 : 2; }
 
 bool Frame::ran(std::string_view pass) const {
     for (const PassTiming& t : timings)
@@ -176,11 +177,9 @@ Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ib
     // Draw calls: every primitive of every mesh the CPU phase did not cull, in node order.
     TextureSet textures(scene);
     std::vector<raster::DrawCall> draws;
-    Aabb drawnBounds;
     for (std::size_t m = 0; m < frame.cpu.posed.meshes.size(); ++m) {
         const PosedMesh& mesh = frame.cpu.posed.meshes[m];
         if (mesh.culled) continue;
-        drawnBounds.extend(mesh.worldBounds);
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const Primitive& prim = scene.meshes[mesh.mesh].primitives[p];
             requireTextures(scene, prim.material, textures);
@@ -195,15 +194,13 @@ Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ib
     // The key light's shadow map; culled meshes are skipped by the shadow pass too.
     const int quality = qualityIndex(job.quality);
     timed(frame.timings, "shadow", [&] {
-        std::vector<raster::DrawCall> casters = draws;
-        for (raster::DrawCall& d : casters) {
-            d.cull = raster::CullMode::None;  // PIPELINE.md step 3: no back-face culling
-            d.alphaTested = false;            // (masked texels cast shadows: no alpha test here)
-        }
         // Nothing drawn: no shadow map (size 0); no pixel will look it up.
-        if (drawnBounds.empty()) return;
-        fb.shadowFit = shading::fitShadow(drawnBounds.min, drawnBounds.max, job.lighting.key.direction);
-        fb.shadowMap = shading::renderShadowMap(casters, fb.shadowFit, shading::shadowMapSize(quality));
+        const Aabb casters = shadowCasterBounds(frame.cpu.posed);
+        if (casters.empty()) return;
+        fb.shadowFit = shading::fitShadow(casters.min, casters.max, job.lighting.key.direction);
+        // renderShadowMap draws without back-face culling (PIPELINE.md step 3) and without the
+        // alpha test (no coverage test is given): masked texels cast shadows.
+        fb.shadowMap = shading::renderShadowMap(draws, fb.shadowFit, shading::shadowMapSize(quality));
     });
 
     timed(frame.timings, "textures", [&] { textures.build(); });

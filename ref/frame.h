@@ -85,6 +85,9 @@ struct Frame {
     bool ran(std::string_view pass) const;
 };
 
+// The preset's index as shading/shadow.h counts them: 0 high, 1 medium, 2 low.
+int qualityIndex(Quality q);
+
 // The internal resolution of a preset (PIPELINE.md "Quality presets").
 void internalSize(Quality q, int canvasWidth, int canvasHeight, int& width, int& height);
 

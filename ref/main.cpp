@@ -268,20 +268,29 @@ int commandBench(const RenderOptions& o, int frames) {
     return 0;
 }
 
+// The checks' common part: renders the job's frame (no IBL: visibility and shadows do not read it)
+// and times `check(frame)`, both with the requested threads.
+template <class Check>
+auto renderAndCheck(const RenderOptions& o, const Job& job, const Scene& scene, Frame& frame, double& checkMs, Check&& check) {
+    decltype(check(frame)) report;
+    withThreads(o.threads, [&] {
+        frame = renderFrame(scene, job);
+        const auto start = std::chrono::steady_clock::now();
+        report = check(frame);
+        checkMs = msSince(start);
+    });
+    return report;
+}
+
 // `ohref check-visibility`: renders the job's frame and compares its triangle-ID buffer with
 // Embree's camera rays (ref/visibility_check.h). Exit 0 when it passes, 1 when it does not.
 int commandCheckVisibility(const RenderOptions& o) {
     const Job job = jobWithSize(o);
     const LoadResult loaded = loadSceneReporting(job.scene);
     Frame frame;
-    VisibilityReport r;
     double checkMs = 0.0;
-    withThreads(o.threads, [&] {
-        frame = renderFrame(loaded.scene, job);
-        const auto start = std::chrono::steady_clock::now();
-        r = checkVisibility(loaded.scene, job, frame);
-        checkMs = msSince(start);
-    });
+    const VisibilityReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs,
+                                              [&](const Frame& f) { return checkVisibility(loaded.scene, job, f); });
     const auto source = [](std::uint32_t s) { return s == raster::kNoTriangle ? std::string("none") : std::to_string(s); };
     std::printf("ohref check-visibility: %s, %dx%d (Embree check %.1f ms)\n", job.scene.c_str(), job.width, job.height, checkMs);
     std::printf("  pixels             %llu\n", static_cast<unsigned long long>(r.pixels));
@@ -310,13 +319,9 @@ int commandCheckShadows(const RenderOptions& o) {
     const Job job = jobWithSize(o);
     const LoadResult loaded = loadSceneReporting(job.scene);
     Frame frame;
-    ShadowCheckReport r;
     double checkMs = 0.0;
-    withThreads(o.threads, [&] {
-        frame = renderFrame(loaded.scene, job);
-        const auto start = std::chrono::steady_clock::now();
-        r = checkShadows(loaded.scene, frame, frame.buffers.shadowFit, frame.buffers.shadowMap);
-        checkMs = msSince(start);
+    const ShadowCheckReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs, [&](const Frame& f) {
+        return checkShadows(loaded.scene, f, f.buffers.shadowFit, f.buffers.shadowMap);
     });
     double shadowMs = 0.0;
     for (const PassTiming& t : frame.timings)

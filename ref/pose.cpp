@@ -264,11 +264,9 @@ PoseFrame poseFromLocals(const Scene& scene, const std::vector<NodeTrs>& locals,
                          const std::array<float, kFacsCount>& morphWeights, double timestamp) {
     std::vector<glm::mat4> local(scene.nodes.size());
     for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
-        Node node = scene.nodes[n];
-        node.translation = locals[n].translation;
-        node.rotation = locals[n].rotation;
-        node.scale = locals[n].scale;
-        local[n] = localMatrix(node);  // a node with a matrix keeps it: glTF does not animate those
+        // A node with a matrix keeps it: glTF does not animate those.
+        const std::optional<glm::mat4>& m = scene.nodes[n].matrix;
+        local[n] = m ? *m : trsMatrix(locals[n].translation, locals[n].rotation, locals[n].scale);
     }
     PoseFrame pose;
     pose.nodeWorld = worldMatrices(scene, local);

@@ -25,13 +25,15 @@ int Scene::findNode(const std::string& name) const {
     return -1;
 }
 
-glm::mat4 localMatrix(const Node& node) {
-    if (node.matrix) return *node.matrix;
-    // glTF: M = T * R * S
-    const glm::mat4 t = glm::translate(glm::mat4(1.0f), node.translation);
-    const glm::mat4 r = glm::mat4_cast(node.rotation);
-    const glm::mat4 s = glm::scale(glm::mat4(1.0f), node.scale);
+glm::mat4 trsMatrix(const glm::vec3& translation, const glm::quat& rotation, const glm::vec3& scale) {
+    const glm::mat4 t = glm::translate(glm::mat4(1.0f), translation);
+    const glm::mat4 r = glm::mat4_cast(rotation);
+    const glm::mat4 s = glm::scale(glm::mat4(1.0f), scale);
     return t * r * s;
+}
+
+glm::mat4 localMatrix(const Node& node) {
+    return node.matrix ? *node.matrix : trsMatrix(node.translation, node.rotation, node.scale);
 }
 
 }  // namespace ohref::ref

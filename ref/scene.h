@@ -184,6 +184,9 @@ struct Scene {
     int findNode(const std::string& name) const;       // -1 when absent
 };
 
+// glTF's local transform M = T·R·S.
+glm::mat4 trsMatrix(const glm::vec3& translation, const glm::quat& rotation, const glm::vec3& scale);
+
 // glm::mat4 of a node's local transform (its matrix, or T·R·S).
 glm::mat4 localMatrix(const Node& node);
 

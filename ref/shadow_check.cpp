@@ -12,10 +12,6 @@
 
 namespace ohref::ref {
 
-// shading/shadow.h indexes the quality presets as ref::Quality's enumerators.
-static_assert(static_cast<int>(Quality::High) == 0 && static_cast<int>(Quality::Medium) == 1 &&
-              static_cast<int>(Quality::Low) == 2);
-
 namespace {
 
 constexpr const char* kCommand = "check-shadows";
@@ -46,7 +42,7 @@ struct Surface {
 Surface surfaceAt(const Oracle& o, std::uint32_t setupIndex, int x, int y) {
     const raster::AssembledDraws& assembled = o.frame->buffers.draws;
     const raster::TriangleSetup& setup = assembled.triangles[setupIndex];
-    const std::uint32_t d = assembled.drawOf(setup.source);
+    const std::uint32_t d = setup.draw;
     const std::uint32_t t = setup.source - assembled.drawBase[d];
     const DrawSource& src = o.frame->drawSources[d];
     const PosedMesh& mesh = o.frame->cpu.posed.meshes[src.posedMesh];
@@ -150,12 +146,6 @@ void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
 
 }  // namespace
 
-Aabb shadowCasterBounds(const PosedScene& posed) {
-    Aabb bounds;
-    for (const PosedMesh& m : posed.meshes)
-        if (!m.culled) bounds.extend(m.worldBounds);
-    return bounds;
-}
 
 FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& frame) {
     const Aabb bounds = shadowCasterBounds(frame.cpu.posed);
@@ -167,7 +157,7 @@ FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& f
     std::vector<raster::DrawCall> draws;
     draws.reserve(triangles.size());
     for (const DrawTriangles& t : triangles) draws.push_back({t.positions, t.indices, raster::CullMode::None});
-    shadow.map = shading::renderShadowMap(draws, shadow.fit, shading::shadowMapSize(static_cast<int>(job.quality)));
+    shadow.map = shading::renderShadowMap(draws, shadow.fit, shading::shadowMapSize(qualityIndex(job.quality)));
     return shadow;
 }
 

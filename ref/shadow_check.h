@@ -39,9 +39,6 @@ inline constexpr double kShadowMinAgreementOffEdge = 0.99;  // the issue's 99 %
 inline constexpr float kShadowRayOffset = 1e-4f;           // × the fitted radius, along N
 inline constexpr std::size_t kShadowMaxReported = 10;
 
-// The union of the world AABBs of the meshes the CPU phase did not cull: what the shadow map is
-// fitted to (PIPELINE.md step 3). Empty when every mesh is culled.
-Aabb shadowCasterBounds(const PosedScene& posed);
 
 // The shadow pass redone from the frame's pieces, independently of ref/frame.cpp: the fit to
 // shadowCasterBounds and the key direction, and the map of every draw of the frame at

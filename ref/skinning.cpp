@@ -146,6 +146,13 @@ std::vector<glm::mat3> normalMatrices(const std::vector<glm::mat4>& palette) {
     return out;
 }
 
+Aabb shadowCasterBounds(const PosedScene& posed) {
+    Aabb bounds;
+    for (const PosedMesh& m : posed.meshes)
+        if (!m.culled) bounds.extend(m.worldBounds);
+    return bounds;
+}
+
 PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order) {
     OHREF_CHECK(static_cast<int>(pose.joints.size()) == paletteSize(scene), "pose palette matches the scene's skins");
     OHREF_CHECK(pose.nodeWorld.size() == scene.nodes.size(), "pose has a world matrix per node");

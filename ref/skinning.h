@@ -60,6 +60,10 @@ glm::vec3 skinPosition(const glm::mat4* palette, const glm::uvec4& joints, const
 // The normal matrices (inverse-transpose of each joint's upper 3×3), precomputed per palette.
 std::vector<glm::mat3> normalMatrices(const std::vector<glm::mat4>& palette);
 
+// The union of the world AABBs of the meshes the CPU phase did not cull: what the shadow map is
+// fitted to (PIPELINE.md step 3). Empty when every mesh is culled.
+Aabb shadowCasterBounds(const PosedScene& posed);
+
 // Skins and morphs every mesh node of `scene` with `pose`, in world space.
 PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order);
 

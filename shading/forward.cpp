@@ -154,7 +154,7 @@ Shaded shade(const ForwardParams& params, const SurfaceMaterial& m, const Surfac
 bool alphaCovered(const void* context, std::uint32_t triangle, int x, int y) {
     const ForwardCoverage& c = *static_cast<const ForwardCoverage*>(context);
     const raster::TriangleSetup& setup = c.assembled->triangles[triangle];
-    const std::uint32_t d = c.assembled->drawOf(setup.source);
+    const std::uint32_t d = setup.draw;
     const ForwardDraw& draw = c.draws[d];
     const SurfaceMaterial& m = draw.material;
     float alpha = m.baseColorFactor.a;
@@ -185,7 +185,7 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
                         continue;
                     }
                     const raster::TriangleSetup& setup = assembled.triangles[id];
-                    const std::uint32_t d = assembled.drawOf(setup.source);
+                    const std::uint32_t d = setup.draw;
                     const ForwardDraw& draw = draws[d];
                     const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height,
                                                   hasTextures(draw.material));
