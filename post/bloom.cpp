@@ -199,6 +199,25 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
 
 // ALGORITHMS.md §3.2 with §9.2's choices (see bloom.h): bright pass, 4 Downs, the additive Up
 // chain, a last Up to the internal size, then HDR += intensity·bloom.
+// hdr.rgb + intensity·bloom.rgb in float32, one fp16 store; alpha is hdrIn's bits. Each pixel
+// is read then written by the same iteration, so hdrOut may alias hdrIn.
+void bloomComposite(float intensity, ImageView<const Rgba16f> hdrIn, ImageView<const Rgba16f> glowIn,
+                    ImageView<Rgba16f> hdrOut) {
+    checkSameSize("hdrIn vs hdrOut", hdrIn.width, hdrIn.height, hdrOut.width, hdrOut.height);
+    checkSameSize("hdrIn vs bloom", hdrIn.width, hdrIn.height, glowIn.width, glowIn.height);
+    forEachRow(hdrIn.height, [&](int y) {
+        const Rgba16f* in = hdrIn.row(y).data();
+        const Rgba16f* glow = glowIn.row(y).data();
+        Rgba16f* out = hdrOut.row(y).data();
+        for (int x = 0; x < hdrIn.width; ++x) {
+            const glm::vec4 c = load(in[x]), b = load(glow[x]);
+            const Half a = in[x].a;
+            out[x] = {Half::fromFloat(c.r + (intensity * b.r)), Half::fromFloat(c.g + (intensity * b.g)),
+                      Half::fromFloat(c.b + (intensity * b.b)), a};
+        }
+    });
+}
+
 void bloom(const BloomParams& params, ImageView<const Rgba16f> hdrIn, BloomScratch& scratch,
            ImageView<Rgba16f> hdrOut) {
     checkSameSize("hdrIn vs hdrOut", hdrIn.width, hdrIn.height, hdrOut.width, hdrOut.height);
@@ -229,20 +248,7 @@ void bloom(const BloomParams& params, ImageView<const Rgba16f> hdrIn, BloomScrat
     ensureSize(scratch.bloom, hdrIn.width, hdrIn.height);
     kawaseUp(std::as_const(scratch.up[0]).view(), offset, scratch.bloom.view());
 
-    // Composite: hdr.rgb + intensity·bloom.rgb in float32, one fp16 store; alpha is hdrIn's bits.
-    // Each pixel is read then written by the same iteration, so hdrOut may alias hdrIn.
-    const float intensity = params.intensity;
-    forEachRow(hdrIn.height, [&](int y) {
-        const Rgba16f* in = hdrIn.row(y).data();
-        const Rgba16f* glow = std::as_const(scratch.bloom).row(y).data();
-        Rgba16f* out = hdrOut.row(y).data();
-        for (int x = 0; x < hdrIn.width; ++x) {
-            const glm::vec4 c = load(in[x]), b = load(glow[x]);
-            const Half a = in[x].a;
-            out[x] = {Half::fromFloat(c.r + (intensity * b.r)), Half::fromFloat(c.g + (intensity * b.g)),
-                      Half::fromFloat(c.b + (intensity * b.b)), a};
-        }
-    });
+    bloomComposite(params.intensity, hdrIn, std::as_const(scratch.bloom).view(), hdrOut);
 }
 
 }  // namespace ohref::post

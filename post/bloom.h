@@ -77,6 +77,11 @@ void kawaseUp(raster::ImageView<const raster::Rgba16f> src, float offset, raster
 void kawaseUpAdd(raster::ImageView<const raster::Rgba16f> src, float offset,
                  raster::ImageView<const raster::Rgba16f> add, raster::ImageView<raster::Rgba16f> dst);
 
+// The composite: hdrOut.rgb = hdrIn.rgb + intensity·bloom.rgb in float32, one fp16 store;
+// hdrOut.a = hdrIn.a. All three the same size (checked); hdrOut may be hdrIn.
+void bloomComposite(float intensity, raster::ImageView<const raster::Rgba16f> hdrIn,
+                    raster::ImageView<const raster::Rgba16f> bloom, raster::ImageView<raster::Rgba16f> hdrOut);
+
 // The pass. hdrIn and hdrOut have the same size (checked; abort on mismatch) and may be the same
 // memory (hdrIn is read only by the bright pass and, pixel by pixel, by the composite). With
 // intensity 0 and a finite hdrIn, hdrOut == hdrIn bit for bit, except that −0 becomes +0 (the

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 namespace ohref::post {
 
@@ -231,26 +232,31 @@ float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float d
     return saturate(((kSssFollowSurfaceScale * distanceToProjectionWindow) * sssWidth) * std::fabs(depthM - depth));
 }
 
+void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,
+                 ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth,
+                 raster::Image<raster::Rgb32f>& decoded, ImageView<Rgb16f> out) {
+    const int w = in.width, h = in.height;
+    const char* pass = direction == SssDirection::Horizontal ? "sss horizontal" : "sss vertical";
+    checkSize(pass, "skin_mask", skinMask.width, skinMask.height, w, h);
+    checkSize(pass, "view_depth", viewDepth.width, viewDepth.height, w, h);
+    checkSize(pass, "output", out.width, out.height, w, h);
+    const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
+    const BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
+                          params.followSurface, direction == SssDirection::Vertical};
+    decode(in, decoded);
+    ssssBlurPass(k, in, {std::as_const(decoded).view(), skinMask, viewDepth}, out);
+}
+
 void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageView<const std::uint8_t> skinMask,
              ImageView<const float> viewDepth, SssScratch& scratch, ImageView<Rgb16f> sssBlurred) {
     const int w = sssAccum.width, h = sssAccum.height;
-    checkSize("sss", "skin_mask", skinMask.width, skinMask.height, w, h);
-    checkSize("sss", "view_depth", viewDepth.width, viewDepth.height, w, h);
     checkSize("sss", "sss_blurred", sssBlurred.width, sssBlurred.height, w, h);
     if (scratch.horizontal.width != w || scratch.horizontal.height != h)
         scratch.horizontal = raster::Image<Rgb16f>(w, h);
-
-    const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
-    BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
-                    params.followSurface, false};
     // dir = (1, 0) into the temp RT, then (0, 1) from it into SSS_BLURRED (§2.3)
-    const raster::Image<raster::Rgb32f>& decoded = scratch.decoded;
-    decode(sssAccum, scratch.decoded);
-    ssssBlurPass(k, sssAccum, {decoded.view(), skinMask, viewDepth}, scratch.horizontal.view());
-    k.vertical = true;
-    const raster::Image<Rgb16f>& horizontal = scratch.horizontal;
-    decode(horizontal.view(), scratch.decoded);
-    ssssBlurPass(k, horizontal.view(), {decoded.view(), skinMask, viewDepth}, sssBlurred);
+    sssBlurPass(params, SssDirection::Horizontal, sssAccum, skinMask, viewDepth, scratch.decoded, scratch.horizontal.view());
+    sssBlurPass(params, SssDirection::Vertical, std::as_const(scratch.horizontal).view(), skinMask, viewDepth, scratch.decoded,
+                sssBlurred);
 }
 
 // PIPELINE.md step 5: HDR_COLOR += strength·(blurred − SSS_ACCUM) on skin pixels, per channel

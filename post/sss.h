@@ -86,6 +86,15 @@ float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, 
 // ALGORITHMS.md §2.3 follow surface: saturate(300·d2pw·sssWidth·|depthM − depth|).
 float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth);
 
+enum class SssDirection { Horizontal, Vertical };
+
+// One SSSSBlurPS pass (§2.3: dir = (1, 0), then (0, 1)): every skin pixel of `in` blurred along
+// `direction`, every other pixel copied from `in`. `decoded` is scratch (resized as needed). All
+// views have the same size (checked; abort on mismatch); out must not overlap in.
+void sssBlurPass(const SssParams& params, SssDirection direction, raster::ImageView<const raster::Rgb16f> in,
+                 raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
+                 raster::Image<raster::Rgb32f>& decoded, raster::ImageView<raster::Rgb16f> out);
+
 // The blur: horizontal pass into scratch.horizontal, vertical pass into sssBlurred. All views
 // have the same size (checked; abort on mismatch). sssBlurred may be sssAccum's buffer: the
 // vertical pass reads only the scratch, the mask and the depth.

@@ -41,15 +41,19 @@ Image<float> toFloat(const Image<T>& in, const std::function<float(T)>& f) {
 
 std::vector<Aov> frameAovs(const Frame& frame, Converted& c) {
     const FrameBuffers& fb = frame.buffers;
-    const int w = fb.visibility.width, h = fb.visibility.height;
-    c.depth = Image<float>(w, h);
-    c.triangleId = Image<std::uint32_t>(w, h);
-    for (std::size_t i = 0; i < c.depth.pixels.size(); ++i) {
-        c.depth.pixels[i] = raster::fromDepth24(fb.visibility.depth[i]);
-        c.triangleId.pixels[i] = fb.visibility.triangle[i];
+    const int w = frame.internalWidth, h = frame.internalHeight;
+    // depth and triangle_id: either may be absent (a pass run on a given triangle_id has no depth).
+    const raster::VisibilityBuffer& vis = fb.visibility;
+    if (!vis.depth.empty()) {
+        c.depth = Image<float>(vis.width, vis.height);
+        for (std::size_t i = 0; i < c.depth.pixels.size(); ++i) c.depth.pixels[i] = raster::fromDepth24(vis.depth[i]);
+    }
+    if (!vis.triangle.empty()) {
+        c.triangleId = Image<std::uint32_t>(vis.width, vis.height);
+        for (std::size_t i = 0; i < c.triangleId.pixels.size(); ++i) c.triangleId.pixels[i] = vis.triangle[i];
     }
     const std::function<float(std::uint8_t)> byte = [](std::uint8_t v) { return static_cast<float>(v); };
-    c.skinMask = toFloat(fb.skinMask, byte);
+    if (!fb.skinMask.empty()) c.skinMask = toFloat(fb.skinMask, byte);
     std::vector<Aov> aovs;
     const auto add = [&](const std::string& name, const std::string& part, auto* image) {
         if (image && !image->empty()) aovs.push_back({name, part, ExrLayer{name, image}});
@@ -60,6 +64,7 @@ std::vector<Aov> frameAovs(const Frame& frame, Converted& c) {
     add("view_depth", "frame", &fb.viewDepth);
     add("depth", "frame", &c.depth);
     add("triangle_id", "frame", &c.triangleId);
+    add("sss_horizontal", "frame", &fb.sssHorizontal);
     add("sss_blurred", "frame", &fb.sssBlurred);
     add("hdr_sss", "frame", &fb.hdrSss);
     add("hdr_bloom", "frame", &fb.hdrBloom);

@@ -26,42 +26,11 @@ using Json = nlohmann::ordered_json;
 using LayerHashes = std::vector<std::pair<std::string, std::string>>;
 namespace fs = std::filesystem;
 
-template <class T>
-std::span<const std::byte> bytesOf(const raster::Image<T>& image) {
-    return std::as_bytes(std::span<const T>(image.pixels.data(), image.pixels.size()));
-}
-
-template <class V>
-std::span<const std::byte> bytesOfVector(const V& v) {
-    return std::as_bytes(std::span<const typename V::value_type>(v.data(), v.size()));
-}
-
 // The bytes the Frame holds for `layer` (the names of frameAovNames).
 std::span<const std::byte> layerBytes(const Frame& frame, const std::string& layer) {
-    const FrameBuffers& fb = frame.buffers;
-    if (layer == "hdr_color") return bytesOf(fb.hdrColor);
-    if (layer == "sss_accum") return bytesOf(fb.sssAccum);
-    if (layer == "skin_mask") return bytesOf(fb.skinMask);
-    if (layer == "view_depth") return bytesOf(fb.viewDepth);
-    if (layer == "depth") return bytesOfVector(fb.visibility.depth);
-    if (layer == "triangle_id") return bytesOfVector(fb.visibility.triangle);
-    if (layer == "sss_blurred") return bytesOf(fb.sssBlurred);
-    if (layer == "hdr_sss") return bytesOf(fb.hdrSss);
-    if (layer == "hdr_bloom") return bytesOf(fb.hdrBloom);
-    if (layer == "background_mask") return bytesOf(fb.backgroundMask);
-    if (layer == "hdr_dof") return bytesOf(fb.hdrDof);
-    if (layer == "ldr_tonemap") return bytesOf(fb.ldrTonemap);
-    if (layer == "ldr_fxaa") return bytesOf(fb.ldrFxaa);
-    if (layer == "final") return bytesOf(fb.finalImage);
-    if (layer == "shadow_depth") return bytesOfVector(fb.shadowMap.depth);
-    if (layer == "bloom_bright") return bytesOf(fb.bloom.bright);
-    if (layer == "bloom") return bytesOf(fb.bloom.bloom);
-    for (int k = 0; k < 4; ++k) {
-        if (layer == "bloom_down_" + std::to_string(k + 1)) return bytesOf(fb.bloom.down[k]);
-        if (layer == "bloom_up_" + std::to_string(k + 1)) return bytesOf(fb.bloom.up[k]);
-    }
-    OHREF_CHECK(false, ("golden: frameAovNames has a layer the golden set does not know: " + layer).c_str());
-    return {};
+    const std::span<const std::byte> bytes = frameBufferBytes(frame, layer);
+    OHREF_CHECK(!bytes.empty(), ("golden: frameAovNames has a layer the frame holds no bytes for: " + layer).c_str());
+    return bytes;
 }
 
 // kPasses' index of a layer's pass; kPasses.size() for an unknown name (sorted last).
@@ -182,7 +151,7 @@ std::string_view goldenLayerPass(std::string_view layer) {
     if (layer == "hdr_color" || layer == "sss_accum" || layer == "skin_mask" || layer == "view_depth") return "forward";
     if (layer == "depth" || layer == "triangle_id") return "raster";
     if (layer == "shadow_depth") return "shadow";
-    if (layer == "sss_blurred" || layer == "hdr_sss") return "sss";
+    if (layer == "sss_horizontal" || layer == "sss_blurred" || layer == "hdr_sss") return "sss";
     if (layer == "hdr_bloom" || layer.rfind("bloom", 0) == 0) return "bloom";
     if (layer == "hdr_dof" || layer == "background_mask") return "dof";
     if (layer == "ldr_tonemap") return "tonemap";
