@@ -101,7 +101,8 @@ std::vector<std::string> frameAovNames(const Frame& frame) {
     return names;
 }
 
-void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& wanted) {
+void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& wanted,
+                   const StringMetadata& extra) {
     Converted c;
     const std::vector<Aov> aovs = frameAovs(frame, c);
     for (const std::string& name : wanted)
@@ -121,7 +122,9 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, 
         }
         it->layers.push_back(a.layer);
     }
-    writeExrParts(path, parts, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
+    StringMetadata metadata{{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}};
+    metadata.insert(metadata.end(), extra.begin(), extra.end());
+    writeExrParts(path, parts, metadata);
 }
 
 void writePassesSheet(const Frame& frame, const std::string& path) {

@@ -10,6 +10,7 @@
 
 #include "ref/frame.h"
 #include "ref/job.h"
+#include "ref/output.h"
 
 #include <string>
 #include <vector>
@@ -21,7 +22,9 @@ std::vector<std::string> frameAovNames(const Frame& frame);
 
 // Writes the frame's EXR atomically: the AOVs in `aovs` (all when empty), the job and ohref's
 // version in part 0's header. Throws InputError naming an unknown or unavailable AOV.
-void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& aovs);
+// `extra` adds "ohref:..." string attributes (e.g. "ohref:pass").
+void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& aovs,
+                   const StringMetadata& extra = {});
 
 // Writes the passes sheet PNG atomically.
 void writePassesSheet(const Frame& frame, const std::string& path);

@@ -16,6 +16,9 @@
 #include "ref/ibl_cache.h"
 #include "ref/job.h"
 #include "ref/output.h"
+#include "ref/pass_command.h"
+#include "ref/posed_diff.h"
+#include "ref/posed_vertices.h"
 #include "ref/pose_file.h"
 #include "ref/shadow_check.h"
 #include "ref/visibility_check.h"
@@ -56,6 +59,14 @@ LoadResult loadSceneReporting(const std::string& spec) {
     LoadResult loaded = loadScene(spec);
     for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
     return loaded;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+std::string joinedNames(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
 }
 
 double msSince(std::chrono::steady_clock::time_point start) {
@@ -156,6 +167,9 @@ struct RenderOptions {
     bool quiet = false;
     std::vector<std::string> aovs;  // empty: all
     std::string passesSheet;
+    std::string quality;  // "": the job's
+    std::string from, inputsFile;          // render --from PASS --inputs FILE
+    std::vector<std::string> inputSpecs;   // --input BUFFER=FILE[:LAYER]
 };
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
@@ -181,6 +195,7 @@ Job jobWithSize(const RenderOptions& o) {
     Job job = jobFromArgument(o.job, false);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
+    if (!o.quality.empty()) job.quality = o.quality == "high" ? Quality::High : o.quality == "medium" ? Quality::Medium : Quality::Low;
     return job;
 }
 
@@ -206,22 +221,30 @@ int commandRender(RenderOptions o) {
     checkOutputFolder(o.exrOut);
     checkOutputFolder(o.pngOut);
     if (!o.passesSheet.empty()) checkOutputFolder(o.passesSheet);
+    if (!o.inputsFile.empty() && o.from.empty()) throw InputError("--inputs " + o.inputsFile + ": needs --from PASS");
+    if (!o.from.empty() && o.inputsFile.empty() && o.inputSpecs.empty())
+        throw InputError("--from " + o.from + ": needs the buffers to start from (--inputs FILE.exr or --input BUFFER=FILE)");
+    // Everything about the inputs is checked before the scene is loaded.
+    const PassRun run = planPassRun(job, {o.from, !o.from.empty(), o.inputSpecs, o.inputsFile});
     const bool progress = !o.quiet && ::isatty(STDERR_FILENO);
     if (progress) std::fprintf(stderr, "ohref: loading %s\r", job.scene.c_str());
     auto start = std::chrono::steady_clock::now();
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
     const double loadMs = msSince(start);
+    if (!o.quiet && !run.given.empty()) std::fprintf(stderr, "ohref: %s: %s\n", o.from.empty() ? "render" : ("from " + o.from).c_str(), run.describe().c_str());
     if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
     Frame frame;
     std::shared_ptr<const shading::IblMaps> ibl;
     withThreads(o.threads, [&] {
-        ibl = loadIbl(job);
+        if (run.runs("forward")) ibl = loadIbl(job);
         if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
-        frame = renderFrame(loaded.scene, job, ibl.get());
+        frame = runFrame(loaded.scene, job, ibl.get(), {run.first, run.last, &run.given});
     });
     if (progress) std::fprintf(stderr, "ohref: writing %s          \r", o.exrOut.c_str());
     start = std::chrono::steady_clock::now();
-    writeFrameExr(frame, job, o.exrOut, o.aovs);
+    StringMetadata extra;
+    if (!o.from.empty()) extra.push_back({"ohref:from", o.from});
+    writeFrameExr(frame, job, o.exrOut, o.aovs, extra);
     writePng(o.pngOut, frame.buffers.finalImage);
     if (!o.passesSheet.empty()) writePassesSheet(frame, o.passesSheet);
     const double writeMs = msSince(start);
@@ -232,6 +255,33 @@ int commandRender(RenderOptions o) {
         std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "write", writeMs);
     }
     if (!o.quiet) std::printf("ohref: wrote %s and %s (%dx%d)\n", o.exrOut.c_str(), o.pngOut.c_str(), job.width, job.height);
+    return 0;
+}
+
+// `ohref pass NAME`: one pass (or a kPasses group) on given buffers; its outputs under render's
+// names (the skinning pass writes the posed vertex file).
+int commandPass(const std::string& name, RenderOptions o) {
+    const Job job = jobWithSize(o);
+    const PassRun run = planPassRun(job, {name, false, o.inputSpecs, ""});
+    const std::vector<std::string> outputs = run.outputs();
+    const bool vertices = contains(outputs, "posed_vertices");
+    if (o.exrOut.empty()) o.exrOut = vertices ? "posed_vertices.ohpv" : name + ".exr";
+    checkOutputFolder(o.exrOut);
+    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    if (!o.quiet) std::fprintf(stderr, "ohref: pass %s: %s\n", name.c_str(), run.describe().c_str());
+    Frame frame;
+    std::shared_ptr<const shading::IblMaps> ibl;
+    withThreads(o.threads, [&] {
+        if (run.runs("forward")) ibl = loadIbl(job);
+        frame = runFrame(loaded.scene, job, ibl.get(), {run.first, run.last, &run.given});
+    });
+    if (vertices) {
+        writePosedVertices(o.exrOut, posedVertices(frame.cpu.posed));
+    } else {
+        writeFrameExr(frame, job, o.exrOut, outputs, {{"ohref:pass", name}});
+    }
+    if (o.stats) printStats(frame);
+    if (!o.quiet) std::printf("ohref: wrote %s (%s)\n", o.exrOut.c_str(), joinedNames(outputs).c_str());
     return 0;
 }
 
@@ -359,6 +409,7 @@ int run(int argc, char** argv) {
             ->check(CLI::Range(1, 1024));
         cmd->add_option("--width", ro.width, "Canvas width, overriding the job's")->check(CLI::Range(1, 16384));
         cmd->add_option("--height", ro.height, "Canvas height, overriding the job's")->check(CLI::Range(1, 16384));
+        cmd->add_option("--quality", ro.quality, "Quality preset, overriding the job's")->check(CLI::IsMember({"high", "medium", "low"}));
     };
     CLI::App* render = app.add_subcommand("render", "Render a job's frame into an EXR (every buffer as a layer) and a PNG");
     addRenderOptions(render);
@@ -368,6 +419,22 @@ int run(int argc, char** argv) {
     render->add_flag("--quiet", ro.quiet, "Print nothing but errors");
     render->add_option("--aov", ro.aovs, "Buffers (EXR layers) to write, comma-separated (default: all)")->delimiter(',');
     render->add_option("--passes-sheet", ro.passesSheet, "Also write a labelled PNG of every pass's buffer side by side");
+    render->add_option("--from", ro.from, "Run the frame from this pass on (ohref passes lists them), from --inputs");
+    render->add_option("--inputs", ro.inputsFile, "EXR holding the buffers --from's passes read (layers named as ohref names them)");
+    render->add_option("--input", ro.inputSpecs, "BUFFER=FILE[:LAYER]: use this buffer instead of the reference's (repeatable)");
+
+    std::string passName;
+    bool passesJson = false;
+    CLI::App* passesCmd = app.add_subcommand("passes", "List the job's passes with the buffers each reads and writes");
+    addRenderOptions(passesCmd);
+    passesCmd->add_flag("--json", passesJson, "As JSON");
+    CLI::App* passCmd = app.add_subcommand("pass", "Run one pass (or a group: sss, bloom) on given input buffers");
+    passCmd->add_option("name", passName, "Pass name (ohref passes lists them)")->required();
+    addRenderOptions(passCmd);
+    passCmd->add_option("--input", ro.inputSpecs, "BUFFER=FILE[:LAYER]: an input buffer (repeatable; the others are the reference's)");
+    passCmd->add_option("-o,--output", ro.exrOut, "Output EXR of the pass's buffers (the skinning pass: a posed vertex file)");
+    passCmd->add_flag("--stats", ro.stats, "Print the wall time of what ran");
+    passCmd->add_flag("--quiet", ro.quiet, "Print nothing but errors");
 
     int benchFrames = 5;
     CLI::App* bench = app.add_subcommand("bench", "Render a job's frame repeatedly and report median ms per pass");
@@ -432,11 +499,22 @@ int run(int argc, char** argv) {
         return app.exit(e) == 0 ? 0 : kExitBadInput;
     }
     if (*render) return commandRender(ro);
+    if (*passesCmd) {
+        std::fputs(describePasses(jobWithSize(ro), passesJson).c_str(), stdout);
+        return 0;
+    }
+    if (*passCmd) return commandPass(passName, ro);
     if (*bench) return commandBench(ro, benchFrames);
     if (*pose) return commandPose(poseJob, poseOut);
     if (*exportCmd) return commandExportScene(exportScene, exportJob, exportDir);
     if (*info) return commandInfo(infoArg);
-    if (*diff) return runDiff(diffOptions);
+    if (*diff) {
+        const bool testPosed = isPosedVertexFile(diffOptions.test), refPosed = isPosedVertexFile(diffOptions.reference);
+        if (testPosed != refPosed)
+            throw InputError((testPosed ? diffOptions.reference : diffOptions.test) +
+                             ": is not a posed vertex file, but the other is; diff compares two of a kind");
+        return testPosed ? runPosedDiff(diffOptions) : runDiff(diffOptions);
+    }
     if (*goldenCheckCmd) return goldenCheck(goldenOptions);
     if (*goldenUpdateCmd) return goldenUpdate(goldenOptions);
     if (*checkVis) return commandCheckVisibility(ro);

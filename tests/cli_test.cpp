@@ -7,6 +7,7 @@
 #include "ref/output.h"
 #include "ref/pose.h"
 #include "ref/pose_file.h"
+#include "tests/run_ohref.h"
 
 #include <gtest/gtest.h>
 
@@ -24,25 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-    int exitCode = -1;
-    std::string output;  // stdout and stderr
-};
-
-RunResult runOhref(const std::string& args) {
-    // One log per test: ctest runs the tests of this file in parallel processes.
-    const fs::path log = fs::path(::testing::TempDir()) /
-                         ("ohref_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".log");
-    const std::string cmd = std::string(OHREF_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.output = ss.str();
-    return r;
-}
+using testing::RunResult;
+using testing::runOhref;
 
 fs::path freshDir(const std::string& name) {
     const fs::path dir = fs::path(::testing::TempDir()) / ("ohref_cli_" + name);
