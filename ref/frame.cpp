@@ -146,6 +146,8 @@ ImageSlot imageSlot(FrameBuffers& fb, std::string_view name) {
     if (name == "sss_horizontal") return &fb.sssHorizontal;
     if (name == "sss_blurred") return &fb.sssBlurred;
     if (name == "hdr_sss") return &fb.hdrSss;
+    if (name == "hdr_resolved") return &fb.hdrResolved;
+    if (name == "view_depth_resolved") return &fb.viewDepthResolved;
     if (name == "bloom_bright") return &fb.bloom.bright;
     if (name == "bloom") return &fb.bloom.bloom;
     if (name == "hdr_bloom") return &fb.hdrBloom;
@@ -237,7 +239,7 @@ void ensureAssembled(FrameContext& c) {
     if (c.assembled) return;
     ensureDraws(c);
     c.assembled = true;
-    c.fb().draws = raster::assembleDraws(c.draws, c.frame.cpu.camera.viewProjection(), c.frame.internalWidth, c.frame.internalHeight);
+    c.fb().draws = raster::assembleDraws(c.draws, c.frame.cpu.camera.viewProjection(), c.frame.shadingWidth, c.frame.shadingHeight);
 }
 
 // A given triangle_id must name triangles of this frame.
@@ -300,8 +302,8 @@ void runShadow(FrameContext& c, const PassDesc&) {
 void runRaster(FrameContext& c, const PassDesc&) {
     FrameBuffers& fb = c.fb();
     ensureAssembled(c);
-    fb.visibility = raster::VisibilityBuffer(c.frame.internalWidth, c.frame.internalHeight);
-    const shading::ForwardCoverage coverage{c.forwardDraws, &fb.draws, c.frame.internalHeight};
+    fb.visibility = raster::VisibilityBuffer(c.frame.shadingWidth, c.frame.shadingHeight);
+    const shading::ForwardCoverage coverage{c.forwardDraws, &fb.draws, c.frame.shadingHeight};
     raster::rasterizeVisibility(fb.draws.triangles, fb.visibility, {&shading::alphaCovered, &coverage});
 }
 
@@ -310,7 +312,7 @@ void runForward(FrameContext& c, const PassDesc&) {
     ensureAssembled(c);
     checkTriangleIds(c);
     ensureShadowFit(c);  // the same fit the shadow pass used, also when shadow_depth is given
-    const int width = c.frame.internalWidth, height = c.frame.internalHeight;
+    const int width = c.frame.shadingWidth, height = c.frame.shadingHeight;
     shading::ForwardParams params;
     params.cameraPosWorld = c.job.camera.position;
     params.view = c.frame.cpu.camera.view;
@@ -382,19 +384,21 @@ void runBloomComposite(FrameContext& c, const PassDesc& d) {
 }
 
 // 1 where DoF may blur: nothing drawn (the clear colour) or a mesh whose node or an ancestor is
-// `extras.background` (PIPELINE.md step 6).
+// `extras.background` (PIPELINE.md step 6). At the internal size: supersampled, each pixel is
+// classified by the centre sample of its K×K block (sample (⌊K/2⌋, ⌊K/2⌋)), as resolve's depth.
 void runDofMask(FrameContext& c, const PassDesc&) {
     ensureAssembled(c);
     checkTriangleIds(c);
     FrameBuffers& fb = c.fb();
     const Frame& frame = c.frame;
-    raster::Image<std::uint8_t>& mask = fresh(fb.backgroundMask, fb.visibility.width, fb.visibility.height);
+    const int k = frame.supersample, centre = k / 2;
+    raster::Image<std::uint8_t>& mask = fresh(fb.backgroundMask, frame.internalWidth, frame.internalHeight);
     tbb::parallel_for(
-        tbb::blocked_range<int>(0, fb.visibility.height, 16),
+        tbb::blocked_range<int>(0, mask.height, 16),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < fb.visibility.width; ++x) {
-                    const std::uint32_t id = fb.visibility.triangleAt(x, y);
+                for (int x = 0; x < mask.width; ++x) {
+                    const std::uint32_t id = fb.visibility.triangleAt(x * k + centre, y * k + centre);
                     bool background = id == raster::kNoTriangle;
                     if (!background) {
                         const DrawSource& src = frame.drawSources[fb.draws.triangles[id].draw];
@@ -406,11 +410,42 @@ void runDofMask(FrameContext& c, const PassDesc&) {
         tbb::simple_partitioner());
 }
 
+// Supersampled (output.supersample K > 1): the HDR's K×K blocks averaged in linear light, all
+// four channels, summed in float32 in row-major sample order and divided by K², one fp16 store;
+// the view depth of each block's centre sample (for DoF, which runs at the internal size).
+void runResolve(FrameContext& c, const PassDesc& d) {
+    FrameBuffers& fb = c.fb();
+    const Frame& frame = c.frame;
+    const int k = frame.supersample, centre = k / 2;
+    const raster::Image<raster::Rgba16f>& hdr = imageNamed<raster::Rgba16f>(fb, d.inputs[0]);
+    raster::Image<raster::Rgba16f>& out = fresh(fb.hdrResolved, frame.internalWidth, frame.internalHeight);
+    raster::Image<float>& depth = fresh(fb.viewDepthResolved, frame.internalWidth, frame.internalHeight);
+    const float inverseArea = 1.0f / static_cast<float>(k * k);
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, out.height, 4),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y)
+                for (int x = 0; x < out.width; ++x) {
+                    glm::vec4 sum(0.0f);
+                    for (int j = 0; j < k; ++j)
+                        for (int i = 0; i < k; ++i) {
+                            const raster::Rgba16f& p = hdr(x * k + i, y * k + j);
+                            sum += glm::vec4(p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat());
+                        }
+                    const glm::vec4 mean = sum * inverseArea;
+                    out(x, y) = {raster::Half::fromFloat(mean.r), raster::Half::fromFloat(mean.g), raster::Half::fromFloat(mean.b),
+                                 raster::Half::fromFloat(mean.a)};
+                    depth(x, y) = fb.viewDepth(x * k + centre, y * k + centre);
+                }
+        },
+        tbb::simple_partitioner());
+}
+
 void runDof(FrameContext& c, const PassDesc& d) {
     FrameBuffers& fb = c.fb();
     const raster::Image<raster::Rgba16f>& hdr = imageNamed<raster::Rgba16f>(fb, d.inputs[0]);
     post::dof(post::DofParams{c.job.dof.focalDistance, c.job.dof.focalRange, c.job.dof.maxBlur}, c.job.camera.far, hdr.view(),
-              cview(fb.backgroundMask), cview(fb.viewDepth), fresh(fb.hdrDof, hdr.width, hdr.height).view());
+              cview(fb.backgroundMask), cview(imageNamed<float>(fb, d.inputs[1])), fresh(fb.hdrDof, hdr.width, hdr.height).view());
 }
 
 void runTonemap(FrameContext& c, const PassDesc& d) {
@@ -458,6 +493,16 @@ std::vector<Step> frameSteps(const Job& job) {
         add("sss_blur_v", "sss", {"sss_horizontal", "skin_mask", "view_depth"}, {"sss_blurred"}, runSssBlur);
         add("sss_composite", "sss", {hdr, "sss_accum", "sss_blurred", "skin_mask"}, {"hdr_sss"}, runSssComposite);
         hdr = "hdr_sss";
+    }
+    // Supersampled: down to the internal size before the post stack.
+    const bool supersampled = job.supersample > 1;
+    std::string viewDepth = "view_depth";
+    if (supersampled) {
+        add("resolve", "resolve", {hdr, "view_depth"}, {"hdr_resolved", "view_depth_resolved"}, runResolve);
+        hdr = "hdr_resolved";
+        viewDepth = "view_depth_resolved";
+    }
+    if (!low) {
         add("bloom_bright", "bloom", {hdr}, {"bloom_bright"}, runBloomBright);
         std::string above = "bloom_bright";
         for (int k = 1; k <= 4; ++k) {
@@ -476,12 +521,12 @@ std::vector<Step> frameSteps(const Job& job) {
     }
     if (high && job.dof.enabled) {
         add("dof_mask", "dof", {"posed_vertices", "triangle_id"}, {"background_mask"}, runDofMask);
-        add("dof", "dof", {hdr, "view_depth", "background_mask"}, {"hdr_dof"}, runDof);
+        add("dof", "dof", {hdr, viewDepth, "background_mask"}, {"hdr_dof"}, runDof);
         hdr = "hdr_dof";
     }
     add("tonemap", "tonemap", {hdr}, {"ldr_tonemap"}, runTonemap);
     std::string ldr = "ldr_tonemap";
-    if (!low) {
+    if (!low && !supersampled) {  // a supersampled image needs no post-process anti-aliasing
         add("fxaa", "fxaa", {ldr}, {"ldr_fxaa"}, runFxaa);
         ldr = "ldr_fxaa";
     }
@@ -560,17 +605,22 @@ std::vector<BufferDesc> frameBufferDescs(const Job& job) {
         out.push_back({std::move(name), f, width, height, std::move(part)});
     };
     using F = BufferFormat;
+    // Supersampled, the raster, forward and SSS buffers are K× the internal size, in a part of their own.
+    const int k = job.supersample, sw = w * k, sh = h * k;
+    const std::string shaded = k > 1 ? "supersampled" : "frame";
     add("posed_vertices", F::Vertices, 0, 0, "");
     add("shadow_depth", F::Depth24, shadow, shadow, "shadow");
-    add("depth", F::Depth24, w, h, "frame");
-    add("triangle_id", F::R32ui, w, h, "frame");
-    add("hdr_color", F::Rgba16f, w, h, "frame");
-    add("sss_accum", F::Rgb16f, w, h, "frame");
-    add("skin_mask", F::Mask8, w, h, "frame");
-    add("view_depth", F::R32f, w, h, "frame");
-    add("sss_horizontal", F::Rgb16f, w, h, "frame");
-    add("sss_blurred", F::Rgb16f, w, h, "frame");
-    add("hdr_sss", F::Rgba16f, w, h, "frame");
+    add("depth", F::Depth24, sw, sh, shaded);
+    add("triangle_id", F::R32ui, sw, sh, shaded);
+    add("hdr_color", F::Rgba16f, sw, sh, shaded);
+    add("sss_accum", F::Rgb16f, sw, sh, shaded);
+    add("skin_mask", F::Mask8, sw, sh, shaded);
+    add("view_depth", F::R32f, sw, sh, shaded);
+    add("sss_horizontal", F::Rgb16f, sw, sh, shaded);
+    add("sss_blurred", F::Rgb16f, sw, sh, shaded);
+    add("hdr_sss", F::Rgba16f, sw, sh, shaded);
+    add("hdr_resolved", F::Rgba16f, w, h, "frame");
+    add("view_depth_resolved", F::R32f, w, h, "frame");
     add("bloom_bright", F::Rgba16f, w, h, "frame");
     std::array<std::pair<int, int>, 4> level;
     for (int k = 0, lw = w, lh = h; k < 4; ++k) {
@@ -648,6 +698,9 @@ std::vector<int> passesToRun(const std::vector<PassDesc>& passes, int first, int
 Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, const FrameRequest& request) {
     Frame frame;
     internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
+    frame.supersample = job.supersample;
+    frame.shadingWidth = frame.internalWidth * job.supersample;
+    frame.shadingHeight = frame.internalHeight * job.supersample;
     FrameContext c(scene, job, ibl, request.given, frame);
     const std::vector<Step> steps = frameSteps(job);
     std::set<std::string> givenNames;

@@ -48,17 +48,18 @@ struct PassInfo {
 };
 
 // PIPELINE.md's passes in order.
-inline constexpr std::array<PassInfo, 11> kPasses = {{
+inline constexpr std::array<PassInfo, 12> kPasses = {{
     {"cpu", "scene, job", "pose, posed meshes, culling", ""},
     {"shadow", "posed meshes", "shadow_depth", ""},
     {"textures", "scene textures", "mip chains", ""},
     {"raster", "posed meshes, camera, mip chains (alpha test)", "visibility (depth, triangle_id)", ""},
     {"forward", "visibility, materials, lights, shadow_depth, ibl", "hdr_color, sss_accum, skin_mask, view_depth", ""},
     {"sss", "hdr_color, sss_accum, skin_mask, view_depth", "sss_horizontal, sss_blurred, hdr_sss", "high, medium"},
+    {"resolve", "hdr (latest), view_depth", "hdr_resolved, view_depth_resolved", "with output.supersample > 1"},
     {"bloom", "hdr (latest)", "bloom levels, hdr_bloom", "high, medium"},
     {"dof", "hdr (latest), view_depth, triangle_id", "background_mask, hdr_dof", "high, when dof.enabled"},
     {"tonemap", "hdr (latest)", "ldr_tonemap", ""},
-    {"fxaa", "ldr_tonemap", "ldr_fxaa", "high (preset 29), medium (15)"},
+    {"fxaa", "ldr_tonemap", "ldr_fxaa", "high (preset 29), medium (15); not when supersampled"},
     {"blit", "ldr (latest)", "final (canvas size)", ""},
 }};
 
@@ -86,6 +87,8 @@ struct FrameBuffers {
     raster::Image<raster::Rgb16f> sssHorizontal; // SSS_ACCUM after the horizontal blur (the temp RT)
     raster::Image<raster::Rgb16f> sssBlurred;    // SSS_ACCUM after the separable blur
     raster::Image<raster::Rgba16f> hdrSss;       // HDR_COLOR after the SSS composite
+    raster::Image<raster::Rgba16f> hdrResolved;  // supersampled: the HDR box-filtered to the internal size
+    raster::Image<float> viewDepthResolved;      // supersampled: view_depth of each block's centre sample
     post::BloomScratch bloom;                    // bright pass and the 4 down / up levels
     raster::Image<raster::Rgba16f> hdrBloom;     // HDR after bloom
     raster::Image<raster::Rgba16f> hdrDof;       // HDR after DoF
@@ -100,6 +103,8 @@ struct Frame {
     FrameBuffers buffers;
     std::vector<PassTiming> timings;  // wall time of each pass that ran, in order
     int internalWidth = 0, internalHeight = 0;  // 50 % of the canvas at quality low
+    int supersample = 1;                          // K: output.supersample
+    int shadingWidth = 0, shadingHeight = 0;      // K × the internal size: raster, forward, SSS
     std::vector<std::string> passesRun;  // framePasses names, in order
     bool ran(std::string_view pass) const;  // a kPasses group
 };

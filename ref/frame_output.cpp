@@ -58,15 +58,19 @@ std::vector<Aov> frameAovs(const Frame& frame, Converted& c) {
     const auto add = [&](const std::string& name, const std::string& part, auto* image) {
         if (image && !image->empty()) aovs.push_back({name, part, ExrLayer{name, image}});
     };
-    add("hdr_color", "frame", &fb.hdrColor);
-    add("sss_accum", "frame", &fb.sssAccum);
-    add("skin_mask", "frame", &c.skinMask);
-    add("view_depth", "frame", &fb.viewDepth);
-    add("depth", "frame", &c.depth);
-    add("triangle_id", "frame", &c.triangleId);
-    add("sss_horizontal", "frame", &fb.sssHorizontal);
-    add("sss_blurred", "frame", &fb.sssBlurred);
-    add("hdr_sss", "frame", &fb.hdrSss);
+    // Supersampled, the raster, forward and SSS buffers are K× the internal size: a part of their own.
+    const std::string shaded = frame.supersample > 1 ? "supersampled" : "frame";
+    add("hdr_color", shaded, &fb.hdrColor);
+    add("sss_accum", shaded, &fb.sssAccum);
+    add("skin_mask", shaded, &c.skinMask);
+    add("view_depth", shaded, &fb.viewDepth);
+    add("depth", shaded, &c.depth);
+    add("triangle_id", shaded, &c.triangleId);
+    add("sss_horizontal", shaded, &fb.sssHorizontal);
+    add("sss_blurred", shaded, &fb.sssBlurred);
+    add("hdr_sss", shaded, &fb.hdrSss);
+    add("hdr_resolved", "frame", &fb.hdrResolved);
+    add("view_depth_resolved", "frame", &fb.viewDepthResolved);
     add("hdr_bloom", "frame", &fb.hdrBloom);
     if (!fb.backgroundMask.empty()) {
         c.backgroundMask = toFloat(fb.backgroundMask, byte);
@@ -122,6 +126,7 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, 
         }
         it->layers.push_back(a.layer);
     }
+    std::stable_partition(parts.begin(), parts.end(), [](const ExrPart& p) { return p.name == "frame"; });
     StringMetadata metadata{{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}};
     metadata.insert(metadata.end(), extra.begin(), extra.end());
     writeExrParts(path, parts, metadata);

@@ -30,6 +30,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 constexpr int kMaxImageSize = 16384;
+constexpr int kMaxSupersample = 8;
 
 // The shortest decimal that reads back as `f` (std::to_chars' round-trip guarantee).
 std::string formatFloat(float f) {
@@ -239,9 +240,10 @@ void readCamera(const Reader& r, const Json& v, const std::string& ptr, CameraDe
 }
 
 void readOutput(const Reader& r, const Json& v, const std::string& ptr, Job& job) {
-    r.object(v, ptr, {"width", "height"});
+    r.object(v, ptr, {"width", "height", "supersample"});
     if (const Json* x = find(v, "width")) job.width = r.integerIn(*x, child(ptr, "width"), 1, kMaxImageSize);
     if (const Json* x = find(v, "height")) job.height = r.integerIn(*x, child(ptr, "height"), 1, kMaxImageSize);
+    if (const Json* x = find(v, "supersample")) job.supersample = r.integerIn(*x, child(ptr, "supersample"), 1, kMaxSupersample);
 }
 
 // A light given partially keeps the defaults of its other fields.
@@ -525,7 +527,7 @@ std::string jobToJson(const Job& job) {
     j["camera"] = {{"position", vec3Value(job.camera.position)}, {"target", vec3Value(job.camera.target)},
                    {"up", vec3Value(job.camera.up)},             {"fovY", floatValue(job.camera.fovYDegrees)},
                    {"near", floatValue(job.camera.near)},        {"far", floatValue(job.camera.far)}};
-    j["output"] = {{"width", job.width}, {"height", job.height}};
+    j["output"] = {{"width", job.width}, {"height", job.height}, {"supersample", job.supersample}};
     j["quality"] = kQuality[static_cast<int>(job.quality)];
     j["lighting"] = {{"key", lightValue(job.lighting.key)},
                      {"fill", lightValue(job.lighting.fill)},

@@ -85,6 +85,7 @@ struct Job {
     CameraDesc camera;
     int width = 1920;
     int height = 1080;
+    int supersample = 1;  // output.supersample: K, the forward pass and SSS at K× per axis (docs/job.md)
     Quality quality = Quality::High;
     Lighting lighting;
     SssDesc sss;

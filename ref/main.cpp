@@ -168,6 +168,7 @@ struct RenderOptions {
     std::vector<std::string> aovs;  // empty: all
     std::string passesSheet;
     std::string quality;  // "": the job's
+    int supersample = 0;  // 0: the job's
     std::string from, inputsFile;          // render --from PASS --inputs FILE
     std::vector<std::string> inputSpecs;   // --input BUFFER=FILE[:LAYER]
 };
@@ -195,6 +196,7 @@ Job jobWithSize(const RenderOptions& o) {
     Job job = jobFromArgument(o.job, false);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
+    if (o.supersample > 0) job.supersample = o.supersample;
     if (!o.quality.empty()) job.quality = o.quality == "high" ? Quality::High : o.quality == "medium" ? Quality::Medium : Quality::Low;
     return job;
 }
@@ -231,6 +233,9 @@ int commandRender(RenderOptions o) {
     auto start = std::chrono::steady_clock::now();
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
     const double loadMs = msSince(start);
+    if (!o.quiet && job.supersample > 1 && job.quality != Quality::Low)
+        std::fprintf(stderr, "ohref: supersample %d: FXAA is skipped (each pixel is the mean of %d samples)\n", job.supersample,
+                     job.supersample * job.supersample);
     if (!o.quiet && !run.given.empty()) std::fprintf(stderr, "ohref: %s: %s\n", o.from.empty() ? "render" : ("from " + o.from).c_str(), run.describe().c_str());
     if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
     Frame frame;
@@ -410,6 +415,8 @@ int run(int argc, char** argv) {
         cmd->add_option("--width", ro.width, "Canvas width, overriding the job's")->check(CLI::Range(1, 16384));
         cmd->add_option("--height", ro.height, "Canvas height, overriding the job's")->check(CLI::Range(1, 16384));
         cmd->add_option("--quality", ro.quality, "Quality preset, overriding the job's")->check(CLI::IsMember({"high", "medium", "low"}));
+        cmd->add_option("--supersample", ro.supersample, "K: forward pass and SSS at K x the size per axis, box-filtered down (1-8)")
+            ->check(CLI::Range(1, 8));
     };
     CLI::App* render = app.add_subcommand("render", "Render a job's frame into an EXR (every buffer as a layer) and a PNG");
     addRenderOptions(render);

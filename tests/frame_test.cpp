@@ -72,10 +72,10 @@ TEST(Frame, DefaultFrameHasBustBackdropAndLamp) {
             if (meshAt(x, y) == "lamp") lampMax = std::max(lampMax, fb.hdrColor(x, y).r.toFloat());
     EXPECT_GT(lampMax, 0.9f) << "the lamp must reach the bloom threshold";
     for (const raster::Rgba8& p : fb.finalImage.pixels) ASSERT_EQ(p.a, 255);
-    // At high with DoF off, every pass of kPasses but dof ran, in the table's order.
+    // At high with DoF off and no supersampling, every pass of kPasses but dof and resolve ran, in the table's order.
     std::vector<std::string> ran;
     for (const PassInfo& p : kPasses)
-        if (p.name != "dof") ran.push_back(std::string(p.name));
+        if (p.name != "dof" && p.name != "resolve") ran.push_back(std::string(p.name));
     ASSERT_EQ(frame.timings.size(), ran.size());
     for (std::size_t i = 0; i < ran.size(); ++i) EXPECT_EQ(frame.timings[i].pass, ran[i]);
 }
