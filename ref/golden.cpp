@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 namespace ohref::ref {
@@ -47,15 +48,39 @@ std::string lookup(const LayerHashes& hashes, const std::string& layer) {
     return {};
 }
 
-void printLine(const GoldenOptions& o, const std::string& line) {
-    if (o.print) return o.print(line);
+void printLine(const std::function<void(const std::string&)>& print, const std::string& line) {
+    if (print) return print(line);
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
 }
 
-GoldenManifest loadManifest(const GoldenOptions& o) {
-    const std::string path = (fs::path(o.goldenDir) / "manifest.json").string();
-    return parseGoldenManifest(readFile(path), path);
+void printLine(const GoldenOptions& o, const std::string& line) { printLine(o.print, line); }
+
+std::string manifestPath(const GoldenOptions& o) { return (fs::path(o.goldenDir) / "manifest.json").string(); }
+
+GoldenManifest loadManifest(const GoldenOptions& o, std::string* sha256 = nullptr) {
+    const std::string path = manifestPath(o);
+    const std::string text = readFile(path);
+    if (sha256) *sha256 = sha256Hex(text);
+    return parseGoldenManifest(text, path);
+}
+
+// --report: the folder for a mismatching scene's files, and the JSON report's path (both "" without --report).
+bool reportIsFile(const GoldenOptions& o) { return fs::path(o.reportDir).extension() == ".json"; }
+std::string reportFolder(const GoldenOptions& o) {
+    if (!reportIsFile(o)) return o.reportDir;
+    const fs::path parent = fs::path(o.reportDir).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+std::string reportJsonPath(const GoldenOptions& o) {
+    if (o.reportDir.empty()) return {};
+    return reportIsFile(o) ? o.reportDir : (fs::path(o.reportDir) / "report.json").string();
+}
+
+void createFolder(const std::string& folder) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw InputError(folder + ": cannot create the report folder: " + ec.message());
 }
 
 // The scenes the options select, in manifest order; an unknown name is an error listing the known ones.
@@ -113,10 +138,8 @@ std::string joinNames(const std::vector<std::string>& names) {
 std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const Job& job, const Frame& frame,
                         const LayerHashes& actual, const GoldenDivergence& d) {
     if (o.reportDir.empty()) return {};
-    std::error_code ec;
-    fs::create_directories(o.reportDir, ec);
-    if (ec) throw InputError(o.reportDir + ": cannot create the report folder: " + ec.message());
-    const std::string exr = (fs::path(o.reportDir) / (scene.name + ".exr")).string();
+    createFolder(reportFolder(o));
+    const std::string exr = (fs::path(reportFolder(o)) / (scene.name + ".exr")).string();
     writeFrameExr(frame, job, exr, {});
     Json report = Json::object();
     report["scene"] = scene.name;
@@ -126,7 +149,7 @@ std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const 
         layers.push_back({{"layer", layer}, {"pass", std::string(goldenLayerPass(layer))},
                           {"expected", lookup(scene.layers, layer)}, {"actual", lookup(actual, layer)}});
     report["changedLayers"] = layers;
-    writeFileAtomic((fs::path(o.reportDir) / (scene.name + ".json")).string(), report.dump(2) + "\n");
+    writeFileAtomic((fs::path(reportFolder(o)) / (scene.name + ".json")).string(), report.dump(2) + "\n");
     return exr;
 }
 
@@ -143,6 +166,10 @@ std::vector<std::string> committedAovs(const Frame& frame) {
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool anyMismatch(const std::vector<GoldenSceneResult>& results) {
+    return std::any_of(results.begin(), results.end(), [](const GoldenSceneResult& r) { return r.status == GoldenStatus::Mismatch; });
 }
 
 }  // namespace
@@ -239,12 +266,16 @@ std::string goldenManifestToJson(const GoldenManifest& m) {
 }
 
 std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
-    const GoldenManifest m = loadManifest(o);
+    GoldenReport report{manifestPath(o), {}, o.shard, 0, {}};
+    const GoldenManifest m = loadManifest(o, &report.manifestSha256);
+    const std::vector<std::size_t> selected = selectedScenes(m, o);
+    report.selectedCount = selected.size();
     GoldenRenderer renderer;
     std::vector<GoldenSceneResult> results;
-    for (std::size_t i : selectedScenes(m, o)) {
-        const GoldenScene& scene = m.scenes[i];
-        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}};
+    for (std::size_t position = 0; position < selected.size(); ++position) {
+        if (!inShard(position, o.shard)) continue;
+        const GoldenScene& scene = m.scenes[selected[position]];
+        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position};
         const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
         const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
         if (!missing.empty()) {
@@ -261,7 +292,9 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
         char took[32];
         std::snprintf(took, sizeof took, " (%.2f s)", secondsSince(start));
         if (r.divergence.changedLayers.empty()) {
-            r.message = "golden: " + scene.name + ": ok, " + std::to_string(actual.size()) + " layers" + took;
+            // The time is printed, not kept: the JSON report holds no times.
+            r.message = "golden: " + scene.name + ": ok, " + std::to_string(actual.size()) + " layers";
+            printLine(o, r.message + took);
         } else {
             r.status = GoldenStatus::Mismatch;
             r.message = "golden: " + scene.name + ": MISMATCH: first divergent pass: " + r.divergence.firstPass +
@@ -275,10 +308,17 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
                 std::find(committed.begin(), committed.end(), r.divergence.changedLayers.front()) != committed.end())
                 r.message += "\n  compare: ohref diff " + exr + " " + ref.string() + " --layer " +
                              r.divergence.changedLayers.front() + " --heatmap " +
-                             (fs::path(o.reportDir) / (scene.name + "-" + r.divergence.changedLayers.front() + ".png")).string();
+                             (fs::path(reportFolder(o)) / (scene.name + "-" + r.divergence.changedLayers.front() + ".png")).string();
+            printLine(o, r.message);
         }
-        printLine(o, r.message);
         results.push_back(r);
+    }
+    // A folder report gets report.json only beside mismatch files; a .json report is always written.
+    std::error_code ec;
+    if (!o.reportDir.empty() && (reportIsFile(o) || fs::is_directory(o.reportDir, ec))) {
+        if (reportIsFile(o)) createFolder(reportFolder(o));
+        report.scenes = results;
+        writeFileAtomic(reportJsonPath(o), goldenReportToJson(report));
     }
     return results;
 }
@@ -330,17 +370,21 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
     return results;
 }
 
-int goldenCheck(const GoldenOptions& o) {
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<GoldenSceneResult> results = goldenCheckScenes(o);
+std::string goldenSummary(const std::vector<GoldenSceneResult>& results) {
     int matched = 0, mismatched = 0, skipped = 0;
     for (const GoldenSceneResult& r : results)
         (r.status == GoldenStatus::Mismatch ? mismatched : r.status == GoldenStatus::Skipped ? skipped : matched)++;
-    char line[160];
-    std::snprintf(line, sizeof line, "golden: %d match, %d differ, %d skipped (%.1f s)", matched, mismatched, skipped,
-                  secondsSince(start));
-    printLine(o, line);
-    return mismatched > 0 ? 1 : 0;
+    return "golden: " + std::to_string(matched) + " match, " + std::to_string(mismatched) + " differ, " +
+           std::to_string(skipped) + " skipped";
+}
+
+int goldenCheck(const GoldenOptions& o) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<GoldenSceneResult> results = goldenCheckScenes(o);
+    char took[32];
+    std::snprintf(took, sizeof took, " (%.1f s)", secondsSince(start));
+    printLine(o, goldenSummary(results) + took);
+    return anyMismatch(results) ? 1 : 0;
 }
 
 int goldenUpdate(const GoldenOptions& o) {
@@ -350,6 +394,200 @@ int goldenUpdate(const GoldenOptions& o) {
     printLine(o, "golden: " + std::to_string(changed) + " of " + std::to_string(results.size()) +
                      " scenes changed; manifest written");
     return 0;
+}
+
+namespace {
+
+const char* statusName(GoldenStatus status) {
+    switch (status) {
+        case GoldenStatus::Match: return "match";
+        case GoldenStatus::Mismatch: return "mismatch";
+        case GoldenStatus::Skipped: return "skipped";
+        default: break;
+    }
+    OHREF_CHECK(false, "golden report: only check results (match, mismatch, skipped) go into a report");
+    return "";
+}
+
+// Strict readers of a report: every problem names the file and the JSON place.
+void onlyKeys(const Json& object, std::initializer_list<const char*> keys, const std::string& where) {
+    if (!object.is_object()) throw InputError(where + ": expected an object");
+    std::string known;
+    for (const char* key : keys) known += (known.empty() ? "" : ", ") + std::string(key);
+    for (const auto& [key, value] : object.items())
+        if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; }))
+            throw InputError(where + "/" + key + ": unknown key (expected " + known + ")");
+    for (const char* key : keys)
+        if (!object.contains(key)) throw InputError(where + "/" + key + ": missing");
+}
+
+std::string stringAt(const Json& object, const char* key, const std::string& where) {
+    if (!object[key].is_string()) throw InputError(where + "/" + key + ": expected a string");
+    return object[key].get<std::string>();
+}
+
+std::size_t countAt(const Json& object, const char* key, const std::string& where) {
+    if (!object[key].is_number_unsigned()) throw InputError(where + "/" + key + ": expected a whole number");
+    return object[key].get<std::size_t>();
+}
+
+std::vector<std::string> stringsAt(const Json& object, const char* key, const std::string& where) {
+    if (!object[key].is_array()) throw InputError(where + "/" + key + ": expected an array of strings");
+    std::vector<std::string> strings;
+    for (std::size_t i = 0; i < object[key].size(); ++i) {
+        if (!object[key][i].is_string()) throw InputError(where + "/" + key + "/" + std::to_string(i) + ": expected a string");
+        strings.push_back(object[key][i].get<std::string>());
+    }
+    return strings;
+}
+
+GoldenSceneResult parseReportScene(const Json& j, const std::string& where) {
+    onlyKeys(j, {"name", "position", "status", "firstPass", "changedLayers", "message"}, where);
+    GoldenSceneResult r;
+    r.name = stringAt(j, "name", where);
+    r.position = countAt(j, "position", where);
+    const std::string status = stringAt(j, "status", where);
+    if (status == "match") r.status = GoldenStatus::Match;
+    else if (status == "mismatch") r.status = GoldenStatus::Mismatch;
+    else if (status == "skipped") r.status = GoldenStatus::Skipped;
+    else throw InputError(where + "/status: \"" + status + "\": expected match, mismatch or skipped");
+    r.divergence.firstPass = stringAt(j, "firstPass", where);
+    r.divergence.changedLayers = stringsAt(j, "changedLayers", where);
+    r.message = stringAt(j, "message", where);
+    return r;
+}
+
+// "a.json (shard 1/4)", for errors of merge.
+std::string reportName(const std::string& path, const GoldenReport& report) {
+    return path + " (shard " + shardLabel(report.shard) + ")";
+}
+
+}  // namespace
+
+std::string goldenReportToJson(const GoldenReport& report) {
+    Json selected = Json::array(), scenes = Json::array();
+    for (const GoldenSceneResult& r : report.scenes) {
+        selected.push_back(r.name);
+        Json scene = Json::object();
+        scene["name"] = r.name;
+        scene["position"] = r.position;
+        scene["status"] = statusName(r.status);
+        scene["firstPass"] = r.divergence.firstPass;
+        scene["changedLayers"] = r.divergence.changedLayers;
+        scene["message"] = r.message;
+        scenes.push_back(scene);
+    }
+    Json root = Json::object();
+    root["manifest"] = report.manifest;
+    root["manifestSha256"] = report.manifestSha256;
+    root["shard"] = {{"index", report.shard.index}, {"count", report.shard.count}};
+    root["selectedCount"] = report.selectedCount;
+    root["selected"] = selected;
+    root["scenes"] = scenes;
+    return root.dump(2) + "\n";
+}
+
+GoldenReport parseGoldenReport(const std::string& jsonText, const std::string& path) {
+    Json j;
+    try {
+        j = Json::parse(jsonText);
+    } catch (const Json::exception& e) {
+        throw InputError(path + ": malformed JSON: " + e.what());
+    }
+    if (!j.is_object()) throw InputError(path + ": expected a golden check report (a JSON object)");
+    const std::string where = path + ": ";
+    onlyKeys(j, {"manifest", "manifestSha256", "shard", "selectedCount", "selected", "scenes"}, where);
+    GoldenReport report;
+    report.manifest = stringAt(j, "manifest", where);
+    report.manifestSha256 = stringAt(j, "manifestSha256", where);
+    onlyKeys(j["shard"], {"index", "count"}, where + "/shard");
+    const std::size_t index = countAt(j["shard"], "index", where + "/shard"), count = countAt(j["shard"], "count", where + "/shard");
+    if (count < 1 || index >= count || count > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw InputError(where + "/shard: expected 0 <= index < count, got " + std::to_string(index) + "/" + std::to_string(count));
+    report.shard = Shard{static_cast<int>(index), static_cast<int>(count)};
+    report.selectedCount = countAt(j, "selectedCount", where);
+    const std::vector<std::string> selected = stringsAt(j, "selected", where);
+    if (!j["scenes"].is_array()) throw InputError(where + "/scenes: expected an array");
+    for (std::size_t i = 0; i < j["scenes"].size(); ++i)
+        report.scenes.push_back(parseReportScene(j["scenes"][i], where + "/scenes/" + std::to_string(i)));
+
+    // The scenes are exactly the shard's positions of the selection, in order, as `selected` names them.
+    std::size_t expected = 0;
+    for (std::size_t p = 0; p < report.selectedCount; ++p) expected += inShard(p, report.shard) ? 1 : 0;
+    if (report.scenes.size() != expected || selected.size() != expected)
+        throw InputError(where + "/scenes: shard " + shardLabel(report.shard) + " of " + std::to_string(report.selectedCount) +
+                         " selected scenes holds " + std::to_string(expected) + ", but the report has " +
+                         std::to_string(report.scenes.size()) + " scenes and " + std::to_string(selected.size()) + " selected");
+    for (std::size_t i = 0; i < report.scenes.size(); ++i) {
+        const std::string at = where + "/scenes/" + std::to_string(i);
+        if (report.scenes[i].position != index + i * count)
+            throw InputError(at + "/position: expected " + std::to_string(index + i * count) + " (shard " +
+                             shardLabel(report.shard) + "), got " + std::to_string(report.scenes[i].position));
+        if (report.scenes[i].name != selected[i])
+            throw InputError(at + "/name: \"" + report.scenes[i].name + "\" but /selected/" + std::to_string(i) + " is \"" +
+                             selected[i] + "\"");
+    }
+    return report;
+}
+
+GoldenReport mergeGoldenReports(const std::vector<GoldenReport>& reports, const std::vector<std::string>& paths) {
+    OHREF_CHECK(reports.size() == paths.size(), "golden merge: one path per report");
+    if (reports.empty()) throw InputError("golden merge: no report files given");
+    const GoldenReport& first = reports.front();
+    const int count = first.shard.count;
+    std::vector<std::size_t> fileOfIndex(static_cast<std::size_t>(count), reports.size());
+    std::map<std::string, std::size_t> fileOfScene;
+    std::vector<const GoldenSceneResult*> slots(first.selectedCount, nullptr);
+    for (std::size_t f = 0; f < reports.size(); ++f) {
+        const GoldenReport& r = reports[f];
+        const std::string name = reportName(paths[f], r), firstName = reportName(paths[0], first);
+        // One check: the same manifest bytes, the same selection, the same count.
+        if (r.manifestSha256 != first.manifestSha256)
+            throw InputError("golden merge: " + name + " checked " + r.manifest + " (sha256 " + r.manifestSha256.substr(0, 12) +
+                             "...) but " + firstName + " checked " + first.manifest + " (sha256 " +
+                             first.manifestSha256.substr(0, 12) + "...): the shards must check one manifest");
+        if (r.shard.count != count)
+            throw InputError("golden merge: " + name + " and " + firstName + " disagree on the shard count");
+        if (r.selectedCount != first.selectedCount)
+            throw InputError("golden merge: " + name + " selected " + std::to_string(r.selectedCount) + " scenes but " +
+                             firstName + " selected " + std::to_string(first.selectedCount) +
+                             ": the shards must check the same scenes");
+        std::size_t& owner = fileOfIndex[static_cast<std::size_t>(r.shard.index)];
+        if (owner != reports.size())
+            throw InputError("golden merge: shard " + shardLabel(r.shard) + " is given twice: in " + paths[owner] +
+                             " and in " + paths[f]);
+        owner = f;
+        for (const GoldenSceneResult& scene : r.scenes) {
+            const auto [it, isNew] = fileOfScene.emplace(scene.name, f);
+            if (!isNew)
+                throw InputError("golden merge: " + name + ": scene " + scene.name + " is also in " +
+                                 reportName(paths[it->second], reports[it->second]));
+            if (scene.position >= slots.size() || slots[scene.position])
+                throw InputError("golden merge: " + name + ": scene " + scene.name + " is at position " +
+                                 std::to_string(scene.position) + ", outside the selection or taken by another scene");
+            slots[scene.position] = &scene;
+        }
+    }
+    for (int i = 0; i < count; ++i)
+        if (fileOfIndex[static_cast<std::size_t>(i)] == reports.size())
+            throw InputError("golden merge: no report of shard " + shardLabel({i, count}) + " among the " +
+                             std::to_string(reports.size()) + " files given");
+
+    GoldenReport merged{first.manifest, first.manifestSha256, Shard{}, first.selectedCount, {}};
+    for (std::size_t p = 0; p < slots.size(); ++p) {
+        if (!slots[p]) throw InputError("golden merge: no report holds position " + std::to_string(p) + " of the selection");
+        merged.scenes.push_back(*slots[p]);
+    }
+    return merged;
+}
+
+int goldenMerge(const std::vector<std::string>& reportFiles, std::function<void(const std::string&)> print) {
+    std::vector<GoldenReport> reports;
+    for (const std::string& path : reportFiles) reports.push_back(parseGoldenReport(readFile(path), path));
+    const GoldenReport merged = mergeGoldenReports(reports, reportFiles);
+    for (const GoldenSceneResult& r : merged.scenes) printLine(print, r.message);
+    printLine(print, goldenSummary(merged.scenes));
+    return anyMismatch(merged.scenes) ? 1 : 0;
 }
 
 }  // namespace ohref::ref

@@ -245,5 +245,197 @@ TEST(GoldenSet, CommittedManifestAndJobsLoad) {
     }
 }
 
+// Issue 9: six scenes whose statuses interleave (so each shard of 2 sees another mix): a, c
+// and e match or skip, b, d and f differ in sss, forward and blit.
+struct ShardedGolden {
+    TempGolden g;
+    ShardedGolden() {
+        writeFileAtomic((g.dir / "jobs" / "cesium.json").string(),
+                        R"({ "scene": "../../../shared/assets/CesiumMan/CesiumMan.glb", "output": { "width": 96, "height": 54 } })");
+        Frame sss = smallFrame(), forward = smallFrame(), blit = smallFrame();
+        bumpOneUlp(sss.buffers.sssBlurred);
+        bumpOneUlp(forward.buffers.hdrColor);
+        blit.buffers.finalImage.pixels[0].g ^= 1;
+        GoldenManifest m;
+        m.scenes.push_back({"a", "jobs/small.json", false, frameLayerHashes(smallFrame())});
+        m.scenes.push_back({"b", "jobs/small.json", false, frameLayerHashes(sss)});
+        m.scenes.push_back({"c", "jobs/cesium.json", true, {{"final", std::string(64, '0')}}});
+        m.scenes.push_back({"d", "jobs/small.json", false, frameLayerHashes(forward)});
+        m.scenes.push_back({"e", "jobs/small.json", false, frameLayerHashes(smallFrame())});
+        m.scenes.push_back({"f", "jobs/small.json", false, frameLayerHashes(blit)});
+        writeFileAtomic((g.dir / "manifest.json").string(), goldenManifestToJson(m));
+    }
+    // A check of shard `shard` writing its JSON report to `report` (relative to the golden folder).
+    GoldenOptions options(const std::string& report, Shard shard = {}, std::vector<std::string>* lines = nullptr) const {
+        GoldenOptions o = g.options(lines);
+        o.sharedDir = (g.dir / "no-such-shared").string();
+        o.reportDir = (g.dir / report).string();
+        o.shard = shard;
+        return o;
+    }
+    std::string path(const std::string& file) const { return (g.dir / file).string(); }
+};
+
+std::vector<std::string> mergeLines(const std::vector<std::string>& files, int* exitCode) {
+    std::vector<std::string> lines;
+    *exitCode = goldenMerge(files, [&](const std::string& line) { lines.push_back(line); });
+    return lines;
+}
+
+std::string mergeError(const std::vector<std::string>& files) {
+    try {
+        goldenMerge(files, [](const std::string&) {});
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// Issue 9: for N = 2, 4 and 7 (7 > 6 scenes: one shard is empty), the shard reports are disjoint,
+// and merging them gives byte for byte the unsharded check's report, and the same lines and
+// verdict from `golden merge`.
+TEST(GoldenShard, MergeOfShardReportsIsTheUnshardedReport) {
+    const ShardedGolden s;
+    const std::vector<GoldenSceneResult> all = goldenCheckScenes(s.options("all.json"));
+    ASSERT_EQ(all.size(), 6u);
+    EXPECT_EQ(goldenSummary(all), "golden: 2 match, 3 differ, 1 skipped");
+    const std::string unsharded = readFile(s.path("all.json"));
+    const GoldenReport allReport = parseGoldenReport(unsharded, "all.json");
+    EXPECT_EQ(allReport.shard.count, 1);
+    EXPECT_EQ(allReport.selectedCount, 6u);
+    EXPECT_EQ(allReport.manifest, s.path("manifest.json"));
+    ASSERT_EQ(allReport.scenes.size(), 6u);
+    EXPECT_EQ(allReport.scenes[2].status, GoldenStatus::Skipped);
+    EXPECT_EQ(allReport.scenes[3].divergence.firstPass, "forward");
+    EXPECT_EQ(allReport.scenes[5].divergence.changedLayers, std::vector<std::string>{"final"});
+    EXPECT_EQ(allReport.scenes[0].message, all[0].message);
+    EXPECT_EQ(unsharded.find(" s)"), std::string::npos) << "the report holds no times:\n" << unsharded;
+    // The mismatch EXRs go into the report file's folder.
+    EXPECT_TRUE(fs::exists(s.g.dir / "b.exr"));
+    EXPECT_TRUE(fs::exists(s.g.dir / "b.json"));
+    int exitAll = -1;
+    const std::vector<std::string> linesAll = mergeLines({s.path("all.json")}, &exitAll);
+    EXPECT_EQ(exitAll, 1);
+    ASSERT_EQ(linesAll.size(), 7u);
+    EXPECT_EQ(linesAll.back(), goldenSummary(all));
+
+    for (int count : {2, 4, 7}) {
+        std::vector<GoldenReport> reports;
+        std::vector<std::string> files;
+        std::vector<std::string> seen;
+        for (int index = count - 1; index >= 0; --index) {  // any order of files merges the same
+            files.push_back(s.path("shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".json"));
+            goldenCheckScenes(s.options(fs::path(files.back()).filename().string(), Shard{index, count}));
+            reports.push_back(parseGoldenReport(readFile(files.back()), files.back()));
+            for (const GoldenSceneResult& r : reports.back().scenes) seen.push_back(r.name);
+        }
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(seen, (std::vector<std::string>{"a", "b", "c", "d", "e", "f"})) << count << " shards";
+        EXPECT_EQ(goldenReportToJson(mergeGoldenReports(reports, files)), unsharded) << count << " shards";
+        int exitCode = -1;
+        EXPECT_EQ(mergeLines(files, &exitCode), linesAll) << count << " shards";
+        EXPECT_EQ(exitCode, 1);
+    }
+}
+
+// A shard checks only its scenes: shard 0/2 is a, c, e (match, skip, match) and passes, though
+// shard 1/2 (b, d, f) differs; its report lists what it selected.
+TEST(GoldenShard, ShardChecksOnlyItsScenes) {
+    const ShardedGolden s;
+    std::vector<std::string> lines;
+    EXPECT_EQ(goldenCheck(s.options("s0.json", Shard{0, 2}, &lines)), 0);
+    ASSERT_EQ(lines.size(), 4u);
+    EXPECT_NE(lines[0].find("golden: a: ok"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[1].find("golden: c: skipped"), std::string::npos) << lines[1];
+    EXPECT_NE(lines.back().find("golden: 2 match, 0 differ, 1 skipped ("), std::string::npos) << lines.back();
+    const GoldenReport r = parseGoldenReport(readFile(s.path("s0.json")), "s0.json");
+    EXPECT_EQ(r.shard.index, 0);
+    EXPECT_EQ(r.shard.count, 2);
+    ASSERT_EQ(r.scenes.size(), 3u);
+    EXPECT_EQ(r.scenes[2].name, "e");
+    EXPECT_EQ(r.scenes[2].position, 4u);
+    EXPECT_NE(readFile(s.path("s0.json")).find("\"selected\": [\n    \"a\",\n    \"c\",\n    \"e\"\n  ]"), std::string::npos);
+    EXPECT_EQ(goldenCheck(s.options("s1.json", Shard{1, 2})), 1);
+    int exitCode = -1;
+    const std::vector<std::string> merged = mergeLines({s.path("s1.json"), s.path("s0.json")}, &exitCode);
+    EXPECT_EQ(exitCode, 1);
+    EXPECT_EQ(merged.back(), "golden: 2 match, 3 differ, 1 skipped");
+    EXPECT_NE(mergeError({s.path("s0.json")}).find("no report of shard 1/2"), std::string::npos);
+}
+
+// Merge refuses an incomplete or inconsistent set of reports, naming the problem.
+TEST(GoldenShard, MergeRejectsMissingRepeatedAndForeignReports) {
+    const ShardedGolden s;
+    for (int index = 0; index < 3; ++index)
+        goldenCheckScenes(s.options("s" + std::to_string(index) + ".json", Shard{index, 3}));
+    goldenCheckScenes(s.options("half.json", Shard{0, 2}));
+    const std::string s0 = s.path("s0.json"), s1 = s.path("s1.json"), s2 = s.path("s2.json");
+
+    EXPECT_NE(mergeError({s0, s2}).find("no report of shard 1/3"), std::string::npos) << mergeError({s0, s2});
+    EXPECT_NE(mergeError({s0, s1, s1, s2}).find("shard 1/3 is given twice"), std::string::npos) << mergeError({s0, s1, s1, s2});
+    EXPECT_NE(mergeError({s0, s1, s.path("half.json")}).find("disagree on the shard count"), std::string::npos);
+    EXPECT_NE(mergeError({s0, s1, s.path("nope.json")}).find("nope.json: cannot read"), std::string::npos);
+    EXPECT_NE(mergeError({}).find("no report files"), std::string::npos);
+    writeFileAtomic(s.path("bad.json"), "{\"manifest\": ");
+    EXPECT_NE(mergeError({s.path("bad.json")}).find("bad.json: malformed JSON"), std::string::npos);
+    writeFileAtomic(s.path("manifest.json"), readFile(s.path("manifest.json")) + " ");
+    goldenCheckScenes(s.options("s2-new.json", Shard{2, 3}));
+    EXPECT_NE(mergeError({s0, s1, s.path("s2-new.json")}).find("must check one manifest"), std::string::npos);
+}
+
+// A report parses back as written, and a hand-edited one is checked: the scenes must be the
+// shard's positions, and a scene may not be in two shards.
+TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
+    const std::string sha(64, 'f');
+    GoldenReport r0{"golden/manifest.json", sha, Shard{0, 2}, 3, {}};
+    r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0});
+    r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2});
+    const std::string text = goldenReportToJson(r0);
+    const GoldenReport back = parseGoldenReport(text, "r0.json");
+    EXPECT_EQ(goldenReportToJson(back), text);
+    EXPECT_EQ(back.scenes[1].divergence.changedLayers, (std::vector<std::string>{"sss_blurred", "final"}));
+    EXPECT_EQ(back.scenes[1].status, GoldenStatus::Mismatch);
+
+    // Position 1 belongs to shard 1/2, not 0/2.
+    std::string moved = text;
+    moved.replace(moved.find("\"position\": 2"), 13, "\"position\": 1");
+    EXPECT_THROW(parseGoldenReport(moved, "r0.json"), InputError);
+    std::string badStatus = text;
+    badStatus.replace(badStatus.find("\"mismatch\""), 10, "\"updated\"");
+    EXPECT_THROW(parseGoldenReport(badStatus, "r0.json"), InputError);
+    EXPECT_THROW(parseGoldenReport("[]", "r0.json"), InputError);
+
+    GoldenReport r1{"golden/manifest.json", sha, Shard{1, 2}, 3, {}};
+    r1.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 1});
+    try {
+        mergeGoldenReports({r0, r1}, {"r0.json", "r1.json"});
+        ADD_FAILURE() << "a scene in two shards merged";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("r1.json (shard 1/2): scene a is also in r0.json (shard 0/2)"), std::string::npos)
+            << e.what();
+    }
+    r1.scenes[0].name = "b";
+    const GoldenReport merged = mergeGoldenReports({r1, r0}, {"r1.json", "r0.json"});
+    ASSERT_EQ(merged.scenes.size(), 3u);
+    EXPECT_EQ(merged.scenes[0].name, "a");
+    EXPECT_EQ(merged.scenes[1].name, "b");
+    EXPECT_EQ(merged.scenes[2].name, "c");
+    EXPECT_EQ(merged.shard.count, 1);
+}
+
+// With --report DIR (a folder), a mismatch also writes DIR/report.json; a match still writes nothing.
+TEST(GoldenShard, FolderReportGetsReportJsonOnMismatch) {
+    const ShardedGolden s;
+    goldenCheckScenes(s.options("out", Shard{0, 2}));
+    EXPECT_FALSE(fs::exists(s.g.dir / "out"));
+    goldenCheckScenes(s.options("out", Shard{1, 2}));
+    EXPECT_TRUE(fs::exists(s.g.dir / "out" / "b.exr"));
+    const GoldenReport r = parseGoldenReport(readFile(s.path("out/report.json")), "report.json");
+    EXPECT_EQ(r.shard.index, 1);
+    ASSERT_EQ(r.scenes.size(), 3u);
+    EXPECT_EQ(r.scenes[0].name, "b");
+    EXPECT_NE(r.scenes[0].message.find("wrote " + s.path("out/b.exr")), std::string::npos) << r.scenes[0].message;
+}
+
 }  // namespace
 }  // namespace ohref::ref
