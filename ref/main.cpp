@@ -21,6 +21,7 @@
 #include "ref/posed_vertices.h"
 #include "ref/pose_file.h"
 #include "ref/shadow_check.h"
+#include "ref/shard.h"
 #include "ref/visibility_check.h"
 
 #include <CLI/CLI.hpp>
@@ -489,7 +490,7 @@ int run(int argc, char** argv) {
     diff->add_option("--flip-ppd", diffOptions.flipPpd, "FLIP pixels per degree (default 67)");
 
     GoldenOptions goldenOptions;
-    CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it");
+    CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it, `merge` combines shard reports");
     golden->require_subcommand(1);
     CLI::App* goldenCheckCmd = golden->add_subcommand("check", "Render every golden scene and compare with the manifest");
     CLI::App* goldenUpdateCmd = golden->add_subcommand("update", "Re-render and rewrite the manifest and references");
@@ -498,7 +499,18 @@ int run(int argc, char** argv) {
         cmd->add_option("--golden", goldenOptions.goldenDir, "Golden folder (default: golden)");
         cmd->add_option("--shared", goldenOptions.sharedDir, "The shared folder (default: <golden>/../../shared)");
     }
-    goldenCheckCmd->add_option("--report", goldenOptions.reportDir, "Folder for the EXR and report of a mismatching scene");
+    goldenCheckCmd->add_option("--report", goldenOptions.reportDir,
+                               "Folder for a mismatching scene's EXR and JSON (and report.json), or FILE.json: the JSON report, mismatch files beside it");
+    std::string goldenShard;
+    int goldenShardCount = 0;
+    CLI::Option* goldenShardOpt = goldenCheckCmd->add_option(
+        "--shard", goldenShard, "Check shard I/N (0-based) of the scenes, or `auto` (Slurm array, Kubernetes indexed Job)");
+    goldenCheckCmd->add_option("--shard-count", goldenShardCount, "The shard count N for --shard auto in a Kubernetes indexed Job")
+        ->check(CLI::PositiveNumber)
+        ->needs(goldenShardOpt);
+    std::vector<std::string> goldenMergeFiles;
+    CLI::App* goldenMergeCmd = golden->add_subcommand("merge", "Combine the JSON reports of `golden check --shard` into one verdict");
+    goldenMergeCmd->add_option("reports", goldenMergeFiles, "The shards' reports (shard-*.json)")->required();
 
     try {
         app.parse(argc, argv);
@@ -522,7 +534,11 @@ int run(int argc, char** argv) {
                              ": is not a posed vertex file, but the other is; diff compares two of a kind");
         return testPosed ? runPosedDiff(diffOptions) : runDiff(diffOptions);
     }
-    if (*goldenCheckCmd) return goldenCheck(goldenOptions);
+    if (*goldenCheckCmd) {
+        if (!goldenShard.empty()) goldenOptions.shard = parseShard(goldenShard, goldenShardCount);
+        return goldenCheck(goldenOptions);
+    }
+    if (*goldenMergeCmd) return goldenMerge(goldenMergeFiles);
     if (*goldenUpdateCmd) return goldenUpdate(goldenOptions);
     if (*checkVis) return commandCheckVisibility(ro);
     if (*checkShadowsCmd) return commandCheckShadows(ro);
