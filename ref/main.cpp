@@ -15,6 +15,7 @@
 #include "ref/gltf_export.h"
 #include "ref/ibl_cache.h"
 #include "ref/job.h"
+#include "ref/memory_plan.h"
 #include "ref/output.h"
 #include "ref/pass_command.h"
 #include "ref/posed_diff.h"
@@ -35,6 +36,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 
 namespace ohref::ref {
@@ -172,6 +174,7 @@ struct RenderOptions {
     int supersample = 0;  // 0: the job's
     std::string from, inputsFile;          // render --from PASS --inputs FILE
     std::vector<std::string> inputSpecs;   // --input BUFFER=FILE[:LAYER]
+    std::string maxMemory;                 // --max-memory; "": three quarters of the machine's RAM
 };
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
@@ -233,7 +236,17 @@ int commandRender(RenderOptions o) {
     if (progress) std::fprintf(stderr, "ohref: loading %s\r", job.scene.c_str());
     auto start = std::chrono::steady_clock::now();
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    // The environment is an input like the scene: loaded before the memory is planned.
+    std::optional<EnvironmentImage> environment;
+    if (run.runs("forward")) environment = loadEnvironment(job.environment);
     const double loadMs = msSince(start);
+    const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
+    const std::uint64_t limit = o.maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(o.maxMemory);
+    if (memory.total() > limit)
+        throw InputError((job.path.empty() ? std::string("the job") : job.path) + ": needs an estimated " + formatBytes(memory.total()) +
+                         " at its peak, above --max-memory " + formatBytes(limit) +
+                         (o.maxMemory.empty() ? " (three quarters of this machine's " + formatBytes(physicalMemoryBytes()) + ")" : std::string()) +
+                         "; lower output.width/height or output.supersample, or raise --max-memory");
     if (!o.quiet && job.supersample > 1 && job.quality != Quality::Low)
         std::fprintf(stderr, "ohref: supersample %d: FXAA is skipped (each pixel is the mean of %d samples)\n", job.supersample,
                      job.supersample * job.supersample);
@@ -242,7 +255,7 @@ int commandRender(RenderOptions o) {
     Frame frame;
     std::shared_ptr<const shading::IblMaps> ibl;
     withThreads(o.threads, [&] {
-        if (run.runs("forward")) ibl = loadIbl(job);
+        if (environment) ibl = iblForEnvironment(job.environment, *environment).maps;
         if (progress) std::fprintf(stderr, "ohref: rendering %dx%d          \r", job.width, job.height);
         frame = runFrame(loaded.scene, job, ibl.get(), {run.first, run.last, &run.given});
     });
@@ -259,6 +272,10 @@ int commandRender(RenderOptions o) {
         std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "load", loadMs);
         printStats(frame);
         std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "write", writeMs);
+        const std::uint64_t peak = processPeakResidentBytes();
+        std::fprintf(stderr, "  memory (limit %s):\n%s    %-44s %12s (estimate %+.1f %%)\n", formatBytes(limit).c_str(),
+                     memory.describe().c_str(), "measured peak (resident)", formatBytes(peak).c_str(),
+                     100.0 * (static_cast<double>(memory.total()) - static_cast<double>(peak)) / static_cast<double>(peak));
     }
     if (!o.quiet) std::printf("ohref: wrote %s and %s (%dx%d)\n", o.exrOut.c_str(), o.pngOut.c_str(), job.width, job.height);
     return 0;
@@ -427,6 +444,7 @@ int run(int argc, char** argv) {
     render->add_flag("--quiet", ro.quiet, "Print nothing but errors");
     render->add_option("--aov", ro.aovs, "Buffers (EXR layers) to write, comma-separated (default: all)")->delimiter(',');
     render->add_option("--passes-sheet", ro.passesSheet, "Also write a labelled PNG of every pass's buffer side by side");
+    render->add_option("--max-memory", ro.maxMemory, "Refuse a job whose estimated peak memory is above this (16G, 512M; default: 3/4 of RAM)");
     render->add_option("--from", ro.from, "Run the frame from this pass on (ohref passes lists them), from --inputs");
     render->add_option("--inputs", ro.inputsFile, "EXR holding the buffers --from's passes read (layers named as ohref names them)");
     render->add_option("--input", ro.inputSpecs, "BUFFER=FILE[:LAYER]: use this buffer instead of the reference's (repeatable)");
