@@ -717,8 +717,10 @@ Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, 
             if (all ? name != "posed_vertices" : std::find(names.begin(), names.end(), name) != names.end()) install(c, name, buffer);
     };
     installOutputs({}, true);
+    int ordinal = 0;
     for (int i : passesToRun(descs, request.first, request.last, givenNames)) {
         const Step& step = steps[i];
+        if (request.onPass) request.onPass(ordinal++);
         if (step.needsForwardDraws) ensureForwardDraws(c);
         if (step.run != runSkinning) ensureDraws(c);
         const auto start = std::chrono::steady_clock::now();

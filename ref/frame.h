@@ -30,6 +30,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <set>
 #include <span>
@@ -167,6 +168,7 @@ struct FrameRequest {
     int first = 0;   // framePasses index of the first pass of the range
     int last = -1;   // one past the last; −1: to the end
     const GivenBuffers* given = nullptr;
+    std::function<void(int ordinal)> onPass;  // called before each pass that runs, 0, 1, …, in order
 };
 
 // Runs passesToRun of the request (ibl: as renderFrame; it is read only by the forward pass).
