@@ -179,6 +179,7 @@ std::string_view goldenLayerPass(std::string_view layer) {
     if (layer == "depth" || layer == "triangle_id") return "raster";
     if (layer == "shadow_depth") return "shadow";
     if (layer == "sss_horizontal" || layer == "sss_blurred" || layer == "hdr_sss") return "sss";
+    if (layer == "hdr_resolved" || layer == "view_depth_resolved") return "resolve";
     if (layer == "hdr_bloom" || layer.rfind("bloom", 0) == 0) return "bloom";
     if (layer == "hdr_dof" || layer == "background_mask") return "dof";
     if (layer == "ldr_tonemap") return "tonemap";
