@@ -93,7 +93,7 @@ const char* const kFullExample = R"({
     "near": 0.1,
     "far": 10
   },
-  "output": { "width": 1280, "height": 720 },
+  "output": { "width": 1280, "height": 720, "supersample": 2 },
   "quality": "medium",
   "lighting": {
     "key": { "direction": [-1, -0.8, -1], "color": "#FFF0E0", "intensity": 1.5 },
@@ -166,6 +166,7 @@ TEST(JobParse, FullExample) {
     EXPECT_EQ(job.camera.near, 0.1f);
     EXPECT_EQ(job.camera.far, 10.0f);
     EXPECT_EQ(job.width, 1280);
+    EXPECT_EQ(job.supersample, 2);
     EXPECT_EQ(job.height, 720);
     EXPECT_EQ(job.quality, Quality::Medium);
     EXPECT_EQ(job.lighting.key.direction, glm::vec3(-1.0f, -0.8f, -1.0f));
@@ -277,6 +278,7 @@ TEST(JobErrors, OutOfRangeNamesPathAndRange) {
     EXPECT_EQ(parseError(R"({"output": {"width": 0}})"), "job.json: /output/width: 0 is out of range [1, 16384]");
     expectError(R"({"output": {"height": 16385}})", "job.json: /output/height: 16385 is out of range [1, 16384]");
     expectError(R"({"output": {"height": 99999999999999999999}})", "/output/height: 1e+20 is out of range [1, 16384]");
+    expectError(R"({"output": {"supersample": 9}})", "job.json: /output/supersample: 9 is out of range [1, 8]");
     expectError(R"({"camera": {"fovY": 180}})", "job.json: /camera/fovY: 180 is out of range (0, 180)");
     expectError(R"({"camera": {"near": 0}})", "job.json: /camera/near: 0 is out of range: expected > 0");
     expectError(R"({"sss": {"strength": 1.5}})", "job.json: /sss/strength: 1.5 is out of range [0, 1]");
