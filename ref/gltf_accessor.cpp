@@ -1,6 +1,7 @@
 #include "ref/gltf_accessor.h"
 
 #include "ref/error.h"
+#include "ref/limits.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -119,7 +120,7 @@ Span viewBytes(const tinygltf::Model& model, int index, const std::string& where
     return {buffer.data.data() + view.byteOffset, view.byteLength};
 }
 
-constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 26;  // 512 MiB of doubles
+constexpr std::uint64_t kMaxValues = kMaxAccessorValues;  // ref/limits.h
 
 struct Layout {
     Span span;

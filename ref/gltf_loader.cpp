@@ -4,16 +4,25 @@
 #include "ref/error.h"
 #include "ref/gltf_accessor.h"
 #include "ref/gltf_mesh.h"
+#include "ref/limits.h"
 
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 
 namespace ohref::ref {
+
+namespace {
+bool gAllowOutside = false;
+}  // namespace
+
+void setAllowUrisOutsideAssetFolder(bool allow) { gAllowOutside = allow; }
+bool allowUrisOutsideAssetFolder() { return gAllowOutside; }
 
 const std::vector<std::string>& supportedGltfExtensions() {
     // KHR_mesh_quantization needs nothing beyond integer attributes, which gltf_accessor decodes.
@@ -67,6 +76,55 @@ struct BufferInfo {
     bool hasUri = false;
 };
 
+// glTF URIs are URI references with percent-encoding (glTF §3.3): "my%20file.png".
+std::string percentDecoded(const std::string& uri) {
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        const auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+        if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) && hex(uri[i + 2])) {
+            out.push_back(static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
+            i += 2;
+        } else {
+            out.push_back(uri[i]);
+        }
+    }
+    return out;
+}
+
+// A buffer's or image's uri: a data: URI no larger than the limit, or a file inside the asset's
+// own folder (after percent-decoding, "..", and symbolic links), unless --allow-outside-uris;
+// never a URL of another scheme. Checked on the raw JSON, before anything is read or decoded.
+void checkUri(const std::string& file, const std::string& uri, const std::string& place) {
+    if (uri.rfind("data:", 0) == 0) {
+        const std::size_t comma = uri.find(',');
+        const std::uint64_t decoded = comma == std::string::npos ? 0 : (uri.size() - comma - 1) / 4 * 3;
+        if (decoded > kMaxDataUriBytes)
+            throw InputError(place + ": a data: URI of " + std::to_string(decoded) + " bytes, above the limit of " +
+                             std::to_string(kMaxDataUriBytes) + " (docs/scene.md \"Limits\")");
+        return;
+    }
+    const std::size_t colon = uri.find(':'), slash = uri.find('/');
+    const bool scheme = colon != std::string::npos && colon > 0 && (slash == std::string::npos || colon < slash) &&
+                        std::isalpha(static_cast<unsigned char>(uri[0])) &&
+                        std::all_of(uri.begin(), uri.begin() + static_cast<std::ptrdiff_t>(colon), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
+                        });
+    if (scheme)
+        throw InputError(place + ": uri \"" + uri + "\" is a URL (" + uri.substr(0, colon) +
+                         ":); ohref reads only files beside the asset and data: URIs");
+    if (allowUrisOutsideAssetFolder()) return;
+    const std::filesystem::path path(percentDecoded(uri));
+    if (path.is_absolute() || uri.rfind('\\', 0) == 0)
+        throw InputError(place + ": uri \"" + uri + "\" is an absolute path, outside the asset's folder (ohref --allow-outside-uris permits it)");
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::weakly_canonical(std::filesystem::absolute(std::filesystem::path(file)).parent_path(), ec);
+    const std::filesystem::path target = std::filesystem::weakly_canonical(base / path, ec);
+    const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
+    if (b != base.end())
+        throw InputError(place + ": uri \"" + uri + "\" leads outside the asset's folder (to " + target.string() +
+                         "; ohref --allow-outside-uris permits it)");
+}
+
 // Returns each buffer's declared byteLength.
 std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText,
                                   std::vector<std::string>& warnings) {
@@ -104,9 +162,35 @@ std::vector<BufferInfo> preflight(const std::string& file, const std::string& js
                 const auto len = b.find("byteLength");
                 if (len != b.end() && len->is_number_unsigned()) info.byteLength = len->get<std::uint64_t>();
                 info.hasUri = b.contains("uri");
+                if (const auto uri = b.find("uri"); uri != b.end() && uri->is_string())
+                    checkUri(file, uri->get<std::string>(), file + ": buffer " + std::to_string(buffers.size()));
             }
             buffers.push_back(info);
         }
+    // Sizes refused before anything is read (ref/limits.h).
+    const auto each = [&](const char* key, const auto& f) {
+        if (const auto it = json.find(key); it != json.end() && it->is_array())
+            for (std::size_t i = 0; i < it->size(); ++i)
+                if ((*it)[i].is_object()) f(i, (*it)[i]);
+    };
+    each("images", [&](std::size_t i, const nlohmann::json& image) {
+        if (const auto uri = image.find("uri"); uri != image.end() && uri->is_string())
+            checkUri(file, uri->get<std::string>(), file + ": image " + std::to_string(i));
+    });
+    each("skins", [&](std::size_t i, const nlohmann::json& skin) {
+        if (const auto joints = skin.find("joints"); joints != skin.end() && joints->is_array() && joints->size() > kMaxSkinJoints)
+            throw InputError(file + ": skin " + std::to_string(i) + ": " + std::to_string(joints->size()) + " joints, above the limit of " +
+                             std::to_string(kMaxSkinJoints) + " (docs/scene.md \"Limits\")");
+    });
+    each("meshes", [&](std::size_t i, const nlohmann::json& mesh) {
+        if (const auto prims = mesh.find("primitives"); prims != mesh.end() && prims->is_array())
+            for (std::size_t p = 0; p < prims->size(); ++p)
+                if (const auto t = (*prims)[p].find("targets"); (*prims)[p].is_object() && t != (*prims)[p].end() && t->is_array() &&
+                                                                t->size() > kMaxMorphTargets)
+                    throw InputError(file + ": mesh " + std::to_string(i) + " primitive " + std::to_string(p) + ": " +
+                                     std::to_string(t->size()) + " morph targets, above the limit of " +
+                                     std::to_string(kMaxMorphTargets) + " (docs/scene.md \"Limits\")");
+    });
     return buffers;
 }
 
@@ -199,11 +283,47 @@ raster::Image<raster::Rgba8> toRgba8(const tinygltf::Image& img, const std::stri
     return out;
 }
 
+// The width and height a PNG (IHDR) or JPEG (its SOFn marker) declares, read before decoding;
+// false when the header is neither (the decoder then says what is wrong).
+bool encodedImageSize(const std::vector<unsigned char>& b, std::uint64_t& w, std::uint64_t& h) {
+    const auto be16 = [&](std::size_t at) { return static_cast<std::uint64_t>(b[at]) << 8 | b[at + 1]; };
+    const auto be32 = [&](std::size_t at) { return be16(at) << 16 | be16(at + 2); };
+    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (b.size() >= 24 && std::memcmp(b.data(), kPng, 8) == 0) {
+        w = be32(16), h = be32(20);
+        return true;
+    }
+    if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return false;
+    for (std::size_t at = 2; at + 9 < b.size();) {
+        if (b[at] != 0xFF) return false;
+        const unsigned char marker = b[at + 1];
+        if (marker == 0xFF) {  // fill byte
+            ++at;
+            continue;
+        }
+        if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
+            h = be16(at + 5), w = be16(at + 7);
+            return true;
+        }
+        at += 2 + be16(at + 2);
+    }
+    return false;
+}
+
 void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& scene) {
     for (std::size_t i = 0; i < model.images.size(); ++i) {
         const tinygltf::Image& src = model.images[i];
         const std::string label = !src.name.empty() ? src.name : src.uri.rfind("data:", 0) == 0 ? "" : src.uri;
         const std::string place = file + ": image " + std::to_string(i) + " (\"" + label + "\")";
+        // Refused before decoding: an encoded image or a declared size above the limits.
+        if (src.image.size() > kMaxEncodedImageBytes)
+            throw InputError(place + ": " + std::to_string(src.image.size()) + " bytes, above the limit of " +
+                             std::to_string(kMaxEncodedImageBytes) + " (docs/scene.md \"Limits\")");
+        std::uint64_t w = 0, h = 0;
+        if (encodedImageSize(src.image, w, h) && (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels))
+            throw InputError(place + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
+                             std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
+                             " in all (docs/scene.md \"Limits\")");
         tinygltf::Image decoded;
         std::string err, warn;
         if (src.image.empty() ||

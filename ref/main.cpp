@@ -15,6 +15,7 @@
 #include "ref/gltf_export.h"
 #include "ref/ibl_cache.h"
 #include "ref/job.h"
+#include "ref/limits.h"
 #include "ref/memory_plan.h"
 #include "ref/output.h"
 #include "ref/pass_command.h"
@@ -537,6 +538,10 @@ int run(int argc, char** argv) {
     app.require_subcommand(1);
 
     app.set_version_flag("--version", std::string("ohref ") + OHREF_VERSION);
+    bool allowOutsideUris = false;
+    app.add_flag("--allow-outside-uris", allowOutsideUris,
+                 "Let a glTF read files outside its own folder (absolute paths, ..); URLs are never read");
+    app.fallthrough();  // the flag may follow the command too
 
     RenderOptions ro;
     const auto addRenderOptions = [&](CLI::App* cmd) {
@@ -653,6 +658,7 @@ int run(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : kExitBadInput;
     }
+    setAllowUrisOutsideAssetFolder(allowOutsideUris);
     if (*render) return commandRender(ro);
     if (*passesCmd) {
         std::fputs(describePasses(jobWithSize(ro), passesJson).c_str(), stdout);
