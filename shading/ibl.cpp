@@ -252,7 +252,19 @@ raster::Image<Rg32f> buildBrdfLut(int size, int sampleCount) {
     return lut;
 }
 
-IblMaps buildIbl(const raster::Image<raster::Rgb32f>& equirect, const IblSizes& sizes) {
+IblMaps buildIbl(const raster::Image<raster::Rgb32f>& source, const IblSizes& sizes) {
+    // A non-finite texel becomes what an RGB16F store saturates to (±INF → ±65504, NaN → 0), so
+    // that an infinite or NaN environment lights with the largest finite radiance, never NaN.
+    raster::Image<raster::Rgb32f> finite;
+    const bool allFinite = std::all_of(source.pixels.begin(), source.pixels.end(), [](const raster::Rgb32f& p) {
+        return std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b);
+    });
+    if (!allFinite) {
+        finite = source;
+        for (raster::Rgb32f& p : finite.pixels)
+            for (float* c : {&p.r, &p.g, &p.b}) *c = std::isnan(*c) ? 0.0f : std::clamp(*c, -65504.0f, 65504.0f);
+    }
+    const raster::Image<raster::Rgb32f>& equirect = allFinite ? source : finite;
     IblMaps maps;
     maps.environment = equirectToCube(equirect, sizes.environment);
     maps.irradiance = convolveIrradiance(maps.environment, sizes.irradiance);

@@ -86,6 +86,7 @@ struct IrradianceSample {
 std::vector<IrradianceSample> irradianceSampleSet();
 
 // The maps of one equirect (row 0 = top, ALGORITHMS.md §9.8). Deterministic for any thread count.
+// Non-finite texels are read as an RGB16F store saturates them: ±INF as ±65504, NaN as 0.
 IblMaps buildIbl(const raster::Image<raster::Rgb32f>& equirect, const IblSizes& sizes = {});
 
 // The parts, for tests and for ref/ibl_cache's LUT reuse.
