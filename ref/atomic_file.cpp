@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <csignal>
+#include <signal.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 namespace ohref::ref {
@@ -18,18 +21,69 @@ std::string tempPathFor(const std::string& path) {
     return path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
 }
 
+// The temporary being written now, for the signal handler (one writer at a time: outputs are
+// written one after the other by the main thread).
+char gActiveTemp[4096];
+volatile std::sig_atomic_t gHaveActiveTemp = 0;
+
+void setActiveTemp(const std::string& tmp) {
+    if (tmp.size() >= sizeof gActiveTemp) return;  // not removable on a signal; still never renamed half-written
+    std::memcpy(gActiveTemp, tmp.c_str(), tmp.size() + 1);
+    gHaveActiveTemp = 1;
+}
+
+extern "C" void onInterrupt(int signal) {
+    // Only async-signal-safe calls: unlink, write, _exit.
+    if (gHaveActiveTemp) ::unlink(gActiveTemp);
+    static const char kMessage[] = "\nohref: interrupted: no partial output was left\n";
+    const ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    (void)ignored;
+    ::_exit(128 + signal);
+}
+
+// "<name>.tmp-<pid>" files beside `path` left by a process that no longer exists (killed while
+// writing): removed. One whose PID is alive (or reused) is left alone, and never read.
+void removeStaleTemporaries(const std::string& path) {
+    const std::filesystem::path target(path);
+    const std::string prefix = target.filename().string() + ".tmp-";
+    const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) continue;
+        const std::string digits = name.substr(prefix.size());
+        if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+        const pid_t pid = static_cast<pid_t>(std::stol(digits));
+        if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        std::error_code removeError;
+        std::filesystem::remove(it->path(), removeError);
+    }
+}
+
 }  // namespace
+
+void installInterruptHandlers() {
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+}
 
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
     const std::string tmp = tempPathFor(path);
+    removeStaleTemporaries(path);
+    setActiveTemp(tmp);
     try {
         write(tmp);
         std::error_code ec;
         if (!std::filesystem::is_regular_file(tmp, ec))
             throw InputError(path + ": cannot write: the writer produced no file");
         std::filesystem::rename(tmp, path, ec);
+        gHaveActiveTemp = 0;
         if (ec) throw InputError(path + ": cannot write: " + ec.message());
     } catch (...) {
+        gHaveActiveTemp = 0;
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
         throw;

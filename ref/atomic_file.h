@@ -1,7 +1,10 @@
 // ref/atomic_file.h: outputs that appear whole or not at all (STYLE.md §5).
 //
 // Writers write to "<path>.tmp-<pid>" in the same folder, then rename over `path`; on any
-// failure the temporary is removed and an InputError names the path.
+// failure the temporary is removed and an InputError names the path. A process killed while
+// writing (SIGKILL) leaves its temporary; the next write of the same path removes temporaries
+// whose process no longer exists. With installInterruptHandlers, SIGINT and SIGTERM remove the
+// temporary being written and exit at once with 130 and 143: the old file, if any, stays.
 #pragma once
 
 #include <functional>
@@ -15,6 +18,9 @@ void writeFileAtomic(const std::string& path, const std::string& bytes);
 // Calls `write(tmpPath)` to produce the file, then renames it to `path`. If `write` throws or
 // leaves no file, the temporary is removed and the error propagates.
 void writeAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
+
+// SIGINT and SIGTERM: remove the temporary being written, exit with 128 + the signal.
+void installInterruptHandlers();
 
 // Reads a whole file; throws InputError "<path>: cannot read: <reason>".
 std::string readFile(const std::string& path);

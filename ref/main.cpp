@@ -691,6 +691,7 @@ int run(int argc, char** argv) {
 }  // namespace ohref::ref
 
 int main(int argc, char** argv) {
+    ohref::ref::installInterruptHandlers();  // SIGINT/SIGTERM: exit 130/143, no partial output
     try {
         return ohref::ref::run(argc, argv);
     } catch (const ohref::InputError& e) {
