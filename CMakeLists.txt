@@ -44,6 +44,27 @@ foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
   endif()
 endforeach()
 
+# Sanitizer and fuzzing builds (docs/robustness.md). OHREF_SANITIZE is a -fsanitize list
+# ("address,undefined", "thread") applied to every ohref target, libraries, executables and tests,
+# compiled and linked; OHREF_FUZZ (clang only) adds the libFuzzer targets of fuzz/ and builds the
+# libraries with the fuzzer's coverage instrumentation. Both keep OHREF_FP_FLAGS.
+set(OHREF_SANITIZE "" CACHE STRING "-fsanitize list for every ohref target (e.g. address,undefined or thread); empty: none")
+option(OHREF_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang; implies OHREF_SANITIZE=address,undefined when empty)" OFF)
+if(OHREF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OHREF_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(OHREF_SANITIZE STREQUAL "")
+    message(STATUS "OHREF_FUZZ: using OHREF_SANITIZE=address,undefined")
+    set(OHREF_SANITIZE "address,undefined" CACHE STRING "" FORCE)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(NOT OHREF_SANITIZE STREQUAL "")
+  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${OHREF_SANITIZE})
+endif()
+
 enable_testing()
 # Tests share one IBL cache (ref/ibl_cache.h) inside the build tree's Testing folder, so the
 # environment's maps are built once per test run, not once per test process.
@@ -101,4 +122,16 @@ if(frame_tests)
     OHREF_BINARY="$<TARGET_FILE:ohref>")
   add_dependencies(frame_tests ohref)
   gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
+endif()
+
+# libFuzzer targets (fuzz/*.cpp, one target each; docs/robustness.md).
+if(OHREF_FUZZ)
+  file(GLOB fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${fuzz_targets})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+    target_link_libraries(${name} PRIVATE ohref_ref)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Builds the seed corpora of the fuzz targets (fuzz/*.cpp) under OUT_DIR, from the project's own
+# inputs and, when ../shared/assets exists, its small glTF files. Nothing is written into the
+# repository: OUT_DIR is normally a temporary folder made by scripts/fuzz.sh.
+#   fuzz/make-corpus.sh OUT_DIR [OHREF_BINARY]     # binary default: build-fuzz/ohref
+# Makes OUT_DIR/{gltf,job,pose,image}:
+#   gltf   a one-triangle .gltf with a data: buffer (written here), it and the built-in human
+#          exported as .glb by `ohref export-scene` (each when not larger than
+#          OHREF_SEED_MAX_BYTES), and every .glb or
+#          .gltf of ../shared/assets up to that size (a .gltf whose buffers are separate files
+#          is still a seed: its JSON is what gets mutated)
+#   job    golden/jobs/*.json and the job.json of the export
+#   pose   `ohref pose` of the default job and of the golden jobs on builtin:human
+#   image  `ohref render --width 16 --height 9` EXR and PNG (quality high and low), and
+#          `ohref pass skinning` posed vertices of the built-in human and of the triangle
+# Seeds above OHREF_SEED_MAX_BYTES (default 256 KiB) are left out: they slow every execution
+# (the exported human is 15 MB, its posed vertices 800 KB, the frame EXR at high 1.2 MB).
+# Committed regression inputs (fuzz/regressions/<target>/) are added to their target's seeds.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:?usage: fuzz/make-corpus.sh OUT_DIR [OHREF_BINARY]}
+ohref=$(realpath "${2:-$repo/build-fuzz/ohref}")
+max_bytes=${OHREF_SEED_MAX_BYTES:-262144}
+mkdir -p "$out"/{gltf,job,pose,image}
+out=$(cd "$out" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+small() { [[ $(stat -c %s "$1") -le $max_bytes ]]; }
+cd "$work"
+
+# glTF: a hand-made triangle (positions (0,0,0) (1,0,0) (0,1,0), u16 indices 0 1 2).
+triangle=$(printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\x01\0\x02\0\0\0' | base64 -w0)
+cat > "$out/gltf/triangle.gltf" <<JSON
+{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+ "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
+ "materials":[{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":0.5}}],
+ "buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,$triangle"}],
+ "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
+ "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+              {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]}
+JSON
+"$ohref" export-scene builtin:human -o export > /dev/null
+if small export/human.glb; then cp export/human.glb "$out/gltf/builtin_human.glb"; fi
+"$ohref" export-scene "$out/gltf/triangle.gltf" -o export_triangle > /dev/null
+cp export_triangle/*.glb "$out/gltf/exported_triangle.glb"
+if [[ -d "$repo/../shared/assets" ]]; then
+  while IFS= read -r -d '' f; do
+    if small "$f"; then cp "$f" "$out/gltf/asset_$(basename "$(dirname "$f")")_$(basename "$f")"; fi
+  done < <(find "$repo/../shared/assets" \( -name '*.glb' -o -name '*.gltf' \) -print0 | sort -z)
+fi
+
+# Jobs.
+cp "$repo"/golden/jobs/*.json "$out/job/"
+cp export/job.json "$out/job/export_job.json"
+
+# Pose files: those of jobs on the built-in human (what fuzz_pose parses them against).
+"$ohref" pose -o "$out/pose/default.json" > /dev/null
+for j in "$repo"/golden/jobs/human_*.json; do
+  if ! grep -q '"scene"' "$j" || grep -q '"builtin:human"' "$j"; then
+    "$ohref" pose "$j" -o "$out/pose/$(basename "$j")" > /dev/null
+  fi
+done
+
+# Images: a small frame (every buffer as an EXR layer, and the PNG), posed vertices.
+"$ohref" render --width 16 --height 9 --quiet -o "$out/image/frame_high.exr" > /dev/null
+"$ohref" render --width 16 --height 9 --quality low --quiet -o "$out/image/frame_low.exr" > /dev/null
+"$ohref" pass skinning --quiet -o "$out/image/posed.ohpv" > /dev/null
+printf '{"scene": "%s"}\n' "$out/gltf/triangle.gltf" > triangle_job.json
+"$ohref" pass skinning triangle_job.json --quiet -o "$out/image/triangle.ohpv" > /dev/null
+for f in "$out"/image/*; do
+  if ! small "$f"; then rm "$f"; fi
+done
+
+# Committed regression inputs.
+for t in gltf job pose image; do
+  if [[ -d "$repo/fuzz/regressions/$t" ]]; then cp "$repo/fuzz/regressions/$t"/* "$out/$t/" 2>/dev/null || true; fi
+done
+for t in gltf job pose image; do
+  echo "fuzz corpus $t: $(ls "$out/$t" | wc -l) files, $(du -sk "$out/$t" | cut -f1) KiB"
+done

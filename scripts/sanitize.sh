@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The test suite under the sanitizers (docs/robustness.md).
+#   scripts/sanitize.sh            # both steps
+#   scripts/sanitize.sh asan       # only AddressSanitizer + UndefinedBehaviorSanitizer
+#   scripts/sanitize.sh tsan       # only ThreadSanitizer
+# 1. build-asan: clang++, OHREF_SANITIZE=address,undefined at -O1, every target, and the WHOLE
+#    ctest suite run there (leaks included). The same build has OHREF_FUZZ=ON, so the libFuzzer
+#    targets come with it: `OHREF_FUZZ_BUILD_DIR=build-asan scripts/fuzz.sh N` then builds
+#    nothing but links the targets (one sanitizer build for CI instead of two).
+# 2. build-tsan: clang++, OHREF_SANITIZE=thread, only the test programs that hold the threaded
+#    tests, and those tests (every test named *Thread*: the frame, every preset and the
+#    rasterizer, shadows, IBL, textures and the post passes at 1 and several thread counts)
+#    under ThreadSanitizer, with scripts/tsan.supp (races inside oneTBB's own, uninstrumented
+#    code only).
+# Needs clang and libclang-rt-14-dev (installed as scripts/fuzz.sh does) and scripts/setup.sh's
+# packages. Exits non-zero on any failing test or sanitizer report.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+steps=("${@:-asan tsan}")
+steps=(${steps[*]})
+jobs=${OHREF_SANITIZE_JOBS:-$(nproc)}
+
+packages=(clang libclang-rt-14-dev)
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  "${sudo_cmd[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# A sanitizer report fails its test: ASan and UBSan abort at the first one
+# (-fno-sanitize-recover=all), TSan exits 66 at the end of a process that reported one.
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+# Left out under ASan: the memory plan's check against the measured ru_maxrss (ASan's shadow
+# memory, redzones and quarantine make the process ~1.7x its size; it measures the allocator,
+# not ohref). It runs in every other build.
+asan_excluded='^MemoryPlan\.EstimateIsWithinAQuarterOfTheMeasuredPeak$'
+
+for step in "${steps[@]}"; do
+  case $step in
+    asan)
+      cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOHREF_SANITIZE=address,undefined -DOHREF_FUZZ=ON > /dev/null
+      cmake --build build-asan -j"$jobs"
+      ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1} \
+        ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1500 -E "$asan_excluded"
+      ;;
+    tsan)
+      cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOHREF_SANITIZE=thread > /dev/null
+      cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests
+      TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp} \
+        ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1500 -R 'Thread'
+      ;;
+    *) echo "scripts/sanitize.sh: unknown step '$step' (expected asan, tsan)" >&2; exit 2 ;;
+  esac
+done
