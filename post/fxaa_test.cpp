@@ -279,7 +279,8 @@ TEST(Fxaa, SymmetricLineGivesSymmetricOutput) {
 TEST(Fxaa, OneThreadEqualsManyAndThePassEqualsThePixel) {
     const int w = 37, h = 45;
     const Image<Rgba8> img = fromGlRows(w, h, [](int i, int j) {
-        const unsigned k = static_cast<unsigned>(i * 73856093) ^ static_cast<unsigned>(j * 19349663);
+        // Unsigned products: the int ones overflowed (UB); these wrap to the bits they had.
+        const unsigned k = (static_cast<unsigned>(i) * 73856093u) ^ (static_cast<unsigned>(j) * 19349663u);
         const float v = static_cast<float>((k >> 4) % 256u) / 255.0f;
         return (i / 3 + j / 5) % 2 ? Rgb{v, 0.5f, 1.0f - v} : Rgb{0.2f, v, 0.1f};
     });

@@ -416,7 +416,8 @@ void onlyKeys(const Json& object, std::initializer_list<const char*> keys, const
     std::string known;
     for (const char* key : keys) known += (known.empty() ? "" : ", ") + std::string(key);
     for (const auto& [key, value] : object.items())
-        if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; }))
+        // clang 14 cannot capture a structured binding (P1091), so capture it by an init-capture.
+        if (std::none_of(keys.begin(), keys.end(), [&name = key](const char* k) { return name == k; }))
             throw InputError(where + "/" + key + ": unknown key (expected " + known + ")");
     for (const char* key : keys)
         if (!object.contains(key)) throw InputError(where + "/" + key + ": missing");
