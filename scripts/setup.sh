@@ -14,6 +14,7 @@ packages=(
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # ohref-gles on Mesa llvmpipe (optional)
 )
 if [[ "${CXX:-}" == *clang* ]]; then packages+=(clang); fi
 

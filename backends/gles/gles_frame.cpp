@@ -1,0 +1,440 @@
+#include "backends/gles/gles_frame.h"
+
+#include "backends/gles/gpu_scene.h"
+#include "backends/gles/shaders.h"
+#include "post/bloom.h"
+#include "post/dof.h"
+#include "post/fxaa.h"
+#include "post/sss.h"
+#include "ref/frame_output.h"
+#include "ref/skinning.h"
+#include "shading/lights.h"
+#include "shading/shadow.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace ohref::gles {
+
+struct GlesRenderer::Programs {
+    Program ids, depthOnly, forward, depthCopy, sssBlur, sssComposite, bright, down, up, bloomComposite, dof, tonemap,
+        fxaa, blit;
+};
+
+namespace {
+
+using ref::Frame;
+using ref::Job;
+
+const float kClearDepth = 1.0f;
+
+// Runs one pass, waits for the GL to finish it, records its wall time under its kPasses name.
+template <class F>
+void timed(Frame& frame, const char* pass, F&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    glFinish();
+    checkGl(pass);
+    frame.timings.push_back({pass, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+}
+
+// Every buffer of the frame, each its own target.
+struct Targets {
+    RenderTarget shadow, shadowCopy;
+    RenderTarget hdrColor, sssAccum, surface, depthCopy;
+    Framebuffer forwardFbo;
+    RenderTarget sssHorizontal, sssBlurred, hdrSss;
+    RenderTarget bright, bloom, hdrBloom;
+    std::array<RenderTarget, 4> down, up;
+    RenderTarget hdrDof, ldrTonemap, ldrFxaa, finalImage;
+};
+
+void drawGeometry(const Program& program, GpuScene& scene, const glm::mat4& viewProjection, bool cull, bool material) {
+    program.use();
+    program.set("u_viewProjection", viewProjection);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+    for (const GpuDraw& d : scene.draws()) {
+        if (cull && !d.doubleSided) glEnable(GL_CULL_FACE);
+        else glDisable(GL_CULL_FACE);
+        glUniform1ui(program.uniform("u_firstTriangle"), d.firstTriangle);
+        if (material) bindMaterial(program, d);
+        glBindVertexArray(d.drawVao.id());
+        if (d.indexed) glDrawElements(GL_TRIANGLES, d.triangles * 3, GL_UNSIGNED_INT, nullptr);
+        else glDrawArrays(GL_TRIANGLES, 0, d.vertices);
+    }
+    glDisable(GL_CULL_FACE);
+    glBindVertexArray(0);
+}
+
+// A DEPTH_COMPONENT24 texture through a shader into R32F (ES cannot read depth back).
+void copyDepth(const Program& copy, GLuint depthTexture, const RenderTarget& out) {
+    bindTarget(out);
+    copy.use();
+    copy.bindTexture("u_depth", 0, GL_TEXTURE_2D, depthTexture);
+    drawFullscreen();
+}
+
+// glClear of every forward attachment: hdr_color to the clear colour, sss_accum to 0, the surface
+// to "nothing drawn, background" (view depth 0, skin 0, background 1), depth to 1.
+void clearForward(const Job& job) {
+    const float clear[4] = {job.background.r, job.background.g, job.background.b, job.background.a};
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    const float surface[4] = {0.0f, 0.0f, 1.0f, 0.0f};
+    glClearBufferfv(GL_COLOR, 0, clear);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_COLOR, 2, surface);
+    glClearBufferfv(GL_DEPTH, 0, &kClearDepth);
+}
+
+void setLights(const Program& p, const Job& job) {
+    const ref::Lighting& l = job.lighting;
+    const std::array<shading::DirectionalLight, 3> lights = {
+        shading::makeDirectionalLight(l.key.direction, l.key.color, l.key.intensity),
+        shading::makeDirectionalLight(l.fill.direction, l.fill.color, l.fill.intensity),
+        shading::makeDirectionalLight(l.rim.direction, l.rim.color, l.rim.intensity)};
+    std::array<float, 9> toLight, radiance;
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) {
+            toLight[i * 3 + c] = lights[i].toLight[c];
+            radiance[i * 3 + c] = lights[i].radiance[c];
+        }
+    glUniform3fv(p.uniform("u_toLight"), 3, toLight.data());
+    glUniform3fv(p.uniform("u_radiance"), 3, radiance.data());
+}
+
+void sssPasses(const GlesRenderer::Programs& P, const Job& job, Targets& t, int w, int h) {
+    const bool high = job.quality == ref::Quality::High;
+    const std::vector<glm::vec4> kernel = post::sssKernel(high ? 25 : 17);
+    t.sssHorizontal = makeTarget(w, h, TargetFormat::Rgba16f);
+    t.sssBlurred = makeTarget(w, h, TargetFormat::Rgba16f);
+    t.hdrSss = makeTarget(w, h, TargetFormat::Rgba16f);
+    const Program& blur = P.sssBlur;
+    blur.use();
+    glUniform4fv(blur.uniform("u_kernel"), static_cast<GLsizei>(kernel.size()), &kernel[0].x);
+    blur.set("u_taps", static_cast<int>(kernel.size()));
+    blur.set("u_sssWidth", job.sss.widthMetres);
+    blur.set("u_d2pw", post::sssDistanceToProjectionWindow(job.camera.fovYDegrees));
+    blur.bindTexture("u_surface", 1, GL_TEXTURE_2D, t.surface.texture.id());
+    const RenderTarget* in[2] = {&t.sssAccum, &t.sssHorizontal};
+    const RenderTarget* out[2] = {&t.sssHorizontal, &t.sssBlurred};
+    for (int pass = 0; pass < 2; ++pass) {
+        bindTarget(*out[pass]);
+        blur.set("u_vertical", pass);
+        blur.bindTexture("u_colour", 0, GL_TEXTURE_2D, in[pass]->texture.id());
+        drawFullscreen();
+    }
+    bindTarget(t.hdrSss);
+    const Program& c = P.sssComposite;
+    c.use();
+    c.bindTexture("u_hdr", 0, GL_TEXTURE_2D, t.hdrColor.texture.id());
+    c.bindTexture("u_accum", 1, GL_TEXTURE_2D, t.sssAccum.texture.id());
+    c.bindTexture("u_blurred", 2, GL_TEXTURE_2D, t.sssBlurred.texture.id());
+    c.bindTexture("u_surface", 3, GL_TEXTURE_2D, t.surface.texture.id());
+    c.set("u_strength", job.sss.strength);
+    drawFullscreen();
+}
+
+void kawase(const Program& p, const RenderTarget& src, const RenderTarget* add, float offset, const RenderTarget& dst) {
+    bindTarget(dst);
+    p.use();
+    p.bindTexture("u_src", 0, GL_TEXTURE_2D, src.texture.id());
+    if (add) p.bindTexture("u_add", 1, GL_TEXTURE_2D, add->texture.id());
+    p.set("u_hasAdd", add ? 1 : 0);
+    p.set("u_offset", offset);
+    p.set("u_dstSize", glm::vec2(static_cast<float>(dst.width), static_cast<float>(dst.height)));
+    drawFullscreen();
+}
+
+void bloomPasses(const GlesRenderer::Programs& P, const Job& job, const RenderTarget& hdr, Targets& t, int w, int h) {
+    const float offset = post::bloomOffset(job.bloom.radius);
+    t.bright = makeTarget(w, h, TargetFormat::Rgba16f);
+    bindTarget(t.bright);
+    P.bright.use();
+    P.bright.bindTexture("u_hdr", 0, GL_TEXTURE_2D, hdr.texture.id());
+    P.bright.set("u_threshold", job.bloom.threshold);
+    drawFullscreen();
+    const RenderTarget* above = &t.bright;
+    for (int k = 0; k < 4; ++k) {
+        t.down[k] = makeTarget(post::bloomLevelSize(above->width), post::bloomLevelSize(above->height), TargetFormat::Rgba16f);
+        P.down.use();
+        P.down.set("u_offset", offset);
+        P.down.set("u_dstSize", glm::vec2(static_cast<float>(t.down[k].width), static_cast<float>(t.down[k].height)));
+        bindTarget(t.down[k]);
+        P.down.bindTexture("u_src", 0, GL_TEXTURE_2D, above->texture.id());
+        drawFullscreen();
+        above = &t.down[k];
+    }
+    // U4 = L4 (a copy, as ohref's up[3]); U_k = Up(U_{k+1}) + L_k; bloom = Up(U1).
+    t.up[3] = makeTarget(t.down[3].width, t.down[3].height, TargetFormat::Rgba16f);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, t.down[3].fbo.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.up[3].fbo.id());
+    glBlitFramebuffer(0, 0, t.down[3].width, t.down[3].height, 0, 0, t.up[3].width, t.up[3].height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    for (int k = 2; k >= 0; --k) {
+        t.up[k] = makeTarget(t.down[k].width, t.down[k].height, TargetFormat::Rgba16f);
+        kawase(P.up, t.up[k + 1], &t.down[k], offset, t.up[k]);
+    }
+    t.bloom = makeTarget(w, h, TargetFormat::Rgba16f);
+    kawase(P.up, t.up[0], nullptr, offset, t.bloom);
+    t.hdrBloom = makeTarget(w, h, TargetFormat::Rgba16f);
+    bindTarget(t.hdrBloom);
+    P.bloomComposite.use();
+    P.bloomComposite.bindTexture("u_hdr", 0, GL_TEXTURE_2D, hdr.texture.id());
+    P.bloomComposite.bindTexture("u_bloom", 1, GL_TEXTURE_2D, t.bloom.texture.id());
+    P.bloomComposite.set("u_intensity", job.bloom.intensity);
+    drawFullscreen();
+}
+
+void dofPass(const GlesRenderer::Programs& P, const Job& job, const RenderTarget& hdr, Targets& t, int w, int h) {
+    t.hdrDof = makeTarget(w, h, TargetFormat::Rgba16f);
+    bindTarget(t.hdrDof);
+    const Program& p = P.dof;
+    p.use();
+    std::array<float, post::kDofTaps * 3> spiral;
+    for (int i = 0; i < post::kDofTaps; ++i) {  // post/dof.cpp unitSpiral
+        spiral[i * 3] = std::sqrt((static_cast<float>(i) + 0.5f) / static_cast<float>(post::kDofTaps));
+        const float theta = static_cast<float>(i) * post::kGoldenAngle;
+        spiral[i * 3 + 1] = std::cos(theta);
+        spiral[i * 3 + 2] = std::sin(theta);
+    }
+    glUniform3fv(p.uniform("u_spiral"), post::kDofTaps, spiral.data());
+    p.set("u_focalDistance", job.dof.focalDistance);
+    p.set("u_focalRange", job.dof.focalRange);
+    p.set("u_maxBlur", job.dof.maxBlur);
+    p.set("u_clearDepth", job.camera.far);
+    p.bindTexture("u_hdr", 0, GL_TEXTURE_2D, hdr.texture.id());
+    p.bindTexture("u_surface", 1, GL_TEXTURE_2D, t.surface.texture.id());
+    drawFullscreen();
+}
+
+void fxaaPass(const Program& p, bool high, const RenderTarget& in, const RenderTarget& out) {
+    // ALGORITHMS.md §1.2: preset 29 (12 steps) at high, 15 (8 steps) at medium.
+    static const float kP29[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 8.0f};
+    static const float kP15[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 12.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    bindTarget(out);
+    p.use();
+    p.set("u_steps", high ? 12 : 8);
+    glUniform1fv(p.uniform("u_step"), 12, high ? kP29 : kP15);
+    const post::FxaaParams defaults;
+    p.set("u_subpix", defaults.subpix);
+    p.set("u_edgeThreshold", defaults.edgeThreshold);
+    p.set("u_edgeThresholdMin", defaults.edgeThresholdMin);
+    p.bindTexture("u_ldr", 0, GL_TEXTURE_2D, in.texture.id());
+    drawFullscreen();
+}
+
+}  // namespace
+
+GlesRenderer::GlesRenderer() : programs_(std::make_unique<Programs>()) {
+    namespace s = shaders;
+    Programs& p = *programs_;
+    p.ids = Program("ids", s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kIdsFragment);
+    p.depthOnly = Program("shadow", s::kGeometryVertex, s::kDepthOnlyFragment);
+    p.forward = Program("forward", s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kForwardFragment);
+    p.depthCopy = Program("depth copy", s::kFullscreenVertex, s::kDepthCopyFragment);
+    p.sssBlur = Program("sss blur", s::kFullscreenVertex, s::kSssBlurFragment);
+    p.sssComposite = Program("sss composite", s::kFullscreenVertex, s::kSssCompositeFragment);
+    p.bright = Program("bloom bright", s::kFullscreenVertex, s::kBloomBrightFragment);
+    p.down = Program("kawase down", s::kFullscreenVertex, s::kKawaseDownFragment);
+    p.up = Program("kawase up", s::kFullscreenVertex, s::kKawaseUpFragment);
+    p.bloomComposite = Program("bloom composite", s::kFullscreenVertex, s::kBloomCompositeFragment);
+    p.dof = Program("dof", s::kFullscreenVertex, s::kDofFragment);
+    p.tonemap = Program("tonemap", s::kFullscreenVertex, s::kTonemapFragment);
+    p.fxaa = Program("fxaa", s::kFullscreenVertex, s::kFxaaFragment);
+    p.blit = Program("blit", s::kFullscreenVertex, s::kBlitFragment);
+}
+
+GlesRenderer::~GlesRenderer() = default;
+
+Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const GpuIbl* ibl) {
+    const Programs& P = *programs_;
+    Frame frame;
+    ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
+    const int w = frame.internalWidth, h = frame.internalHeight;
+    const int quality = ref::qualityIndex(job.quality);
+    const bool high = job.quality == ref::Quality::High, low = job.quality == ref::Quality::Low;
+    Targets t;
+
+    timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    std::unique_ptr<GpuScene> gpu;
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, false); });
+    timed(frame, "skin", [&] { gpu->skin(); });
+
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    shading::ShadowFit fit;
+    bool hasShadow = false;
+    timed(frame, "shadow", [&] {
+        // Culled meshes are skipped by the shadow pass too (they make no draws).
+        const ref::Aabb casters = ref::shadowCasterBounds(frame.cpu.posed);
+        if (casters.empty()) return;
+        hasShadow = true;
+        fit = shading::fitShadow(casters.min, casters.max, job.lighting.key.direction);
+        const int size = shading::shadowMapSize(quality);
+        t.shadow = makeTarget(size, size, TargetFormat::Depth24);
+        bindTarget(t.shadow);
+        glClearBufferfv(GL_DEPTH, 0, &kClearDepth);
+        drawGeometry(P.depthOnly, *gpu, fit.viewProjection(), /*cull=*/false, /*material=*/false);
+        glDisable(GL_DEPTH_TEST);
+        t.shadowCopy = makeTarget(size, size, TargetFormat::R32f);
+        copyDepth(P.depthCopy, t.shadow.texture.id(), t.shadowCopy);
+        glEnable(GL_DEPTH_TEST);
+    });
+
+    timed(frame, "forward", [&] {
+        t.hdrColor = makeTarget(w, h, TargetFormat::Rgba16f, /*withDepth=*/true);
+        t.sssAccum = makeTarget(w, h, TargetFormat::Rgba16f);
+        t.surface = makeTarget(w, h, TargetFormat::Rgba32f);
+        t.forwardFbo = makeMrtFramebuffer({&t.hdrColor, &t.sssAccum, &t.surface}, t.hdrColor.depth.id());
+        glViewport(0, 0, w, h);
+        clearForward(job);
+        const Program& p = P.forward;
+        p.use();
+        p.set("u_cameraPosWorld", job.camera.position);
+        p.set("u_view", frame.cpu.camera.view);
+        setLights(p, job);
+        p.set("u_hasShadow", hasShadow ? 1 : 0);
+        p.set("u_pcfKernel", static_cast<int>(shading::pcfKernel(quality)));
+        p.set("u_lightViewProjection", fit.viewProjection());
+        if (hasShadow) p.bindTexture("u_shadowMap", 0, GL_TEXTURE_2D, t.shadow.texture.id());
+        p.set("u_hasIbl", ibl ? 1 : 0);
+        if (ibl) {
+            p.set("u_maxReflectionLod", static_cast<float>(ibl->prefilteredLevels - 1));
+            p.bindTexture("u_irradiance", 1, GL_TEXTURE_CUBE_MAP, ibl->irradiance.id());
+            p.bindTexture("u_prefiltered", 2, GL_TEXTURE_CUBE_MAP, ibl->prefiltered.id());
+            p.bindTexture("u_brdfLut", 3, GL_TEXTURE_2D, ibl->brdfLut.id());
+        }
+        drawGeometry(p, *gpu, frame.cpu.camera.viewProjection(), /*cull=*/true, /*material=*/true);
+        glDisable(GL_DEPTH_TEST);
+        t.depthCopy = makeTarget(w, h, TargetFormat::R32f);
+        copyDepth(P.depthCopy, t.hdrColor.depth.id(), t.depthCopy);
+    });
+    for (int unit = 4; unit < 4 + kSlotCount; ++unit) glBindSampler(static_cast<GLuint>(unit), 0);
+
+    // PIPELINE.md steps 5–7; a pass the preset disables does not run (ref::kPasses).
+    const RenderTarget* hdr = &t.hdrColor;
+    if (!low) timed(frame, "sss", [&] {
+        sssPasses(P, job, t, w, h);
+        hdr = &t.hdrSss;
+    });
+    if (!low) timed(frame, "bloom", [&] {
+        bloomPasses(P, job, *hdr, t, w, h);
+        hdr = &t.hdrBloom;
+    });
+    if (high && job.dof.enabled) timed(frame, "dof", [&] {
+        dofPass(P, job, *hdr, t, w, h);
+        hdr = &t.hdrDof;
+    });
+    timed(frame, "tonemap", [&] {
+        t.ldrTonemap = makeTarget(w, h, TargetFormat::Rgba8);
+        bindTarget(t.ldrTonemap);
+        P.tonemap.use();
+        P.tonemap.bindTexture("u_hdr", 0, GL_TEXTURE_2D, hdr->texture.id());
+        drawFullscreen();
+    });
+    const RenderTarget* ldr = &t.ldrTonemap;
+    if (!low) timed(frame, "fxaa", [&] {
+        t.ldrFxaa = makeTarget(w, h, TargetFormat::Rgba8);
+        fxaaPass(P.fxaa, high, t.ldrTonemap, t.ldrFxaa);
+        ldr = &t.ldrFxaa;
+    });
+    timed(frame, "blit", [&] {
+        t.finalImage = makeTarget(job.width, job.height, TargetFormat::Rgba8);
+        bindTarget(t.finalImage);
+        P.blit.use();
+        P.blit.bindTexture("u_ldr", 0, GL_TEXTURE_2D, ldr->texture.id());
+        P.blit.set("u_dstSize", glm::vec2(static_cast<float>(job.width), static_cast<float>(job.height)));
+        drawFullscreen();
+    });
+
+    // Read-backs into ohref's buffers (rows flipped to top first by gl_util).
+    ref::FrameBuffers& fb = frame.buffers;
+    if (hasShadow) {
+        fb.shadowFit = fit;
+        const raster::Image<float> depth = readR32f(t.shadowCopy);
+        fb.shadowMap.size = depth.width;
+        fb.shadowMap.depth.resize(depth.pixels.size());
+        for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.shadowMap.depth[i] = raster::toDepth24(depth.pixels[i]);
+    }
+    fb.visibility = raster::VisibilityBuffer(w, h);
+    const raster::Image<float> depth = readR32f(t.depthCopy);
+    for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
+    fb.hdrColor = readRgba16f(t.hdrColor);
+    fb.sssAccum = readRgb16f(t.sssAccum);
+    const raster::Image<raster::Rgba32f> surface = readRgba32f(t.surface);
+    fb.viewDepth = raster::Image<float>(w, h);
+    fb.skinMask = raster::Image<std::uint8_t>(w, h);
+    for (std::size_t i = 0; i < surface.pixels.size(); ++i) {
+        fb.viewDepth.pixels[i] = surface.pixels[i].r;
+        fb.skinMask.pixels[i] = surface.pixels[i].g != 0.0f ? 1 : 0;
+    }
+    if (frame.ran("sss")) {
+        fb.sssBlurred = readRgb16f(t.sssBlurred);
+        fb.hdrSss = readRgba16f(t.hdrSss);
+    }
+    if (frame.ran("bloom")) {
+        fb.bloom.bright = readRgba16f(t.bright);
+        for (int k = 0; k < 4; ++k) {
+            fb.bloom.down[k] = readRgba16f(t.down[k]);
+            fb.bloom.up[k] = readRgba16f(t.up[k]);
+        }
+        fb.bloom.bloom = readRgba16f(t.bloom);
+        fb.hdrBloom = readRgba16f(t.hdrBloom);
+    }
+    if (frame.ran("dof")) {
+        fb.backgroundMask = raster::Image<std::uint8_t>(w, h);
+        for (std::size_t i = 0; i < surface.pixels.size(); ++i) fb.backgroundMask.pixels[i] = surface.pixels[i].b != 0.0f ? 1 : 0;
+        fb.hdrDof = readRgba16f(t.hdrDof);
+    }
+    fb.ldrTonemap = readRgba8(t.ldrTonemap);
+    if (frame.ran("fxaa")) fb.ldrFxaa = readRgba8(t.ldrFxaa);
+    fb.finalImage = readRgba8(t.finalImage);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return frame;
+}
+
+Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
+    const Programs& P = *programs_;
+    Frame frame;
+    ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
+    const int w = frame.internalWidth, h = frame.internalHeight;
+    RenderTarget ids, depthCopy;
+    timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    std::unique_ptr<GpuScene> gpu;
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, /*deindexed=*/true); });
+    timed(frame, "skin", [&] { gpu->skin(); });
+    timed(frame, "raster", [&] {
+        ids = makeTarget(w, h, TargetFormat::R32ui, /*withDepth=*/true);
+        bindTarget(ids);
+        const GLuint none[4] = {raster::kNoTriangle, 0, 0, 0};
+        glClearBufferuiv(GL_COLOR, 0, none);
+        glClearBufferfv(GL_DEPTH, 0, &kClearDepth);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        drawGeometry(P.ids, *gpu, frame.cpu.camera.viewProjection(), /*cull=*/true, /*material=*/true);
+        glDisable(GL_DEPTH_TEST);
+        depthCopy = makeTarget(w, h, TargetFormat::R32f);
+        copyDepth(P.depthCopy, ids.depth.id(), depthCopy);
+    });
+    for (int unit = 4; unit < 4 + kSlotCount; ++unit) glBindSampler(static_cast<GLuint>(unit), 0);
+    frame.buffers.visibility = raster::VisibilityBuffer(w, h);
+    const raster::Image<std::uint32_t> id = readR32ui(ids);
+    const raster::Image<float> depth = readR32f(depthCopy);
+    for (std::size_t i = 0; i < id.pixels.size(); ++i) {
+        frame.buffers.visibility.triangle[i] = id.pixels[i];
+        frame.buffers.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return frame;
+}
+
+std::vector<std::string> glesAovs(const Frame& frame, bool idsMode) {
+    if (idsMode) return {"depth", "triangle_id"};
+    std::vector<std::string> names = ref::frameAovNames(frame);
+    names.erase(std::remove(names.begin(), names.end(), "triangle_id"), names.end());
+    return names;
+}
+
+}  // namespace ohref::gles

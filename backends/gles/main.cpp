@@ -1,0 +1,149 @@
+// backends/gles/main.cpp: the `ohref-gles` command line (docs/gles.md).
+//
+//   ohref-gles [JOB] [-o OUT.exr] [--png OUT.png] [--width W --height H] [--mode frame|ids]
+//              [--check] [--bench N] [--quiet]
+// Renders the job (the built-in default job without one) through GLES 3.0 on a headless EGL
+// context and writes the EXR with ohref's layer and part names (ref::writeFrameExr), and the
+// final image as PNG. --mode ids writes depth and triangle_id; with --check it also rasterizes the
+// job with ohref and prints the agreement (ids_check.h), exit 1 when it fails. --bench N renders
+// the frame N times after one warm-up and prints the median ms of each pass (glFinish between
+// passes), writing nothing. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// failure (GlError, the message names the call and the GL error) or any other internal error.
+#include "backends/gles/egl_context.h"
+#include "backends/gles/gles_frame.h"
+#include "backends/gles/gpu_ibl.h"
+#include "backends/gles/ids_check.h"
+#include "ref/cpu_phase.h"
+#include "ref/environment.h"
+#include "ref/error.h"
+#include "ref/frame_output.h"
+#include "ref/ibl_cache.h"
+#include "ref/job.h"
+#include "ref/output.h"
+#include "ref/visibility_check.h"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+namespace {
+
+using namespace ohref;
+
+struct Options {
+    std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame";
+    int width = 0, height = 0, bench = 0;
+    bool check = false, quiet = false;
+};
+
+ref::Job loadJobOption(const Options& o) {
+    ref::Job job = o.job.empty() ? ref::defaultJob() : ref::loadJob(o.job);
+    if (o.width > 0) job.width = o.width;
+    if (o.height > 0) job.height = o.height;
+    return job;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+int bench(const Options& o, const ref::Job& job, const ref::Scene& scene, gles::GlesRenderer& renderer,
+          const gles::GpuIbl& ibl, const std::string& device) {
+    std::map<std::string, std::vector<double>> perPass;
+    std::vector<std::string> order;
+    std::vector<double> totals;
+    for (int i = -1; i < o.bench; ++i) {
+        const ref::Frame frame = renderer.renderFrame(scene, job, &ibl);
+        double passes = 0.0;
+        if (i < 0) continue;  // warm-up
+        for (const ref::PassTiming& t : frame.timings) {
+            if (i == 0) order.push_back(t.pass);
+            perPass[t.pass].push_back(t.ms);
+            passes += t.ms;
+        }
+        totals.push_back(passes);
+    }
+    std::printf("ohref-gles bench: %s, %dx%d, %d frames, %s (median ms, glFinish after each pass, read-backs excluded)\n",
+                job.scene.c_str(), job.width, job.height, o.bench, device.c_str());
+    for (const std::string& pass : order) std::printf("  %-10s %8.2f\n", pass.c_str(), median(perPass[pass]));
+    std::printf("  %-10s %8.2f\n", "frame", median(totals));
+    return 0;
+}
+
+int run(const Options& o) {
+    if (o.mode != "frame" && o.mode != "ids") throw InputError("--mode: " + o.mode + ": expected frame or ids");
+    const ref::Job job = loadJobOption(o);
+    const ref::LoadResult loaded = ref::loadScene(job.scene);
+    if (!o.quiet)
+        for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
+    gles::EglContext context;
+    gles::GlesRenderer renderer;
+    const bool ids = o.mode == "ids";
+    if (ids) {
+        const ref::Frame frame = renderer.renderIds(loaded.scene, job);
+        ref::writeFrameExr(frame, job, o.exrOut, gles::glesAovs(frame, true));
+        if (!o.quiet) std::printf("ohref-gles: wrote %s (%dx%d, %s)\n", o.exrOut.c_str(), frame.internalWidth, frame.internalHeight,
+                                  context.renderer().c_str());
+        if (!o.check) return 0;
+        const ref::Frame reference = ref::renderFrame(loaded.scene, job);  // no IBL: IDs do not read it
+        const gles::IdsReport report = gles::compareIds(ref::rasterSources(reference), {frame.buffers.visibility.triangle.begin(), frame.buffers.visibility.triangle.end()},
+                                                        frame.internalWidth, frame.internalHeight);
+        std::printf("ohref-gles ids check %dx%d: %s: %s\n", frame.internalWidth, frame.internalHeight, report.summary().c_str(),
+                    report.passes() ? "pass" : "FAIL");
+        for (const gles::IdsMismatch& m : report.firstOffEdge)
+            std::printf("  off an edge: (%d, %d) ohref %u, gles %u\n", m.x, m.y, m.ohref, m.gles);
+        return report.passes() ? 0 : 1;
+    }
+    const ref::EnvironmentImage env = ref::loadEnvironment(job.environment);
+    const std::shared_ptr<const shading::IblMaps> maps = ref::iblForEnvironment(job.environment, env).maps;
+    const gles::GpuIbl ibl = gles::uploadIbl(*maps);
+    if (o.bench > 0) return bench(o, job, loaded.scene, renderer, ibl, context.renderer());
+    const ref::Frame frame = renderer.renderFrame(loaded.scene, job, &ibl);
+    const std::string png = o.pngOut.empty() ? std::filesystem::path(o.exrOut).replace_extension(".png").string() : o.pngOut;
+    ref::writeFrameExr(frame, job, o.exrOut, gles::glesAovs(frame, false));
+    ref::writePng(png, frame.buffers.finalImage);
+    if (!o.quiet) {
+        for (const ref::PassTiming& t : frame.timings) std::fprintf(stderr, "  %-10s %8.2f ms\n", t.pass.c_str(), t.ms);
+        std::printf("ohref-gles: wrote %s and %s (%dx%d, %s)\n", o.exrOut.c_str(), png.c_str(), job.width, job.height,
+                    context.renderer().c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"ohref-gles: the OpenHuman frame through OpenGL ES 3.0 (headless EGL), diffable with ohref"};
+    Options o;
+    app.add_option("job", o.job, "render job JSON (default: the built-in default job)");
+    app.add_option("-o,--output", o.exrOut, "output EXR (ohref's layer and part names)");
+    app.add_option("--png", o.pngOut, "output PNG of the final image (default: the EXR's name with .png)");
+    app.add_option("--width", o.width, "canvas width (overrides the job)");
+    app.add_option("--height", o.height, "canvas height (overrides the job)");
+    app.add_option("--mode", o.mode, "frame (every pass) or ids (flat triangle IDs)");
+    app.add_flag("--check", o.check, "with --mode ids: compare with ohref's rasterizer, exit 1 below 99.9 %");
+    app.add_option("--bench", o.bench, "render N frames after a warm-up, print the median ms per pass");
+    app.add_flag("--quiet", o.quiet, "print nothing but errors");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : kExitBadInput;
+    }
+    try {
+        return run(o);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "ohref-gles: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const gles::GlError& e) {
+        std::fprintf(stderr, "ohref-gles: GL failure: %s\n", e.what());
+        return kExitInternal;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ohref-gles: internal error: %s\n", e.what());
+        return kExitInternal;
+    }
+}

@@ -1,0 +1,39 @@
+// backends/gles/shaders.h: the GLSL ES 3.00 sources of every pass, one string per shader.
+//
+// Each shader reproduces the math of the ohref unit named beside it, in the same float32 order
+// (the unit's header documents it); the comments in the sources say where GLSL can round
+// differently (FMA contraction, pow/exp/sqrt accuracy, bilinear weight precision). Only WebGL 2
+// features: no compute, no geometry shaders, no gl_PrimitiveID (the IDs come from gl_VertexID of
+// de-indexed draws), no image load/store.
+#pragma once
+
+namespace ohref::gles::shaders {
+
+// shaders_skin.cpp: PIPELINE.md step 2 through transform feedback (ref/skinning.h).
+extern const char* const kSkinVertex;
+extern const char* const kSkinFragment;  // never runs (RASTERIZER_DISCARD)
+
+// shaders_forward.cpp: the geometry passes.
+extern const char* const kGeometryVertex;   // posed world position → clip (camera or light)
+// The material uniforms and UV/base-colour helpers; the ids and forward fragment shaders are
+// compiled as kMaterialPrologue + their body.
+extern const char* const kMaterialPrologue;
+extern const char* const kIdsFragment;      // flat triangle IDs (--mode ids), alpha test
+extern const char* const kDepthOnlyFragment;  // the shadow pass (no colour)
+extern const char* const kForwardFragment;  // PIPELINE.md step 4 (shading/forward.h)
+
+// shaders_post.cpp: full-screen passes (post/*.h).
+extern const char* const kFullscreenVertex;
+extern const char* const kDepthCopyFragment;  // DEPTH_COMPONENT24 → R32F (ES cannot read depth)
+extern const char* const kSssBlurFragment;    // post/sss.h sssBlur, one direction
+extern const char* const kSssCompositeFragment;
+extern const char* const kBloomBrightFragment;  // post/bloom.h
+extern const char* const kKawaseDownFragment;
+extern const char* const kKawaseUpFragment;     // with the additive level (u_add) or without
+extern const char* const kBloomCompositeFragment;
+extern const char* const kDofFragment;          // post/dof.h
+extern const char* const kTonemapFragment;      // post/tonemap.h
+extern const char* const kFxaaFragment;         // post/fxaa.h
+extern const char* const kBlitFragment;         // post/upscale.h
+
+}  // namespace ohref::gles::shaders

@@ -1,0 +1,254 @@
+// backends/gles/shaders_forward.cpp: the geometry passes — triangle IDs, the shadow map and the
+// forward PBR pass (PIPELINE.md steps 3–4).
+//
+// The vertex shader transforms the posed world position as raster::transformToClip sums it,
+// ((m0·x + m1·y) + m2·z) + m3. The forward fragment shader is shading/forward.cpp's shade() line
+// for line (shading/brdf.cpp, shading/ibl.cpp ambientCombine, shading/shadow.cpp pcfShadow): same
+// operation order, same constants (π = 3.14159265, Schlick's x⁵ as (x²·x²)·x, mix written out as
+// x·(1 − a) + y·a). What GLSL may still do differently: contract a·b + c into an FMA, and evaluate
+// sqrt, division and normalize to its own accuracy; texture() picks its LOD from the GPU's
+// derivatives (ALGORITHMS.md §7.4).
+#include "backends/gles/shaders.h"
+
+namespace ohref::gles::shaders {
+
+const char* const kGeometryVertex = R"(#version 300 es
+precision highp float;
+precision highp int;
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_tangent;
+layout(location = 3) in vec2 a_uv0;
+layout(location = 4) in vec2 a_uv1;
+uniform mat4 u_viewProjection;
+uniform uint u_firstTriangle;
+out vec3 v_posWorld;
+out vec3 v_normal;
+out vec4 v_tangent;
+out vec2 v_uv0;
+out vec2 v_uv1;
+flat out uint v_triangle;
+void main() {
+    mat4 m = u_viewProjection;
+    gl_Position = ((m[0] * a_position.x + m[1] * a_position.y) + m[2] * a_position.z) + m[3];
+    v_posWorld = a_position;
+    v_normal = a_normal;
+    v_tangent = a_tangent;
+    v_uv0 = a_uv0;
+    v_uv1 = a_uv1;
+    // De-indexed draws (--mode ids): three vertices per triangle, all naming it.
+    v_triangle = u_firstTriangle + uint(gl_VertexID / 3);
+}
+)";
+
+const char* const kMaterialPrologue = R"(#version 300 es
+precision highp float;
+precision highp int;
+uniform vec4 u_baseColorFactor;
+uniform float u_metallic;
+uniform float u_roughness;
+uniform vec3 u_emissive;
+uniform float u_normalScale;
+uniform float u_occlusionStrength;
+uniform int u_alphaMask;
+uniform float u_alphaCutoff;
+uniform int u_hasTexture[5];
+uniform int u_texCoord[5];
+uniform vec4 u_texTransform[5];  // offset.xy, cos, sin
+uniform vec2 u_texScale[5];
+uniform sampler2D u_baseColorTexture;
+uniform sampler2D u_metallicRoughnessTexture;
+uniform sampler2D u_normalTexture;
+uniform sampler2D u_occlusionTexture;
+uniform sampler2D u_emissiveTexture;
+in vec3 v_posWorld;
+in vec3 v_normal;
+in vec4 v_tangent;
+in vec2 v_uv0;
+in vec2 v_uv1;
+
+// KHR_texture_transform as shading/texture.h: S, then R (u' = c·u + s·v, v' = −s·u + c·v), then T.
+vec2 slotUv(int slot) {
+    vec2 uv = u_texCoord[slot] == 1 ? v_uv1 : v_uv0;
+    vec4 t = u_texTransform[slot];
+    vec2 s = uv * u_texScale[slot];
+    return vec2(t.z * s.x + t.w * s.y, -t.w * s.x + t.z * s.y) + t.xy;
+}
+vec4 baseColor() {
+    vec4 base = u_baseColorFactor;
+    if (u_hasTexture[0] != 0) base = base * texture(u_baseColorTexture, slotUv(0));
+    return base;
+}
+)";
+
+const char* const kIdsFragment = R"(
+flat in uint v_triangle;
+layout(location = 0) out uint o_triangle;
+void main() {
+    if (u_alphaMask != 0 && baseColor().a < u_alphaCutoff) discard;
+    o_triangle = v_triangle;
+}
+)";
+
+const char* const kDepthOnlyFragment = R"(#version 300 es
+precision highp float;
+void main() {}
+)";
+
+const char* const kForwardFragment = R"(
+uniform vec3 u_cameraPosWorld;
+uniform mat4 u_view;
+uniform vec3 u_toLight[3];    // key, fill, rim
+uniform vec3 u_radiance[3];
+uniform int u_hasShadow;
+uniform int u_pcfKernel;      // 0: 3x3, 1: 2x2, 2: 1x1
+uniform mat4 u_lightViewProjection;
+uniform highp sampler2D u_shadowMap;  // DEPTH_COMPONENT24, NEAREST, no compare
+uniform int u_hasIbl;
+uniform float u_maxReflectionLod;
+uniform samplerCube u_irradiance;
+uniform samplerCube u_prefiltered;
+uniform sampler2D u_brdfLut;
+uniform int u_sss;
+uniform int u_doubleSided;
+uniform int u_background;
+layout(location = 0) out vec4 o_hdrColor;
+layout(location = 1) out vec4 o_sssAccum;
+layout(location = 2) out vec4 o_surface;  // view depth, skin mask, background mask
+
+const float kPi = 3.14159265;
+
+vec3 normalizeOrZero(vec3 v) {
+    float len = sqrt(dot(v, v));
+    return len > 0.0 ? v / len : v;
+}
+float schlickWeight(float cosTheta) {
+    float x = clamp(1.0 - cosTheta, 0.0, 1.0);
+    float x2 = x * x;
+    return (x2 * x2) * x;
+}
+float distributionGGX(float NdotH, float roughness) {
+    float a = roughness * roughness;
+    float a2 = a * a;
+    float NdotH2 = NdotH * NdotH;
+    float denom = (NdotH2 * (a2 - 1.0)) + 1.0;
+    denom = (kPi * denom) * denom;
+    return a2 / denom;
+}
+float geometrySchlickGGX(float NdotX, float k) { return NdotX / ((NdotX * (1.0 - k)) + k); }
+float geometrySmith(float NdotV, float NdotL, float roughness) {
+    float r = roughness + 1.0;
+    float k = (r * r) / 8.0;
+    return geometrySchlickGGX(NdotL, k) * geometrySchlickGGX(NdotV, k);
+}
+vec3 fresnelSchlick(float cosTheta, vec3 F0) { return F0 + ((vec3(1.0) - F0) * schlickWeight(cosTheta)); }
+vec3 fresnelSchlickRoughness(float cosTheta, vec3 F0, float roughness) {
+    return F0 + ((max(vec3(1.0 - roughness), F0) - F0) * schlickWeight(cosTheta));
+}
+vec3 baseReflectivity(vec3 albedo, float metallic) { return (vec3(0.04) * (1.0 - metallic)) + (albedo * metallic); }
+
+// shading/shadow.cpp pcfShadow: the tutorial's projCoords, bias, and the preset's taps.
+float shadowAmount(vec3 posWorld, float NdotL) {
+    mat4 m = u_lightViewProjection;
+    vec4 clip = ((m[0] * posWorld.x + m[1] * posWorld.y) + m[2] * posWorld.z) + m[3];
+    vec3 p = vec3(clip.x / clip.w, clip.y / clip.w, clip.z / clip.w) * 0.5 + 0.5;
+    if (!(p.z <= 1.0)) return 0.0;
+    if (!(p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0)) return 0.0;
+    float currentDepth = p.z;
+    float bias = max(0.05 * (1.0 - NdotL), 0.005);
+    int size = textureSize(u_shadowMap, 0).x;
+    float shadowed = 0.0;
+    if (u_pcfKernel == 0) {
+        vec2 texelSize = 1.0 / vec2(textureSize(u_shadowMap, 0));
+        for (int x = -1; x <= 1; ++x)
+            for (int y = -1; y <= 1; ++y)
+                shadowed += currentDepth - bias > texture(u_shadowMap, p.xy + vec2(x, y) * texelSize).r ? 1.0 : 0.0;
+        return shadowed / 9.0;
+    }
+    if (u_pcfKernel == 1) {  // ALGORITHMS.md §9.3: texels floor(u·W − 0.5) + {0, 1}, clamped
+        ivec2 i0 = ivec2(floor(p.xy * float(size) - 0.5));
+        for (int x = 0; x <= 1; ++x)
+            for (int y = 0; y <= 1; ++y) {
+                ivec2 t = clamp(i0 + ivec2(x, y), ivec2(0), ivec2(size - 1));
+                shadowed += currentDepth - bias > texelFetch(u_shadowMap, t, 0).r ? 1.0 : 0.0;
+            }
+        return shadowed / 4.0;
+    }
+    return currentDepth - bias > texture(u_shadowMap, p.xy).r ? 1.0 : 0.0;
+}
+
+void main() {
+    vec4 base = baseColor();
+    if (u_alphaMask != 0 && base.a < u_alphaCutoff) discard;
+    float roughness = u_roughness, metallic = u_metallic;
+    if (u_hasTexture[1] != 0) {
+        vec4 mr = texture(u_metallicRoughnessTexture, slotUv(1));
+        roughness = roughness * mr.g;
+        metallic = metallic * mr.b;
+    }
+    float ao = 1.0;
+    if (u_hasTexture[3] != 0) ao = 1.0 + u_occlusionStrength * (texture(u_occlusionTexture, slotUv(3)).r - 1.0);
+    vec3 emissive = u_emissive;
+    if (u_hasTexture[4] != 0) emissive = emissive * texture(u_emissiveTexture, slotUv(4)).rgb;
+    vec3 albedo = base.rgb;
+
+    // The surface: interpolated normal (reversed on the back of a double-sided material), mapped.
+    vec3 normal = normalizeOrZero(v_normal);
+    if (u_doubleSided != 0 && !gl_FrontFacing) normal = -normal;
+    vec4 tangent = v_tangent;
+    vec3 n = normal;
+    if (u_hasTexture[2] != 0 && tangent.w != 0.0) {
+        vec4 t = texture(u_normalTexture, slotUv(2));
+        float x = t.r * 2.0 - 1.0, y = t.g * 2.0 - 1.0;
+        float z = sqrt(max(0.0, (1.0 - x * x) - y * y));
+        vec3 tan = normalizeOrZero(tangent.xyz - normal * dot(normal, tangent.xyz));
+        vec3 bit = cross(normal, tan) * tangent.w;
+        n = normalizeOrZero((tan * (x * u_normalScale) + bit * (y * u_normalScale)) + normal * z);
+    }
+    vec3 v = normalizeOrZero(u_cameraPosWorld - v_posWorld);
+
+    // Direct light: key (shadowed), fill, rim (shading/brdf.cpp cookTorrance).
+    vec3 F0 = baseReflectivity(albedo, metallic);
+    float NdotV = max(dot(n, v), 0.0);
+    vec3 diffuse = vec3(0.0), specular = vec3(0.0);
+    for (int i = 0; i < 3; ++i) {
+        vec3 L = u_toLight[i];
+        if (!(dot(n, L) > 0.0)) continue;
+        vec3 radiance = u_radiance[i];
+        if (i == 0 && u_hasShadow != 0) radiance = radiance * (1.0 - shadowAmount(v_posWorld, dot(normal, L)));
+        vec3 H = normalize(v + L);
+        float NdotL = max(dot(n, L), 0.0);
+        float NDF = distributionGGX(max(dot(n, H), 0.0), roughness);
+        float G = geometrySmith(NdotV, NdotL, roughness);
+        vec3 F = fresnelSchlick(max(dot(H, v), 0.0), F0);
+        vec3 numerator = (NDF * G) * F;
+        float denominator = ((4.0 * NdotV) * NdotL) + 0.0001;
+        vec3 spec = numerator / denominator;
+        vec3 kD = (vec3(1.0) - F) * (1.0 - metallic);
+        diffuse += (((kD * albedo) / kPi) * radiance) * NdotL;
+        specular += (spec * radiance) * NdotL;
+    }
+    vec3 directDiffuse = diffuse * ao;
+
+    // Split-sum IBL (shading/ibl.cpp ambientCombine); occlusion on its diffuse part.
+    vec3 iblDiffuse = vec3(0.0), iblSpecular = vec3(0.0);
+    if (u_hasIbl != 0) {
+        vec3 R = reflect(-v, n);
+        vec3 irradiance = texture(u_irradiance, n).rgb;
+        vec3 prefiltered = textureLod(u_prefiltered, R, roughness * u_maxReflectionLod).rgb;
+        vec2 brdf = texture(u_brdfLut, vec2(NdotV, roughness)).rg;
+        vec3 Fr = fresnelSchlickRoughness(NdotV, F0, roughness);
+        vec3 kD = (vec3(1.0) - Fr) * (1.0 - metallic);
+        iblDiffuse = (kD * (irradiance * albedo)) * ao;
+        iblSpecular = prefiltered * ((Fr * brdf.x) + vec3(brdf.y));
+    }
+    vec3 color = ((iblDiffuse + iblSpecular) + (directDiffuse + specular)) + emissive;
+    o_hdrColor = vec4(color, 1.0);
+    o_sssAccum = u_sss != 0 ? vec4(directDiffuse + iblDiffuse, 0.0) : vec4(0.0);
+    mat4 w = u_view;
+    float viewDepth = -(((w[0][2] * v_posWorld.x + w[1][2] * v_posWorld.y) + w[2][2] * v_posWorld.z) + w[3][2]);
+    o_surface = vec4(viewDepth, u_sss != 0 ? 1.0 : 0.0, u_background != 0 ? 1.0 : 0.0, 1.0);
+}
+)";
+
+}  // namespace ohref::gles::shaders

@@ -1,0 +1,99 @@
+// backends/gles/shaders_skin.cpp: GPU skinning and morphs by transform feedback.
+//
+// The seed's vertex shader (PIPELINE.md step 2, ref/skinning.h): p' = Σᵢ wᵢ·(J[jᵢ]·(p, 1)) in the
+// order x, y, z, w of the weights; normals by each joint's normal matrix (the inverse-transpose of
+// its upper 3×3, computed on the CPU with ref::normalMatrices, uploaded beside the palette) and
+// tangents by the upper 3×3, weighted and summed the same way; then renormalised (a zero vector
+// stays zero, as ohref's safeNormalize), tangent w kept. Morph deltas are added after skinning
+// (the engine's order, the default) or to the bind pose before it (u_morphFirst), for the active
+// targets in FACS order k = 0…51 (CPU-side list, zero weights skipped as ohref skips them).
+//
+// Data: the palette is an RGBA32F texture of 7 texels per joint (4 columns of J, 3 of the normal
+// matrix); the morph deltas an RGBA32F texture of 3 texels (Δp, Δn, Δt) per (target, vertex),
+// row-major with width kMorphTextureWidth; WebGL 2 has no buffer textures, so texelFetch it is.
+// a_vertex is the vertex's index in the primitive (the morph texture's index), so the same shader
+// skins a de-indexed stream (--mode ids).
+#include "backends/gles/shaders.h"
+
+namespace ohref::gles::shaders {
+
+const char* const kSkinVertex = R"(#version 300 es
+precision highp float;
+precision highp int;
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_tangent;
+layout(location = 3) in uvec4 a_joints;
+layout(location = 4) in vec4 a_weights;
+layout(location = 5) in int a_vertex;
+
+uniform highp sampler2D u_palette;
+uniform highp sampler2D u_morphs;
+uniform int u_morphCount;
+uniform float u_morphWeights[52];
+uniform int u_morphTargets[52];
+uniform int u_morphChannels[52];  // bit 0: normals, bit 1: tangents
+uniform int u_vertexCount;
+uniform int u_morphFirst;
+
+out vec3 v_position;
+out vec3 v_normal;
+out vec4 v_tangent;
+
+const int kMorphWidth = 2048;
+
+vec4 fetchLinear(highp sampler2D t, int i, int width) { return texelFetch(t, ivec2(i % width, i / width), 0); }
+
+// M·(p, 1) as ohref sums it: ((m0·x + m1·y) + m2·z) + m3.
+vec3 transformPoint(int j, vec3 p) {
+    vec4 r = ((texelFetch(u_palette, ivec2(0, j), 0) * p.x + texelFetch(u_palette, ivec2(1, j), 0) * p.y) +
+              texelFetch(u_palette, ivec2(2, j), 0) * p.z) + texelFetch(u_palette, ivec2(3, j), 0);
+    return r.xyz;
+}
+vec3 transformNormal(int j, vec3 v) {
+    return (texelFetch(u_palette, ivec2(4, j), 0).xyz * v.x + texelFetch(u_palette, ivec2(5, j), 0).xyz * v.y) +
+           texelFetch(u_palette, ivec2(6, j), 0).xyz * v.z;
+}
+vec3 transformTangent(int j, vec3 v) {
+    return (texelFetch(u_palette, ivec2(0, j), 0).xyz * v.x + texelFetch(u_palette, ivec2(1, j), 0).xyz * v.y) +
+           texelFetch(u_palette, ivec2(2, j), 0).xyz * v.z;
+}
+vec3 safeNormalize(vec3 v) {
+    float len = sqrt(dot(v, v));
+    return len > 0.0 ? v / len : v;
+}
+void addMorphs(inout vec3 p, inout vec3 n, inout vec3 t) {
+    for (int k = 0; k < u_morphCount; ++k) {
+        int base = (u_morphTargets[k] * u_vertexCount + a_vertex) * 3;
+        float w = u_morphWeights[k];
+        p += w * fetchLinear(u_morphs, base, kMorphWidth).xyz;
+        if ((u_morphChannels[k] & 1) != 0) n += w * fetchLinear(u_morphs, base + 1, kMorphWidth).xyz;
+        if ((u_morphChannels[k] & 2) != 0) t += w * fetchLinear(u_morphs, base + 2, kMorphWidth).xyz;
+    }
+}
+
+void main() {
+    vec3 p = a_position, n = a_normal, t = a_tangent.xyz;
+    if (u_morphFirst != 0) addMorphs(p, n, t);
+    vec3 ps = vec3(0.0), ns = vec3(0.0), ts = vec3(0.0);
+    for (int i = 0; i < 4; ++i) {
+        int j = int(a_joints[i]);
+        ps += a_weights[i] * transformPoint(j, p);
+        ns += a_weights[i] * transformNormal(j, n);
+        ts += a_weights[i] * transformTangent(j, t);
+    }
+    if (u_morphFirst == 0) addMorphs(ps, ns, ts);
+    v_position = ps;
+    v_normal = safeNormalize(ns);
+    v_tangent = vec4(safeNormalize(ts), a_tangent.w);
+    gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+}
+)";
+
+const char* const kSkinFragment = R"(#version 300 es
+precision mediump float;
+out vec4 o_color;
+void main() { o_color = vec4(0.0); }
+)";
+
+}  // namespace ohref::gles::shaders
