@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# backends/gles/diff_golden.sh BUILD_DIR OUT_DIR: renders every golden job that needs no ../shared
+# (scene and environment builtin) with ohref and with ohref-gles, and diffs them pass by pass
+# with backends/gles/tolerances.json (docs/gles.md). Writes OUT_DIR/<job>.{ref,gles}.exr and
+# OUT_DIR/<job>.json (ohref diff --json); prints each job's summary. Exit 1 when a layer of
+# some job is out of tolerance, 2 on trouble.
+set -uo pipefail
+build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
+out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+mkdir -p "$out"
+status=0
+for job in "$root"/golden/jobs/*.json; do
+  name=$(basename "$job" .json)
+  # Only the jobs on builtin:human in builtin:studio (the others need ../shared assets).
+  if grep -q '"\.\./' "$job"; then echo "skip $name (needs ../shared)"; continue; fi
+  "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet || exit 2
+  "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet || exit 2
+  echo "== $name"
+  "$build/ohref" diff "$out/$name.gles.exr" "$out/$name.ref.exr" --layer all \
+      --tolerances "$here/tolerances.json" --json "$out/$name.json"
+  rc=$?
+  if ((rc == 2)); then exit 2; fi
+  if ((rc == 1)); then status=1; fi
+done
+exit $status
