@@ -8,6 +8,10 @@
 // x·(1 − a) + y·a). What GLSL may still do differently: contract a·b + c into an FMA, and evaluate
 // sqrt, division and normalize to its own accuracy; texture() picks its LOD from the GPU's
 // derivatives (ALGORITHMS.md §7.4).
+//
+// Every sampler is declared highp: GLSL ES gives fragment-shader samplers lowp by default, and the
+// lookup then has the sampler's precision; Mesa lowers such lookups to fp16 (measured: albedo
+// texels came back rounded to halfs, 3.7e-4 darker on average, before this was written).
 #include "backends/gles/shaders.h"
 
 namespace ohref::gles::shaders {
@@ -56,11 +60,11 @@ uniform int u_hasTexture[5];
 uniform int u_texCoord[5];
 uniform vec4 u_texTransform[5];  // offset.xy, cos, sin
 uniform vec2 u_texScale[5];
-uniform sampler2D u_baseColorTexture;
-uniform sampler2D u_metallicRoughnessTexture;
-uniform sampler2D u_normalTexture;
-uniform sampler2D u_occlusionTexture;
-uniform sampler2D u_emissiveTexture;
+uniform highp sampler2D u_baseColorTexture;
+uniform highp sampler2D u_metallicRoughnessTexture;
+uniform highp sampler2D u_normalTexture;
+uniform highp sampler2D u_occlusionTexture;
+uniform highp sampler2D u_emissiveTexture;
 in vec3 v_posWorld;
 in vec3 v_normal;
 in vec4 v_tangent;
@@ -106,9 +110,9 @@ uniform mat4 u_lightViewProjection;
 uniform highp sampler2D u_shadowMap;  // DEPTH_COMPONENT24, NEAREST, no compare
 uniform int u_hasIbl;
 uniform float u_maxReflectionLod;
-uniform samplerCube u_irradiance;
-uniform samplerCube u_prefiltered;
-uniform sampler2D u_brdfLut;
+uniform highp samplerCube u_irradiance;
+uniform highp samplerCube u_prefiltered;
+uniform highp sampler2D u_brdfLut;
 uniform int u_sss;
 uniform int u_doubleSided;
 uniform int u_background;
