@@ -51,9 +51,20 @@ struct Targets {
     RenderTarget hdrDof, ldrTonemap, ldrFxaa, finalImage;
 };
 
-void drawGeometry(const Program& program, GpuScene& scene, const glm::mat4& viewProjection, bool cull, bool material) {
+struct GeometryPass {
+    glm::mat4 viewProjection;
+    bool cull = true;       // back faces of single-sided materials (the shadow pass culls nothing)
+    bool material = true;  // bind the material (alpha test, shading)
+    int width = 0, height = 0;  // the target, for --snap-vertices
+};
+
+void drawGeometry(const Program& program, GpuScene& scene, const GeometryPass& pass, const GlesOptions& options) {
+    const bool cull = pass.cull, material = pass.material;
     program.use();
-    program.set("u_viewProjection", viewProjection);
+    program.set("u_viewProjection", pass.viewProjection);
+    program.set("u_snapSize", options.snapVertices ? glm::vec2(static_cast<float>(pass.width), static_cast<float>(pass.height))
+                                                   : glm::vec2(0.0f));
+    if (material) program.set("u_explicitLod", options.explicitLod ? 1 : 0);
     glFrontFace(GL_CCW);
     glCullFace(GL_BACK);
     for (const GpuDraw& d : scene.draws()) {
@@ -227,7 +238,7 @@ void fxaaPass(const Program& p, bool high, const RenderTarget& in, const RenderT
 
 }  // namespace
 
-GlesRenderer::GlesRenderer() : programs_(std::make_unique<Programs>()) {
+GlesRenderer::GlesRenderer(const GlesOptions& options) : options_(options), programs_(std::make_unique<Programs>()) {
     namespace s = shaders;
     Programs& p = *programs_;
     p.ids = Program("ids", s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kIdsFragment);
@@ -276,7 +287,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
         t.shadow = makeTarget(size, size, TargetFormat::Depth24);
         bindTarget(t.shadow);
         glClearBufferfv(GL_DEPTH, 0, &kClearDepth);
-        drawGeometry(P.depthOnly, *gpu, fit.viewProjection(), /*cull=*/false, /*material=*/false);
+        drawGeometry(P.depthOnly, *gpu, {fit.viewProjection(), /*cull=*/false, /*material=*/false, size, size}, options_);
         glDisable(GL_DEPTH_TEST);
         t.shadowCopy = makeTarget(size, size, TargetFormat::R32f);
         copyDepth(P.depthCopy, t.shadow.texture.id(), t.shadowCopy);
@@ -306,7 +317,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
             p.bindTexture("u_prefiltered", 2, GL_TEXTURE_CUBE_MAP, ibl->prefiltered.id());
             p.bindTexture("u_brdfLut", 3, GL_TEXTURE_2D, ibl->brdfLut.id());
         }
-        drawGeometry(p, *gpu, frame.cpu.camera.viewProjection(), /*cull=*/true, /*material=*/true);
+        drawGeometry(p, *gpu, {frame.cpu.camera.viewProjection(), true, true, w, h}, options_);
         glDisable(GL_DEPTH_TEST);
         t.depthCopy = makeTarget(w, h, TargetFormat::R32f);
         copyDepth(P.depthCopy, t.hdrColor.depth.id(), t.depthCopy);
@@ -413,7 +424,7 @@ Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
         glClearBufferfv(GL_DEPTH, 0, &kClearDepth);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
-        drawGeometry(P.ids, *gpu, frame.cpu.camera.viewProjection(), /*cull=*/true, /*material=*/true);
+        drawGeometry(P.ids, *gpu, {frame.cpu.camera.viewProjection(), true, true, w, h}, options_);
         glDisable(GL_DEPTH_TEST);
         depthCopy = makeTarget(w, h, TargetFormat::R32f);
         copyDepth(P.depthCopy, ids.depth.id(), depthCopy);

@@ -30,9 +30,17 @@
 
 namespace ohref::gles {
 
+// Diagnostics that take one llvmpipe difference out of the comparison (docs/gles.md); both off
+// renders as the engine does.
+struct GlesOptions {
+    bool snapVertices = false;  // window x, y rounded to 1/256 pixel in the vertex shader
+    bool explicitLod = false;   // material textures at textureLod(log2 ρ) from dFdx/dFdy
+};
+
 class GlesRenderer {
   public:
-    GlesRenderer();  // compiles every program; needs a current context (EglContext)
+    // Compiles every program; needs a current context (EglContext).
+    explicit GlesRenderer(const GlesOptions& options = {});
     ~GlesRenderer();
     GlesRenderer(const GlesRenderer&) = delete;
     GlesRenderer& operator=(const GlesRenderer&) = delete;
@@ -46,6 +54,7 @@ class GlesRenderer {
     struct Programs;  // the compiled passes (gles_frame.cpp)
 
   private:
+    GlesOptions options_;
     std::unique_ptr<Programs> programs_;
 };
 

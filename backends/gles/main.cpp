@@ -1,13 +1,14 @@
 // backends/gles/main.cpp: the `ohref-gles` command line (docs/gles.md).
 //
 //   ohref-gles [JOB] [-o OUT.exr] [--png OUT.png] [--width W --height H] [--mode frame|ids]
-//              [--check] [--bench N] [--quiet]
+//              [--check] [--bench N] [--quiet] [--snap-vertices] [--explicit-lod]
 // Renders the job (the built-in default job without one) through GLES 3.0 on a headless EGL
 // context and writes the EXR with ohref's layer and part names (ref::writeFrameExr), and the
 // final image as PNG. --mode ids writes depth and triangle_id; with --check it also rasterizes the
 // job with ohref and prints the agreement (ids_check.h), exit 1 when it fails. --bench N renders
 // the frame N times after one warm-up and prints the median ms of each pass (glFinish between
-// passes), writing nothing. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// passes), writing nothing. --snap-vertices and --explicit-lod are diagnostics that take one
+// llvmpipe difference each out of a comparison (gles_frame.h GlesOptions). Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
 #include "backends/gles/gles_frame.h"
@@ -38,6 +39,7 @@ struct Options {
     std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame";
     int width = 0, height = 0, bench = 0;
     bool check = false, quiet = false;
+    gles::GlesOptions diagnostics;
 };
 
 ref::Job loadJobOption(const Options& o) {
@@ -82,7 +84,7 @@ int run(const Options& o) {
     if (!o.quiet)
         for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
     gles::EglContext context;
-    gles::GlesRenderer renderer;
+    gles::GlesRenderer renderer(o.diagnostics);
     const bool ids = o.mode == "ids";
     if (ids) {
         const ref::Frame frame = renderer.renderIds(loaded.scene, job);
@@ -129,6 +131,10 @@ int main(int argc, char** argv) {
     app.add_flag("--check", o.check, "with --mode ids: compare with ohref's rasterizer, exit 1 below 99.9 %");
     app.add_option("--bench", o.bench, "render N frames after a warm-up, print the median ms per pass");
     app.add_flag("--quiet", o.quiet, "print nothing but errors");
+    app.add_flag("--snap-vertices", o.diagnostics.snapVertices,
+                 "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
+    app.add_flag("--explicit-lod", o.diagnostics.explicitLod,
+                 "diagnostic: sample material textures at ALGORITHMS.md 7.4's LOD from dFdx/dFdy (textureLod)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -26,6 +26,7 @@ layout(location = 3) in vec2 a_uv0;
 layout(location = 4) in vec2 a_uv1;
 uniform mat4 u_viewProjection;
 uniform uint u_firstTriangle;
+uniform vec2 u_snapSize;  // --snap-vertices: the target's size; (0, 0) off
 out vec3 v_posWorld;
 out vec3 v_normal;
 out vec4 v_tangent;
@@ -35,6 +36,14 @@ flat out uint v_triangle;
 void main() {
     mat4 m = u_viewProjection;
     gl_Position = ((m[0] * a_position.x + m[1] * a_position.y) + m[2] * a_position.z) + m[3];
+    // Diagnostic (--snap-vertices): window x, y rounded to 1/256 pixel here, as ohref's setup
+    // snaps them, so that a rasterizer which sets its attribute and depth planes up from the
+    // unsnapped floats (llvmpipe) interpolates from ohref's positions. Off in the engine's frame.
+    if (u_snapSize.x > 0.0 && gl_Position.w > 0.0) {
+        vec2 win = (gl_Position.xy / gl_Position.w * 0.5 + 0.5) * u_snapSize;
+        win = floor(win * 256.0 + 0.5) / 256.0;
+        gl_Position.xy = ((win / u_snapSize) * 2.0 - 1.0) * gl_Position.w;
+    }
     v_posWorld = a_position;
     v_normal = a_normal;
     v_tangent = a_tangent;
@@ -78,9 +87,21 @@ vec2 slotUv(int slot) {
     vec2 s = uv * u_texScale[slot];
     return vec2(t.z * s.x + t.w * s.y, -t.w * s.x + t.z * s.y) + t.xy;
 }
+// texture(), or with --explicit-lod (a diagnostic) textureLod at ALGORITHMS.md §7.4's
+// λ = log2(max(|∂uv/∂x|, |∂uv/∂y|)) in level-0 texels from the GPU's dFdx/dFdy, instead of the
+// GPU's own LOD approximation.
+uniform int u_explicitLod;
+vec4 sampleSlot(highp sampler2D t, int slot) {
+    vec2 uv = slotUv(slot);
+    if (u_explicitLod == 0) return texture(t, uv);
+    vec2 size = vec2(textureSize(t, 0));
+    vec2 dx = dFdx(uv) * size, dy = dFdy(uv) * size;
+    float rho = max(sqrt(dx.x * dx.x + dx.y * dx.y), sqrt(dy.x * dy.x + dy.y * dy.y));
+    return textureLod(t, uv, log2(rho));
+}
 vec4 baseColor() {
     vec4 base = u_baseColorFactor;
-    if (u_hasTexture[0] != 0) base = base * texture(u_baseColorTexture, slotUv(0));
+    if (u_hasTexture[0] != 0) base = base * sampleSlot(u_baseColorTexture, 0);
     return base;
 }
 )";
@@ -186,14 +207,14 @@ void main() {
     if (u_alphaMask != 0 && base.a < u_alphaCutoff) discard;
     float roughness = u_roughness, metallic = u_metallic;
     if (u_hasTexture[1] != 0) {
-        vec4 mr = texture(u_metallicRoughnessTexture, slotUv(1));
+        vec4 mr = sampleSlot(u_metallicRoughnessTexture, 1);
         roughness = roughness * mr.g;
         metallic = metallic * mr.b;
     }
     float ao = 1.0;
-    if (u_hasTexture[3] != 0) ao = 1.0 + u_occlusionStrength * (texture(u_occlusionTexture, slotUv(3)).r - 1.0);
+    if (u_hasTexture[3] != 0) ao = 1.0 + u_occlusionStrength * (sampleSlot(u_occlusionTexture, 3).r - 1.0);
     vec3 emissive = u_emissive;
-    if (u_hasTexture[4] != 0) emissive = emissive * texture(u_emissiveTexture, slotUv(4)).rgb;
+    if (u_hasTexture[4] != 0) emissive = emissive * sampleSlot(u_emissiveTexture, 4).rgb;
     vec3 albedo = base.rgb;
 
     // The surface: interpolated normal (reversed on the back of a double-sided material), mapped.
@@ -202,7 +223,7 @@ void main() {
     vec4 tangent = v_tangent;
     vec3 n = normal;
     if (u_hasTexture[2] != 0 && tangent.w != 0.0) {
-        vec4 t = texture(u_normalTexture, slotUv(2));
+        vec4 t = sampleSlot(u_normalTexture, 2);
         float x = t.r * 2.0 - 1.0, y = t.g * 2.0 - 1.0;
         float z = sqrt(max(0.0, (1.0 - x * x) - y * y));
         vec3 tan = normalizeOrZero(tangent.xyz - normal * dot(normal, tangent.xyz));
