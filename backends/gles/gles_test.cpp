@@ -1,16 +1,22 @@
-// backends/gles/gles_test.cpp: the GLES backend's rasterization agreement with ohref, in CTest.
+// backends/gles/gles_test.cpp: the GLES backend against ohref, in CTest.
 //
-// Renders the built-in default job's triangle IDs through GLES (--mode ids) and with ohref at
-// 320×180 and asserts the bar: ≥ 99.9 % of the covered pixels agree and no disagreement
-// lies off an edge (ids_check.h). Skips, saying why, where no EGL display or ES 3.0 context can
-// be created.
+// Rasterization: the built-in default job's triangle IDs through GLES (--mode ids) and with ohref
+// at 320×180 must meet the bar, ≥ 99.9 % of the covered pixels agreeing and no
+// disagreement off an edge (ids_check.h). Skinning: the transform-feedback output of a job with
+// active morph targets (jaw open, a blink) must match ohref's CPU skinning (ref::skinScene) to
+// float rounding, in both morph orders. Every test skips, saying why, where no EGL display or
+// ES 3.0 context can be created.
 #include "backends/gles/egl_context.h"
+#include "backends/gles/gpu_scene.h"
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/ids_check.h"
 #include "ref/cpu_phase.h"
 #include "ref/visibility_check.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace ohref::gles {
 namespace {
@@ -30,6 +36,43 @@ TEST(GlesIds, AgreesWithOhrefOnTheDefaultJob) {
     EXPECT_GT(report.coveredEither, 0u);
     EXPECT_GE(report.agreement(), 0.999) << report.summary();
     EXPECT_EQ(report.disagreeOffEdge, 0u) << report.summary();
+}
+
+// The largest |GPU − CPU| over every posed position, normal and tangent component of the job.
+float maxSkinningDifference(const ref::Scene& scene, const ref::Job& job) {
+    const ref::CpuPhase cpu = ref::runCpuPhase(scene, job);
+    GpuScene gpu(scene, cpu, job, /*deindexed=*/false);
+    gpu.skin();
+    float worst = 0.0f;
+    for (GpuDraw& d : gpu.draws()) {
+        const ref::PosedPrimitive& want = cpu.posed.meshes[d.posedMesh].primitives[d.primitive];
+        glBindBuffer(GL_ARRAY_BUFFER, d.posed.id());
+        const auto* got = static_cast<const float*>(glMapBufferRange(GL_ARRAY_BUFFER, 0, d.vertices * 10 * sizeof(float), GL_MAP_READ_BIT));
+        EXPECT_NE(got, nullptr);
+        if (!got) return INFINITY;
+        for (GLsizei v = 0; v < d.vertices; ++v)
+            for (int c = 0; c < 3; ++c) {
+                worst = std::max(worst, std::fabs(got[v * 10 + c] - want.positions[v][c]));
+                worst = std::max(worst, std::fabs(got[v * 10 + 3 + c] - want.normals[v][c]));
+                worst = std::max(worst, std::fabs(got[v * 10 + 6 + c] - want.tangents[v][c]));
+            }
+        glUnmapBuffer(GL_ARRAY_BUFFER);
+    }
+    return worst;
+}
+
+TEST(GlesSkinning, TransformFeedbackMatchesOhrefWithMorphs) {
+    std::string why;
+    if (!eglAvailable(&why)) GTEST_SKIP() << "no EGL display with OpenGL ES 3.0 here: " << why;
+    const ref::Job blink = ref::loadJob(OHREF_SOURCE_DIR "/golden/jobs/human_pose_jaw_blink.json");
+    const ref::LoadResult loaded = ref::loadScene(blink.scene);
+    EglContext context;
+    for (ref::MorphOrder order : {ref::MorphOrder::AfterSkinning, ref::MorphOrder::BeforeSkinning}) {
+        ref::Job job = blink;
+        job.morphOrder = order;
+        // Metres and unit vectors: a few float ulps (the GPU may contract a·b + c into an FMA).
+        EXPECT_LE(maxSkinningDifference(loaded.scene, job), 1e-6f);
+    }
 }
 
 }  // namespace
