@@ -3,7 +3,8 @@
 # (scene and environment builtin) with ohref and with ohref-gles, and diffs them pass by pass
 # with backends/gles/tolerances.json (docs/gles.md). Writes OUT_DIR/<job>.{ref,gles}.exr and
 # OUT_DIR/<job>.json (ohref diff --json); prints each job's summary. Exit 1 when a layer of
-# some job is out of tolerance, 2 on trouble.
+# some job is out of tolerance, 2 on trouble. OHREF_GLES_FLAGS adds flags to every ohref-gles
+# run (e.g. "--snap-vertices --explicit-lod", the diagnostics of docs/gles.md).
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -16,7 +17,8 @@ for job in "$root"/golden/jobs/*.json; do
   # Only the jobs on builtin:human in builtin:studio (the others need ../shared assets).
   if grep -q '"\.\./' "$job"; then echo "skip $name (needs ../shared)"; continue; fi
   "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet || exit 2
-  "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet || exit 2
+  # shellcheck disable=SC2086 # the flags are words
+  "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet ${OHREF_GLES_FLAGS:-} || exit 2
   echo "== $name"
   "$build/ohref" diff "$out/$name.gles.exr" "$out/$name.ref.exr" --layer all \
       --tolerances "$here/tolerances.json" --json "$out/$name.json"
