@@ -148,6 +148,7 @@ void sssPasses(const GlesRenderer::Programs& P, const Job& job, Targets& t, int 
     drawFullscreen();
 }
 
+// One Kawase pass (down, or up with the next level added when `add` is given) from src into dst.
 void kawase(const Program& p, const RenderTarget& src, const RenderTarget* add, float offset, const RenderTarget& dst) {
     bindTarget(dst);
     p.use();
@@ -170,12 +171,7 @@ void bloomPasses(const GlesRenderer::Programs& P, const Job& job, const RenderTa
     const RenderTarget* above = &t.bright;
     for (int k = 0; k < 4; ++k) {
         t.down[k] = makeTarget(post::bloomLevelSize(above->width), post::bloomLevelSize(above->height), TargetFormat::Rgba16f);
-        P.down.use();
-        P.down.set("u_offset", offset);
-        P.down.set("u_dstSize", glm::vec2(static_cast<float>(t.down[k].width), static_cast<float>(t.down[k].height)));
-        bindTarget(t.down[k]);
-        P.down.bindTexture("u_src", 0, GL_TEXTURE_2D, above->texture.id());
-        drawFullscreen();
+        kawase(P.down, *above, nullptr, offset, t.down[k]);
         above = &t.down[k];
     }
     // U4 = L4 (a copy, as ohref's up[3]); U_k = Up(U_{k+1}) + L_k; bloom = Up(U1).

@@ -79,6 +79,7 @@ int bench(const Options& o, const ref::Job& job, const ref::Scene& scene, gles::
 
 int run(const Options& o) {
     if (o.mode != "frame" && o.mode != "ids") throw InputError("--mode: " + o.mode + ": expected frame or ids");
+    if (o.check && o.mode != "ids") throw InputError("--check: compares triangle IDs, so it needs --mode ids");
     const ref::Job job = loadJobOption(o);
     const ref::LoadResult loaded = ref::loadScene(job.scene);
     if (!o.quiet)
