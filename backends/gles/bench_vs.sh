@@ -3,15 +3,19 @@
 # built-in 1080p frame, in one run. Alternates `ohref bench --frames FRAMES` and
 # `ohref-gles --bench FRAMES` ROUNDS times (default 5 frames, 3 rounds, so that a change of load
 # on a shared machine hits both alike) and prints, per pass, the median over the rounds of each
-# side's median, and the frame's ratio ohref-gles / ohref (docs/gles.md "Speed").
+# side's median, and the frame's ratio ohref-gles / ohref (docs/gles.md "Speed"). With
+# THREADS=N in the environment both sides get N threads: `ohref bench --threads N` and Mesa's
+# LP_NUM_THREADS=N for llvmpipe's rasterizer threads (0: llvmpipe renders on the calling thread).
 set -euo pipefail
 build=${1:?usage: bench_vs.sh BUILD_DIR [FRAMES] [ROUNDS]}
 frames=${2:-5}
 rounds=${3:-3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+ohref_threads=()
+if [[ -n "${THREADS:-}" ]]; then ohref_threads=(--threads "$THREADS"); export LP_NUM_THREADS="$THREADS"; fi
 for ((r = 0; r < rounds; ++r)); do
-  "$build/ohref" bench --frames "$frames" | tail -n +2 >> "$tmp/ohref"
+  "$build/ohref" bench --frames "$frames" "${ohref_threads[@]}" | tail -n +2 >> "$tmp/ohref"
   "$build/backends/gles/ohref-gles" --bench "$frames" | tail -n +2 >> "$tmp/gles"
 done
 awk -v rounds="$rounds" '
