@@ -29,6 +29,31 @@ EGLDisplay surfacelessDisplay() {
     return get(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
 }
 
+// The first EGL device of EGL_EXT_platform_device (NVIDIA's headless path) that is a GPU, i.e.
+// not Mesa's software device (EGL_MESA_device_software), or with `anyDevice` the first at all.
+EGLDisplay deviceDisplay(bool anyDevice) {
+    const char* clientExts = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    if (!clientExts || !std::strstr(clientExts, "EGL_EXT_platform_device")) return EGL_NO_DISPLAY;
+    using QueryDevices = EGLBoolean (*)(EGLint, EGLDeviceEXT*, EGLint*);
+    using QueryDeviceString = const char* (*)(EGLDeviceEXT, EGLint);
+    using GetPlatformDisplay = EGLDisplay (*)(EGLenum, void*, const EGLint*);
+    auto query = reinterpret_cast<QueryDevices>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto queryString = reinterpret_cast<QueryDeviceString>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+    auto get = reinterpret_cast<GetPlatformDisplay>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    EGLDeviceEXT devices[16];
+    EGLint count = 0;
+    if (!query || !get || !query(16, devices, &count)) return EGL_NO_DISPLAY;
+    for (EGLint i = 0; i < count; ++i) {
+        const char* exts = queryString ? queryString(devices[i], EGL_EXTENSIONS) : nullptr;
+        const bool software = exts && std::strstr(exts, "EGL_MESA_device_software");
+        if (anyDevice || !software) return get(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+    }
+    return EGL_NO_DISPLAY;
+}
+
+EGLDisplay gpuDeviceDisplay() { return deviceDisplay(false); }
+EGLDisplay anyDeviceDisplay() { return deviceDisplay(true); }
+
 bool hasGlExtension(const char* name) {
     GLint n = 0;
     glGetIntegerv(GL_NUM_EXTENSIONS, &n);
@@ -57,10 +82,20 @@ void checkGl(const char* what) {
 }
 
 EglContext::EglContext() {
-    display_ = surfacelessDisplay();
-    bool surfaceless = display_ != EGL_NO_DISPLAY;
+    // A GPU's EGL device first (so that a machine with both an NVIDIA driver and Mesa renders on
+    // the GPU), then surfaceless Mesa, then any device; each renders with no surface at all
+    // (EGL_KHR_surfaceless_context). Else the default display with a pbuffer.
     EGLint major = 0, minor = 0;
-    if (surfaceless && !eglInitialize(display_, &major, &minor)) surfaceless = false;
+    bool surfaceless = false;
+    for (EGLDisplay (*candidate)() : {&gpuDeviceDisplay, &surfacelessDisplay, &anyDeviceDisplay}) {
+        display_ = candidate();
+        if (display_ != EGL_NO_DISPLAY && eglInitialize(display_, &major, &minor)) {
+            const char* exts = eglQueryString(display_, EGL_EXTENSIONS);
+            surfaceless = exts && std::strstr(exts, "EGL_KHR_surfaceless_context");
+            if (surfaceless) break;
+            eglTerminate(display_);
+        }
+    }
     if (!surfaceless) {
         display_ = eglGetDisplay(EGL_DEFAULT_DISPLAY);
         if (display_ == EGL_NO_DISPLAY) eglFail("eglGetDisplay(EGL_DEFAULT_DISPLAY)");

@@ -1,8 +1,9 @@
 // backends/gles/egl_context.h: a headless OpenGL ES 3.0 context through EGL, and GL failures.
 //
-// No window: the display is EGL_PLATFORM_SURFACELESS_MESA (eglGetPlatformDisplay, or the EXT
-// entry point on EGL 1.4), made current with no surface; where that platform is missing (an
-// NVIDIA driver) the default display with a 1×1 pbuffer is used instead. The context asks for
+// No window: the display is the first GPU of EGL_EXT_platform_device (NVIDIA's headless path),
+// else EGL_PLATFORM_SURFACELESS_MESA (llvmpipe here), else Mesa's software device, each made
+// current with no surface (EGL_KHR_surfaceless_context); where none works, the default display
+// with a 1×1 pbuffer. The renderer string (renderer()) says which one was taken. The context asks for
 // ES 3.0 exactly (EGL_CONTEXT_MAJOR_VERSION 3, minor 0), and the backend uses only what WebGL 2
 // has; EXT_color_buffer_float is required (RGBA16F and R32F colour targets) and its absence is a
 // GlError naming it. Everything rendered goes to framebuffer objects.
