@@ -266,7 +266,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
 
     timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
     std::unique_ptr<GpuScene> gpu;
-    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, false); });
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, false, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
 
     glEnable(GL_DEPTH_TEST);
@@ -410,7 +410,7 @@ Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
     RenderTarget ids, depthCopy;
     timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
     std::unique_ptr<GpuScene> gpu;
-    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, /*deindexed=*/true); });
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, /*deindexed=*/true, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
     timed(frame, "raster", [&] {
         ids = makeTarget(w, h, TargetFormat::R32ui, /*withDepth=*/true);

@@ -35,6 +35,7 @@ namespace ohref::gles {
 struct GlesOptions {
     bool snapVertices = false;  // window x, y rounded to 1/256 pixel in the vertex shader
     bool explicitLod = false;   // material textures at textureLod(log2 ρ) from dFdx/dFdy
+    bool engineTextures = false;  // material textures as SRGB8/RGBA8 + glGenerateMipmap
 };
 
 class GlesRenderer {

@@ -128,6 +128,21 @@ Texture materialTexture(const raster::Image<raster::Rgba8>& image, bool srgb, bo
     return t;
 }
 
+// The engine's way (--engine-textures, a diagnostic): the RGBA8 image as SRGB8_ALPHA8 (colour
+// slots) or RGBA8, its mips by glGenerateMipmap: the GPU decodes and filters 8-bit texels.
+Texture engineTexture(const raster::Image<raster::Rgba8>& image, bool srgb) {
+    Texture t = makeTexture();
+    glBindTexture(GL_TEXTURE_2D, t.id());
+    int levels = 1;
+    while ((std::max(image.width, image.height) >> levels) > 0) ++levels;
+    glTexStorage2D(GL_TEXTURE_2D, levels, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, image.width, image.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, image.pixels.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    checkGl("uploading a material texture (engine's way)");
+    return t;
+}
+
 GLuint makeSampler(const ref::Sampler& s) {
     GLuint id = 0;
     glGenSamplers(1, &id);
@@ -146,7 +161,8 @@ void setAttribute(GLuint index, GLint size, GLsizei stride, std::size_t offset) 
 
 }  // namespace
 
-GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed) {
+GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
+                   bool engineTextures) {
     skinProgram_ = Program("skin", shaders::kSkinVertex, shaders::kSkinFragment, {"v_position", "v_normal", "v_tangent"});
     GLuint tf = 0;
     glGenTransformFeedbacks(1, &tf);
@@ -183,7 +199,9 @@ GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref:
                     if (!r.valid()) continue;
                     const bool srgb = s == kBaseColor || s == kEmissive;
                     Texture& t = textures_[r.texture * 2 + (srgb ? 1 : 0)];
-                    if (!t.id()) t = materialTexture(scene.textures[r.texture].image, srgb, floatLinear);
+                    if (!t.id())
+                        t = engineTextures ? engineTexture(scene.textures[r.texture].image, srgb)
+                                           : materialTexture(scene.textures[r.texture].image, srgb, floatLinear);
                     GpuTextureSlot& slot = d.slots[s];
                     slot.texture = t.id();
                     slot.sampler = makeSampler(r.sampler);

@@ -60,7 +60,10 @@ struct GpuDraw {
 
 class GpuScene {
   public:
-    GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed);
+    // engineTextures: upload material textures as the engine does (SRGB8_ALPHA8 / RGBA8 with
+    // glGenerateMipmap) instead of ohref's float mip chains; a diagnostic (docs/gles.md).
+    GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
+             bool engineTextures = false);
     ~GpuScene();
     GpuScene(const GpuScene&) = delete;
     GpuScene& operator=(const GpuScene&) = delete;

@@ -2,13 +2,14 @@
 //
 //   ohref-gles [JOB] [-o OUT.exr] [--png OUT.png] [--width W --height H] [--mode frame|ids]
 //              [--check] [--bench N] [--quiet] [--snap-vertices] [--explicit-lod]
+//              [--engine-textures]
 // Renders the job (the built-in default job without one) through GLES 3.0 on a headless EGL
 // context and writes the EXR with ohref's layer and part names (ref::writeFrameExr), and the
 // final image as PNG. --mode ids writes depth and triangle_id; with --check it also rasterizes the
 // job with ohref and prints the agreement (ids_check.h), exit 1 when it fails. --bench N renders
 // the frame N times after one warm-up and prints the median ms of each pass (glFinish between
-// passes), writing nothing. --snap-vertices and --explicit-lod are diagnostics that take one
-// llvmpipe difference each out of a comparison (gles_frame.h GlesOptions). Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// passes), writing nothing. --snap-vertices, --explicit-lod and --engine-textures are
+// diagnostics (gles_frame.h GlesOptions). Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
 #include "backends/gles/gles_frame.h"
@@ -136,6 +137,8 @@ int main(int argc, char** argv) {
                  "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
     app.add_flag("--explicit-lod", o.diagnostics.explicitLod,
                  "diagnostic: sample material textures at ALGORITHMS.md 7.4's LOD from dFdx/dFdy (textureLod)");
+    app.add_flag("--engine-textures", o.diagnostics.engineTextures,
+                 "diagnostic: material textures as SRGB8/RGBA8 with glGenerateMipmap instead of ohref's float mips");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
