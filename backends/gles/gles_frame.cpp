@@ -232,6 +232,53 @@ void fxaaPass(const Program& p, bool high, const RenderTarget& in, const RenderT
     drawFullscreen();
 }
 
+// Every buffer the frame ran into ohref's buffers (rows flipped to top first by gl_util); the
+// surface target splits into view_depth, skin_mask and, with DoF, background_mask.
+void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
+    const int w = frame.internalWidth, h = frame.internalHeight;
+    ref::FrameBuffers& fb = frame.buffers;
+    if (fit) {
+        fb.shadowFit = *fit;
+        const raster::Image<float> depth = readR32f(t.shadowCopy);
+        fb.shadowMap.size = depth.width;
+        fb.shadowMap.depth.resize(depth.pixels.size());
+        for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.shadowMap.depth[i] = raster::toDepth24(depth.pixels[i]);
+    }
+    fb.visibility = raster::VisibilityBuffer(w, h);
+    const raster::Image<float> depth = readR32f(t.depthCopy);
+    for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
+    fb.hdrColor = readRgba16f(t.hdrColor);
+    fb.sssAccum = readRgb16f(t.sssAccum);
+    const raster::Image<raster::Rgba32f> surface = readRgba32f(t.surface);
+    fb.viewDepth = raster::Image<float>(w, h);
+    fb.skinMask = raster::Image<std::uint8_t>(w, h);
+    for (std::size_t i = 0; i < surface.pixels.size(); ++i) {
+        fb.viewDepth.pixels[i] = surface.pixels[i].r;
+        fb.skinMask.pixels[i] = surface.pixels[i].g != 0.0f ? 1 : 0;
+    }
+    if (frame.ran("sss")) {
+        fb.sssBlurred = readRgb16f(t.sssBlurred);
+        fb.hdrSss = readRgba16f(t.hdrSss);
+    }
+    if (frame.ran("bloom")) {
+        fb.bloom.bright = readRgba16f(t.bright);
+        for (int k = 0; k < 4; ++k) {
+            fb.bloom.down[k] = readRgba16f(t.down[k]);
+            fb.bloom.up[k] = readRgba16f(t.up[k]);
+        }
+        fb.bloom.bloom = readRgba16f(t.bloom);
+        fb.hdrBloom = readRgba16f(t.hdrBloom);
+    }
+    if (frame.ran("dof")) {
+        fb.backgroundMask = raster::Image<std::uint8_t>(w, h);
+        for (std::size_t i = 0; i < surface.pixels.size(); ++i) fb.backgroundMask.pixels[i] = surface.pixels[i].b != 0.0f ? 1 : 0;
+        fb.hdrDof = readRgba16f(t.hdrDof);
+    }
+    fb.ldrTonemap = readRgba8(t.ldrTonemap);
+    if (frame.ran("fxaa")) fb.ldrFxaa = readRgba8(t.ldrFxaa);
+    fb.finalImage = readRgba8(t.finalImage);
+}
+
 }  // namespace
 
 GlesRenderer::GlesRenderer(const GlesOptions& options) : options_(options), programs_(std::make_unique<Programs>()) {
@@ -356,48 +403,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
         drawFullscreen();
     });
 
-    // Read-backs into ohref's buffers (rows flipped to top first by gl_util).
-    ref::FrameBuffers& fb = frame.buffers;
-    if (hasShadow) {
-        fb.shadowFit = fit;
-        const raster::Image<float> depth = readR32f(t.shadowCopy);
-        fb.shadowMap.size = depth.width;
-        fb.shadowMap.depth.resize(depth.pixels.size());
-        for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.shadowMap.depth[i] = raster::toDepth24(depth.pixels[i]);
-    }
-    fb.visibility = raster::VisibilityBuffer(w, h);
-    const raster::Image<float> depth = readR32f(t.depthCopy);
-    for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
-    fb.hdrColor = readRgba16f(t.hdrColor);
-    fb.sssAccum = readRgb16f(t.sssAccum);
-    const raster::Image<raster::Rgba32f> surface = readRgba32f(t.surface);
-    fb.viewDepth = raster::Image<float>(w, h);
-    fb.skinMask = raster::Image<std::uint8_t>(w, h);
-    for (std::size_t i = 0; i < surface.pixels.size(); ++i) {
-        fb.viewDepth.pixels[i] = surface.pixels[i].r;
-        fb.skinMask.pixels[i] = surface.pixels[i].g != 0.0f ? 1 : 0;
-    }
-    if (frame.ran("sss")) {
-        fb.sssBlurred = readRgb16f(t.sssBlurred);
-        fb.hdrSss = readRgba16f(t.hdrSss);
-    }
-    if (frame.ran("bloom")) {
-        fb.bloom.bright = readRgba16f(t.bright);
-        for (int k = 0; k < 4; ++k) {
-            fb.bloom.down[k] = readRgba16f(t.down[k]);
-            fb.bloom.up[k] = readRgba16f(t.up[k]);
-        }
-        fb.bloom.bloom = readRgba16f(t.bloom);
-        fb.hdrBloom = readRgba16f(t.hdrBloom);
-    }
-    if (frame.ran("dof")) {
-        fb.backgroundMask = raster::Image<std::uint8_t>(w, h);
-        for (std::size_t i = 0; i < surface.pixels.size(); ++i) fb.backgroundMask.pixels[i] = surface.pixels[i].b != 0.0f ? 1 : 0;
-        fb.hdrDof = readRgba16f(t.hdrDof);
-    }
-    fb.ldrTonemap = readRgba8(t.ldrTonemap);
-    if (frame.ran("fxaa")) fb.ldrFxaa = readRgba8(t.ldrFxaa);
-    fb.finalImage = readRgba8(t.finalImage);
+    readBack(t, hasShadow ? &fit : nullptr, frame);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     return frame;
 }

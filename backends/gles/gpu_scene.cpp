@@ -162,18 +162,17 @@ void setAttribute(GLuint index, GLint size, GLsizei stride, std::size_t offset) 
 }  // namespace
 
 GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
-                   bool engineTextures) {
+                   bool engineTextures)
+    : scene_(scene), engineTextures_(engineTextures), floatLinear_(hasExtension("GL_OES_texture_float_linear")) {
     skinProgram_ = Program("skin", shaders::kSkinVertex, shaders::kSkinFragment, {"v_position", "v_normal", "v_tangent"});
     GLuint tf = 0;
     glGenTransformFeedbacks(1, &tf);
     feedback_ = TransformFeedback(tf);
-    const bool floatLinear = hasExtension("GL_OES_texture_float_linear");
     textures_.resize(scene.textures.size() * 2);
-
+    // ohref's draw order (ref/frame.cpp): non-culled meshes in node order, their primitives in order.
     for (std::size_t m = 0; m < cpu.posed.meshes.size(); ++m) {
         const ref::PosedMesh& mesh = cpu.posed.meshes[m];
         if (mesh.culled) continue;
-        const ref::Node& node = scene.nodes[mesh.node];
         const ref::Mesh& sceneMesh = scene.meshes[mesh.mesh];
         for (std::size_t p = 0; p < sceneMesh.primitives.size(); ++p) {
             const ref::Primitive& prim = sceneMesh.primitives[p];
@@ -185,131 +184,141 @@ GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref:
             triangleCount_ += static_cast<std::uint32_t>(d.triangles);
             d.indexed = !deindexed;
             d.background = mesh.background;
-            if (prim.material >= 0) {
-                const ref::Material& mat = scene.materials[prim.material];
-                d.material = &mat;
-                d.doubleSided = mat.doubleSided;
-                d.alphaMask = mat.alphaMode != ref::AlphaMode::Opaque;  // BLEND drawn as MASK (docs/scene.md)
-                d.alphaCutoff = mat.alphaMode == ref::AlphaMode::Blend ? 0.5f : mat.alphaCutoff;
-                d.sss = mat.sss;
-                const ref::TextureRef* refs[kSlotCount] = {&mat.baseColorTexture, &mat.metallicRoughnessTexture,
-                                                           &mat.normalTexture, &mat.occlusionTexture, &mat.emissiveTexture};
-                for (int s = 0; s < kSlotCount; ++s) {
-                    const ref::TextureRef& r = *refs[s];
-                    if (!r.valid()) continue;
-                    const bool srgb = s == kBaseColor || s == kEmissive;
-                    Texture& t = textures_[r.texture * 2 + (srgb ? 1 : 0)];
-                    if (!t.id())
-                        t = engineTextures ? engineTexture(scene.textures[r.texture].image, srgb)
-                                           : materialTexture(scene.textures[r.texture].image, srgb, floatLinear);
-                    GpuTextureSlot& slot = d.slots[s];
-                    slot.texture = t.id();
-                    slot.sampler = makeSampler(r.sampler);
-                    samplers_.push_back(slot.sampler);
-                    slot.texCoord = r.texCoord == 1 ? 1 : 0;
-                    if (r.hasTransform) {
-                        const shading::TextureTransform x = shading::makeTextureTransform(r.offset, r.rotation, r.transformScale);
-                        slot.transform = glm::vec4(x.offset, x.cosRotation, x.sinRotation);
-                        slot.transformScale = x.scale;
-                    }
-                }
-            }
-
-            // The palette: the skin's joints, or the node's world matrix as joint 0 (ref/skinning.cpp).
+            if (prim.material >= 0) setMaterial(d, scene.materials[prim.material]);
+            const ref::Node& node = scene.nodes[mesh.node];
             const std::size_t n = prim.positions.size();
             const bool skinned = node.skin >= 0 && prim.joints.size() == n && prim.weights.size() == n;
-            std::vector<glm::mat4> palette;
-            if (skinned) {
-                const int offset = ref::paletteOffset(scene, node.skin);
-                palette.assign(cpu.pose.joints.begin() + offset,
-                               cpu.pose.joints.begin() + offset + static_cast<std::ptrdiff_t>(scene.skins[node.skin].joints.size()));
-            } else {
-                palette.push_back(cpu.pose.nodeWorld[mesh.node]);
-            }
-            d.palette = paletteTexture(palette);
-            d.morphFirst = !skinned || job.morphOrder == ref::MorphOrder::BeforeSkinning;
-            std::vector<float> weights;
-            const std::vector<int> targets = activeTargets(sceneMesh, prim, cpu.pose.morphWeights, weights);
-            d.morphCount = static_cast<int>(targets.size());
-            for (std::size_t k = 0; k < targets.size(); ++k) {
-                d.morphTargets[k] = static_cast<int>(k);  // the texture holds the active targets in order
-                d.morphWeights[k] = weights[k];
-            }
-            d.morphs = morphTexture(prim, targets, d.morphChannels);
-
-            // The skinned stream: the primitive's vertices, or one vertex per triangle corner.
-            std::vector<std::uint32_t> order;
-            if (deindexed) order = prim.indices;
-            else
-                for (std::uint32_t v = 0; v < n; ++v) order.push_back(v);
-            d.vertices = static_cast<GLsizei>(order.size());
-            d.primitiveVertices = static_cast<int>(n);
-            std::vector<BindVertex> bind(order.size());
-            std::vector<float> uvs(order.size() * 4);
-            const bool hasTangents = prim.tangents.size() == n;
-            for (std::size_t i = 0; i < order.size(); ++i) {
-                const std::uint32_t v = order[i];
-                BindVertex& b = bind[i];
-                std::memcpy(b.position, glm::value_ptr(prim.positions[v]), sizeof b.position);
-                std::memcpy(b.normal, glm::value_ptr(prim.normals[v]), sizeof b.normal);
-                const glm::vec4 t = hasTangents ? prim.tangents[v] : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-                std::memcpy(b.tangent, glm::value_ptr(t), sizeof b.tangent);
-                const glm::uvec4 j = skinned ? prim.joints[v] : glm::uvec4(0u);
-                const glm::vec4 w = skinned ? prim.weights[v] : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
-                for (int c = 0; c < 4; ++c) {
-                    b.joints[c] = j[c];
-                    b.weights[c] = w[c];
-                }
-                b.vertex = static_cast<std::int32_t>(v);
-                const glm::vec2 uv0 = prim.uv0[v], uv1 = prim.uv1.empty() ? prim.uv0[v] : prim.uv1[v];
-                uvs[i * 4 + 0] = uv0.x;
-                uvs[i * 4 + 1] = uv0.y;
-                uvs[i * 4 + 2] = uv1.x;
-                uvs[i * 4 + 3] = uv1.y;
-            }
-            d.bindPose = makeBuffer();
-            glBindBuffer(GL_ARRAY_BUFFER, d.bindPose.id());
-            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bind.size() * sizeof(BindVertex)), bind.data(), GL_STATIC_DRAW);
-            d.skinVao = makeVertexArray();
-            glBindVertexArray(d.skinVao.id());
-            constexpr GLsizei bs = sizeof(BindVertex);
-            setAttribute(0, 3, bs, offsetof(BindVertex, position));
-            setAttribute(1, 3, bs, offsetof(BindVertex, normal));
-            setAttribute(2, 4, bs, offsetof(BindVertex, tangent));
-            glEnableVertexAttribArray(3);
-            glVertexAttribIPointer(3, 4, GL_UNSIGNED_INT, bs, reinterpret_cast<const void*>(offsetof(BindVertex, joints)));
-            setAttribute(4, 4, bs, offsetof(BindVertex, weights));
-            glEnableVertexAttribArray(5);
-            glVertexAttribIPointer(5, 1, GL_INT, bs, reinterpret_cast<const void*>(offsetof(BindVertex, vertex)));
-
-            d.posed = makeBuffer();
-            glBindBuffer(GL_ARRAY_BUFFER, d.posed.id());
-            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(order.size() * sizeof(PosedVertex)), nullptr, GL_DYNAMIC_COPY);
-            d.uvs = makeBuffer();
-            glBindBuffer(GL_ARRAY_BUFFER, d.uvs.id());
-            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(uvs.size() * sizeof(float)), uvs.data(), GL_STATIC_DRAW);
-
-            d.drawVao = makeVertexArray();
-            glBindVertexArray(d.drawVao.id());
-            glBindBuffer(GL_ARRAY_BUFFER, d.posed.id());
-            constexpr GLsizei ps = sizeof(PosedVertex);
-            setAttribute(0, 3, ps, offsetof(PosedVertex, position));
-            setAttribute(1, 3, ps, offsetof(PosedVertex, normal));
-            setAttribute(2, 4, ps, offsetof(PosedVertex, tangent));
-            glBindBuffer(GL_ARRAY_BUFFER, d.uvs.id());
-            setAttribute(3, 2, 16, 0);
-            setAttribute(4, 2, 16, 8);
-            if (d.indexed) {
-                d.indices = makeBuffer();
-                glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.indices.id());
-                glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(prim.indices.size() * sizeof(std::uint32_t)),
-                             prim.indices.data(), GL_STATIC_DRAW);
-            }
-            glBindVertexArray(0);
+            setPose(d, cpu, job, mesh, prim, skinned);
+            uploadVertices(d, prim, skinned);
             checkGl("uploading a draw");
             draws_.push_back(std::move(d));
         }
     }
+}
+
+// The material's factors and flags, and its texture slots (each texture uploaded once).
+void GpuScene::setMaterial(GpuDraw& d, const ref::Material& mat) {
+    d.material = &mat;
+    d.doubleSided = mat.doubleSided;
+    d.alphaMask = mat.alphaMode != ref::AlphaMode::Opaque;  // BLEND drawn as MASK (docs/scene.md)
+    d.alphaCutoff = mat.alphaMode == ref::AlphaMode::Blend ? 0.5f : mat.alphaCutoff;
+    d.sss = mat.sss;
+    const ref::TextureRef* refs[kSlotCount] = {&mat.baseColorTexture, &mat.metallicRoughnessTexture, &mat.normalTexture,
+                                               &mat.occlusionTexture, &mat.emissiveTexture};
+    for (int s = 0; s < kSlotCount; ++s) {
+        const ref::TextureRef& r = *refs[s];
+        if (!r.valid()) continue;
+        const bool srgb = s == kBaseColor || s == kEmissive;
+        Texture& t = textures_[r.texture * 2 + (srgb ? 1 : 0)];
+        const raster::Image<raster::Rgba8>& image = scene_.textures[r.texture].image;
+        if (!t.id()) t = engineTextures_ ? engineTexture(image, srgb) : materialTexture(image, srgb, floatLinear_);
+        GpuTextureSlot& slot = d.slots[s];
+        slot.texture = t.id();
+        slot.sampler = makeSampler(r.sampler);
+        samplers_.push_back(slot.sampler);
+        slot.texCoord = r.texCoord == 1 ? 1 : 0;
+        if (r.hasTransform) {
+            const shading::TextureTransform x = shading::makeTextureTransform(r.offset, r.rotation, r.transformScale);
+            slot.transform = glm::vec4(x.offset, x.cosRotation, x.sinRotation);
+            slot.transformScale = x.scale;
+        }
+    }
+}
+
+// The palette (the skin's joints, or the node's world matrix as joint 0, ref/skinning.cpp) and
+// the active morph targets with their weights.
+void GpuScene::setPose(GpuDraw& d, const ref::CpuPhase& cpu, const ref::Job& job, const ref::PosedMesh& mesh,
+                       const ref::Primitive& prim, bool skinned) {
+    const ref::Node& node = scene_.nodes[mesh.node];
+    std::vector<glm::mat4> palette;
+    if (skinned) {
+        const auto first = cpu.pose.joints.begin() + ref::paletteOffset(scene_, node.skin);
+        palette.assign(first, first + static_cast<std::ptrdiff_t>(scene_.skins[node.skin].joints.size()));
+    } else {
+        palette.push_back(cpu.pose.nodeWorld[mesh.node]);
+    }
+    d.palette = paletteTexture(palette);
+    d.morphFirst = !skinned || job.morphOrder == ref::MorphOrder::BeforeSkinning;
+    std::vector<float> weights;
+    const std::vector<int> targets = activeTargets(scene_.meshes[mesh.mesh], prim, cpu.pose.morphWeights, weights);
+    d.morphCount = static_cast<int>(targets.size());
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+        d.morphTargets[k] = static_cast<int>(k);  // the texture holds the active targets in order
+        d.morphWeights[k] = weights[k];
+    }
+    d.morphs = morphTexture(prim, targets, d.morphChannels);
+}
+
+// The skinned stream (the primitive's vertices, or one vertex per triangle corner when
+// de-indexed), the posed buffer transform feedback writes, the UVs, and the two VAOs.
+void GpuScene::uploadVertices(GpuDraw& d, const ref::Primitive& prim, bool skinned) {
+    const std::size_t n = prim.positions.size();
+    std::vector<std::uint32_t> order;
+    if (!d.indexed) order = prim.indices;
+    else
+        for (std::uint32_t v = 0; v < n; ++v) order.push_back(v);
+    d.vertices = static_cast<GLsizei>(order.size());
+    d.primitiveVertices = static_cast<int>(n);
+    std::vector<BindVertex> bind(order.size());
+    std::vector<float> uvs(order.size() * 4);
+    const bool hasTangents = prim.tangents.size() == n;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        const std::uint32_t v = order[i];
+        BindVertex& b = bind[i];
+        std::memcpy(b.position, glm::value_ptr(prim.positions[v]), sizeof b.position);
+        std::memcpy(b.normal, glm::value_ptr(prim.normals[v]), sizeof b.normal);
+        const glm::vec4 t = hasTangents ? prim.tangents[v] : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+        std::memcpy(b.tangent, glm::value_ptr(t), sizeof b.tangent);
+        const glm::uvec4 j = skinned ? prim.joints[v] : glm::uvec4(0u);
+        const glm::vec4 w = skinned ? prim.weights[v] : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+        for (int c = 0; c < 4; ++c) {
+            b.joints[c] = j[c];
+            b.weights[c] = w[c];
+        }
+        b.vertex = static_cast<std::int32_t>(v);
+        const glm::vec2 uv0 = prim.uv0[v], uv1 = prim.uv1.empty() ? prim.uv0[v] : prim.uv1[v];
+        const float uv[4] = {uv0.x, uv0.y, uv1.x, uv1.y};
+        std::memcpy(&uvs[i * 4], uv, sizeof uv);
+    }
+    d.bindPose = makeBuffer();
+    glBindBuffer(GL_ARRAY_BUFFER, d.bindPose.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bind.size() * sizeof(BindVertex)), bind.data(), GL_STATIC_DRAW);
+    d.skinVao = makeVertexArray();
+    glBindVertexArray(d.skinVao.id());
+    constexpr GLsizei bs = sizeof(BindVertex);
+    setAttribute(0, 3, bs, offsetof(BindVertex, position));
+    setAttribute(1, 3, bs, offsetof(BindVertex, normal));
+    setAttribute(2, 4, bs, offsetof(BindVertex, tangent));
+    glEnableVertexAttribArray(3);
+    glVertexAttribIPointer(3, 4, GL_UNSIGNED_INT, bs, reinterpret_cast<const void*>(offsetof(BindVertex, joints)));
+    setAttribute(4, 4, bs, offsetof(BindVertex, weights));
+    glEnableVertexAttribArray(5);
+    glVertexAttribIPointer(5, 1, GL_INT, bs, reinterpret_cast<const void*>(offsetof(BindVertex, vertex)));
+
+    d.posed = makeBuffer();
+    glBindBuffer(GL_ARRAY_BUFFER, d.posed.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(order.size() * sizeof(PosedVertex)), nullptr, GL_DYNAMIC_COPY);
+    d.uvs = makeBuffer();
+    glBindBuffer(GL_ARRAY_BUFFER, d.uvs.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(uvs.size() * sizeof(float)), uvs.data(), GL_STATIC_DRAW);
+
+    d.drawVao = makeVertexArray();
+    glBindVertexArray(d.drawVao.id());
+    glBindBuffer(GL_ARRAY_BUFFER, d.posed.id());
+    constexpr GLsizei ps = sizeof(PosedVertex);
+    setAttribute(0, 3, ps, offsetof(PosedVertex, position));
+    setAttribute(1, 3, ps, offsetof(PosedVertex, normal));
+    setAttribute(2, 4, ps, offsetof(PosedVertex, tangent));
+    glBindBuffer(GL_ARRAY_BUFFER, d.uvs.id());
+    setAttribute(3, 2, 16, 0);
+    setAttribute(4, 2, 16, 8);
+    if (d.indexed) {
+        d.indices = makeBuffer();
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, d.indices.id());
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(prim.indices.size() * sizeof(std::uint32_t)),
+                     prim.indices.data(), GL_STATIC_DRAW);
+    }
+    glBindVertexArray(0);
 }
 
 GpuScene::~GpuScene() {

@@ -75,6 +75,14 @@ class GpuScene {
     std::uint32_t triangleCount() const { return triangleCount_; }
 
   private:
+    void setMaterial(GpuDraw& d, const ref::Material& material);
+    void setPose(GpuDraw& d, const ref::CpuPhase& cpu, const ref::Job& job, const ref::PosedMesh& mesh,
+                 const ref::Primitive& prim, bool skinned);
+    void uploadVertices(GpuDraw& d, const ref::Primitive& prim, bool skinned);
+
+    const ref::Scene& scene_;
+    bool engineTextures_ = false;
+    bool floatLinear_ = false;  // OES_texture_float_linear: RGBA32F material textures can be filtered
     std::vector<GpuDraw> draws_;
     std::vector<Texture> textures_;  // per (scene texture, sRGB), or empty
     std::vector<GLuint> samplers_;
