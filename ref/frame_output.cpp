@@ -41,27 +41,36 @@ Image<float> toFloat(const Image<T>& in, const std::function<float(T)>& f) {
 
 std::vector<Aov> frameAovs(const Frame& frame, Converted& c) {
     const FrameBuffers& fb = frame.buffers;
-    const int w = fb.visibility.width, h = fb.visibility.height;
-    c.depth = Image<float>(w, h);
-    c.triangleId = Image<std::uint32_t>(w, h);
-    for (std::size_t i = 0; i < c.depth.pixels.size(); ++i) {
-        c.depth.pixels[i] = raster::fromDepth24(fb.visibility.depth[i]);
-        c.triangleId.pixels[i] = fb.visibility.triangle[i];
+    const int w = frame.internalWidth, h = frame.internalHeight;
+    // depth and triangle_id: either may be absent (a pass run on a given triangle_id has no depth).
+    const raster::VisibilityBuffer& vis = fb.visibility;
+    if (!vis.depth.empty()) {
+        c.depth = Image<float>(vis.width, vis.height);
+        for (std::size_t i = 0; i < c.depth.pixels.size(); ++i) c.depth.pixels[i] = raster::fromDepth24(vis.depth[i]);
+    }
+    if (!vis.triangle.empty()) {
+        c.triangleId = Image<std::uint32_t>(vis.width, vis.height);
+        for (std::size_t i = 0; i < c.triangleId.pixels.size(); ++i) c.triangleId.pixels[i] = vis.triangle[i];
     }
     const std::function<float(std::uint8_t)> byte = [](std::uint8_t v) { return static_cast<float>(v); };
-    c.skinMask = toFloat(fb.skinMask, byte);
+    if (!fb.skinMask.empty()) c.skinMask = toFloat(fb.skinMask, byte);
     std::vector<Aov> aovs;
     const auto add = [&](const std::string& name, const std::string& part, auto* image) {
         if (image && !image->empty()) aovs.push_back({name, part, ExrLayer{name, image}});
     };
-    add("hdr_color", "frame", &fb.hdrColor);
-    add("sss_accum", "frame", &fb.sssAccum);
-    add("skin_mask", "frame", &c.skinMask);
-    add("view_depth", "frame", &fb.viewDepth);
-    add("depth", "frame", &c.depth);
-    add("triangle_id", "frame", &c.triangleId);
-    add("sss_blurred", "frame", &fb.sssBlurred);
-    add("hdr_sss", "frame", &fb.hdrSss);
+    // Supersampled, the raster, forward and SSS buffers are K× the internal size: a part of their own.
+    const std::string shaded = frame.supersample > 1 ? "supersampled" : "frame";
+    add("hdr_color", shaded, &fb.hdrColor);
+    add("sss_accum", shaded, &fb.sssAccum);
+    add("skin_mask", shaded, &c.skinMask);
+    add("view_depth", shaded, &fb.viewDepth);
+    add("depth", shaded, &c.depth);
+    add("triangle_id", shaded, &c.triangleId);
+    add("sss_horizontal", shaded, &fb.sssHorizontal);
+    add("sss_blurred", shaded, &fb.sssBlurred);
+    add("hdr_sss", shaded, &fb.hdrSss);
+    add("hdr_resolved", "frame", &fb.hdrResolved);
+    add("view_depth_resolved", "frame", &fb.viewDepthResolved);
     add("hdr_bloom", "frame", &fb.hdrBloom);
     if (!fb.backgroundMask.empty()) {
         c.backgroundMask = toFloat(fb.backgroundMask, byte);
@@ -96,7 +105,8 @@ std::vector<std::string> frameAovNames(const Frame& frame) {
     return names;
 }
 
-void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& wanted) {
+void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, const std::vector<std::string>& wanted,
+                   const StringMetadata& extra) {
     Converted c;
     const std::vector<Aov> aovs = frameAovs(frame, c);
     for (const std::string& name : wanted)
@@ -116,7 +126,10 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, 
         }
         it->layers.push_back(a.layer);
     }
-    writeExrParts(path, parts, {{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}});
+    std::stable_partition(parts.begin(), parts.end(), [](const ExrPart& p) { return p.name == "frame"; });
+    StringMetadata metadata{{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}};
+    metadata.insert(metadata.end(), extra.begin(), extra.end());
+    writeExrParts(path, parts, metadata);
 }
 
 void writePassesSheet(const Frame& frame, const std::string& path) {
