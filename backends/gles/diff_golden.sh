@@ -4,7 +4,8 @@
 # with backends/gles/tolerances.json (docs/gles.md). Writes OUT_DIR/<job>.{ref,gles}.exr and
 # OUT_DIR/<job>.json (ohref diff --json); prints each job's summary. Exit 1 when a layer of
 # some job is out of tolerance, 2 on trouble. OHREF_GLES_FLAGS adds flags to every ohref-gles
-# run (e.g. "--snap-vertices --explicit-lod", the diagnostics of docs/gles.md).
+# run (e.g. "--snap-vertices --explicit-lod", the diagnostics of docs/gles.md);
+# OHREF_GLES_TOLERANCES another tolerance file (CI: tolerances-llvmpipe.json, docs/gles.md "CI gate").
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -21,7 +22,7 @@ for job in "$root"/golden/jobs/*.json; do
   "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet ${OHREF_GLES_FLAGS:-} || exit 2
   echo "== $name"
   "$build/ohref" diff "$out/$name.gles.exr" "$out/$name.ref.exr" --layer all \
-      --tolerances "$here/tolerances.json" --json "$out/$name.json"
+      --tolerances "${OHREF_GLES_TOLERANCES:-$here/tolerances.json}" --json "$out/$name.json"
   rc=$?
   if ((rc == 2)); then exit 2; fi
   if ((rc == 1)); then status=1; fi
