@@ -1,9 +1,9 @@
 #include "post/bloom.h"
 
 #include "shading/color.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <glm/glm.hpp>
@@ -43,7 +43,7 @@ void checkNotEmpty(const char* what, int w, int h) {
 // Runs rowFn(y) for every row, in fixed chunks of kRowsPerTask rows; each row has one writer.
 template <class RowFn>
 void forEachRow(int height, const RowFn& rowFn) {
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) rowFn(y);

@@ -1,8 +1,8 @@
 #include "post/dof.h"
 #include "post/gpu_math.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -143,7 +143,7 @@ void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16
     // One float32 copy of hdrIn (exact: every half is a float), so the 33·4 fetches per pixel do
     // not convert halves.
     raster::Image<Rgba32f> hdr(hdrIn.width, hdrIn.height);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
@@ -157,7 +157,7 @@ void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16
     // Gather each background pixel; copy character pixels and pixels in focus. One writer per pixel.
     const UnitSpiral spiral = unitSpiral();
     const ImageView<const Rgba32f> hdrView = std::as_const(hdr).view();
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)

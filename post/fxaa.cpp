@@ -1,7 +1,7 @@
 #include "post/fxaa.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -295,7 +295,7 @@ template <class Preset, bool kGreenLuma>
 void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
     const Float2 rcp = rcpFrame(ldrOut.width, ldrOut.height);
     // Filter each row chunk; every pixel has one writer, and the input is never written.
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, ldrOut.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) {

@@ -1,8 +1,8 @@
 #include "post/sss.h"
 #include "post/gpu_math.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -77,7 +77,7 @@ int floorToInt(float p) {
 // pass, so the taps do not decode halves.
 void decode(ImageView<const Rgb16f> in, raster::Image<raster::Rgb32f>& out) {
     if (out.width != in.width || out.height != in.height) out = raster::Image<raster::Rgb32f>(in.width, in.height);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, in.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
@@ -148,7 +148,7 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
 // One pass over the image: skin pixels blurred, every other pixel a copy of the pass's input.
 void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in,
                   ImageView<Rgb16f> out) {
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, colour.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
@@ -273,7 +273,7 @@ void sssComposite(const SssParams& params, ImageView<const Rgba16f> hdrIn, Image
     const auto mixChannel = [strength](Half hdr, Half blurred, Half accum) {
         return Half::fromFloat(hdr.toFloat() + strength * (blurred.toFloat() - accum.toFloat()));
     };
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, h, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)

@@ -1,8 +1,8 @@
 #include "post/tonemap.h"
 #include "post/gpu_math.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <cmath>
@@ -49,7 +49,7 @@ void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rg
         std::abort();
     }
     // Tone-map each row chunk; every pixel has one writer.
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) {

@@ -1,7 +1,7 @@
 #include "post/upscale.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -70,7 +70,7 @@ void upscaleBilinear(raster::ImageView<const Rgba8> src, raster::ImageView<Rgba8
     for (int x = 0; x < dst.width; ++x) columns[static_cast<std::size_t>(x)] = axis(x, dst.width, src.width);
     const Unorm8Table table;
     // Filter (or copy) each row chunk; every pixel has one writer.
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, dst.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) {

@@ -1,7 +1,7 @@
 #include "raster/draw.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -33,7 +33,7 @@ AssembledDraws assembleDraws(std::span<const DrawCall> draws, const glm::mat4& v
     std::vector<std::vector<glm::vec4>> clip(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) {
         clip[d].resize(draws[d].positions.size());
-        tbb::parallel_for(
+        ohref::parallelFor(
             tbb::blocked_range<std::size_t>(0, clip[d].size(), 4096),
             [&](const tbb::blocked_range<std::size_t>& r) {
                 for (std::size_t v = r.begin(); v != r.end(); ++v) clip[d][v] = transformToClip(viewProjection, draws[d].positions[v]);
@@ -44,7 +44,7 @@ AssembledDraws assembleDraws(std::span<const DrawCall> draws, const glm::mat4& v
     // Clip and set up fixed chunks of source triangles; concatenate in chunk order.
     const std::uint32_t chunks = (total + kTriangleChunk - 1) / kTriangleChunk;
     std::vector<std::vector<TriangleSetup>> parts(chunks);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<std::uint32_t>(0, chunks, 1),
         [&](const tbb::blocked_range<std::uint32_t>& r) {
             for (std::uint32_t chunk = r.begin(); chunk != r.end(); ++chunk) {

@@ -7,8 +7,8 @@
 // RGBA8 unorm, DEPTH24) are separate types in raster/formats.h.
 #pragma once
 
+#include "raster/parallel.h"
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -90,7 +90,7 @@ using PixelVector = std::vector<T, DefaultInitAllocator<T>>;
 template <class T>
 void parallelFill(T* data, std::size_t count, const T& value) {
     constexpr std::size_t kChunk = 1 << 16;
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<std::size_t>(0, (count + kChunk - 1) / kChunk, 1),
         [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t c = r.begin(); c != r.end(); ++c)

@@ -1,9 +1,9 @@
 #include "raster/rasterizer.h"
 
 #include "raster/formats.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -50,7 +50,7 @@ void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuf
         for (int b = t.minY / kBandHeight; b <= t.maxY / kBandHeight && b < bands; ++b)
             bins[b].push_back(static_cast<std::uint32_t>(i));
     }
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, bands, 1),
         [&](const tbb::blocked_range<int>& range) {
             for (int band = range.begin(); band != range.end(); ++band) {

@@ -6,6 +6,7 @@
 #include "ref/error.h"
 #include "ref/flip.h"
 #include "ref/output.h"
+#include "raster/parallel.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -15,7 +16,6 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -365,7 +365,7 @@ struct Comparison {
     std::vector<std::uint8_t> failMask(double threshold) const {
         const int w = test.width, h = test.height, n = tol.shift;
         std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-        tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+        ohref::parallelFor(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y < rows.end(); ++y)
                 for (int x = 0; x < w; ++x) {
                     const std::size_t p = static_cast<std::size_t>(y) * w + x;

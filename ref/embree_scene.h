@@ -10,10 +10,10 @@
 
 #include "ref/frame.h"
 #include "ref/scene.h"
+#include "raster/parallel.h"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <cstdint>
@@ -61,7 +61,7 @@ inline constexpr int kCheckRowGrain = 4;  // rows per task: a constant, so the p
 // Runs f(y) for every row in fixed chunks of kCheckRowGrain rows (the partition is a constant).
 template <class F>
 void forEachCheckRow(int height, F&& f) {
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, height, kCheckRowGrain),
         [&](const tbb::blocked_range<int>& r) {
             for (int y = r.begin(); y != r.end(); ++y) f(y);

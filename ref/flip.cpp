@@ -1,9 +1,9 @@
 #include "ref/flip.h"
 
 #include "ref/error.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -45,7 +45,7 @@ int borderIndex(int i, int n, Border border) {
 Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal, Border border) {
     Plane out{in.width, in.height, std::vector<double>(in.v.size(), 0.0)};
     const int r = static_cast<int>(k.size() / 2), w = in.width;
-    tbb::parallel_for(tbb::blocked_range<int>(0, in.height, 16), [&](const tbb::blocked_range<int>& rows) {
+    ohref::parallelFor(tbb::blocked_range<int>(0, in.height, 16), [&](const tbb::blocked_range<int>& rows) {
         std::vector<double> padded(horizontal ? static_cast<std::size_t>(w + 2 * r) : 0);
         for (int y = rows.begin(); y < rows.end(); ++y) {
             double* dst = &out.at(0, y);

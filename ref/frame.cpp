@@ -9,9 +9,9 @@
 #include "ref/error.h"
 #include "shading/forward.h"
 #include "shading/lights.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -393,7 +393,7 @@ void runDofMask(FrameContext& c, const PassDesc&) {
     const Frame& frame = c.frame;
     const int k = frame.supersample, centre = k / 2;
     raster::Image<std::uint8_t>& mask = fresh(fb.backgroundMask, frame.internalWidth, frame.internalHeight);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, mask.height, 16),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
@@ -421,7 +421,7 @@ void runResolve(FrameContext& c, const PassDesc& d) {
     raster::Image<raster::Rgba16f>& out = fresh(fb.hdrResolved, frame.internalWidth, frame.internalHeight);
     raster::Image<float>& depth = fresh(fb.viewDepthResolved, frame.internalWidth, frame.internalHeight);
     const float inverseArea = 1.0f / static_cast<float>(k * k);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, out.height, 4),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)

@@ -1,9 +1,9 @@
 #include "ref/skinning.h"
 
 #include "ref/error.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <cmath>
@@ -87,7 +87,7 @@ void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::m
     out.tangents.resize(n);
     OHREF_CHECK(prim.normals.size() == n, "every primitive has normals (the loader makes flat ones)");
     const bool hasTangents = prim.tangents.size() == n;
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<std::size_t>(0, n, kVertexGrain),
         [&](const tbb::blocked_range<std::size_t>& range) {
             for (std::size_t v = range.begin(); v != range.end(); ++v) {

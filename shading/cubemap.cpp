@@ -1,9 +1,9 @@
 #include "shading/cubemap.h"
 
 #include "raster/formats.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -176,7 +176,7 @@ raster::Rgb32f roundToRgb16f(glm::vec3 v) {
 CubeMap equirectToCube(const raster::Image<raster::Rgb32f>& equirect, int size) {
     CubeMap cube = makeCubeMap(size, fullMipLevels(size));
     // One task per (face, row): each texel has one writer (STYLE.md §7).
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, 6 * size, 4),
         [&](const tbb::blocked_range<int>& r) {
             for (int fy = r.begin(); fy != r.end(); ++fy) {
@@ -194,7 +194,7 @@ CubeMap equirectToCube(const raster::Image<raster::Rgb32f>& equirect, int size) 
 void generateBoxMips(CubeMap& cube) {
     for (int l = 1; l < cube.levels; ++l) {
         const int W = cube.levelSize(l), Wp = cube.levelSize(l - 1);
-        tbb::parallel_for(
+        ohref::parallelFor(
             tbb::blocked_range<int>(0, 6 * W, 8),
             [&](const tbb::blocked_range<int>& r) {
                 for (int fy = r.begin(); fy != r.end(); ++fy) {

@@ -2,9 +2,9 @@
 
 #include "raster/quad.h"
 #include "shading/brdf.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <cmath>
@@ -171,7 +171,7 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
     const raster::Rgba16f clear{raster::Half::fromFloat(params.clearColor.r), raster::Half::fromFloat(params.clearColor.g),
                                 raster::Half::fromFloat(params.clearColor.b), raster::Half::fromFloat(params.clearColor.a)};
     const raster::Rgb16f noSss{raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f)};
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) {

@@ -2,9 +2,9 @@
 
 #include "raster/formats.h"
 #include "shading/brdf.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -19,7 +19,7 @@ namespace {
 // has one writer (STYLE.md §7). No reduction crosses a task.
 template <class Body>
 void forEachFaceRow(int size, const Body& body) {
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, 6 * size, 2),
         [&](const tbb::blocked_range<int>& r) {
             for (int fy = r.begin(); fy != r.end(); ++fy) body(fy / size, fy % size);
@@ -235,7 +235,7 @@ CubeMap prefilterSpecular(const CubeMap& environment, int size, int levels, int 
 // texel runs exactly integrateBrdf's loop (same bits as integrateBrdf).
 raster::Image<Rg32f> buildBrdfLut(int size, int sampleCount) {
     raster::Image<Rg32f> lut(size, size);
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, size, 2),
         [&](const tbb::blocked_range<int>& r) {
             for (int y = r.begin(); y != r.end(); ++y) {

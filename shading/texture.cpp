@@ -1,9 +1,9 @@
 #include "shading/texture.h"
 
 #include "shading/color.h"
+#include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -38,7 +38,7 @@ float limitCoord(float x) {
 
 template <class F>
 void forEachRow(int height, F&& f) {
-    tbb::parallel_for(
+    ohref::parallelFor(
         tbb::blocked_range<int>(0, height, kRowGrain),
         [&](const tbb::blocked_range<int>& r) {
             for (int y = r.begin(); y != r.end(); ++y) f(y);
