@@ -61,7 +61,7 @@ if(OHREF_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(NOT OHREF_SANITIZE STREQUAL "")
-  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -gline-tables-only)
   add_link_options(-fsanitize=${OHREF_SANITIZE})
 endif()
 

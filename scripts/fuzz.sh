@@ -38,7 +38,9 @@ cmake --build "$build_dir" -j"$jobs" --target ohref "${targets[@]}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export OHREF_CACHE_DIR=${OHREF_CACHE_DIR:-$PWD/$build_dir/Testing/ibl-cache}  # shared with ctest in that dir
-fuzz/make-corpus.sh "$work/corpus" "$build_dir/ohref"
+# The corpora are the project's own outputs: any ohref makes the same bytes, so a Release
+# build (OHREF_CORPUS_OHREF, e.g. build/ohref) makes them faster than the sanitizer build.
+fuzz/make-corpus.sh "$work/corpus" "${OHREF_CORPUS_OHREF:-$build_dir/ohref}"
 
 # Leaks count; UBSan and ASan stop at the first report (OHREF_SANITIZE builds with
 # -fno-sanitize-recover=all). Symbolized stacks for the log.
