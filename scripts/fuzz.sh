@@ -44,6 +44,7 @@ fuzz/make-corpus.sh "$work/corpus" "${OHREF_CORPUS_OHREF:-$build_dir/ohref}"
 
 # Leaks count; UBSan and ASan stop at the first report (OHREF_SANITIZE builds with
 # -fno-sanitize-recover=all). Symbolized stacks for the log.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp}  # third-party leaks only (scripts/lsan.supp)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0

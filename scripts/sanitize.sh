@@ -34,6 +34,7 @@ fi
 
 # A sanitizer report fails its test: ASan and UBSan abort at the first one
 # (-fno-sanitize-recover=all), TSan exits 66 at the end of a process that reported one.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp}  # third-party leaks only (scripts/lsan.supp)
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 # Left out under ASan: the memory plan's check against the measured ru_maxrss (ASan's shadow
