@@ -51,7 +51,9 @@ status=0
 summary=()
 for t in "${targets[@]}"; do
   kind=${t#fuzz_}
-  args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+  # A fixed seed (OHREF_FUZZ_SEED, default 1; 0 = random) makes a CI run repeat the same
+  # mutations, so a finding shows up on every run until it is fixed, not one run in many.
+  args=(-seed="${OHREF_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
         -artifact_prefix="$findings/$t/")
   if [[ $kind == gltf ]]; then args+=(-dict=fuzz/gltf.dict); fi
   mkdir -p "$findings/$t" "$work/new/$t"
