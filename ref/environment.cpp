@@ -4,10 +4,15 @@
 #include "ref/builtin_studio.h"
 #include "ref/error.h"
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 namespace ohref::ref {
 
@@ -45,15 +50,26 @@ EnvironmentImage loadEnvironment(const std::string& path) {
 
 void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path) {
     OHREF_CHECK(!image.empty(), "an environment to write");
+    // OpenEXR directly, as ref/output.cpp does: OpenImageIO 2.4's EXR writer always adds the
+    // current time (capDate), and the file must be the same bytes every time (STYLE.md §7).
     writeAtomically(path, [&](const std::string& tmp) {
-        auto out = OIIO::ImageOutput::create("openexr");
-        if (!out) throw InputError(path + ": cannot write: no EXR writer: " + OIIO::geterror());
-        OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
-        spec.attribute("compression", "zip");
-        if (!out->open(tmp, spec)) throw InputError(path + ": cannot write: " + out->geterror());
-        const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
-        const bool closed = out->close();
-        if (!ok || !closed) throw InputError(path + ": cannot write: " + out->geterror());
+        try {
+            Imf::Header header(image.width, image.height);
+            header.compression() = Imf::ZIP_COMPRESSION;
+            header.lineOrder() = Imf::INCREASING_Y;
+            Imf::FrameBuffer frameBuffer;
+            const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
+            char* base = reinterpret_cast<char*>(const_cast<raster::Rgb32f*>(image.pixels.data()));
+            for (const auto& [name, offset] : {std::pair<const char*, std::size_t>{"R", 0}, {"G", 4}, {"B", 8}}) {
+                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+                frameBuffer.insert(name, Imf::Slice(Imf::FLOAT, base + offset, pixel, row));
+            }
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(frameBuffer);
+            file.writePixels(image.height);
+        } catch (const std::exception& e) {
+            throw InputError(path + ": cannot write: " + e.what());
+        }
     });
 }
 
