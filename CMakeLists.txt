@@ -61,7 +61,14 @@ if(OHREF_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(NOT OHREF_SANITIZE STREQUAL "")
-  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -gline-tables-only)
+  # Full debug info under TSan: scripts/tsan.supp names TBB's functions, which line tables alone
+  # do not qualify; line tables are enough for ASan's and UBSan's reports.
+  if(OHREF_SANITIZE MATCHES "thread")
+    set(OHREF_SANITIZE_DEBUG -g)
+  else()
+    set(OHREF_SANITIZE_DEBUG -gline-tables-only)
+  endif()
+  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all ${OHREF_SANITIZE_DEBUG})
   add_link_options(-fsanitize=${OHREF_SANITIZE})
 endif()
 

@@ -58,7 +58,7 @@ for step in "${steps[@]}"; do
       ;;
     tsan)
       cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DOHREF_SANITIZE=thread \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOHREF_SANITIZE=thread \
         "-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$PWD/scripts/tsan-ignore.txt" > /dev/null
       cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests
       TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp} \
