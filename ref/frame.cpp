@@ -189,6 +189,7 @@ struct FrameContext {
     bool drawsBuilt = false, texturesBuilt = false, forwardDrawsBuilt = false, assembled = false;
     std::vector<raster::DrawCall> draws;
     std::vector<shading::ForwardDraw> forwardDraws;
+    raster::Image<raster::Rgb32f> sssDecoded;  // the SSS blur's float copy, shared by both directions
 
     FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f)
         : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)) {}
@@ -332,9 +333,8 @@ void runSssBlur(FrameContext& c, const PassDesc& d) {
     const bool vertical = d.name == "sss_blur_v";
     const raster::Image<raster::Rgb16f>& in = imageNamed<raster::Rgb16f>(fb, d.inputs[0]);
     raster::Image<raster::Rgb16f>& out = fresh(imageNamed<raster::Rgb16f>(fb, d.outputs[0]), in.width, in.height);
-    raster::Image<raster::Rgb32f> decoded;
     post::sssBlurPass(sssParams(c.job), vertical ? post::SssDirection::Vertical : post::SssDirection::Horizontal, in.view(),
-                      cview(fb.skinMask), cview(fb.viewDepth), decoded, out.view());
+                      cview(fb.skinMask), cview(fb.viewDepth), c.sssDecoded, out.view());
 }
 
 void runSssComposite(FrameContext& c, const PassDesc& d) {

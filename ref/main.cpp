@@ -229,6 +229,18 @@ void printStats(const Frame& frame) {
     std::fprintf(stderr, "  %-10s %8.2f ms\n", "frame", total);
 }
 
+// The --max-memory limit (default: three quarters of the machine's RAM); throws InputError, with
+// the estimate and the limit, when the job's planned peak is above it. Returns the limit.
+std::uint64_t checkMemory(const Job& job, const MemoryPlan& memory, const std::string& maxMemory) {
+    const std::uint64_t limit = maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(maxMemory);
+    if (memory.total() > limit)
+        throw InputError(job.path + ": needs an estimated " + formatBytes(memory.total()) + " at its peak, above --max-memory " +
+                         formatBytes(limit) +
+                         (maxMemory.empty() ? " (three quarters of this machine's " + formatBytes(physicalMemoryBytes()) + ")" : std::string()) +
+                         "; lower output.width/height or output.supersample, or raise --max-memory");
+    return limit;
+}
+
 int commandSequence(RenderOptions o);
 
 int commandRender(RenderOptions o) {
@@ -252,12 +264,7 @@ int commandRender(RenderOptions o) {
     if (run.runs("forward")) environment = loadEnvironment(job.environment);
     const double loadMs = msSince(start);
     const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
-    const std::uint64_t limit = o.maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(o.maxMemory);
-    if (memory.total() > limit)
-        throw InputError((job.path.empty() ? std::string("the job") : job.path) + ": needs an estimated " + formatBytes(memory.total()) +
-                         " at its peak, above --max-memory " + formatBytes(limit) +
-                         (o.maxMemory.empty() ? " (three quarters of this machine's " + formatBytes(physicalMemoryBytes()) + ")" : std::string()) +
-                         "; lower output.width/height or output.supersample, or raise --max-memory");
+    const std::uint64_t limit = checkMemory(job, memory, o.maxMemory);
     if (!o.quiet && job.supersample > 1 && job.quality != Quality::Low)
         std::fprintf(stderr, "ohref: supersample %d: FXAA is skipped (each pixel is the mean of %d samples)\n", job.supersample,
                      job.supersample * job.supersample);
@@ -355,11 +362,7 @@ int commandSequence(RenderOptions o) {
     const auto start = std::chrono::steady_clock::now();
     const LoadResult loaded = o.quiet ? loadScene(base.scene) : loadSceneReporting(base.scene);
     const EnvironmentImage environment = loadEnvironment(base.environment);
-    const MemoryPlan memory = planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes());
-    const std::uint64_t limit = o.maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(o.maxMemory);
-    if (memory.total() > limit)
-        throw InputError(base.path + ": needs an estimated " + formatBytes(memory.total()) + " a frame at its peak, above --max-memory " +
-                         formatBytes(limit));
+    checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
     int skipped = 0;
     std::error_code ec;

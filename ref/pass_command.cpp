@@ -42,6 +42,24 @@ std::string sizeText(const BufferDesc& b) {
     return b.format == BufferFormat::Vertices ? std::string("the scene's vertices") : std::to_string(b.width) + "x" + std::to_string(b.height);
 }
 
+// What passes [first, last) read, and of that what comes from before the range, in order.
+struct RangeReads {
+    std::vector<std::string> reads, external;
+};
+
+RangeReads rangeReads(const std::vector<PassDesc>& passes, int first, int last) {
+    RangeReads r;
+    std::vector<std::string> produced;
+    for (int i = first; i < last; ++i) {
+        for (const std::string& b : passes[i].inputs) {
+            if (!contains(r.reads, b)) r.reads.push_back(b);
+            if (!contains(produced, b) && !contains(r.external, b)) r.external.push_back(b);
+        }
+        produced.insert(produced.end(), passes[i].outputs.begin(), passes[i].outputs.end());
+    }
+    return r;
+}
+
 }  // namespace
 
 bool PassRun::runs(std::string_view pass) const {
@@ -56,12 +74,7 @@ std::vector<std::string> PassRun::outputs() const {
 
 std::string PassRun::describe() const {
     // The range's inputs from outside it, each from its file or by the reference's passes.
-    std::vector<std::string> external, produced;
-    for (int i = first; i < last; ++i) {
-        for (const std::string& b : passes[i].inputs)
-            if (!contains(produced, b) && !contains(external, b)) external.push_back(b);
-        produced.insert(produced.end(), passes[i].outputs.begin(), passes[i].outputs.end());
-    }
+    const std::vector<std::string> external = rangeReads(passes, first, last).external;
     std::string out;
     for (const std::string& b : external) {
         std::string from;
@@ -93,15 +106,9 @@ PassRun planPassRun(const Job& job, const PassRunRequest& request) {
                              : request.toEnd      ? "the frame from " + request.pass
                                                   : "pass " + request.pass;
 
-    // What the range reads, and of that what comes from before it.
-    std::vector<std::string> reads, external, produced;
-    for (int i = run.first; i < run.last; ++i) {
-        for (const std::string& b : run.passes[i].inputs) {
-            if (!contains(reads, b)) reads.push_back(b);
-            if (!contains(produced, b) && !contains(external, b)) external.push_back(b);
-        }
-        produced.insert(produced.end(), run.passes[i].outputs.begin(), run.passes[i].outputs.end());
-    }
+    const RangeReads range = rangeReads(run.passes, run.first, run.last);
+    const std::vector<std::string>& reads = range.reads;
+    const std::vector<std::string>& external = range.external;
 
     const std::vector<BufferDesc> buffers = frameBufferDescs(job);
     std::vector<InputSpec> specs;

@@ -19,16 +19,8 @@ jobs=${OHREF_FUZZ_JOBS:-$(nproc)}
 
 # Packages, as scripts/setup.sh installs them (the rest of ohref's come from there).
 packages=(clang libclang-rt-14-dev)
-sudo_cmd=()
-if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  "${sudo_cmd[@]}" apt-get update -q
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+. scripts/install-packages.sh
+install_packages "${packages[@]}"
 
 # Build: the targets and the ohref binary that makes the corpora.
 cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DOHREF_SANITIZE=address,undefined -DOHREF_FUZZ=ON \

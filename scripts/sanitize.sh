@@ -21,16 +21,8 @@ steps=(${steps[*]})
 jobs=${OHREF_SANITIZE_JOBS:-$(nproc)}
 
 packages=(clang libclang-rt-14-dev)
-sudo_cmd=()
-if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  "${sudo_cmd[@]}" apt-get update -q
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+. scripts/install-packages.sh
+install_packages "${packages[@]}"
 
 # A sanitizer report fails its test: ASan and UBSan abort at the first one
 # (-fno-sanitize-recover=all), TSan exits 66 at the end of a process that reported one.

@@ -4,18 +4,17 @@
 // removes; SIGINT and SIGTERM stop a render promptly with 130 and 143 and leave no output.
 #include "ref/output.h"
 #include "ref/test_temp_dir.h"
+#include "tests/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fcntl.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 namespace ohref::ref {
@@ -25,27 +24,8 @@ using testing::TempDir;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string readAll(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-pid_t startRender(const std::vector<std::string>& args, const std::string& log) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        std::vector<char*> argv{const_cast<char*>(OHREF_BINARY)};
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(OHREF_BINARY, argv.data());
-        _exit(127);
-    }
-    return pid;
-}
+using ohref::testing::readText;
+using ohref::testing::startOhref;
 
 std::vector<std::string> temporaries(const TempDir& dir) {
     std::vector<std::string> out;
@@ -90,12 +70,12 @@ TEST(Interrupt, SigkillLeavesTheOldFileOrACompleteNewOne) {
     // The previous file: a complete render of another size.
     std::vector<std::string> old = {"render", "--width", "64", "--height", "36", "--quiet", "-o", out};
     {
-        const pid_t pid = startRender(old, dir.file("log.txt"));
+        const pid_t pid = startOhref(old, dir.file("log.txt"));
         int status = 0;
         waitpid(pid, &status, 0);
         ASSERT_EQ(WEXITSTATUS(status), 0);
     }
-    const std::string previous = readAll(out);
+    const std::string previous = readText(out);
     ASSERT_EQ(readExrHeader(out).width, 64);
 
     std::vector<std::string> args = kArgs;
@@ -109,7 +89,7 @@ TEST(Interrupt, SigkillLeavesTheOldFileOrACompleteNewOne) {
     int killedWhileWriting = 0;
     for (const When& when : {When{"rendering", 200, false}, When{"later", 1000, false}, When{"writing starts", 0, true},
                              When{"writing", 30, true}}) {
-        const pid_t pid = startRender(args, dir.file("log.txt"));
+        const pid_t pid = startOhref(args, dir.file("log.txt"));
         if (when.atWrite) {
             if (waitForWriting(dir, pid)) ++killedWhileWriting;
         }
@@ -118,7 +98,7 @@ TEST(Interrupt, SigkillLeavesTheOldFileOrACompleteNewOne) {
         int status = 0;
         waitpid(pid, &status, 0);
         // The output is the previous file, or a complete new one.
-        const std::string now = readAll(out);
+        const std::string now = readText(out);
         if (now != previous) {
             const ExrContents c = readExrHeader(out);
             EXPECT_EQ(c.width, 1280) << when.what;
@@ -129,7 +109,7 @@ TEST(Interrupt, SigkillLeavesTheOldFileOrACompleteNewOne) {
     }
     EXPECT_GE(killedWhileWriting, 1) << "no kill landed while the EXR was being written";
     // The next run removes the temporaries of killed processes.
-    const pid_t pid = startRender(old, dir.file("log.txt"));
+    const pid_t pid = startOhref(old, dir.file("log.txt"));
     int status = 0;
     waitpid(pid, &status, 0);
     EXPECT_EQ(WEXITSTATUS(status), 0);
@@ -142,9 +122,9 @@ TEST(Interrupt, SigintAndSigtermStopPromptlyWithNoOutput) {
             TempDir dir("ohref_sig");
             std::vector<std::string> args = kArgs;
             args.insert(args.end(), {"-o", dir.file("out.exr")});
-            const pid_t pid = startRender(args, dir.file("log.txt"));
+            const pid_t pid = startOhref(args, dir.file("log.txt"));
             if (whileWriting) {
-                ASSERT_TRUE(waitForWriting(dir, pid)) << readAll(dir.file("log.txt"));
+                ASSERT_TRUE(waitForWriting(dir, pid)) << readText(dir.file("log.txt"));
             } else {
                 waitForHandlers(pid);  // then into the render
                 std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -160,7 +140,7 @@ TEST(Interrupt, SigintAndSigtermStopPromptlyWithNoOutput) {
             EXPECT_FALSE(fs::exists(dir.file("out.exr")));
             EXPECT_FALSE(fs::exists(dir.file("out.png")));
             EXPECT_EQ(temporaries(dir), std::vector<std::string>{});
-            EXPECT_NE(readAll(dir.file("log.txt")).find("interrupted"), std::string::npos);
+            EXPECT_NE(readText(dir.file("log.txt")).find("interrupted"), std::string::npos);
         }
     }
 }

@@ -5,13 +5,13 @@
 #include "ref/error.h"
 #include "ref/memory_plan.h"
 #include "ref/test_temp_dir.h"
+#include "tests/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fcntl.h>
 
 #include <fstream>
 #include <sstream>
@@ -31,27 +31,14 @@ struct Child {
 
 // Runs ohref with `args` (no shell, so the peak is ohref's own) and returns its ru_maxrss.
 Child runMeasured(const std::vector<std::string>& args, const std::string& log) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        std::vector<char*> argv{const_cast<char*>(OHREF_BINARY)};
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(OHREF_BINARY, argv.data());
-        _exit(127);
-    }
+    const pid_t pid = ohref::testing::startOhref(args, log);
     int status = 0;
     rusage usage{};
     wait4(pid, &status, 0, &usage);
     Child c;
     c.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     c.peakBytes = static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    c.output = ss.str();
+    c.output = ohref::testing::readText(log);
     return c;
 }
 

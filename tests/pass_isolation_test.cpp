@@ -17,11 +17,13 @@
 #include "ref/pass_inputs.h"
 #include "ref/posed_vertices.h"
 #include "ref/test_temp_dir.h"
+#include "tests/buffer_file.h"
 #include "tests/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -36,26 +38,9 @@ using ref::testing::TempDir;
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-// The bytes of a loaded buffer, to compare two bit for bit.
-std::string bytesOf(const BufferData& data) {
-    return std::visit(
-        [](const auto& b) -> std::string {
-            if constexpr (std::is_same_v<std::decay_t<decltype(b)>, PosedVertexFile>) {
-                std::string out;
-                for (const PosedVertexPrimitive& p : b.primitives)
-                    out.append(reinterpret_cast<const char*>(p.vertices.data()), p.vertices.size() * sizeof(float));
-                return out;
-            } else {
-                return std::string(reinterpret_cast<const char*>(b.pixels.data()), b.pixels.size() * sizeof(b.pixels[0]));
-            }
-        },
-        data);
-}
-
-BufferData load(const std::string& file, const std::string& buffer, const Job& job) {
-    const std::vector<BufferDesc> descs = frameBufferDescs(job);
-    return loadGivenBuffer({buffer, file, buffer}, *findBuffer(descs, buffer)).data;
-}
+using ohref::testing::bufferBytes;
+using ohref::testing::bytesOf;
+using ohref::testing::loadBuffer;
 
 // Runs every pass of the job alone, each input from the file of the pass that wrote it, and
 // compares every output with the full render's.
@@ -72,7 +57,7 @@ void chainEveryPass(const std::string& jobJson) {
     ASSERT_EQ(passes.size(), framePasses(job).size());
 
     std::map<std::string, std::string> fileOf;  // buffer → the file the pass that wrote it wrote
-    int compared = 0;
+    std::vector<std::string> compared;          // the render's layers the chain reproduced
     for (const auto& pass : passes) {
         const std::string name = pass["name"];
         const bool vertices = name == "skinning";
@@ -90,15 +75,19 @@ void chainEveryPass(const std::string& jobJson) {
                 // The render writes no vertex file: compare with the CPU phase run here.
                 const LoadResult scene = loadScene(job.scene);
                 const PosedVertexFile expected = posedVertices(runCpuPhase(scene.scene, job).posed);
-                EXPECT_EQ(bytesOf(load(out, output, job)), bytesOf(BufferData(expected))) << output;
+                EXPECT_EQ(bufferBytes(out, output, job), bytesOf(BufferData(expected))) << output;
             } else {
-                EXPECT_EQ(bytesOf(load(out, output, job)), bytesOf(load(dir.file("ref.exr"), output, job)))
+                EXPECT_EQ(bufferBytes(out, output, job), bufferBytes(dir.file("ref.exr"), output, job))
                     << name << " → " << output << " differs from the render's";
+                compared.push_back(output);
             }
-            ++compared;
         }
     }
-    EXPECT_GE(compared, static_cast<int>(passes.size()));
+    // Every layer of the render came out of some pass of the chain.
+    std::vector<std::string> layers = exrLayerNames(dir.file("ref.exr"));
+    std::sort(layers.begin(), layers.end());
+    std::sort(compared.begin(), compared.end());
+    EXPECT_EQ(compared, layers);
 }
 
 const char* kChainSize = R"("output": {"width": 96, "height": 54})";
@@ -128,7 +117,7 @@ TEST(PassIsolation, RenderFromBloomOnTheReferenceReproducesIt) {
     const std::vector<std::string> layers = exrLayerNames(dir.file("from.exr"));
     EXPECT_EQ(std::count(layers.begin(), layers.end(), "hdr_color"), 0);
     for (const char* layer : {"bloom_bright", "bloom_down_4", "bloom_up_1", "bloom", "hdr_bloom", "hdr_dof", "ldr_tonemap", "ldr_fxaa", "final"})
-        EXPECT_EQ(bytesOf(load(dir.file("from.exr"), layer, job)), bytesOf(load(dir.file("ref.exr"), layer, job))) << layer;
+        EXPECT_EQ(bufferBytes(dir.file("from.exr"), layer, job), bufferBytes(dir.file("ref.exr"), layer, job)) << layer;
 }
 
 // ALGORITHMS.md §1.5: FXAA of images A (32×16) and B (9×9) through `ohref pass fxaa`, at both presets.
@@ -151,7 +140,7 @@ TEST(PassIsolation, FxaaOfHandMadeImagesGivesTheAlgorithmsValues) {
             const auto r = runOhref("pass fxaa " + jobPath + " --input ldr_tonemap=" + dir.file(name + ".png") + " -o " + out);
             ASSERT_EQ(r.exitCode, 0) << r.output;
             EXPECT_NE(r.output.find("ldr_tonemap from " + dir.file(name + ".png")), std::string::npos) << r.output;
-            const auto fxaa = std::get<raster::Image<raster::Rgba8>>(load(out, "ldr_fxaa", loadJob(jobPath)));
+            const auto fxaa = std::get<raster::Image<raster::Rgba8>>(loadBuffer(out, "ldr_fxaa", loadJob(jobPath)));
             for (const Probe& p : probes)
                 EXPECT_EQ(fxaa(p.x, p.y).r, raster::toUnorm8(p.r)) << name << " " << quality << " (" << p.x << ", " << p.y << ")";
         }
@@ -190,7 +179,7 @@ TEST(PassIsolation, SssBlurOfOneSkinPixelIsTheKernelScaledByTheStep) {
         const auto r = runOhref("pass " + pass + " " + jobPath + " --input " + source + "=" + in + " --input view_depth=" + in +
                                 " --input skin_mask=" + in + " -o " + out);
         ASSERT_EQ(r.exitCode, 0) << r.output;
-        const auto blurred = std::get<raster::Image<raster::Rgb16f>>(load(out, vertical ? "sss_blurred" : "sss_horizontal", job));
+        const auto blurred = std::get<raster::Image<raster::Rgb16f>>(loadBuffer(out, vertical ? "sss_blurred" : "sss_horizontal", job));
 
         const std::vector<glm::vec4> kernel = post::sssKernel(25);
         const float step = post::sssStepPx(job.sss.widthMetres, d2pw, depth, h);
@@ -231,17 +220,17 @@ TEST(PassIsolation, BloomChainOfTheImpulseGivesTheListedSums) {
     writeExr(dir.file("hdr.exr"), std::vector<ExrLayer>{{"impulse", &hdr}}, {});
     const auto r = runOhref("pass bloom " + jobPath + " --input hdr_sss=" + dir.file("hdr.exr") + ":impulse -o " + dir.file("bloom.exr"));
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    const auto l4 = std::get<raster::Image<raster::Rgba16f>>(load(dir.file("bloom.exr"), "bloom_down_4", job));
+    const auto l4 = std::get<raster::Image<raster::Rgba16f>>(loadBuffer(dir.file("bloom.exr"), "bloom_down_4", job));
     ASSERT_EQ(l4.width, 4);
     for (int y = 0; y < 4; ++y)
         for (int x = 0; x < 4; ++x) EXPECT_EQ(l4(x, y).r.toFloat(), x == 1 && y == 1 ? 0.00390625f : 0.0f) << x << ", " << y;
-    const auto bloom = std::get<raster::Image<raster::Rgba16f>>(load(dir.file("bloom.exr"), "bloom", job));
+    const auto bloom = std::get<raster::Image<raster::Rgba16f>>(loadBuffer(dir.file("bloom.exr"), "bloom", job));
     double sum = 0.0;
     for (const auto& p : bloom.pixels) sum += p.r.toFloat();
     EXPECT_NEAR(sum, 3.976471304, 3.976471304 * 2e-3);
     EXPECT_NEAR(bloom(31, 31).r.toFloat(), 6.352087e-2, 6.352087e-2 * 2e-3);
     // The composite adds intensity 1 · bloom to the impulse.
-    const auto out = std::get<raster::Image<raster::Rgba16f>>(load(dir.file("bloom.exr"), "hdr_bloom", job));
+    const auto out = std::get<raster::Image<raster::Rgba16f>>(loadBuffer(dir.file("bloom.exr"), "hdr_bloom", job));
     EXPECT_NEAR(out(31, 31).r.toFloat(), 1.0f + bloom(31, 31).r.toFloat(), 1e-3f);
 }
 
@@ -325,7 +314,7 @@ TEST(PassIsolation, PosedVertexFilesDiffAndDriveAWholeRender) {
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_NE(r.output.find("posed_vertices from " + dir.file("a.ohpv")), std::string::npos) << r.output;
     for (const char* layer : {"shadow_depth", "triangle_id", "hdr_color", "final"})
-        EXPECT_EQ(bytesOf(load(dir.file("given.exr"), layer, job)), bytesOf(load(dir.file("ref.exr"), layer, job))) << layer;
+        EXPECT_EQ(bufferBytes(dir.file("given.exr"), layer, job), bufferBytes(dir.file("ref.exr"), layer, job)) << layer;
 }
 
 // Every buffer `ohref passes` lists appears in render's EXR with the listed size and part layout,
@@ -345,7 +334,7 @@ TEST(PassIsolation, BufferDescriptionsMatchTheRendersLayersAndDepthRoundTrips) {
             if (b != "posed_vertices") {
                 written.push_back(b);
                 EXPECT_NE(std::find(layers.begin(), layers.end(), b), layers.end()) << b;
-                const BufferData data = load(dir.file("ref.exr"), b, job);  // checks the size and format too
+                const BufferData data = loadBuffer(dir.file("ref.exr"), b, job);  // checks the size and format too
                 EXPECT_FALSE(bytesOf(data).empty()) << b;
             }
     EXPECT_EQ(written.size(), layers.size());

@@ -6,6 +6,7 @@
 #include "ref/job.h"
 #include "ref/pass_inputs.h"
 #include "ref/test_temp_dir.h"
+#include "tests/buffer_file.h"
 #include "tests/run_ohref.h"
 
 #include <gtest/gtest.h>
@@ -25,19 +26,7 @@ namespace fs = std::filesystem;
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-std::string layerBytes(const std::string& file, const std::string& layer, const Job& job) {
-    const std::vector<BufferDesc> descs = frameBufferDescs(job);
-    const BufferData data = loadGivenBuffer({layer, file, layer}, *findBuffer(descs, layer)).data;
-    return std::visit(
-        [](const auto& b) -> std::string {
-            if constexpr (std::is_same_v<std::decay_t<decltype(b)>, PosedVertexFile>) {
-                return {};
-            } else {
-                return std::string(reinterpret_cast<const char*>(b.pixels.data()), b.pixels.size() * sizeof(b.pixels[0]));
-            }
-        },
-        data);
-}
+using ohref::testing::bufferBytes;
 
 constexpr const char* kJob = R"({"output": {"width": 64, "height": 36}, "quality": "medium"})";
 
@@ -64,10 +53,10 @@ TEST(Sequence, EveryFrameIsTheSingleRenderAtItsTime) {
     for (const PassDesc& p : framePasses(job))
         for (const std::string& b : p.outputs)
             if (b != "posed_vertices") {
-                EXPECT_EQ(layerBytes(dir.file("f.008.exr"), b, job), layerBytes(dir.file("single.exr"), b, job)) << b;
+                EXPECT_EQ(bufferBytes(dir.file("f.008.exr"), b, job), bufferBytes(dir.file("single.exr"), b, job)) << b;
             }
     // The head turns: frame 0 and frame 8 differ.
-    EXPECT_NE(layerBytes(dir.file("f.000.exr"), "final", job), layerBytes(dir.file("f.008.exr"), "final", job));
+    EXPECT_NE(bufferBytes(dir.file("f.000.exr"), "final", job), bufferBytes(dir.file("f.008.exr"), "final", job));
 }
 
 TEST(Sequence, ResumeRendersOnlyWhatIsMissing) {
