@@ -131,6 +131,19 @@ if(frame_tests)
   gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
 endif()
 
+# The ThreadSanitizer canary (tests/tsan_canary.cpp, docs/robustness.md): a deliberate race
+# between two chunks of ohref::parallelFor that TSan must report through the annotations, the
+# ignorelist and scripts/tsan.supp; the test passes only on that report (its exit status, 66
+# after a report, is ignored). Named *Thread* so `ctest -R Thread` runs it with the others.
+if(OHREF_SANITIZE MATCHES "thread")
+  add_executable(tsan_canary tests/tsan_canary.cpp)
+  target_compile_options(tsan_canary PRIVATE ${OHREF_WARNINGS})
+  target_link_libraries(tsan_canary PRIVATE ohref_raster)
+  add_test(NAME TsanCanary.ThreadRaceBetweenChunksIsReported COMMAND tsan_canary)
+  set_tests_properties(TsanCanary.ThreadRaceBetweenChunksIsReported PROPERTIES
+    PASS_REGULAR_EXPRESSION "WARNING: ThreadSanitizer: data race.*ohrefTsanCanaryWrite")
+endif()
+
 # libFuzzer targets (fuzz/*.cpp, one target each; docs/robustness.md).
 if(OHREF_FUZZ)
   file(GLOB fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)

@@ -11,7 +11,8 @@
 #    tests, and those tests (every test named *Thread*: the frame, every preset and the
 #    rasterizer, shadows, IBL, textures and the post passes at 1 and several thread counts)
 #    under ThreadSanitizer, with scripts/tsan.supp (races inside oneTBB's own, uninstrumented
-#    code only).
+#    code only), and tests/tsan_canary.cpp: a deliberate race between two chunks of
+#    ohref::parallelFor that must be reported, so the step is shown able to fail.
 # Needs clang and libclang-rt-14-dev (installed as scripts/fuzz.sh does) and scripts/setup.sh's
 # packages. Exits non-zero on any failing test or sanitizer report.
 set -euo pipefail
@@ -52,7 +53,7 @@ for step in "${steps[@]}"; do
       cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOHREF_SANITIZE=thread \
         "-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$PWD/scripts/tsan-ignore.txt" > /dev/null
-      cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests
+      cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests tsan_canary
       TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp} \
         ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1500 -R 'Thread'
       ;;
