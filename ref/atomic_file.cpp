@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <csignal>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/types.h>
 #include <unistd.h>
@@ -60,6 +61,22 @@ void removeStaleTemporaries(const std::string& path) {
     }
 }
 
+// Flushes a file's data (or a folder's entries) to the device. Without it a power loss after the
+// rename could leave the new name on an empty or partial file on file systems that do not order
+// data before metadata. Returns 0 or the errno.
+int syncToDisk(const std::string& path, int flags) {
+    const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+    if (fd < 0) return errno;
+    int error = 0;
+    while (::fsync(fd) != 0) {
+        if (errno == EINTR) continue;
+        error = errno;
+        break;
+    }
+    ::close(fd);
+    return error;
+}
+
 }  // namespace
 
 void installInterruptHandlers() {
@@ -79,9 +96,16 @@ void writeAtomically(const std::string& path, const std::function<void(const std
         std::error_code ec;
         if (!std::filesystem::is_regular_file(tmp, ec))
             throw InputError(path + ": cannot write: the writer produced no file");
+        if (const int error = syncToDisk(tmp, O_RDONLY))
+            throw InputError(path + ": cannot write: fsync: " + std::strerror(error));
         std::filesystem::rename(tmp, path, ec);
         gHaveActiveTemp = 0;
         if (ec) throw InputError(path + ": cannot write: " + ec.message());
+        // The rename itself made durable: best effort (some file systems cannot sync a folder,
+        // and the new file is complete under its name either way).
+        const std::filesystem::path target(path);
+        syncToDisk(target.has_parent_path() ? target.parent_path().string() : std::string("."),
+                   O_RDONLY | O_DIRECTORY);
     } catch (...) {
         gHaveActiveTemp = 0;
         std::error_code ec;

@@ -1,7 +1,8 @@
 // ref/atomic_file.h: outputs that appear whole or not at all (STYLE.md §5).
 //
-// Writers write to "<path>.tmp-<pid>" in the same folder, then rename over `path`; on any
-// failure the temporary is removed and an InputError names the path. A process killed while
+// Writers write to "<path>.tmp-<pid>" in the same folder, fsync it, then rename over `path` (and
+// fsync the folder); on any failure the temporary is removed and an InputError names the path.
+// So even a power loss leaves the old file or the whole new one. A process killed while
 // writing (SIGKILL) leaves its temporary; the next write of the same path removes temporaries
 // whose process no longer exists. With installInterruptHandlers, SIGINT and SIGTERM remove the
 // temporary being written and exit at once with 130 and 143: the old file, if any, stays.
