@@ -55,15 +55,24 @@ glm::vec4 load(const Rgba16f& p) {
     return {p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat()};
 }
 
+// Four float32 lanes, r g b a (GCC's and clang's vector extension). Each lane's +, × and ÷ is the
+// IEEE float32 operation the per-channel code would do (never contracted: -ffp-contract=off), so
+// the taps give the same bits as glm::vec4 arithmetic, four channels at a time.
+typedef float Float4 __attribute__((vector_size(16)));
+
+Float4 load4(const Rgba16f& p) {
+    return Float4{p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat()};
+}
+
 // An RGBA16F render-target store (ALGORITHMS.md §7.7, §9.5: raster::Half rounds as the GPU does).
-Rgba16f store(glm::vec4 c) {
-    return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b), Half::fromFloat(c.a)};
+Rgba16f store4(Float4 c) {
+    return {Half::fromFloat(c[0]), Half::fromFloat(c[1]), Half::fromFloat(c[2]), Half::fromFloat(c[3])};
 }
 
 // A level being read, widened to float32 once per pass: every half is a float32, so the taps read
 // the same values as from the fp16 texels, without converting each texel 8 to 20 times.
 struct FloatTexture {
-    std::vector<glm::vec4> texels;
+    std::vector<Float4> texels;
     int width = 0;
     int height = 0;
 
@@ -71,28 +80,37 @@ struct FloatTexture {
         : texels(static_cast<std::size_t>(src.width) * src.height), width(src.width), height(src.height) {
         forEachRow(height, [&](int y) {
             const Rgba16f* in = src.row(y).data();
-            glm::vec4* out = texels.data() + static_cast<std::size_t>(y) * width;
-            for (int x = 0; x < width; ++x) out[x] = load(in[x]);
+            Float4* out = texels.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) out[x] = load4(in[x]);
         });
     }
-    const glm::vec4& operator()(int x, int y) const { return texels[static_cast<std::size_t>(y) * width + x]; }
+    const Float4* row(int y) const { return texels.data() + static_cast<std::size_t>(y) * width; }
 };
 
-// ALGORITHMS.md §7.5, LINEAR with CLAMP_TO_EDGE (the engine's ping-pong sampler):
-// x = u·W − 0.5, i0 = floor(x), α = x − i0, texels clamp(i0, 0, W − 1) and clamp(i0 + 1, 0, W − 1);
-// the same in y with β. Blended as mix(mix(t00, t10, α), mix(t01, t11, α), β), mix(a, b, t) =
-// a·(1 − t) + b·t, float32 weights without the 8-bit quantization of some GPUs (§9.10).
-glm::vec4 sampleLinearClamp(const FloatTexture& src, glm::vec2 uv) {
-    const float x = (uv.x * static_cast<float>(src.width)) - 0.5f;
-    const float y = (uv.y * static_cast<float>(src.height)) - 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float alpha = x - fx, beta = y - fy;
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    const int x0 = std::clamp(ix, 0, src.width - 1), x1 = std::clamp(ix + 1, 0, src.width - 1);
-    const int y0 = std::clamp(iy, 0, src.height - 1), y1 = std::clamp(iy + 1, 0, src.height - 1);
-    const glm::vec4 top = (src(x0, y0) * (1.0f - alpha)) + (src(x1, y0) * alpha);
-    const glm::vec4 bottom = (src(x0, y1) * (1.0f - alpha)) + (src(x1, y1) * alpha);
-    return (top * (1.0f - beta)) + (bottom * beta);
+// One axis of a LINEAR, CLAMP_TO_EDGE fetch (ALGORITHMS.md §7.5): x = u·W − 0.5, i0 = floor(x),
+// α = x − i0, texels clamp(i0, 0, W − 1) and clamp(i0 + 1, 0, W − 1) with weights 1 − α and α
+// (float32, without the 8-bit quantization of some GPUs, §9.10). A tap's x depends on the column
+// only and its y on the row only, so each is computed once per column or row, not per tap.
+struct AxisTap {
+    int i0, i1;
+    float w0, w1;  // 1 − α, α
+};
+
+AxisTap axisTap(float u, int size) {
+    const float x = (u * static_cast<float>(size)) - 0.5f;
+    const float f = std::floor(x);
+    const float alpha = x - f;
+    const int i = static_cast<int>(f);
+    return {std::clamp(i, 0, size - 1), std::clamp(i + 1, 0, size - 1), 1.0f - alpha, alpha};
+}
+
+// The bilinear blend mix(mix(t00, t10, α), mix(t01, t11, α), β), mix(a, b, t) = a·(1 − t) + b·t.
+Float4 bilinear(const FloatTexture& src, const AxisTap& tx, const AxisTap& ty) {
+    const Float4* r0 = src.row(ty.i0);
+    const Float4* r1 = src.row(ty.i1);
+    const Float4 top = (r0[tx.i0] * tx.w0) + (r0[tx.i1] * tx.w1);
+    const Float4 bottom = (r1[tx.i0] * tx.w0) + (r1[tx.i1] * tx.w1);
+    return (top * ty.w0) + (bottom * ty.w1);
 }
 
 // ALGORITHMS.md §3.1 and §9.2: the halfpixel of the texture being read, h = offset·(0.5/W, 0.5/H).
@@ -100,26 +118,45 @@ glm::vec2 halfpixel(ImageView<const Rgba16f> src, float offset) {
     return offset * glm::vec2(0.5f / static_cast<float>(src.width), 0.5f / static_cast<float>(src.height));
 }
 
-// The destination's texel-centre UV, ((x + 0.5)/W, (y + 0.5)/H).
-glm::vec2 texelCentreUv(int x, int y, int width, int height) {
-    return {(static_cast<float>(x) + 0.5f) / static_cast<float>(width),
-            (static_cast<float>(y) + 0.5f) / static_cast<float>(height)};
+// The destination's texel-centre coordinate on one axis, (i + 0.5)/size.
+float texelCentre(int i, int size) {
+    return (static_cast<float>(i) + 0.5f) / static_cast<float>(size);
+}
+
+// The fetches of one axis at the destination's texel centre u plus each tap offset: index 0 is
+// u + 0, then u − 2h, u + 2h, u − h, u + h (u − d and u + (−d) are the same IEEE operation).
+enum Offset { kCentre, kMinus2, kPlus2, kMinus1, kPlus1, kOffsets };
+
+struct AxisTaps {
+    AxisTap at[kOffsets];
+};
+
+AxisTaps axisTaps(float u, float h, int size) {
+    const float h2 = 2.0f * h;
+    return {{axisTap(u + 0.0f, size), axisTap(u + (-h2), size), axisTap(u + h2, size), axisTap(u + (-h), size),
+             axisTap(u + h, size)}};
+}
+
+// Every column's taps of a destination row (the same for all rows).
+std::vector<AxisTaps> columnTaps(int dstWidth, float h, int srcWidth) {
+    std::vector<AxisTaps> columns(static_cast<std::size_t>(dstWidth));
+    for (int x = 0; x < dstWidth; ++x) columns[static_cast<std::size_t>(x)] = axisTaps(texelCentre(x, dstWidth), h, srcWidth);
+    return columns;
 }
 
 // ALGORITHMS.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
 // taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12. (KWin's
 // shader interleaves axis and diagonal taps around the circle; the engine's shader is not in the
 // spec, so §3.1's grouping is the reference. The orders differ by float32 round-off only.)
-glm::vec4 kawaseUpTaps(const FloatTexture& texture, glm::vec2 uv, glm::vec2 h) {
-    const glm::vec2 h2 = 2.0f * h;
-    glm::vec4 axis = sampleLinearClamp(texture, uv + glm::vec2(-h2.x, 0.0f));
-    axis += sampleLinearClamp(texture, uv + glm::vec2(h2.x, 0.0f));
-    axis += sampleLinearClamp(texture, uv + glm::vec2(0.0f, h2.y));
-    axis += sampleLinearClamp(texture, uv + glm::vec2(0.0f, -h2.y));
-    glm::vec4 diagonal = sampleLinearClamp(texture, uv + glm::vec2(-h.x, h.y));
-    diagonal += sampleLinearClamp(texture, uv + glm::vec2(h.x, h.y));
-    diagonal += sampleLinearClamp(texture, uv + glm::vec2(h.x, -h.y));
-    diagonal += sampleLinearClamp(texture, uv + glm::vec2(-h.x, -h.y));
+Float4 kawaseUpTaps(const FloatTexture& texture, const AxisTaps& tx, const AxisTaps& ty) {
+    Float4 axis = bilinear(texture, tx.at[kMinus2], ty.at[kCentre]);
+    axis += bilinear(texture, tx.at[kPlus2], ty.at[kCentre]);
+    axis += bilinear(texture, tx.at[kCentre], ty.at[kPlus2]);
+    axis += bilinear(texture, tx.at[kCentre], ty.at[kMinus2]);
+    Float4 diagonal = bilinear(texture, tx.at[kMinus1], ty.at[kPlus1]);
+    diagonal += bilinear(texture, tx.at[kPlus1], ty.at[kPlus1]);
+    diagonal += bilinear(texture, tx.at[kPlus1], ty.at[kMinus1]);
+    diagonal += bilinear(texture, tx.at[kMinus1], ty.at[kMinus1]);
     return (axis + (2.0f * diagonal)) / 12.0f;
 }
 
@@ -155,16 +192,18 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
     checkNotEmpty("down source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
     const FloatTexture texture(src);
+    const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
     forEachRow(dst.height, [&](int y) {
+        const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
         Rgba16f* out = dst.row(y).data();
         for (int x = 0; x < dst.width; ++x) {
-            const glm::vec2 uv = texelCentreUv(x, y, dst.width, dst.height);
-            glm::vec4 sum = sampleLinearClamp(texture, uv) * 4.0f;
-            sum += sampleLinearClamp(texture, uv - h);
-            sum += sampleLinearClamp(texture, uv + h);
-            sum += sampleLinearClamp(texture, uv + glm::vec2(h.x, -h.y));
-            sum += sampleLinearClamp(texture, uv + glm::vec2(-h.x, h.y));
-            out[x] = store(sum / 8.0f);
+            const AxisTaps& tx = columns[static_cast<std::size_t>(x)];
+            Float4 sum = bilinear(texture, tx.at[kCentre], ty.at[kCentre]) * 4.0f;
+            sum += bilinear(texture, tx.at[kMinus1], ty.at[kMinus1]);
+            sum += bilinear(texture, tx.at[kPlus1], ty.at[kPlus1]);
+            sum += bilinear(texture, tx.at[kPlus1], ty.at[kMinus1]);
+            sum += bilinear(texture, tx.at[kMinus1], ty.at[kPlus1]);
+            out[x] = store4(sum / 8.0f);
         }
     });
 }
@@ -174,10 +213,11 @@ void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst
     checkNotEmpty("up source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
     const FloatTexture texture(src);
+    const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
     forEachRow(dst.height, [&](int y) {
+        const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
         Rgba16f* out = dst.row(y).data();
-        for (int x = 0; x < dst.width; ++x)
-            out[x] = store(kawaseUpTaps(texture, texelCentreUv(x, y, dst.width, dst.height), h));
+        for (int x = 0; x < dst.width; ++x) out[x] = store4(kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty));
     });
 }
 
@@ -189,11 +229,13 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
     checkSameSize("up addend", add.width, add.height, dst.width, dst.height);
     const glm::vec2 h = halfpixel(src, offset);
     const FloatTexture texture(src);
+    const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
     forEachRow(dst.height, [&](int y) {
+        const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
         const Rgba16f* level = add.row(y).data();
         Rgba16f* out = dst.row(y).data();
         for (int x = 0; x < dst.width; ++x)
-            out[x] = store(kawaseUpTaps(texture, texelCentreUv(x, y, dst.width, dst.height), h) + load(level[x]));
+            out[x] = store4(kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty) + load4(level[x]));
     });
 }
 

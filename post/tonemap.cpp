@@ -6,6 +6,7 @@
 #include <tbb/partitioner.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -41,6 +42,32 @@ raster::Rgba8 tonemapPixel(glm::vec3 hdr) {
             raster::toUnorm8(luma)};
 }
 
+// The pass's per-channel table: every RGBA16F channel value is one of 65536 halves, and a channel's
+// gamma value pow(ACES(x), 1/2.2) depends on that channel alone, so it is computed once per half
+// with the very expressions of tonemapPixel (same functions, same order: the same floats) and
+// looked up per pixel. Only the luma mixes channels; it is summed from the looked-up floats
+// exactly as tonemapPixel sums them. Built on first use (a function-local static: thread-safe).
+namespace {
+
+struct GammaTable {
+    float gamma[65536];
+    std::uint8_t code[65536];
+    GammaTable() {
+        for (std::uint32_t bits = 0; bits < 65536; ++bits) {
+            const float x = raster::halfBitsToFloat(static_cast<std::uint16_t>(bits));
+            gamma[bits] = std::pow(ACESFilm(glm::vec3(x)).r, kDisplayGammaExponent);
+            code[bits] = raster::toUnorm8(gamma[bits]);
+        }
+    }
+};
+
+const GammaTable& gammaTable() {
+    static const GammaTable table;
+    return table;
+}
+
+}  // namespace
+
 void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rgba16f> hdrIn,
              raster::ImageView<raster::Rgba8> ldrOut) {
     if (hdrIn.width != ldrOut.width || hdrIn.height != ldrOut.height) {
@@ -48,15 +75,20 @@ void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rg
                      hdrIn.height, ldrOut.width, ldrOut.height);
         std::abort();
     }
-    // Tone-map each row chunk; every pixel has one writer.
+    const GammaTable& table = gammaTable();
+    // Tone-map each row chunk; every pixel has one writer. Equal to tonemapPixel per pixel
+    // (tonemap_test.cpp checks every half of each channel and the luma).
     ohref::parallelFor(
         tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y) {
                 const raster::Rgba16f* in = hdrIn.row(y).data();
                 raster::Rgba8* out = ldrOut.row(y).data();
-                for (int x = 0; x < hdrIn.width; ++x)
-                    out[x] = tonemapPixel({in[x].r.toFloat(), in[x].g.toFloat(), in[x].b.toFloat()});
+                for (int x = 0; x < hdrIn.width; ++x) {
+                    const std::uint16_t r = in[x].r.bits, g = in[x].g.bits, b = in[x].b.bits;
+                    const float luma = ((table.gamma[r] * 0.299f) + (table.gamma[g] * 0.587f)) + (table.gamma[b] * 0.114f);
+                    out[x] = {table.code[r], table.code[g], table.code[b], raster::toUnorm8(luma)};
+                }
             }
         },
         tbb::simple_partitioner());

@@ -166,6 +166,31 @@ TEST(Tonemap, EveryHalfIsFiniteAndMonotone) {
     }
 }
 
+// The pass looks each channel up in a table of all 65536 halves: it must equal tonemapPixel on
+// every half in every channel (negative, subnormal, INF and NaN halves included), with the other
+// two channels taking other halves, so the luma sums the looked-up floats exactly as tonemapPixel.
+TEST(Tonemap, PassEqualsThePixelFunctionForEveryHalf) {
+    const int w = 256, h = 256;
+    for (int rotation = 0; rotation < 3; ++rotation) {
+        Image<Rgba16f> in(w, h);
+        for (int i = 0; i < w * h; ++i) {
+            const std::uint16_t a = static_cast<std::uint16_t>(i);
+            const std::uint16_t b = static_cast<std::uint16_t>((static_cast<std::uint32_t>(i) * 40503u) >> 3);
+            const std::uint16_t c = static_cast<std::uint16_t>(~static_cast<std::uint32_t>(i) * 2654435761u >> 16);
+            const std::uint16_t ch[3] = {a, b, c};
+            in.pixels[static_cast<std::size_t>(i)] = {raster::Half{ch[rotation % 3]}, raster::Half{ch[(rotation + 1) % 3]},
+                                                      raster::Half{ch[(rotation + 2) % 3]}, raster::Half{0x3C00}};
+        }
+        Image<Rgba8> out(w, h);
+        tonemap({}, std::as_const(in).view(), out.view());
+        for (int i = 0; i < w * h; ++i) {
+            const Rgba16f& p = in.pixels[static_cast<std::size_t>(i)];
+            ASSERT_EQ(out.pixels[static_cast<std::size_t>(i)], tonemapPixel({p.r.toFloat(), p.g.toFloat(), p.b.toFloat()}))
+                << "rotation " << rotation << ", halves 0x" << std::hex << p.r.bits << " 0x" << p.g.bits << " 0x" << p.b.bits;
+        }
+    }
+}
+
 // Per-pixel independence: 1 thread and 8 threads give the same bytes on an image that is not a
 // multiple of the row chunk, and a strided view writes only its own pixels.
 TEST(Tonemap, ThreadCountAndStrideDoNotChangeBytes) {

@@ -11,6 +11,7 @@
 
 #include <Imath/half.h>
 
+#include <bit>
 #include <cstdint>
 
 namespace ohref::raster {
@@ -21,8 +22,32 @@ enum class HalfRounding { TowardZero, NearestEven };
 inline constexpr HalfRounding kHalfRounding = HalfRounding::TowardZero;
 
 // float32 → binary16 bits with the given rounding (NearestEven also overflows to ±INF, as IEEE does).
-std::uint16_t floatToHalfBits(float value, HalfRounding rounding);
-float halfBitsToFloat(std::uint16_t bits);
+// Inline: every fp16 render-target load and store of the post passes goes through these.
+inline std::uint16_t floatToHalfBits(float value, HalfRounding rounding) {
+    if (rounding == HalfRounding::NearestEven) return Imath::half(value).bits();  // Imath rounds to nearest even
+
+    // Round toward zero, saturating finite values to ±65504 (0x7BFF).
+    const std::uint32_t f = std::bit_cast<std::uint32_t>(value);
+    const std::uint16_t sign = static_cast<std::uint16_t>((f >> 16) & 0x8000u);
+    const std::uint32_t absBits = f & 0x7FFFFFFFu;
+    if (absBits >= 0x7F800000u) return absBits == 0x7F800000u ? sign | 0x7C00u : sign | 0x7E00u;  // INF, NaN
+    const float a = std::bit_cast<float>(absBits);
+    if (a >= 65504.0f) return sign | 0x7BFFu;
+    if (a < 6.103515625e-05f) {
+        // Subnormal half: m·2⁻²⁴ with m = floor(a·2²⁴); the scaling by a power of two is exact.
+        return sign | static_cast<std::uint16_t>(static_cast<std::uint32_t>(a * 16777216.0f));
+    }
+    // Normal half: rebias the exponent (127 → 15) and drop the 13 low mantissa bits.
+    const std::uint32_t exponent = (absBits >> 23) - 127u + 15u;
+    const std::uint32_t mantissa = (absBits >> 13) & 0x3FFu;
+    return sign | static_cast<std::uint16_t>((exponent << 10) | mantissa);
+}
+
+inline float halfBitsToFloat(std::uint16_t bits) {
+    Imath::half h;
+    h.setBits(bits);
+    return static_cast<float>(h);
+}
 
 // A half as a render target stores it: rounded by kHalfRounding on store.
 struct Half {
