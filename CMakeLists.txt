@@ -100,6 +100,7 @@ function(ohref_folder_library name dir)
     target_link_libraries(${name}_tests PRIVATE ohref_${name} GTest::gtest_main)
     target_compile_definitions(${name}_tests PRIVATE
       OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+      OHREF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       OHREF_BINARY="$<TARGET_FILE:ohref>")
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
   endif()
@@ -126,6 +127,7 @@ if(frame_tests)
   target_link_libraries(frame_tests PRIVATE ohref_ref GTest::gtest_main)
   target_compile_definitions(frame_tests PRIVATE
     OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
+    OHREF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     OHREF_BINARY="$<TARGET_FILE:ohref>")
   add_dependencies(frame_tests ohref)
   gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")

@@ -4,6 +4,7 @@
 #include "raster/formats.h"
 #include "ref/atomic_file.h"
 #include "ref/error.h"
+#include "ref/exr_header_check.h"
 #include "ref/flip.h"
 #include "ref/output.h"
 #include "raster/parallel.h"
@@ -126,6 +127,7 @@ void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int par
 
 LoadedImage loadExr(const std::string& path) {
     LoadedImage image{path, true, {}};
+    checkExrHeaders(path);
     try {
         Imf::MultiPartInputFile file(path.c_str());
         for (int p = 0; p < file.parts(); ++p) readExrPart(path, file, p, image);

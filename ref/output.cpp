@@ -2,6 +2,7 @@
 
 #include "ref/atomic_file.h"
 #include "ref/error.h"
+#include "ref/exr_header_check.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -176,6 +177,7 @@ ExrChannels gatherChannels(std::span<const ExrLayer> layers) {
 std::unique_ptr<Imf::InputFile> openExr(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
+    checkExrHeaders(path);
     try {
         return std::make_unique<Imf::InputFile>(path.c_str());
     } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include "raster/formats.h"
 #include "ref/error.h"
+#include "ref/exr_header_check.h"
 #include "ref/posed_vertices.h"
 
 #include <OpenEXR/ImfChannelList.h>
@@ -79,6 +80,7 @@ std::string describeShape(const ExrShape& s) {
 
 // Reads `wanted` (a layer name; "" the unnamed layer) from whichever part holds it.
 RawLayer readLayer(const std::string& path, const std::string& wanted) {
+    checkExrHeaders(path);
     try {
         Imf::MultiPartInputFile file(path.c_str());
         for (int p = 0; p < file.parts(); ++p) {
@@ -242,6 +244,7 @@ InputSpec parseInputSpec(const std::string& text) {
 
 std::vector<std::string> exrLayerNames(const std::string& path) {
     std::vector<std::string> names;
+    checkExrHeaders(path);
     try {
         Imf::MultiPartInputFile file(path.c_str());
         for (int p = 0; p < file.parts(); ++p)

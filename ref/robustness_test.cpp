@@ -1,6 +1,7 @@
 // ref/robustness_test.cpp: inputs the fuzzers found (fuzz/regressions/<target>/), each through the
 // API its target feeds, ending in a clean InputError (docs/robustness.md "Findings become
 // regression tests").
+#include "ref/diff.h"
 #include "ref/error.h"
 #include "ref/frame.h"
 #include "ref/job.h"
@@ -57,6 +58,36 @@ TEST(Robustness, TruncatedPngIsAnInputErrorForAnRgba8Input) {
         ADD_FAILURE() << "a truncated PNG was read";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(path + ": cannot read"), std::string::npos) << e.what();
+    }
+}
+
+// fuzz/regressions/fuzz_image/attribute-larger-than-file.exr (fuzz_image, a longer run: a timeout):
+// a 3.9 KB EXR one of whose header attributes claims 1.4 GB. OpenEXR allocated that much before
+// finding the file's end, nine times per input (ASan clears each allocation's shadow: over 10 s).
+// ref/exr_header_check.h now refuses it before OpenEXR opens it, for every buffer and for diff.
+TEST(Robustness, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
+    const std::string path = std::string(OHREF_SOURCE_DIR) + "/fuzz/regressions/fuzz_image/attribute-larger-than-file.exr";
+    const std::string expected = path + ": cannot read: not a valid EXR: part 0: attribute '";
+    Job job = defaultJob();
+    job.width = 16;
+    job.height = 9;
+    const std::vector<BufferDesc> buffers = frameBufferDescs(job);
+    for (const char* name : {"hdr_color", "view_depth", "depth", "triangle_id", "skin_mask"}) {
+        try {
+            loadGivenBuffer({name, path, ""}, *findBuffer(buffers, name));
+            ADD_FAILURE() << name << ": the file was read";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << name << ": " << e.what();
+            EXPECT_NE(std::string(e.what()).find("claims 1416789223 bytes"), std::string::npos) << e.what();
+        }
+    }
+    DiffOptions options;
+    options.test = options.reference = path;
+    try {
+        (void)diffImages(options);
+        ADD_FAILURE() << "diff read the file";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
     }
 }
 
