@@ -70,9 +70,11 @@ Rgba16f store4(Float4 c) {
 }
 
 // A level being read, widened to float32 once per pass: every half is a float32, so the taps read
-// the same values as from the fp16 texels, without converting each texel 8 to 20 times.
+// the same values as from the fp16 texels, without converting each texel 8 to 20 times. Its
+// pages come from raster::allocatePixels like every image's (huge pages: a few page faults for
+// the 33 MB copy of a 1080p bright pass instead of eight thousand).
 struct FloatTexture {
-    std::vector<Float4> texels;
+    raster::PixelVector<Float4> texels;  // the images' allocator: huge pages for a 1080p level
     int width = 0;
     int height = 0;
 
