@@ -98,7 +98,10 @@ struct BlurConstants {
 };
 
 // ALGORITHMS.md §2.3 SSSSBlurPS for one skin pixel, in pixel space with the §9.7 step and the
-// per-texel skin substitution described in post/sss.h.
+// per-texel skin substitution described in post/sss.h. The direction and SSSS_FOLLOW_SURFACE are
+// template arguments (as the shader's are compile-time), so the tap loop has no branch on them;
+// the arithmetic is the same either way.
+template <bool kVertical, bool kFollowSurface>
 glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int y) {
     const glm::vec3 colorM = load(in.colour(x, y));
     const float depthM = in.viewDepth(x, y);
@@ -108,8 +111,8 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
         std::abort();
     }
     const float stepPx = sssStepPx(k.sssWidth, k.d2pw, depthM, in.colour.height);
-    const int extent = k.vertical ? in.colour.height : in.colour.width;
-    const float centre = static_cast<float>(k.vertical ? y : x);
+    const int extent = kVertical ? in.colour.height : in.colour.width;
+    const float centre = static_cast<float>(kVertical ? y : x);
     const std::vector<glm::vec4>& kernel = *k.kernel;
 
     // Accumulate the centre sample
@@ -124,8 +127,8 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
         const float alpha = p - static_cast<float>(i0);
         const int ia = std::clamp(i0, 0, extent - 1);
         const int ib = std::clamp(i0 + 1, 0, extent - 1);
-        const int xa = k.vertical ? x : ia, ya = k.vertical ? ia : y;
-        const int xb = k.vertical ? x : ib, yb = k.vertical ? ib : y;
+        const int xa = kVertical ? x : ia, ya = kVertical ? ia : y;
+        const int xb = kVertical ? x : ib, yb = kVertical ? ib : y;
         const bool skinA = in.skinMask(xa, ya) != 0;
         const bool skinB = in.skinMask(xb, yb) != 0;
         const glm::vec3 ca = skinA ? load(in.colour(xa, ya)) : colorM;
@@ -133,7 +136,7 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
         glm::vec3 colour = ca * (1.0f - alpha) + cb * alpha;
 
         // If the difference in depth is huge, lerp the colour back to colorM
-        if (k.followSurface) {
+        if constexpr (kFollowSurface) {
             const float da = skinA ? in.viewDepth(xa, ya) : depthM;
             const float db = skinB ? in.viewDepth(xb, yb) : depthM;
             const float depth = da * (1.0f - alpha) + db * alpha;
@@ -146,16 +149,25 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
 }
 
 // One pass over the image: skin pixels blurred, every other pixel a copy of the pass's input.
-void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in,
-                  ImageView<Rgb16f> out) {
+template <bool kVertical, bool kFollowSurface>
+void ssssBlurRows(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in, ImageView<Rgb16f> out) {
     ohref::parallelFor(
         tbb::blocked_range<int>(0, colour.height, kRowsPerTask),
         [&](const tbb::blocked_range<int>& rows) {
             for (int y = rows.begin(); y != rows.end(); ++y)
                 for (int x = 0; x < colour.width; ++x)
-                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel(k, in, x, y)) : colour(x, y);
+                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel<kVertical, kFollowSurface>(k, in, x, y))
+                                                       : colour(x, y);
         },
         tbb::simple_partitioner());
+}
+
+void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in,
+                  ImageView<Rgb16f> out) {
+    if (k.vertical)
+        k.followSurface ? ssssBlurRows<true, true>(k, colour, in, out) : ssssBlurRows<true, false>(k, colour, in, out);
+    else
+        k.followSurface ? ssssBlurRows<false, true>(k, colour, in, out) : ssssBlurRows<false, false>(k, colour, in, out);
 }
 
 }  // namespace
