@@ -61,14 +61,16 @@ if(OHREF_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(NOT OHREF_SANITIZE STREQUAL "")
-  # Full debug info under TSan: scripts/tsan.supp names TBB's functions, which line tables alone
-  # do not qualify; line tables are enough for ASan's and UBSan's reports.
+  # Under TSan: full debug info (scripts/tsan.supp names TBB's functions, which line tables alone
+  # do not qualify) and TBB's headers left uninstrumented like its library
+  # (scripts/tsan-ignore.txt, docs/robustness.md). Line tables are enough for ASan's and UBSan's
+  # reports.
   if(OHREF_SANITIZE MATCHES "thread")
-    set(OHREF_SANITIZE_DEBUG -g)
+    set(OHREF_SANITIZE_FLAGS -g -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/scripts/tsan-ignore.txt)
   else()
-    set(OHREF_SANITIZE_DEBUG -gline-tables-only)
+    set(OHREF_SANITIZE_FLAGS -gline-tables-only)
   endif()
-  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all ${OHREF_SANITIZE_DEBUG})
+  add_compile_options(-fsanitize=${OHREF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all ${OHREF_SANITIZE_FLAGS})
   add_link_options(-fsanitize=${OHREF_SANITIZE})
 endif()
 

@@ -51,10 +51,6 @@ void forEachRow(int height, const RowFn& rowFn) {
         tbb::simple_partitioner());
 }
 
-glm::vec4 load(const Rgba16f& p) {
-    return {p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat()};
-}
-
 // Four float32 lanes, r g b a (GCC's and clang's vector extension). Each lane's +, × and ÷ is the
 // IEEE float32 operation the per-channel code would do (never contracted: -ffp-contract=off), so
 // the taps give the same bits as glm::vec4 arithmetic, four channels at a time.
@@ -254,10 +250,10 @@ void bloomComposite(float intensity, ImageView<const Rgba16f> hdrIn, ImageView<c
         const Rgba16f* glow = glowIn.row(y).data();
         Rgba16f* out = hdrOut.row(y).data();
         for (int x = 0; x < hdrIn.width; ++x) {
-            const glm::vec4 c = load(in[x]), b = load(glow[x]);
+            const Float4 c = load4(in[x]), b = load4(glow[x]);
             const Half a = in[x].a;
-            out[x] = {Half::fromFloat(c.r + (intensity * b.r)), Half::fromFloat(c.g + (intensity * b.g)),
-                      Half::fromFloat(c.b + (intensity * b.b)), a};
+            out[x] = {Half::fromFloat(c[0] + (intensity * b[0])), Half::fromFloat(c[1] + (intensity * b[1])),
+                      Half::fromFloat(c[2] + (intensity * b[2])), a};
         }
     });
 }

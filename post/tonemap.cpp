@@ -24,6 +24,12 @@ float acesFilmChannel(float x) {
     return saturate((x * ((a * x) + b)) / ((x * ((c * x) + d)) + e));
 }
 
+// One channel to display space: pow(ACES(x), 1/2.2) in float (std::pow(float, float)). The pixel
+// function and the pass's table both use it, so they agree by construction.
+float gammaChannel(float x) {
+    return std::pow(acesFilmChannel(x), kDisplayGammaExponent);
+}
+
 }  // namespace
 
 // Narkowicz 2016, "ACES Filmic Tone Mapping Curve" (the seed's ACESFilm, ALGORITHMS.md §8.3).
@@ -34,19 +40,17 @@ glm::vec3 ACESFilm(glm::vec3 x) {
 // ALGORITHMS.md §8.3 then §9.1: ACES, pow(·, 1/2.2) in float (std::pow(float, float)), unorm8;
 // the luma is the dot product of the float gamma colour, summed r, g, b in that order.
 raster::Rgba8 tonemapPixel(glm::vec3 hdr) {
-    const glm::vec3 ldr = ACESFilm(hdr);
-    const glm::vec3 gamma(std::pow(ldr.r, kDisplayGammaExponent), std::pow(ldr.g, kDisplayGammaExponent),
-                          std::pow(ldr.b, kDisplayGammaExponent));
+    const glm::vec3 gamma(gammaChannel(hdr.r), gammaChannel(hdr.g), gammaChannel(hdr.b));
     const float luma = ((gamma.r * 0.299f) + (gamma.g * 0.587f)) + (gamma.b * 0.114f);
     return {raster::toUnorm8(gamma.r), raster::toUnorm8(gamma.g), raster::toUnorm8(gamma.b),
             raster::toUnorm8(luma)};
 }
 
 // The pass's per-channel table: every RGBA16F channel value is one of 65536 halves, and a channel's
-// gamma value pow(ACES(x), 1/2.2) depends on that channel alone, so it is computed once per half
-// with the very expressions of tonemapPixel (same functions, same order: the same floats) and
-// looked up per pixel. Only the luma mixes channels; it is summed from the looked-up floats
-// exactly as tonemapPixel sums them. Built on first use (a function-local static: thread-safe).
+// gamma value depends on that channel alone, so gammaChannel is computed once per half and looked
+// up per pixel, with the channel's unorm8 code beside it. Only the luma mixes channels; it is
+// summed from the looked-up floats exactly as tonemapPixel sums them. Built on first use (a
+// function-local static: thread-safe).
 namespace {
 
 struct GammaTable {
@@ -55,7 +59,7 @@ struct GammaTable {
     GammaTable() {
         for (std::uint32_t bits = 0; bits < 65536; ++bits) {
             const float x = raster::halfBitsToFloat(static_cast<std::uint16_t>(bits));
-            gamma[bits] = std::pow(ACESFilm(glm::vec3(x)).r, kDisplayGammaExponent);
+            gamma[bits] = gammaChannel(x);
             code[bits] = raster::toUnorm8(gamma[bits]);
         }
     }

@@ -1,6 +1,5 @@
 #include "raster/formats.h"
 
-#include <bit>
 #include <cmath>
 
 namespace ohref::raster {

@@ -60,13 +60,6 @@ int channelRank(const std::string& c) {
     return 5;
 }
 
-bool isExrFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char magic[4] = {};
-    in.read(reinterpret_cast<char*>(magic), 4);
-    return in && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-}
-
 // Reads every channel of one part into layers grouped by the prefix before the last '.'.
 void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int partIndex, LoadedImage& out) {
     Imf::InputPart part(file, partIndex);

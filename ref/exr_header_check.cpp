@@ -14,6 +14,7 @@ namespace {
 // EXR version field flags (OpenEXR's "Technical Introduction", the version field).
 constexpr std::uint32_t kLongNames = 0x400;
 constexpr std::uint32_t kMultiPart = 0x1000;
+constexpr std::uint32_t kMagic = 20000630u;  // 76 2f 31 01, little-endian
 
 // A name as it goes into a message: printable ASCII as is, any other byte as \xNN.
 std::string printable(const std::string& name) {
@@ -91,9 +92,17 @@ void checkWindow(HeaderReader& reader, const std::string& attribute, int part) {
 
 }  // namespace
 
+bool isExrFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char magic[4] = {};
+    in.read(reinterpret_cast<char*>(magic), 4);
+    return in && (std::uint32_t{magic[0]} | (std::uint32_t{magic[1]} << 8) | (std::uint32_t{magic[2]} << 16) |
+                  (std::uint32_t{magic[3]} << 24)) == kMagic;
+}
+
 void checkExrHeaders(const std::string& path) {
     HeaderReader reader(path);
-    if (reader.u32("the magic number") != 20000630u) reader.fail("no EXR magic number");
+    if (reader.u32("the magic number") != kMagic) reader.fail("no EXR magic number");
     const std::uint32_t version = reader.u32("the version field");
     const std::size_t maxName = (version & kLongNames) ? 255 : 31;
     const bool multiPart = (version & kMultiPart) != 0;

@@ -19,6 +19,10 @@ namespace ohref::ref {
 // The largest width or height of an EXR window ohref reads: a 16384-wide output supersampled 8×.
 inline constexpr std::int64_t kMaxExrSide = std::int64_t{16384} * 8;
 
+// Whether the file starts with the EXR magic number (what decides that an input is read as an
+// EXR rather than through OpenImageIO). False for a missing or unreadable file.
+bool isExrFile(const std::string& path);
+
 // Throws InputError "<path>: cannot read: not a valid EXR: <what>" for the problems above; returns quietly for
 // a file whose headers are sound (its pixels are left to OpenEXR).
 void checkExrHeaders(const std::string& path);

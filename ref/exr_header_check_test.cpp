@@ -104,7 +104,7 @@ TEST(ExrHeaderCheck, BadSizesNamesWindowsAndEndsAreRefused) {
     struct Case {
         const char* name;
         std::string bytes;
-        std::string message;  // after "<path>: not a valid EXR: "
+        std::string message;  // after "<path>: cannot read: not a valid EXR: "
     };
     Bytes negative = start();
     negative.cstr("owner").cstr("string").u32(0xFFFFFFF0u).end();

@@ -29,13 +29,6 @@ bool isSnakeCase(const std::string& s) {
     return std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
-bool isExr(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char magic[4] = {};
-    in.read(reinterpret_cast<char*>(magic), 4);
-    return in && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-}
-
 const char* typeName(Imf::PixelType t) { return t == Imf::HALF ? "HALF" : t == Imf::FLOAT ? "FLOAT" : "UINT"; }
 
 // One layer of one part, each channel read as stored (exact).
@@ -78,9 +71,9 @@ std::string describeShape(const ExrShape& s) {
     return out + " " + typeName(s.type);
 }
 
-// Reads `wanted` (a layer name; "" the unnamed layer) from whichever part holds it.
+// Reads `wanted` (a layer name; "" the unnamed layer) from whichever part holds it. Its one
+// caller, loadGivenBuffer, has listed the layers first (exrLayerNames), which checked the headers.
 RawLayer readLayer(const std::string& path, const std::string& wanted) {
-    checkExrHeaders(path);
     try {
         Imf::MultiPartInputFile file(path.c_str());
         for (int p = 0; p < file.parts(); ++p) {
@@ -262,7 +255,7 @@ GivenBuffer loadGivenBuffer(const InputSpec& spec, const BufferDesc& d) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(spec.file, ec)) throw InputError(spec.file + ": cannot read: no such file (--input " + d.name + ")");
     if (d.format == BufferFormat::Vertices) return {spec.file, readPosedVertices(spec.file)};
-    if (!isExr(spec.file)) return loadPng(spec, d);
+    if (!isExrFile(spec.file)) return loadPng(spec, d);
 
     const std::vector<std::string> layers = exrLayerNames(spec.file);
     std::string layer = spec.layer;

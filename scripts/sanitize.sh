@@ -39,7 +39,7 @@ for step in "${steps[@]}"; do
   case $step in
     asan)
       cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DOHREF_SANITIZE=address,undefined -DOHREF_FUZZ=ON > /dev/null
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DOHREF_SANITIZE=address,undefined -DOHREF_FUZZ=ON > /dev/null
       cmake --build build-asan -j"$jobs"
       ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1} \
         ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1500 -E "$asan_excluded|^Gles"
@@ -51,8 +51,7 @@ for step in "${steps[@]}"; do
       ;;
     tsan)
       cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DOHREF_SANITIZE=thread \
-        "-DCMAKE_CXX_FLAGS=-fsanitize-ignorelist=$PWD/scripts/tsan-ignore.txt" > /dev/null
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DOHREF_SANITIZE=thread > /dev/null
       cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests tsan_canary
       TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp} \
         ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1500 -R 'Thread'
