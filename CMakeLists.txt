@@ -75,31 +75,40 @@ if(NOT OHREF_SANITIZE STREQUAL "")
 endif()
 
 enable_testing()
-# Tests share one IBL cache (ref/ibl_cache.h) inside the build tree's Testing folder, so the
+# Tests share one IBL cache (ref/frame/ibl_cache.h) inside the build tree's Testing folder, so the
 # environment's maps are built once per test run, not once per test process.
 set(OHREF_TEST_CACHE "${CMAKE_BINARY_DIR}/Testing/ibl-cache")
 include(GoogleTest)
 
-# ohref_folder_library(NAME DIR DEPS...): every DIR/*.cpp except *_test.cpp and main.cpp is the
-# library ohref_NAME; every DIR/*_test.cpp joins the test program NAME_tests.
-function(ohref_folder_library name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+# ohref_folder_library(NAME DIRS dir... DEPS target... [TEST_DEPS target...]): every DIR/*.cpp
+# except *_test.cpp and main.cpp is the library ohref_NAME, linked to DEPS and nothing else; every
+# DIR/*_test.cpp joins the test program NAME_tests, which may also link TEST_DEPS. The rooms and
+# what each may use: docs/architecture.md.
+function(ohref_folder_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DIRS;DEPS;TEST_DEPS")
+  set(srcs "")
+  set(tests "")
+  foreach(dir ${arg_DIRS})
+    file(GLOB dir_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    file(GLOB dir_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+    list(APPEND srcs ${dir_srcs})
+    list(APPEND tests ${dir_tests})
+  endforeach()
   list(FILTER srcs EXCLUDE REGEX "(_test|/main)\\.cpp$")
   if(srcs)
     add_library(ohref_${name} STATIC ${srcs})
     target_include_directories(ohref_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_options(ohref_${name} PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-    target_link_libraries(ohref_${name} PUBLIC ${ARGN})
+    target_link_libraries(ohref_${name} PUBLIC ${arg_DEPS})
   else()
     add_library(ohref_${name} INTERFACE)
     target_include_directories(ohref_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(ohref_${name} INTERFACE ${ARGN})
+    target_link_libraries(ohref_${name} INTERFACE ${arg_DEPS})
   endif()
   if(tests)
     add_executable(${name}_tests ${tests})
     target_compile_options(${name}_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-    target_link_libraries(${name}_tests PRIVATE ohref_${name} GTest::gtest_main)
+    target_link_libraries(${name}_tests PRIVATE ohref_${name} ${arg_TEST_DEPS} GTest::gtest_main)
     target_compile_definitions(${name}_tests PRIVATE
       OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
       OHREF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -108,31 +117,39 @@ function(ohref_folder_library name dir)
   endif()
 endfunction()
 
-ohref_folder_library(raster raster glm::glm TBB::tbb Imath::Imath)
-ohref_folder_library(shading shading ohref_raster)
-ohref_folder_library(post post ohref_shading)
-ohref_folder_library(ref ref ohref_post ohref_shading ohref_raster
-  TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-  nlohmann_json::nlohmann_json embree TBB::tbb glm::glm)
+# The rooms, lowest first (docs/architecture.md): raster <- shading <- post; ref/io <- ref/scene
+# <- ref/pose <- ref/frame <- ref/verify <- ref/app. Embree only in ref/verify/embree.
+ohref_folder_library(raster DIRS raster DEPS glm::glm TBB::tbb Imath::Imath)
+ohref_folder_library(shading DIRS shading DEPS ohref_raster)
+ohref_folder_library(post DIRS post DEPS ohref_shading)
+ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
+  TEST_DEPS ohref_scene)
+ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_shading
+  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm)
+ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)
+ohref_folder_library(frame DIRS ref/frame DEPS ohref_pose ohref_post TEST_DEPS ohref_verify)
+ohref_folder_library(verify DIRS ref/verify DEPS ohref_frame)
+ohref_folder_library(verify_embree DIRS ref/verify/embree DEPS ohref_verify embree)
+ohref_folder_library(app DIRS ref/app DEPS ohref_verify_embree CLI11::CLI11)
 
-target_compile_definitions(ohref_ref PUBLIC OHREF_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(ohref_io PUBLIC OHREF_VERSION="${PROJECT_VERSION}")
 
-add_executable(ohref ref/main.cpp)
+add_executable(ohref ref/app/main.cpp)
 target_compile_options(ohref PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-target_link_libraries(ohref PRIVATE ohref_ref CLI11::CLI11)
+target_link_libraries(ohref PRIVATE ohref_app)
 
 # Whole-frame, cross-folder and command-line tests.
-file(GLOB frame_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
-if(frame_tests)
-  add_executable(frame_tests ${frame_tests})
-  target_compile_options(frame_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-  target_link_libraries(frame_tests PRIVATE ohref_ref GTest::gtest_main)
-  target_compile_definitions(frame_tests PRIVATE
+file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+if(integration_tests)
+  add_executable(integration_tests ${integration_tests})
+  target_compile_options(integration_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
+  target_link_libraries(integration_tests PRIVATE ohref_app GTest::gtest_main)
+  target_compile_definitions(integration_tests PRIVATE
     OHREF_SHARED_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../shared"
     OHREF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     OHREF_BINARY="$<TARGET_FILE:ohref>")
-  add_dependencies(frame_tests ohref)
-  gtest_discover_tests(frame_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
+  add_dependencies(integration_tests ohref)
+  gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
 endif()
 
 # The ThreadSanitizer canary (tests/tsan_canary.cpp, docs/robustness.md): a deliberate race
@@ -151,11 +168,16 @@ endif()
 # libFuzzer targets (fuzz/*.cpp, one target each; docs/robustness.md).
 if(OHREF_FUZZ)
   file(GLOB fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  # Each target links the rooms it reaches and no more.
+  set(OHREF_FUZZ_LINK_fuzz_gltf ohref_pose)
+  set(OHREF_FUZZ_LINK_fuzz_job ohref_scene)
+  set(OHREF_FUZZ_LINK_fuzz_pose ohref_pose)
+  set(OHREF_FUZZ_LINK_fuzz_image ohref_verify)
   foreach(src ${fuzz_targets})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-    target_link_libraries(${name} PRIVATE ohref_ref)
+    target_link_libraries(${name} PRIVATE ${OHREF_FUZZ_LINK_${name}})
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()

@@ -9,9 +9,9 @@
 // Seeds: fuzz/make-corpus.sh (the exported built-in human, ../shared/assets); dictionary:
 // fuzz/gltf.dict.
 #include "fuzz/fuzz_util.h"
-#include "ref/cpu_phase.h"
-#include "ref/gltf_loader.h"
-#include "ref/job.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/scene/gltf_loader.h"
+#include "ref/scene/job.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace ohref;

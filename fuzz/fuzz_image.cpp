@@ -11,10 +11,10 @@
 // from itself. Seeds: `ohref render --width 16 --height 9` EXR and PNG, `ohref pass skinning`
 // posed vertices (fuzz/make-corpus.sh).
 #include "fuzz/fuzz_util.h"
-#include "ref/diff.h"
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/pass_inputs.h"
+#include "ref/verify/diff.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "ref/frame/pass_inputs.h"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-// fuzz/fuzz_job.cpp: job JSON (ref/job.h, docs/job.md).
+// fuzz/fuzz_job.cpp: job JSON (ref/scene/job.h, docs/job.md).
 //
 // Feeds the bytes as job text to ref::parseJob. When it parses, the job is written with
 // ref::jobToJson, parsed again and written again: the two texts must be the same (a job that
@@ -8,7 +8,7 @@
 // wrote a job it refuses), any other exception, a crash, a sanitizer report, a leak or a hang is
 // a finding. Seeds: golden/jobs/*.json (fuzz/make-corpus.sh).
 #include "fuzz/fuzz_util.h"
-#include "ref/job.h"
+#include "ref/scene/job.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace ohref;

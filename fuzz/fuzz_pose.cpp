@@ -1,4 +1,4 @@
-// fuzz/fuzz_pose.cpp: PoseFrame files (ref/pose_file.h, docs/pose.md).
+// fuzz/fuzz_pose.cpp: PoseFrame files (ref/pose/pose_file.h, docs/pose.md).
 //
 // Feeds the bytes as PoseFrame JSON to ref::parsePoseFile against the built-in human scene
 // (ref::builtinHuman(), built once per process), which checks the sizes of morphWeights, joints
@@ -8,8 +8,8 @@
 // InputError on the round trip, another exception, a crash, a sanitizer report, a leak or a
 // hang) is a finding. Seeds: `ohref pose` outputs (fuzz/make-corpus.sh).
 #include "fuzz/fuzz_util.h"
-#include "ref/builtin_human.h"
-#include "ref/pose_file.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/pose/pose_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace ohref;

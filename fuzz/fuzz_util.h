@@ -6,7 +6,7 @@
 // sanitizer report, a leak, a hang caught by -timeout) is a finding, left to libFuzzer to report.
 #pragma once
 
-#include "ref/error.h"
+#include "ref/io/error.h"
 
 #include <unistd.h>
 

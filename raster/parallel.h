@@ -1,4 +1,4 @@
-// raster/parallel.h: ohref's one way to run a loop on the oneTBB arena.
+// raster/parallel.h: ohref's one way to run a loop on the oneTBB arena, and its one row loop.
 //
 // ohref::parallelFor(range, body, partitioner...) is tbb::parallel_for with the same arguments:
 // every caller keeps its fixed chunks and its simple_partitioner, so the output does not depend
@@ -9,7 +9,9 @@
 // chunks are still reported. Without TSan it is the plain call.
 #pragma once
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <utility>
 
@@ -45,6 +47,22 @@ void parallelFor(const Range& range, const Body& body, Partitioner&&... partitio
 #else
     tbb::parallel_for(range, body, std::forward<Partitioner>(partitioner)...);
 #endif
+}
+
+// The one row partition of the image passes: fixed chunks of kRowsPerTask rows, whatever the
+// thread count (docs/architecture.md "Determinism").
+inline constexpr int kRowsPerTask = 16;
+
+// Runs rowFn(y) for y in [0, height), in fixed chunks of `rowsPerTask` rows on the oneTBB arena;
+// each row has one writer, so the result does not depend on the thread count.
+template <class RowFn>
+void parallelRows(int height, const RowFn& rowFn, int rowsPerTask = kRowsPerTask) {
+    parallelFor(
+        tbb::blocked_range<int>(0, height, rowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y != rows.end(); ++y) rowFn(y);
+        },
+        tbb::simple_partitioner());
 }
 
 }  // namespace ohref

@@ -8,7 +8,7 @@
 # (fuzz/make-corpus.sh) and runs each target with -max_total_time. Exits non-zero on any crash,
 # leak, sanitizer report, out-of-memory or timeout; the input that caused it is saved in
 # ${OHREF_FUZZ_FINDINGS:-BUILD_DIR/fuzz-findings}/<target>/ (crash-*, leak-*, timeout-*, oom-*), ready to
-# be committed as fuzz/regressions/<target>/<name> with a test in ref/robustness_test.cpp.
+# be committed as fuzz/regressions/<target>/<name> with a test in tests/robustness_test.cpp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}

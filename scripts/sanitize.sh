@@ -52,7 +52,7 @@ for step in "${steps[@]}"; do
     tsan)
       cmake -S . -B build-tsan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DOHREF_SANITIZE=thread > /dev/null
-      cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests ref_tests frame_tests tsan_canary
+      cmake --build build-tsan -j"$jobs" --target raster_tests shading_tests post_tests io_tests scene_tests pose_tests frame_tests verify_tests verify_embree_tests integration_tests tsan_canary
       TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp} \
         ctest --test-dir build-tsan --output-on-failure -j"$jobs" --timeout 1500 -R 'Thread'
       ;;

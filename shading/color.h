@@ -7,7 +7,7 @@
 //
 // Not here: the display encode pow(c, 1/2.2) after ACES (post/tonemap), the FXAA luma
 // (post/fxaa), and unorm8/fp16 stores (raster/). Parsing reports failure as an empty optional;
-// turning that into a message with a place is the caller's job (ref/job.cpp).
+// turning that into a message with a place is the caller's job (ref/scene/job.cpp).
 #pragma once
 
 #include <glm/glm.hpp>

@@ -17,7 +17,7 @@
 // log2(512/32) = 4, the level at which one irradiance texel step moves the sample by about one
 // environment texel (the derivative estimate at a face centre).
 //
-// Not here: caching (ref/ibl_cache.h), the direct lights, occlusion and SSS (the forward pass;
+// Not here: caching (ref/frame/ibl_cache.h), the direct lights, occlusion and SSS (the forward pass;
 // PIPELINE.md step 4: baked occlusion multiplies the diffuse IBL term only).
 #pragma once
 

@@ -7,7 +7,7 @@
 // linear colour × intensity, the irradiance on a surface facing the light. The key light is the
 // one the shadow map is rendered from (PIPELINE.md step 3) and the one its PCF term attenuates.
 //
-// Plain values in, plain values out: this unit knows nothing of the job (ref/job.cpp parses and
+// Plain values in, plain values out: this unit knows nothing of the job (ref/scene/job.cpp parses and
 // validates the JSON and reports errors with their place). What cannot be turned into a light
 // (a bad colour, a zero or non-finite direction, a non-finite intensity) throws
 // std::invalid_argument naming the value, and is never repaired; after the job parser's checks

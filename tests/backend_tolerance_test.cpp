@@ -4,11 +4,11 @@
 // 1), a pass skipped (fails), a wrong sRGB decode of the albedo (fails); `ohref diff`'s
 // comparison names the layer.
 #include "raster/formats.h"
-#include "ref/builtin_human.h"
-#include "ref/diff.h"
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/output.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/verify/diff.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "ref/io/output.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // tests/cli_test.cpp: the `ohref` command line end to end (docs/cli.md): the default job,
 // export-scene's round trip, pose files, and bad input ending in exit code 2 with no output.
-#include "ref/builtin_human.h"
-#include "ref/gltf_export.h"
-#include "ref/gltf_loader.h"
-#include "ref/job.h"
-#include "ref/output.h"
-#include "ref/pose.h"
-#include "ref/pose_file.h"
-#include "tests/run_ohref.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/scene/gltf_export.h"
+#include "ref/scene/gltf_loader.h"
+#include "ref/scene/job.h"
+#include "ref/io/output.h"
+#include "ref/pose/pose.h"
+#include "ref/pose/pose_file.h"
+#include "tests/support/run_ohref.h"
 
 #include <gtest/gtest.h>
 

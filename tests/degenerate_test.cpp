@@ -3,9 +3,9 @@
 // all-zero normals, zero-length tangents under a normal map, roughness 0 and 1 (metallic 0 and 1),
 // a black and an all-infinite environment, skin weights that sum to 0. Every case renders at high
 // with DoF on, so every pass runs.
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/test_scene_util.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "tests/support/test_scene_util.h"
 #include "shading/ibl.h"
 
 #include <gtest/gtest.h>

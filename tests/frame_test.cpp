@@ -1,7 +1,7 @@
 // tests/frame_test.cpp: whole frames of the built-in human (PIPELINE.md "Passes, in order").
-#include "ref/builtin_human.h"
-#include "ref/frame.h"
-#include "ref/job.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>

@@ -2,9 +2,9 @@
 // moments, the last ones while it writes its EXR, leaves the previous file or a complete new
 // one, never a partial one, and at most the one temporary it was writing, which the next run
 // removes; SIGINT and SIGTERM stop a render promptly with 130 and 143 and leave no output.
-#include "ref/output.h"
-#include "ref/test_temp_dir.h"
-#include "tests/run_ohref.h"
+#include "ref/io/output.h"
+#include "tests/support/test_temp_dir.h"
+#include "tests/support/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>

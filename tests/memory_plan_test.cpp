@@ -1,11 +1,11 @@
-// tests/memory_plan_test.cpp: `ohref render`'s memory plan (ref/memory_plan.h) against the
+// tests/memory_plan_test.cpp: `ohref render`'s memory plan (ref/frame/memory_plan.h) against the
 // operating system's peak resident size of the same process (wait4's ru_maxrss, what
 // /usr/bin/time -v reports): within 25 % for several sizes, presets and supersampling; a job
 // above --max-memory is refused before rendering; sizes parse.
-#include "ref/error.h"
-#include "ref/memory_plan.h"
-#include "ref/test_temp_dir.h"
-#include "tests/run_ohref.h"
+#include "ref/io/error.h"
+#include "ref/frame/memory_plan.h"
+#include "tests/support/test_temp_dir.h"
+#include "tests/support/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>

@@ -10,15 +10,15 @@
 //  * Bad input: exit 2, the message names the problem, nothing written.
 #include "post/sss.h"
 #include "raster/formats.h"
-#include "ref/cpu_phase.h"
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/output.h"
-#include "ref/pass_inputs.h"
-#include "ref/posed_vertices.h"
-#include "ref/test_temp_dir.h"
-#include "tests/buffer_file.h"
-#include "tests/run_ohref.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "ref/io/output.h"
+#include "ref/frame/pass_inputs.h"
+#include "ref/pose/posed_vertices.h"
+#include "tests/support/test_temp_dir.h"
+#include "tests/support/buffer_file.h"
+#include "tests/support/run_ohref.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

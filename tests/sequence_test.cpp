@@ -2,12 +2,12 @@
 // single render of the same job at t = frame/fps bit for bit, --resume renders only what is
 // missing, --shard splits the frames disjointly; and the progress line appears on a terminal
 // only, never with --quiet or when stderr is a file.
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/pass_inputs.h"
-#include "ref/test_temp_dir.h"
-#include "tests/buffer_file.h"
-#include "tests/run_ohref.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "ref/frame/pass_inputs.h"
+#include "tests/support/test_temp_dir.h"
+#include "tests/support/buffer_file.h"
+#include "tests/support/run_ohref.h"
 
 #include <gtest/gtest.h>
 

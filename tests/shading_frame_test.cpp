@@ -2,13 +2,13 @@
 // steps 3 and 4): a white furnace, a real textured head, and thread-count invariance with
 // shadows and image-based light.
 #include "raster/quad.h"
-#include "ref/builtin_human.h"
-#include "ref/builtin_studio.h"
-#include "ref/frame.h"
-#include "ref/gltf_loader.h"
-#include "ref/ibl_cache.h"
-#include "ref/job.h"
-#include "ref/test_scene_util.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/scene/builtin/builtin_studio.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/gltf_loader.h"
+#include "ref/frame/ibl_cache.h"
+#include "ref/scene/job.h"
+#include "tests/support/test_scene_util.h"
 #include "shading/ibl.h"
 #include "shading/texture.h"
 

@@ -2,10 +2,10 @@
 // the plain pass list (and the golden set, whose hashes predate supersampling, checks that it is
 // the plain frame bit for bit), the pass list changes as documented, the resolve is a box filter,
 // and the built-in frame converges: its error against a K = 8 render falls as K goes 1, 2, 4.
-#include "ref/builtin_human.h"
-#include "ref/flip.h"
-#include "ref/frame.h"
-#include "ref/job.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/verify/flip.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
 
 #include <gtest/gtest.h>
 

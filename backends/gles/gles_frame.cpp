@@ -6,8 +6,8 @@
 #include "post/dof.h"
 #include "post/fxaa.h"
 #include "post/sss.h"
-#include "ref/frame_output.h"
-#include "ref/skinning.h"
+#include "ref/frame/frame_output.h"
+#include "ref/pose/skinning.h"
 #include "shading/lights.h"
 #include "shading/shadow.h"
 

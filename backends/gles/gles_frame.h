@@ -20,9 +20,9 @@
 #pragma once
 
 #include "backends/gles/gpu_ibl.h"
-#include "ref/frame.h"
-#include "ref/job.h"
-#include "ref/scene.h"
+#include "ref/frame/frame.h"
+#include "ref/scene/job.h"
+#include "ref/scene/scene.h"
 
 #include <memory>
 #include <string>

@@ -10,8 +10,8 @@
 #include "backends/gles/gpu_scene.h"
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/ids_check.h"
-#include "ref/cpu_phase.h"
-#include "ref/visibility_check.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/verify/embree/visibility_check.h"
 
 #include <gtest/gtest.h>
 

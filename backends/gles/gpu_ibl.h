@@ -1,4 +1,4 @@
-// backends/gles/gpu_ibl.h: ohref's own IBL maps (shading/ibl.h, from ref/ibl_cache.h) as GL
+// backends/gles/gpu_ibl.h: ohref's own IBL maps (shading/ibl.h, from ref/frame/ibl_cache.h) as GL
 // textures, so that both sides shade with the same data.
 //
 // Every texel ohref stores is already an fp16 value, so RGB16F cubes and an RG16F LUT hold them

@@ -1,9 +1,9 @@
 #include "backends/gles/gpu_scene.h"
 
 #include "backends/gles/shaders.h"
-#include "ref/facs.h"
-#include "ref/pose.h"
-#include "ref/skinning.h"
+#include "ref/scene/facs.h"
+#include "ref/pose/pose.h"
+#include "ref/pose/skinning.h"
 #include "shading/texture.h"
 
 #include <glm/gtc/type_ptr.hpp>
@@ -38,7 +38,7 @@ bool hasExtension(const char* name) {
 }
 
 // ohref's order of morph targets: FACS k = 0…51, the first target mapped to k, non-zero weight
-// (ref/skinning.cpp activeMorphs).
+// (ref/pose/skinning.cpp activeMorphs).
 std::vector<int> activeTargets(const ref::Mesh& mesh, const ref::Primitive& prim, const std::array<float, 52>& w,
                                std::vector<float>& weights) {
     std::array<int, ref::kFacsCount> table;
@@ -169,7 +169,7 @@ GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref:
     glGenTransformFeedbacks(1, &tf);
     feedback_ = TransformFeedback(tf);
     textures_.resize(scene.textures.size() * 2);
-    // ohref's draw order (ref/frame.cpp): non-culled meshes in node order, their primitives in order.
+    // ohref's draw order (ref/frame/frame.cpp): non-culled meshes in node order, their primitives in order.
     for (std::size_t m = 0; m < cpu.posed.meshes.size(); ++m) {
         const ref::PosedMesh& mesh = cpu.posed.meshes[m];
         if (mesh.culled) continue;
@@ -225,7 +225,7 @@ void GpuScene::setMaterial(GpuDraw& d, const ref::Material& mat) {
     }
 }
 
-// The palette (the skin's joints, or the node's world matrix as joint 0, ref/skinning.cpp) and
+// The palette (the skin's joints, or the node's world matrix as joint 0, ref/pose/skinning.cpp) and
 // the active morph targets with their weights.
 void GpuScene::setPose(GpuDraw& d, const ref::CpuPhase& cpu, const ref::Job& job, const ref::PosedMesh& mesh,
                        const ref::Primitive& prim, bool skinned) {

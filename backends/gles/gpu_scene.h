@@ -1,7 +1,7 @@
 // backends/gles/gpu_scene.h: the job's scene on the GPU, and its skinning by transform feedback.
 //
 // One GpuDraw per primitive of every mesh the CPU phase did not cull, in ohref's draw order
-// (ref/frame.cpp: node order, then primitive order), so triangle t of draw d is the source
+// (ref/frame/frame.cpp: node order, then primitive order), so triangle t of draw d is the source
 // triangle firstTriangle + t of raster/draw.h. Each draw holds its bind-pose vertices (position,
 // normal, tangent, JOINTS_0, WEIGHTS_0, vertex index), its joint palette and normal matrices
 // (the PoseFrame's, ref::normalMatrices; an unskinned mesh gets its node's world matrix as joint 0
@@ -16,9 +16,9 @@
 #pragma once
 
 #include "backends/gles/gl_util.h"
-#include "ref/cpu_phase.h"
-#include "ref/job.h"
-#include "ref/scene.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/scene/job.h"
+#include "ref/scene/scene.h"
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "backends/gles/ids_check.h"
 
 #include "raster/rasterizer.h"
-#include "ref/visibility_check.h"
+#include "ref/verify/embree/visibility_check.h"
 
 #include <cstdio>
 

@@ -15,14 +15,14 @@
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/gpu_ibl.h"
 #include "backends/gles/ids_check.h"
-#include "ref/cpu_phase.h"
-#include "ref/environment.h"
-#include "ref/error.h"
-#include "ref/frame_output.h"
-#include "ref/ibl_cache.h"
-#include "ref/job.h"
-#include "ref/output.h"
-#include "ref/visibility_check.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/scene/environment.h"
+#include "ref/io/error.h"
+#include "ref/frame/frame_output.h"
+#include "ref/frame/ibl_cache.h"
+#include "ref/scene/job.h"
+#include "ref/io/output.h"
+#include "ref/verify/embree/visibility_check.h"
 
 #include <CLI/CLI.hpp>
 

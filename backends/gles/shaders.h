@@ -9,7 +9,7 @@
 
 namespace ohref::gles::shaders {
 
-// shaders_skin.cpp: PIPELINE.md step 2 through transform feedback (ref/skinning.h).
+// shaders_skin.cpp: PIPELINE.md step 2 through transform feedback (ref/pose/skinning.h).
 extern const char* const kSkinVertex;
 extern const char* const kSkinFragment;  // never runs (RASTERIZER_DISCARD)
 

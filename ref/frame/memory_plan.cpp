@@ -1,0 +1,203 @@
+#include "ref/frame/memory_plan.h"
+
+#include "raster/setup.h"
+#include "ref/io/error.h"
+#include "shading/cubemap.h"
+#include "shading/ibl.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+namespace ohref::ref {
+
+namespace {
+
+constexpr double kMiB = 1024.0 * 1024.0, kGiB = kMiB * 1024.0;
+
+// Bytes a pixel of each format takes as the frame holds it.
+std::uint64_t bytesPerPixel(BufferFormat f) {
+    switch (f) {
+        case BufferFormat::Rgba16f: return 8;
+        case BufferFormat::Rgb16f: return 6;
+        case BufferFormat::Mask8: return 1;
+        case BufferFormat::Vertices: return 0;
+        default: return 4;  // R32F, depth codes, triangle IDs, RGBA8
+    }
+}
+
+// What writing the buffer to the EXR converts: depths, IDs and masks into a float (or a copy),
+// RGBA8 into four halves.
+std::uint64_t writeBytesPerPixel(const BufferDesc& b) {
+    switch (b.format) {
+        case BufferFormat::Depth24:
+        case BufferFormat::R32ui:
+        case BufferFormat::Mask8: return 4;
+        case BufferFormat::Rgba8: return 8;
+        default: return 0;  // written from the frame's own memory
+    }
+}
+
+std::uint64_t cubeBytes(int size, int levels) {
+    std::uint64_t texels = 0;
+    for (int l = 0; l < levels; ++l) {
+        const std::uint64_t s = std::max(1, size >> l);
+        texels += s * s;
+    }
+    return 6 * texels * sizeof(raster::Rgb32f);
+}
+
+std::uint64_t iblBytes() {
+    const shading::IblSizes s;
+    return cubeBytes(s.environment, shading::fullMipLevels(s.environment)) + cubeBytes(s.irradiance, shading::fullMipLevels(s.irradiance)) +
+           cubeBytes(s.prefiltered, s.prefilteredLevels) + static_cast<std::uint64_t>(s.brdfLut) * s.brdfLut * 2 * sizeof(float);
+}
+
+// The mip chains of every (texture, colour space) a material of a mesh samples (an upper bound
+// of what the drawn, uncull meshes need), float32 RGBA, 4/3 of level 0 for the chain.
+std::uint64_t textureBytes(const Scene& scene) {
+    std::set<std::pair<int, bool>> used;
+    const auto use = [&](const TextureRef& t, bool srgb) {
+        if (t.valid()) used.insert({t.texture, srgb});
+    };
+    for (const Material& m : scene.materials) {
+        use(m.baseColorTexture, true);
+        use(m.metallicRoughnessTexture, false);
+        use(m.normalTexture, false);
+        use(m.occlusionTexture, false);
+        use(m.emissiveTexture, true);
+    }
+    std::uint64_t bytes = 0;
+    for (const auto& [texture, srgb] : used) {
+        const raster::Image<raster::Rgba8>& image = scene.textures[texture].image;
+        bytes += static_cast<std::uint64_t>(image.width) * image.height * sizeof(raster::Rgba32f) * 4 / 3;
+    }
+    return bytes;
+}
+
+}  // namespace
+
+std::uint64_t MemoryPlan::total() const {
+    std::uint64_t sum = 0;
+    for (const MemoryItem& i : items) sum += i.bytes;
+    return sum;
+}
+
+std::string MemoryPlan::describe() const {
+    std::string out;
+    char line[160];
+    for (const MemoryItem& i : items) {
+        std::snprintf(line, sizeof line, "    %-44s %12s\n", i.what.c_str(), formatBytes(i.bytes).c_str());
+        out += line;
+    }
+    std::snprintf(line, sizeof line, "    %-44s %12s\n", "estimated peak", formatBytes(total()).c_str());
+    return out + line;
+}
+
+MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<PassDesc>& passes, const std::vector<int>& passesRun,
+                      std::uint64_t baselineBytes) {
+    MemoryPlan plan;
+    plan.items.push_back({"process, scene and environment (resident now)", baselineBytes});
+    const bool forward = std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].name == "forward"; });
+    const bool shades = forward || std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].name == "raster"; });
+    if (forward) plan.items.push_back({"IBL maps", iblBytes()});
+    if (shades) plan.items.push_back({"material mip chains", textureBytes(scene)});
+
+    std::uint64_t vertices = 0, triangles = 0;
+    for (const Mesh& m : scene.meshes)
+        for (const Primitive& p : m.primitives) {
+            vertices += p.positions.size();
+            triangles += p.indices.size() / 3;
+        }
+    // Posed positions, normals, tangents; the rasterized triangles (each scene node may instance
+    // a mesh once more; counted once: the builtin and typical characters instance each mesh once).
+    plan.items.push_back({"posed vertices", vertices * 40});
+    if (shades) plan.items.push_back({"rasterized triangles", triangles * sizeof(raster::TriangleSetup)});
+
+    const std::vector<BufferDesc> buffers = frameBufferDescs(job);
+    std::uint64_t held = 0, written = 0;
+    for (int i : passesRun)
+        for (const std::string& name : passes[i].outputs) {
+            const BufferDesc* b = findBuffer(buffers, name);
+            const std::uint64_t pixels = static_cast<std::uint64_t>(b->width) * b->height;
+            held += pixels * bytesPerPixel(b->format);
+            written += pixels * writeBytesPerPixel(*b);
+        }
+    plan.items.push_back({"frame buffers", held});
+
+    // The largest transient: the shadow pass's visibility buffer, the SSS blur's float copy, or
+    // the writer's conversions.
+    const BufferDesc* shadow = findBuffer(buffers, "shadow_depth");
+    const BufferDesc* shaded = findBuffer(buffers, "hdr_color");
+    const bool sss = std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].group == "sss"; });
+    const std::uint64_t shadowScratch = static_cast<std::uint64_t>(shadow->width) * shadow->height * 8;
+    const std::uint64_t sssScratch = sss ? static_cast<std::uint64_t>(shaded->width) * shaded->height * sizeof(raster::Rgb32f) : 0;
+    const std::uint64_t transient = std::max({shadowScratch, sssScratch, written});
+    plan.items.push_back({transient == written ? "writing the EXR (conversions)"
+                          : transient == sssScratch ? "the SSS blur's float copy"
+                                                    : "the shadow pass's visibility buffer",
+                          transient});
+    return plan;
+}
+
+std::uint64_t processResidentBytes() {
+    std::ifstream status("/proc/self/status");
+    std::string key;
+    while (status >> key) {
+        if (key == "VmRSS:") {
+            std::uint64_t kb = 0;
+            status >> kb;
+            return kb * 1024;
+        }
+        std::string rest;
+        std::getline(status, rest);
+    }
+    return 0;
+}
+
+std::uint64_t processPeakResidentBytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024;  // Linux: kilobytes
+}
+
+std::uint64_t physicalMemoryBytes() {
+    return static_cast<std::uint64_t>(sysconf(_SC_PHYS_PAGES)) * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+}
+
+std::uint64_t defaultMemoryLimit() { return physicalMemoryBytes() / 4 * 3; }
+
+std::uint64_t parseByteSize(const std::string& text) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    std::string unit = text.substr(used);
+    for (char& ch : unit) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (unit.size() > 1 && (unit.substr(1) == "IB" || unit.substr(1) == "B")) unit = unit.substr(0, 1);
+    const std::string units = "KMGT";
+    const std::size_t power = unit.empty() ? 0 : units.find(unit[0]);
+    if (used == 0 || !(value > 0.0) || !std::isfinite(value) || (!unit.empty() && (unit.size() != 1 || power == std::string::npos)))
+        throw InputError("--max-memory " + text + ": expected a size such as 16G, 1.5GiB, 512M or a number of bytes");
+    return static_cast<std::uint64_t>(value * std::pow(1024.0, unit.empty() ? 0.0 : static_cast<double>(power + 1)));
+}
+
+std::string formatBytes(std::uint64_t bytes) {
+    char out[32];
+    if (bytes >= 1024ull * 1024 * 1024)
+        std::snprintf(out, sizeof out, "%.2f GiB", static_cast<double>(bytes) / kGiB);
+    else
+        std::snprintf(out, sizeof out, "%.1f MiB", static_cast<double>(bytes) / kMiB);
+    return out;
+}
+
+}  // namespace ohref::ref

@@ -1,0 +1,93 @@
+// ref/io/output.h: the image files `ohref render` writes, and reading them back (tests, diff tool).
+//
+// One multi-layer EXR holds the buffers PIPELINE.md ("Buffers the reference keeps and can write
+// out") lists, one layer per buffer, named in snake_case after the buffer (hdr_color, sss_accum,
+// ldr_tonemap, final). Channels are "<layer>.<C>":
+//   Image<Rgba16f>   → <layer>.R .G .B .A   HALF, the stored bits as they are (bit-exact)
+//   Image<Rgb16f>    → <layer>.R .G .B      HALF, bit-exact
+//   Image<Rgba8>     → <layer>.R .G .B .A   HALF holding code/255 rounded to nearest;
+//                                           round(h·255) gives the code back exactly (tested for all 256)
+//   Image<float>     → <layer>.Y            FLOAT (single-channel data, e.g. depth as float)
+//   Image<uint32_t>  → <layer>.Y            UINT  (triangle IDs, depth24 codes), exact
+// Row 0 of every image is the top row of the file and is written first; framebuffers kept in
+// GL's window order are flipped by their owner before they get here. Compression is zip, and
+// the header holds only the attributes EXR requires (channels, compression, dataWindow,
+// displayWindow, lineOrder, pixelAspectRatio, screenWindowCenter, screenWindowWidth) plus the
+// caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
+// the same inputs give the same bytes (STYLE.md §7). The file is written with OpenEXR itself,
+// because OpenImageIO 2.4's EXR writer always adds the current time as capDate. Writes are
+// atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched. PNG
+// output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs, IDAT, IEND: no
+// time or text chunk), also atomic.
+//
+// Not here: choosing which buffers to write, flipping GL-order framebuffers, tonemapping.
+#pragma once
+
+#include "raster/formats.h"
+#include "raster/image.h"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace ohref::ref {
+
+// A layer of an EXR: a snake_case buffer name and a non-owning pointer to its image.
+struct ExrLayer {
+    std::string name;
+    std::variant<const raster::Image<raster::Rgba16f>*, const raster::Image<raster::Rgb16f>*,
+                 const raster::Image<raster::Rgba8>*, const raster::Image<float>*,
+                 const raster::Image<std::uint32_t>*>
+        image;
+};
+
+using StringMetadata = std::vector<std::pair<std::string, std::string>>;
+
+// Writes all layers into one EXR at `path`, with each metadata pair as a string header
+// attribute. Metadata names must start with "ohref:" (e.g. "ohref:job", "ohref:version"), so
+// they can never collide with EXR's own attributes or those OpenImageIO interprets. Throws
+// InputError "<path>: cannot write: <reason>" when the folder is missing or unwritable, when
+// there are no layers, when a layer is null, empty, not named in snake_case ([a-z][a-z0-9_]*)
+// or named twice, when the layers
+// differ in size, or when a metadata name lacks the prefix or repeats. The old file at `path`,
+// if any, survives every failure.
+void writeExr(const std::string& path, std::span<const ExrLayer> layers, const StringMetadata& metadata);
+
+// Writes an RGBA8 PNG (row 0 on top). Throws InputError as writeExr does.
+// Several parts of possibly different sizes in one OpenEXR 2 multi-part file: part 0 (the
+// frame's buffers, with the metadata) first, then e.g. the shadow map. Part names are snake_case
+// and unique. Readers that see only part 0 (readExrHeader, readExrChannels) read the first part.
+struct ExrPart {
+    std::string name;
+    std::vector<ExrLayer> layers;
+};
+void writeExrParts(const std::string& path, std::span<const ExrPart> parts, const StringMetadata& metadata);
+
+void writePng(const std::string& path, const raster::Image<raster::Rgba8>& image);
+
+// What readExrHeader reports: the data window's size, the channel names in the file's order
+// (EXR keeps them sorted by name: "final.A" before "final.B"), and every string attribute of the
+// header with its name as stored, in the file's order (sorted by name).
+struct ExrContents {
+    int width = 0;
+    int height = 0;
+    std::vector<std::string> channelNames;
+    StringMetadata stringMetadata;
+};
+
+// Throws InputError "<path>: cannot read: <reason>" when the file is missing or not an EXR.
+ExrContents readExrHeader(const std::string& path);
+
+// Reads layer `layer` as float, row-major, top row first, `channels` floats per pixel:
+// 4 → R G B A, 3 → R G B, 1 → Y. HALF and FLOAT channels convert exactly. Throws InputError
+// naming the file and the channel when a channel is missing.
+std::vector<float> readExrChannels(const std::string& path, const std::string& layer, int channels);
+
+// Reads the single UINT channel "<layer>.Y" exactly. Throws InputError when it is missing or
+// is not UINT.
+std::vector<std::uint32_t> readExrUintChannel(const std::string& path, const std::string& layer);
+
+}  // namespace ohref::ref

@@ -1,0 +1,120 @@
+#include "ref/pose/pose_file.h"
+
+#include "ref/io/atomic_file.h"
+#include "ref/io/error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace ohref::ref {
+
+namespace {
+
+using nlohmann::json;
+
+// A float32 stored as the double of the same value: nlohmann writes the shortest decimal that
+// reads back to that double, which reads back to the same float.
+json floats(const float* v, std::size_t n) {
+    json a = json::array();
+    for (std::size_t i = 0; i < n; ++i) a.push_back(static_cast<double>(v[i]));
+    return a;
+}
+
+json matrices(const std::vector<glm::mat4>& ms) {
+    json a = json::array();
+    for (const glm::mat4& m : ms)
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) a.push_back(static_cast<double>(m[c][r]));
+    return a;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
+    throw InputError(path + ": " + where + ": " + what);
+}
+
+std::vector<float> readFloats(const json& v, const std::string& path, const std::string& where, std::size_t expected,
+                              const std::string& expectedWhat) {
+    if (!v.is_array()) fail(path, where, "expected an array, got " + v.dump());
+    if (v.size() != expected)
+        fail(path, where, "expected " + std::to_string(expected) + " numbers (" + expectedWhat + "), got " +
+                              std::to_string(v.size()));
+    std::vector<float> out;
+    out.reserve(expected);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        if (!v[i].is_number()) fail(path, where + "/" + std::to_string(i), "expected a number, got " + v[i].dump());
+        const float f = v[i].get<float>();
+        if (!std::isfinite(f)) fail(path, where + "/" + std::to_string(i), "not a finite float");
+        out.push_back(f);
+    }
+    return out;
+}
+
+std::vector<glm::mat4> toMatrices(const std::vector<float>& f) {
+    std::vector<glm::mat4> out(f.size() / 16);
+    for (std::size_t m = 0; m < out.size(); ++m)
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) out[m][c][r] = f[m * 16 + c * 4 + r];
+    return out;
+}
+
+}  // namespace
+
+std::string poseToJson(const PoseFrame& pose) {
+    json j = json::object();
+    j["timestamp"] = pose.timestamp;
+    j["morphWeights"] = floats(pose.morphWeights.data(), pose.morphWeights.size());
+    j["joints"] = matrices(pose.joints);
+    if (!pose.nodeWorld.empty()) j["nodeWorld"] = matrices(pose.nodeWorld);
+    return j.dump(1) + "\n";
+}
+
+PoseFrame parsePoseFile(const std::string& text, const std::string& path, const Scene& scene) {
+    json j = json::parse(text, nullptr, false);
+    if (j.is_discarded()) fail(path, "/", "malformed JSON");
+    if (!j.is_object()) fail(path, "/", "expected an object, got " + j.dump());
+    for (const auto& [key, value] : j.items())
+        if (key != "timestamp" && key != "morphWeights" && key != "joints" && key != "nodeWorld")
+            fail(path, "/" + key, "unknown key (expected one of: timestamp, morphWeights, joints, nodeWorld)");
+
+    PoseFrame pose;
+    if (j.contains("timestamp")) {
+        if (!j["timestamp"].is_number()) fail(path, "/timestamp", "expected a number, got " + j["timestamp"].dump());
+        pose.timestamp = j["timestamp"].get<double>();
+    }
+    if (!j.contains("morphWeights")) fail(path, "/morphWeights", "missing (52 FACS weights)");
+    const std::vector<float> w = readFloats(j["morphWeights"], path, "/morphWeights", kFacsCount, "the 52 FACS weights");
+    for (int i = 0; i < kFacsCount; ++i) {
+        if (w[i] < 0.0f || w[i] > 1.0f)
+            fail(path, "/morphWeights/" + std::to_string(i),
+                 std::to_string(w[i]) + " (" + std::string(kFacsNames[i]) + ") is out of range [0, 1]");
+        pose.morphWeights[i] = w[i];
+    }
+    const std::size_t joints = static_cast<std::size_t>(paletteSize(scene));
+    if (!j.contains("joints")) fail(path, "/joints", "missing (the joint palette)");
+    pose.joints = toMatrices(readFloats(j["joints"], path, "/joints", 16 * joints,
+                                        "16 per joint of " + scene.source + "'s " + std::to_string(joints) + " joints"));
+    if (j.contains("nodeWorld")) {
+        pose.nodeWorld = toMatrices(readFloats(j["nodeWorld"], path, "/nodeWorld", 16 * scene.nodes.size(),
+                                               "16 per node of " + scene.source + "'s " +
+                                                   std::to_string(scene.nodes.size()) + " nodes"));
+    } else {
+        std::vector<glm::mat4> local;
+        for (const Node& n : scene.nodes) local.push_back(localMatrix(n));
+        pose.nodeWorld = worldMatrices(scene, local);
+    }
+    return pose;
+}
+
+PoseFrame loadPoseFile(const std::string& path, const Scene& scene) {
+    return parsePoseFile(readFile(path), path, scene);
+}
+
+PoseFrame poseForJob(const Scene& scene, const Job& job) {
+    if (job.pose.file.empty()) return evaluatePose(scene, job.pose, job.path);
+    PoseFrame pose = loadPoseFile(job.pose.file, scene);
+    for (const auto& [index, weight] : job.pose.morphWeights) pose.morphWeights[index] = weight;
+    return pose;
+}
+
+}  // namespace ohref::ref

@@ -1,0 +1,76 @@
+#include "ref/scene/environment.h"
+
+#include "ref/io/atomic_file.h"
+#include "ref/scene/builtin/builtin_studio.h"
+#include "ref/io/error.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <utility>
+
+namespace ohref::ref {
+
+EnvironmentImage loadEnvironment(const std::string& path) {
+    if (path == "builtin:studio") return builtinStudio();
+    if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
+
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path + ": cannot read as an image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+        throw InputError(path + ": empty image");
+    const int channels = spec.nchannels;
+    std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
+        throw InputError(path + ": cannot decode: " + in->geterror());
+    in->close();
+
+    // Grey images are replicated to RGB; a fourth channel (alpha) is dropped.
+    EnvironmentImage image(spec.width, spec.height);
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        const float* px = data.data() + i * channels;
+        raster::Rgb32f& out = image.pixels[i];
+        out = channels >= 3 ? raster::Rgb32f{px[0], px[1], px[2]} : raster::Rgb32f{px[0], px[0], px[0]};
+        if (!std::isfinite(out.r) || !std::isfinite(out.g) || !std::isfinite(out.b)) {
+            const std::size_t x = i % spec.width, y = i / spec.width;
+            throw InputError(path + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                             ") is not finite (environments must hold finite radiance)");
+        }
+    }
+    return image;
+}
+
+void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path) {
+    OHREF_CHECK(!image.empty(), "an environment to write");
+    // OpenEXR directly, as ref/io/output.cpp does: OpenImageIO 2.4's EXR writer always adds the
+    // current time (capDate), and the file must be the same bytes every time (STYLE.md §7).
+    writeAtomically(path, [&](const std::string& tmp) {
+        try {
+            Imf::Header header(image.width, image.height);
+            header.compression() = Imf::ZIP_COMPRESSION;
+            header.lineOrder() = Imf::INCREASING_Y;
+            Imf::FrameBuffer frameBuffer;
+            const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
+            char* base = reinterpret_cast<char*>(const_cast<raster::Rgb32f*>(image.pixels.data()));
+            for (const auto& [name, offset] : {std::pair<const char*, std::size_t>{"R", 0}, {"G", 4}, {"B", 8}}) {
+                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+                frameBuffer.insert(name, Imf::Slice(Imf::FLOAT, base + offset, pixel, row));
+            }
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(frameBuffer);
+            file.writePixels(image.height);
+        } catch (const std::exception& e) {
+            throw InputError(path + ": cannot write: " + e.what());
+        }
+    });
+}
+
+}  // namespace ohref::ref

@@ -1,0 +1,36 @@
+// ref/scene/gltf_export.h: a Scene written back as a binary glTF (.glb), and a bitwise Scene compare.
+//
+// `export-scene` uses it so a GPU backend can load the very scene ohref renders. Everything the
+// loader reads is written: nodes (TRS, or the matrix when the node has one), meshes with float32
+// POSITION (with min/max)/NORMAL/TANGENT/TEXCOORD_0, TEXCOORD_1 and COLOR_0 when present,
+// JOINTS_0 (unsigned short)/WEIGHTS_0 (float32), UNSIGNED_INT indices, morph targets (float32
+// POSITION/NORMAL/TANGENT deltas), `mesh.weights`, `mesh.extras.targetNames`, materials with
+// their factors and `extras.sss`, KHR_materials_emissive_strength when the strength is not 1,
+// node `extras.background`, skins with inverseBindMatrices, textures as PNG data URIs (RGBA8,
+// lossless) with explicit samplers, and animations (float32 input/output). Only the default
+// scene (`Scene::roots`) is written. Loading the written file back with loadGltf gives the same
+// Scene bit for bit as sameGeometry() counts it (tested). Written atomically: a failed export
+// leaves no partial file. Names of textures are kept where tinygltf lets them be.
+#pragma once
+
+#include "ref/scene/scene.h"
+
+#include <string>
+
+namespace ohref::ref {
+
+// Throws InputError "<path>: cannot write: ..." when the file cannot be written, or when the
+// Scene cannot be expressed (a joint index above 65535).
+void exportGlb(const Scene& scene, const std::string& path);
+
+// True when `a` and `b` agree bit for bit on: the node tree (parents, children, TRS or matrix,
+// mesh, skin, background) and roots; every mesh's primitives (positions, normals, tangents,
+// uv0, uv1, colors, joints, weights, indices, material, morph deltas), target names, default
+// weights and FACS map; skins (joints, inverse binds, skeleton); materials (all factors, texture
+// slots with samplers, alpha, flags); texture pixels and sizes; animations (keys, values,
+// components, interpolation, channels). Names of nodes, meshes and animations are compared too.
+// Otherwise false, with `*firstDifference` (when not null) saying where, e.g.
+// "mesh 0 primitive 0: normals: element 5 differs".
+bool sameGeometry(const Scene& a, const Scene& b, std::string* firstDifference);
+
+}  // namespace ohref::ref

@@ -1,0 +1,217 @@
+#include "ref/scene/gltf_export.h"
+
+#include "ref/io/error.h"
+#include "ref/scene/facs.h"
+#include "ref/scene/gltf_loader.h"
+#include "tests/support/gltf_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace ohref::ref {
+namespace {
+
+using testutil::TempDir;
+
+// A small scene touching every field the exporter writes: two skinned joints (one TRS, one
+// matrix), a background node, one quad with a "jawOpen" morph target, a 4×4 texture, and an
+// animation with LINEAR, STEP and CUBICSPLINE samplers.
+Scene handMadeScene() {
+    Scene s;
+    s.source = "test:hand-made";
+
+    Texture tex;
+    tex.name = "checker";
+    tex.image = raster::Image<raster::Rgba8>(4, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            tex.image(x, y) = {static_cast<std::uint8_t>(x * 60), static_cast<std::uint8_t>(y * 70),
+                               static_cast<std::uint8_t>((x + y) * 31), static_cast<std::uint8_t>(255 - x * y * 10)};
+    s.textures.push_back(tex);
+
+    Material m;
+    m.name = "skin";
+    m.baseColorFactor = {0.9f, 0.7f, 0.6f, 1.0f};
+    m.metallicFactor = 0.0f;
+    m.roughnessFactor = 0.55f;
+    m.emissiveFactor = {0.1f, 0.2f, 0.3f};
+    m.emissiveStrength = 2.5f;
+    m.baseColorTexture = {
+        0, 0, Sampler{Wrap::ClampToEdge, Wrap::MirroredRepeat, Filter::Nearest, Filter::NearestMipmapLinear}, 1.0f};
+    m.normalTexture = {0, 1, Sampler{}, 0.5f};
+    // KHR_texture_transform with a texCoord override (TEXCOORD_1 over the textureInfo's 0).
+    m.baseColorTexture.hasTransform = true;
+    m.baseColorTexture.offset = {0.25f, -0.125f};
+    m.baseColorTexture.rotation = 0.3f;
+    m.baseColorTexture.transformScale = {1.5f, 0.7f};
+    m.baseColorTexture.texCoord = 1;
+    m.baseColorTexture.texCoordFallback = 0;
+    // An identity transform written in the file is kept too.
+    m.normalTexture.hasTransform = true;
+    m.alphaMode = AlphaMode::Mask;
+    m.alphaCutoff = 0.3f;
+    m.doubleSided = true;
+    m.sss = true;
+    s.materials.push_back(m);
+
+    Primitive p;
+    p.positions = {{-0.5f, 0.0f, 0.1f}, {0.5f, 0.0f, 0.1f}, {0.5f, 1.7f, 0.1f}, {-0.5f, 1.7f, 0.1f}};
+    p.normals.assign(4, glm::vec3(0, 0, 1));
+    p.tangents = {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, -1}, {1, 0, 0, 1}};
+    p.uv0 = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    p.uv1 = {{0.1f, 0.2f}, {0.3f, 0.4f}, {0.5f, 0.6f}, {0.7f, 0.8f}};
+    p.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0.5f}, {1, 1, 1, 1}};
+    p.joints = {{0, 1, 0, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+    p.weights = {{0.75f, 0.25f, 0, 0}, {0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+    p.indices = {0, 1, 2, 0, 2, 3};
+    p.material = 0;
+    MorphTarget jaw;
+    jaw.positions = {{0, -0.01f, 0}, {0, -0.02f, 0}, {0, 0, 0}, {0, 0, 0.003f}};
+    jaw.normals = {{0, 0.1f, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    jaw.tangents = {{0, 0, 0}, {0.01f, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    p.targets.push_back(jaw);
+
+    Mesh mesh;
+    mesh.name = "face";
+    mesh.primitives.push_back(p);
+    mesh.targetNames = {"jawOpen"};
+    mesh.weights = {0.25f};
+    mesh.targetFacs = {facsIndex("jawOpen")};
+    s.meshes.push_back(mesh);
+
+    Node body;
+    body.name = "body";
+    body.mesh = 0;
+    body.skin = 0;
+    Node hips;
+    hips.name = "hips";
+    hips.translation = {0.0f, 1.0f, 0.0f};
+    hips.rotation = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f));
+    hips.scale = {1.0f, 1.5f, 1.0f};
+    hips.children = {2};
+    Node head;
+    head.name = "head";
+    head.parent = 1;
+    glm::mat4 headMatrix(1.0f);
+    headMatrix[3] = glm::vec4(0.0f, 0.6f, 0.05f, 1.0f);
+    headMatrix[0][1] = 0.125f;
+    head.matrix = headMatrix;
+    Node backdrop;
+    backdrop.name = "backdrop";
+    backdrop.background = true;
+    backdrop.translation = {0, 0, -3};
+    s.nodes = {body, hips, head, backdrop};
+    s.roots = {0, 1, 3};
+
+    Skin skin;
+    skin.name = "rig";
+    skin.joints = {1, 2};
+    glm::mat4 ib0(1.0f), ib1(1.0f);
+    ib0[3] = glm::vec4(0, -1, 0, 1);
+    ib1[3] = glm::vec4(0.01f, -1.6f, -0.05f, 1);
+    skin.inverseBind = {ib0, ib1};
+    skin.skeleton = 1;
+    s.skins.push_back(skin);
+
+    Animation anim;
+    anim.name = "talk";
+    anim.samplers.push_back({{0.0f, 0.5f, 1.0f}, {0, 1, 0, 0, 1.1f, 0, 0, 1, 0}, 3, Interpolation::Linear});
+    anim.samplers.push_back({{0.0f, 1.0f}, {0, 0, 0, 1, 0, 0.38268343f, 0, 0.9238795f}, 4, Interpolation::Step});
+    anim.samplers.push_back({{0.0f, 0.25f}, {0, 0, 0.5f, 0.25f, 1, 0}, 1, Interpolation::CubicSpline});
+    anim.channels = {{0, 1, AnimPath::Translation}, {1, 1, AnimPath::Rotation}, {2, 0, AnimPath::Weights}};
+    s.animations.push_back(anim);
+    return s;
+}
+
+// ref/scene/gltf_export.h: loading the exported file gives the same scene bit for bit.
+TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
+    TempDir dir;
+    const Scene scene = handMadeScene();
+    const std::string path = dir.file("scene.glb");
+    exportGlb(scene, path);
+    const LoadResult back = loadGltf(path);
+    EXPECT_TRUE(back.warnings.empty()) << back.warnings[0];
+    std::string diff;
+    EXPECT_TRUE(sameGeometry(scene, back.scene, &diff)) << diff;
+    // A few spot checks that do not rely on sameGeometry itself.
+    const Primitive& p = back.scene.meshes[0].primitives[0];
+    EXPECT_EQ(std::memcmp(p.positions.data(), scene.meshes[0].primitives[0].positions.data(), 4 * sizeof(glm::vec3)),
+              0);
+    EXPECT_EQ(back.scene.meshes[0].targetFacs, std::vector<int>{24});
+    EXPECT_EQ(back.scene.textures[0].image(3, 2), scene.textures[0].image(3, 2));
+    EXPECT_TRUE(back.scene.nodes[3].background);
+    EXPECT_EQ(back.scene.materials[0].emissiveStrength, 2.5f);
+    const TextureRef& base = back.scene.materials[0].baseColorTexture;
+    EXPECT_EQ(base.rotation, 0.3f);
+    EXPECT_EQ(base.transformScale, glm::vec2(1.5f, 0.7f));
+    EXPECT_EQ(base.texCoord, 1);
+    EXPECT_EQ(base.texCoordFallback, 0);
+    EXPECT_TRUE(back.scene.materials[0].normalTexture.hasTransform);
+}
+
+// sameGeometry counts KHR_texture_transform: a rotation one float ulp away differs.
+TEST(GltfExport, SameGeometryComparesTextureTransforms) {
+    const Scene a = handMadeScene();
+    Scene b = a;
+    b.materials[0].baseColorTexture.rotation = std::nextafter(0.3f, 1.0f);
+    std::string diff;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "material 0: baseColorTexture transform rotation differs");
+    b = a;
+    b.materials[0].normalTexture.hasTransform = false;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "material 0: normalTexture KHR_texture_transform differs");
+}
+
+// sameGeometry names the first difference.
+TEST(GltfExport, SameGeometryReportsTheFirstDifference) {
+    const Scene a = handMadeScene();
+    Scene b = a;
+    b.meshes[0].primitives[0].normals[2].x = 1e-30f;
+    std::string diff;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "mesh 0 primitive 0: normals: element 2 differs");
+    b = a;
+    b.animations[0].samplers[2].output[4] = 0.0f;
+    EXPECT_FALSE(sameGeometry(a, b, &diff));
+    EXPECT_EQ(diff, "animation 0: sampler 2: output: element 4 differs");
+}
+
+// STYLE.md §5: a failed export is an InputError and leaves no file behind.
+TEST(GltfExport, MissingFolderIsAnInputErrorAndLeavesNoFile) {
+    TempDir dir;
+    const std::string path = (dir.path() / "no" / "such" / "scene.glb").string();
+    try {
+        exportGlb(handMadeScene(), path);
+        ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot write", 0), 0u) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(path));
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "no"));
+}
+
+// Real assets load, export and load back unchanged (textures re-encoded as PNG, losslessly).
+TEST(GltfExportAssets, RealAssetsRoundTripBitForBit) {
+    const std::string assets = OHREF_SHARED_DIR "/assets";
+    if (!std::filesystem::exists(assets)) GTEST_SKIP() << "no assets at " << assets;
+    TempDir dir;
+    for (const char* name : {"facecap_arkit52/facecap_decoded.glb", "rpm_brunette_arkit52/brunette-t.glb",
+                             "LeePerrySmith_head/LeePerrySmith.glb", "CesiumMan/CesiumMan.glb", "Fox/Fox.glb",
+                             "RobotExpressive/RobotExpressive.glb", "SimpleSkin/SimpleSkin.gltf",
+                             "morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
+                             "TextureTransformTest/TextureTransformTest.gltf"}) {
+        SCOPED_TRACE(name);
+        const LoadResult first = loadGltf(assets + "/" + name);
+        const std::string path = dir.file("roundtrip.glb");
+        exportGlb(first.scene, path);
+        const LoadResult second = loadGltf(path);
+        std::string diff;
+        EXPECT_TRUE(sameGeometry(first.scene, second.scene, &diff)) << diff;
+    }
+}
+
+}  // namespace
+}  // namespace ohref::ref

@@ -1,0 +1,645 @@
+#include "ref/scene/gltf_loader.h"
+
+#include "ref/io/error.h"
+#include "ref/scene/facs.h"
+#include "tests/support/gltf_test_util.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace ohref::ref {
+namespace {
+
+using testutil::GltfBuilder;
+using testutil::kFloat;
+using testutil::kUByte;
+using testutil::kUShort;
+using testutil::TempDir;
+using testutil::triangle;
+
+// The message of the InputError `f` throws, or "" (and a test failure) when it throws none.
+template <class F>
+std::string errorOf(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "expected an InputError";
+    return "";
+}
+
+bool contains(const std::string& s, const std::string& part) {
+    return s.find(part) != std::string::npos;
+}
+
+// The builder's base file loads: the fixture itself is valid.
+TEST(GltfLoader, TinyTriangleLoads) {
+    TempDir dir;
+    const LoadResult r = loadGltf(triangle().writeGltf(dir));
+    ASSERT_EQ(r.scene.meshes.size(), 1u);
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    EXPECT_EQ(p.positions.size(), 3u);
+    EXPECT_EQ(p.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+    EXPECT_EQ(p.tangents.size(), 3u);
+    EXPECT_EQ(r.scene.roots, std::vector<int>{0});
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+}
+
+// STYLE.md §5: every bad input names its file.
+TEST(GltfLoader, MissingFileIsAnInputError) {
+    const std::string msg = errorOf([] { loadGltf("/nonexistent/ohref/missing.glb"); });
+    EXPECT_TRUE(contains(msg, "/nonexistent/ohref/missing.glb: cannot read")) << msg;
+}
+
+// A .glb whose BIN chunk is shorter than buffer 0's byteLength.
+TEST(GltfLoader, GlbBufferShorterThanByteLengthIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["buffers"] = {{{"byteLength", b.bin.size() + 16}}};
+    const std::string path = dir.file("short.glb");
+    testutil::writeBytes(path, b.glbBytes());
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": truncated")) << msg;
+}
+
+// A .glb cut short of the length its header states.
+TEST(GltfLoader, TruncatedGlbIsAnInputError) {
+    TempDir dir;
+    const std::string bytes = triangle().glbBytes();
+    const std::string path = dir.file("cut.glb");
+    testutil::writeBytes(path, bytes.substr(0, bytes.size() - 10));
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": truncated")) << msg;
+}
+
+// An external .bin shorter than its buffer's byteLength.
+TEST(GltfLoader, TruncatedBinIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    testutil::writeBytes(dir.file("test.bin"), b.bin.substr(0, b.bin.size() - 8));
+    b.json["buffers"] = {{{"byteLength", b.bin.size()}, {"uri", "test.bin"}}};
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": truncated")) << msg;
+    EXPECT_TRUE(contains(msg, "test.bin")) << msg;
+}
+
+TEST(GltfLoader, MalformedJsonIsAnInputError) {
+    TempDir dir;
+    const std::string path = dir.file("bad.gltf");
+    testutil::writeBytes(path, "{\"asset\": {\"version\": \"2.0\"},");
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": malformed JSON")) << msg;
+}
+
+// glTF §3.6.2: offset + stride × (count - 1) + element size must lie in the bufferView.
+TEST(GltfLoader, AccessorBeyondItsBufferViewIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["accessors"][0]["byteOffset"] = 8;
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": accessor 0 (POSITION)")) << msg;
+    EXPECT_TRUE(contains(msg, "beyond bufferView 0 (36 bytes)")) << msg;
+}
+
+// A skinned triangle: JOINTS_0 (ubyte) and WEIGHTS_0 on two joint nodes 1 and 2.
+GltfBuilder skinnedTriangle(std::vector<std::uint8_t> joints, std::vector<float> weights) {
+    GltfBuilder b = triangle();
+    auto& attrs = b.json["meshes"][0]["primitives"][0]["attributes"];
+    attrs["JOINTS_0"] = b.accessor(joints, kUByte, "VEC4", 3);
+    attrs["WEIGHTS_0"] = b.accessor(weights, kFloat, "VEC4", 3);
+    b.json["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"name", "j0"}, {"children", {2}}}, {{"name", "j1"}}};
+    b.json["scenes"][0]["nodes"] = {0, 1};
+    b.json["skins"] = {{{"joints", {1, 2}}}};
+    return b;
+}
+
+TEST(GltfLoader, JointIndexBeyondTheSkinIsAnInputError) {
+    TempDir dir;
+    const std::string path =
+        skinnedTriangle({0, 0, 0, 0, 1, 0, 0, 0, 5, 0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}).writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\"): accessor 4 (JOINTS_0): index 5 exceeds skin joints (2)"))
+        << msg;
+}
+
+// PIPELINE.md step 2: weights are not repaired, the loader reports count and first offender.
+TEST(GltfLoader, WeightsNotSummingToOneAreAWarning) {
+    TempDir dir;
+    const std::string path =
+        skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 0.9f, 0, 0, 0})
+            .writeGltf(dir);
+    const LoadResult r = loadGltf(path);
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_EQ(r.warnings[0], path +
+                                 ": mesh 0 (\"Tri\") primitive 0: 2 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 "
+                                 "(first: vertex 1, sum 0.9000)");
+    EXPECT_EQ(r.scene.meshes[0].primitives[0].weights[1].y, 0.4f);  // kept as stored
+    EXPECT_EQ(r.scene.skins[0].joints, (std::vector<int>{1, 2}));
+    EXPECT_EQ(r.scene.nodes[2].parent, 1);
+    EXPECT_EQ(r.scene.skins[0].inverseBind[1], glm::mat4(1.0f));  // identity without inverseBindMatrices
+}
+
+TEST(GltfLoader, NonFinitePositionIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(b.bin.data() + 7 * sizeof(float), &nan, sizeof nan);  // vertex 2, y
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": mesh 0 (\"Tri\") primitive 0: accessor 0 (POSITION): vertex 2 is not finite"))
+        << msg;
+}
+
+TEST(GltfLoader, UndecodableTextureIsAnInputErrorNamingTheImage) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["images"] = {{{"name", "albedo"}, {"uri", "data:image/png;base64," + testutil::base64("not a png at all")}}};
+    b.json["textures"] = {{{"source", 0}}};
+    b.json["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    b.json["meshes"][0]["primitives"][0]["material"] = 0;
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": image 0 (\"albedo\"): does not decode")) << msg;
+}
+
+// The message lists every unsupported required extension, and only those.
+TEST(GltfLoader, UnsupportedRequiredExtensionsAreAllNamed) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["extensionsRequired"] = {"EXT_foo", "KHR_materials_emissive_strength", "EXT_bar"};
+    b.json["extensionsUsed"] = b.json["extensionsRequired"];
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": extensionsRequired: unsupported extensions EXT_foo, EXT_bar (")) << msg;
+}
+
+TEST(GltfLoader, IndexBeyondVertexCountIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const std::uint16_t bad = 7;
+    const std::size_t at = b.json["bufferViews"][3]["byteOffset"].get<std::size_t>();
+    std::memcpy(b.bin.data() + at + 2, &bad, 2);  // the second index
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": accessor 3 (indices): index 7 exceeds vertex count (3)")) << msg;
+}
+
+TEST(GltfLoader, OutOfRangeReferencesAreInputErrors) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["nodes"][0]["mesh"] = 4;
+    const std::string path = b.writeGltf(dir, "mesh.gltf");
+    EXPECT_TRUE(contains(errorOf([&] { loadGltf(path); }), "node 0 (\"root\"): mesh 4 does not exist"));
+    GltfBuilder c = triangle();
+    c.json["meshes"][0]["primitives"][0]["material"] = 2;
+    const std::string path2 = c.writeGltf(dir, "material.gltf");
+    EXPECT_TRUE(contains(errorOf([&] { loadGltf(path2); }), "material 2 does not exist"));
+}
+
+TEST(GltfLoader, NodeCycleIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}};
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": node hierarchy")) << msg;
+}
+
+// glTF §3.7.2.1: no NORMAL means flat normals, so the triangle is un-indexed with its face normal.
+TEST(GltfLoader, FlatNormalsForAPrimitiveWithoutNormals) {
+    TempDir dir;
+    GltfBuilder b = triangle(false);
+    b.json["meshes"][0]["primitives"][0]["indices"] = nlohmann::json();  // drop: non-indexed
+    b.json["meshes"][0]["primitives"][0].erase("indices");
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    ASSERT_EQ(p.normals.size(), 3u);
+    for (const glm::vec3& n : p.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+    EXPECT_EQ(p.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+    // Tangents from the UVs: u grows along +X.
+    EXPECT_EQ(glm::vec3(p.tangents[0]), glm::vec3(1, 0, 0));
+}
+
+// glTF §3.6.2.3: sparse values replace the base accessor's elements at the sparse indices.
+TEST(GltfLoader, SparseAccessorIsApplied) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const std::vector<std::uint16_t> idx = {1};
+    const std::vector<float> val = {2.0f, 0.5f, 0.0f};
+    const int iv = b.view(idx.data(), 2), vv = b.view(val.data(), 12);
+    b.json["accessors"][0]["sparse"] = {
+        {"count", 1}, {"indices", {{"bufferView", iv}, {"componentType", kUShort}}}, {"values", {{"bufferView", vv}}}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    EXPECT_EQ(r.scene.meshes[0].primitives[0].positions[1], glm::vec3(2.0f, 0.5f, 0.0f));
+    EXPECT_EQ(r.scene.meshes[0].primitives[0].positions[2], glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+// glTF §3.11: normalized UNSIGNED_BYTE c decodes to c / 255.
+TEST(GltfLoader, NormalizedUnsignedByteIsDecoded) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] =
+        b.accessor(std::vector<std::uint8_t>{0, 255, 255, 255, 51, 0, 0, 0}, kUByte, "VEC2", 3, true);
+    // Byte attributes need 4-byte aligned elements: stride 4 (glTF §3.6.2.4).
+    b.json["bufferViews"].back()["byteStride"] = 4;
+    b.json["bufferViews"].back()["byteLength"] = 12;
+    b.bin.append(4, '\0');
+    const std::vector<std::uint8_t> data = {0, 255, 0, 0, 255, 255, 0, 0, 51, 0, 0, 0};
+    std::memcpy(b.bin.data() + b.json["bufferViews"].back()["byteOffset"].get<std::size_t>(), data.data(), data.size());
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const auto& uv = r.scene.meshes[0].primitives[0].uv0;
+    EXPECT_EQ(uv[0], glm::vec2(0.0f, 1.0f));
+    EXPECT_EQ(uv[2].x, 51.0f / 255.0f);
+}
+
+// KHR_mesh_quantization: integer POSITION as is, normalized BYTE normals as max(c/127, -1).
+TEST(GltfLoader, QuantizedAttributesAreDecoded) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    auto& attrs = b.json["meshes"][0]["primitives"][0]["attributes"];
+    // SHORT VEC3 positions padded to 8-byte elements, BYTE VEC3 normals padded to 4 bytes.
+    attrs["POSITION"] = b.accessor(std::vector<std::int16_t>{0, 0, 0, 0, 300, 0, 0, 0, 0, -300, 0, 0}, 5122, "VEC3", 3);
+    b.json["bufferViews"].back()["byteStride"] = 8;
+    attrs["NORMAL"] =
+        b.accessor(std::vector<std::int8_t>{0, 0, 127, 0, 0, 0, -128, 0, 0, 0, -127, 0}, 5120, "VEC3", 3, true);
+    b.json["bufferViews"].back()["byteStride"] = 4;
+    b.json["extensionsUsed"] = {"KHR_mesh_quantization"};
+    b.json["extensionsRequired"] = {"KHR_mesh_quantization"};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    EXPECT_EQ(p.positions[1], glm::vec3(300, 0, 0));
+    EXPECT_EQ(p.positions[2], glm::vec3(0, -300, 0));
+    EXPECT_EQ(p.normals[0], glm::vec3(0, 0, 1));
+    EXPECT_EQ(p.normals[1].z, -1.0f);  // -128 clamps to -1
+    EXPECT_EQ(p.normals[2].z, -1.0f);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+}
+
+// A corrupt count is refused before it becomes an allocation or a read.
+TEST(GltfLoader, ImplausibleAccessorCountIsAnInputError) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["accessors"][0]["count"] = 4000000000u;
+    const std::string path = b.writeGltf(dir);
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": accessor 0 (POSITION)")) << msg;
+}
+
+// PIPELINE.md "Inputs" and docs/scene.md: FACS names with _L/_R map; other names are ignored with a warning.
+TEST(GltfLoader, FacsVariantNamesAreMapped) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const std::vector<float> delta(9, 0.25f);
+    const int t0 = b.accessor(delta, kFloat, "VEC3", 3), t1 = b.accessor(delta, kFloat, "VEC3", 3);
+    b.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", t0}}, {{"POSITION", t1}}};
+    b.json["meshes"][0]["extras"] = {{"targetNames", {"eyeBlink_L", "viseme_aa"}}};
+    b.json["meshes"][0]["weights"] = {0.5, 0.0};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const Mesh& m = r.scene.meshes[0];
+    EXPECT_EQ(m.targetFacs, (std::vector<int>{facsIndex("eyeBlinkLeft"), -1}));
+    EXPECT_EQ(m.targetFacs[0], 8);
+    EXPECT_EQ(m.weights, (std::vector<float>{0.5f, 0.0f}));
+    EXPECT_EQ(m.primitives[0].targets[1].positions[2], glm::vec3(0.25f));
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_TRUE(contains(r.warnings[0], "1 morph targets have no FACS name and are ignored: viseme_aa"))
+        << r.warnings[0];
+}
+
+// glTF §3.7.2.1: strip triangle i is (p_i, p_{i+1+i%2}, p_{i+2-i%2}), as a list.
+TEST(GltfLoader, TriangleStripBecomesAList) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["accessors"][0]["count"] = 3;
+    auto& prim = b.json["meshes"][0]["primitives"][0];
+    prim["mode"] = 5;
+    const std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    prim["attributes"] = {{"POSITION", b.accessor(pos, kFloat, "VEC3", 4)},
+                          {"NORMAL", b.accessor(std::vector<float>(12, 0.0f), kFloat, "VEC3", 4)}};
+    prim.erase("indices");
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    EXPECT_EQ(r.scene.meshes[0].primitives[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2}));
+}
+
+// Materials: factors, emissive strength and extras.sss; a texture with the default sampler.
+TEST(GltfLoader, MaterialFactorsAndExtras) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["materials"] = {{{"name", "skin"},
+                            {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"metallicFactor", 0.0}}},
+                            {"emissiveFactor", {1, 0, 0}},
+                            {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}},
+                            {"alphaMode", "MASK"},
+                            {"extras", {{"sss", true}}}}};
+    b.json["nodes"][0]["extras"] = {{"background", true}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    const Material& m = r.scene.materials[0];
+    EXPECT_EQ(m.baseColorFactor, glm::vec4(0.5f, 0.25f, 1, 1));
+    EXPECT_EQ(m.metallicFactor, 0.0f);
+    EXPECT_EQ(m.emissiveStrength, 4.0f);
+    EXPECT_EQ(m.alphaMode, AlphaMode::Mask);
+    EXPECT_TRUE(m.sss);
+    EXPECT_TRUE(r.scene.nodes[0].background);
+}
+
+// docs/scene.md "Textures": grey expands to (g, g, g, 255) and 16 bits round to 8:
+// 32896 = 128·257 gives 128, 1000 gives round(1000/257) = 4, 65535 gives 255.
+TEST(GltfLoader, SixteenBitGreyPngBecomesRgba8) {
+    TempDir dir;
+    const std::string png = dir.file("grey16.png");
+    const std::vector<std::uint16_t> pixels = {32896, 1000, 65535};
+    auto out = OIIO::ImageOutput::create(png);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->open(png, OIIO::ImageSpec(3, 1, 1, OIIO::TypeDesc::UINT16)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, pixels.data()));
+    out->close();
+    GltfBuilder b = triangle();
+    b.json["images"] = {{{"uri", "grey16.png"}}};
+    b.json["textures"] = {{{"source", 0}}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    ASSERT_EQ(r.scene.textures.size(), 1u);
+    const auto& img = r.scene.textures[0].image;
+    ASSERT_EQ(img.width, 3);
+    EXPECT_EQ(img(0, 0), (raster::Rgba8{128, 128, 128, 255}));
+    EXPECT_EQ(img(1, 0), (raster::Rgba8{4, 4, 4, 255}));
+    EXPECT_EQ(img(2, 0), (raster::Rgba8{255, 255, 255, 255}));
+    EXPECT_EQ(r.scene.textures[0].name, "grey16.png");
+}
+
+// A 1×1 RGBA8 PNG in `dir`, for materials that need a decodable texture.
+std::string writeTinyPng(const TempDir& dir) {
+    const std::string png = dir.file("tiny.png");
+    const std::uint8_t pixel[4] = {10, 20, 30, 255};
+    auto out = OIIO::ImageOutput::create(png);
+    EXPECT_TRUE(out && out->open(png, OIIO::ImageSpec(1, 1, 4, OIIO::TypeDesc::UINT8)) &&
+                out->write_image(OIIO::TypeDesc::UINT8, pixel));
+    if (out) out->close();
+    return "tiny.png";
+}
+
+// KHR_texture_transform on every textureInfo (docs/scene.md "Extensions"): offset, rotation and
+// scale as float, defaults where absent, and its texCoord overriding the textureInfo's (kept as
+// texCoordFallback). A required KHR_texture_transform is accepted.
+TEST(GltfLoader, TextureTransformOnEveryTextureInfo) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    b.json["images"] = {{{"uri", writeTinyPng(dir)}}};
+    b.json["textures"] = {{{"source", 0}}};
+    const nlohmann::json full = {{"offset", {0.25, -0.5}}, {"rotation", 1.5}, {"scale", {2, 3}}, {"texCoord", 1}};
+    b.json["materials"] = {
+        {{"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", full}}}}},
+           {"metallicRoughnessTexture",
+            {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {0.5, 0.5}}}}}}}}}},
+         {"normalTexture", {{"index", 0}, {"scale", 0.5}, {"extensions", {{"KHR_texture_transform", {{"rotation", 0.1}}}}}}},
+         {"occlusionTexture",
+          {{"index", 0}, {"texCoord", 1}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 0}}}}}}},
+         {"emissiveTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", nlohmann::json::object()}}}}}}};
+    b.json["extensionsUsed"] = {"KHR_texture_transform"};
+    b.json["extensionsRequired"] = {"KHR_texture_transform"};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+    const Material& m = r.scene.materials[0];
+    EXPECT_TRUE(m.baseColorTexture.hasTransform);
+    EXPECT_EQ(m.baseColorTexture.offset, glm::vec2(0.25f, -0.5f));
+    EXPECT_EQ(m.baseColorTexture.rotation, 1.5f);
+    EXPECT_EQ(m.baseColorTexture.transformScale, glm::vec2(2.0f, 3.0f));
+    EXPECT_EQ(m.baseColorTexture.texCoord, 1);
+    EXPECT_EQ(m.baseColorTexture.texCoordFallback, 0);
+    EXPECT_EQ(m.metallicRoughnessTexture.transformScale, glm::vec2(0.5f));
+    EXPECT_EQ(m.metallicRoughnessTexture.offset, glm::vec2(0.0f));
+    EXPECT_EQ(m.metallicRoughnessTexture.texCoordFallback, -1);
+    EXPECT_EQ(m.normalTexture.rotation, 0.1f);
+    EXPECT_EQ(m.normalTexture.scale, 0.5f);
+    EXPECT_EQ(m.occlusionTexture.texCoord, 0);
+    EXPECT_EQ(m.occlusionTexture.texCoordFallback, 1);
+    EXPECT_TRUE(m.emissiveTexture.hasTransform);
+    EXPECT_EQ(m.emissiveTexture.transformScale, glm::vec2(1.0f));
+}
+
+// A malformed KHR_texture_transform is an InputError naming the slot and the value, not repaired.
+TEST(GltfLoader, MalformedTextureTransformIsAnInputError) {
+    TempDir dir;
+    for (const auto& [ext, what] : std::vector<std::pair<nlohmann::json, std::string>>{
+             {{{"offset", {1}}}, "KHR_texture_transform: offset: expected an array of 2 numbers"},
+             {{{"scale", {1, "x"}}}, "KHR_texture_transform: scale[1]: expected a finite number"},
+             {{{"rotation", "half"}}, "KHR_texture_transform: rotation: expected a finite number"},
+             {{{"texCoord", -1}}, "KHR_texture_transform: texCoord: expected a non-negative integer"}}) {
+        GltfBuilder b = triangle();
+        b.json["images"] = {{{"uri", writeTinyPng(dir)}}};
+        b.json["textures"] = {{{"source", 0}}};
+        b.json["materials"] = {
+            {{"name", "m"}, {"emissiveTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", ext}}}}}}};
+        const std::string path = b.writeGltf(dir);
+        const std::string msg = errorOf([&] { loadGltf(path); });
+        EXPECT_TRUE(contains(msg, path + ": material 0 (\"m\"): emissiveTexture: texture 0: " + what)) << msg;
+    }
+}
+
+// glTF §3.11: animation outputs may be normalized integers; rotations as SHORT decode by
+// max(c/32767, -1); weights take the target count as components; CUBICSPLINE keeps triples.
+TEST(GltfLoader, AnimationOutputsAreDecoded) {
+    TempDir dir;
+    GltfBuilder b = triangle();
+    const std::vector<float> delta(9, 0.5f);
+    b.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", b.accessor(delta, kFloat, "VEC3", 3)}},
+                                                       {{"POSITION", b.accessor(delta, kFloat, "VEC3", 3)}}};
+    const int times = b.accessor(std::vector<float>{0.0f, 2.0f}, kFloat, "SCALAR", 2);
+    const int rot = b.accessor(std::vector<std::int16_t>{0, 0, 0, 32767, 0, -32768, 0, 16384}, 5122, "VEC4", 2, true);
+    const int wts = b.accessor(std::vector<float>(12, 0.25f), kFloat, "SCALAR", 12);
+    b.json["animations"] = {{{"name", "clip"},
+                             {"samplers", {{{"input", times}, {"output", rot}},
+                                           {{"input", times}, {"output", wts}, {"interpolation", "CUBICSPLINE"}}}},
+                             {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}},
+                                           {{"sampler", 1}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+    const LoadResult r = loadGltf(b.writeGltf(dir));
+    ASSERT_EQ(r.scene.animations.size(), 1u);
+    const Animation& a = r.scene.animations[0];
+    EXPECT_EQ(a.samplers[0].components, 4);
+    EXPECT_EQ(a.samplers[0].output[3], 1.0f);
+    EXPECT_EQ(a.samplers[0].output[5], -1.0f);
+    EXPECT_EQ(a.samplers[0].output[7], 16384.0f / 32767.0f);
+    EXPECT_EQ(a.samplers[1].components, 2);
+    EXPECT_EQ(a.samplers[1].interpolation, Interpolation::CubicSpline);
+    EXPECT_EQ(a.samplers[1].output.size(), 12u);
+    EXPECT_EQ(a.duration(), 2.0f);
+    EXPECT_EQ(r.scene.findAnimation("clip"), 0);
+}
+
+// ---- Real assets (skipped when ../shared/assets is absent) ----
+
+const std::string kAssets = OHREF_SHARED_DIR "/assets";
+
+#define SKIP_WITHOUT_ASSETS()                                                              \
+    do {                                                                                   \
+        if (!std::filesystem::exists(kAssets)) GTEST_SKIP() << "no assets at " << kAssets; \
+    } while (0)
+
+std::size_t vertexCount(const Scene& s) {
+    std::size_t n = 0;
+    for (const Mesh& m : s.meshes)
+        for (const Primitive& p : m.primitives) n += p.positions.size();
+    return n;
+}
+
+// assets/README.md: 4 meshes, 13 nodes, head mesh 2 with 52 ARKit targets (_L/_R names).
+TEST(GltfLoaderAssets, FacecapDecodedHas52FacsTargets) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult r = loadGltf(kAssets + "/facecap_arkit52/facecap_decoded.glb");
+    EXPECT_EQ(r.scene.nodes.size(), 13u);
+    ASSERT_EQ(r.scene.meshes.size(), 4u);
+    EXPECT_EQ(vertexCount(r.scene), 4368u);
+    const Mesh& head = r.scene.meshes[2];
+    ASSERT_EQ(head.targetFacs.size(), 52u);
+    std::vector<int> sorted = head.targetFacs;
+    std::sort(sorted.begin(), sorted.end());
+    for (int k = 0; k < 52; ++k) EXPECT_EQ(sorted[k], k);
+    EXPECT_EQ(head.targetFacs[13], facsIndex("eyeBlinkLeft"));  // "eyeBlink_L"
+    EXPECT_EQ(r.scene.animations.size(), 4u);
+    EXPECT_EQ(r.scene.textures.size(), 1u);
+    EXPECT_EQ(r.scene.textures[0].image.width, 1024);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+}
+
+// The original needs meshopt and basisu: that error, naming both, not a buffer or image error.
+TEST(GltfLoaderAssets, FacecapOriginalNamesBothUnsupportedExtensions) {
+    SKIP_WITHOUT_ASSETS();
+    const std::string path = kAssets + "/facecap_arkit52/facecap.glb";
+    const std::string msg = errorOf([&] { loadGltf(path); });
+    EXPECT_TRUE(contains(msg, path + ": extensionsRequired: unsupported extensions")) << msg;
+    EXPECT_TRUE(contains(msg, "EXT_meshopt_compression")) << msg;
+    EXPECT_TRUE(contains(msg, "KHR_texture_basisu")) << msg;
+}
+
+TEST(GltfLoaderAssets, BrunetteSkinnedWithArkitTargets) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult r = loadGltf(kAssets + "/rpm_brunette_arkit52/brunette-t.glb");
+    ASSERT_EQ(r.scene.skins.size(), 1u);
+    EXPECT_EQ(r.scene.skins[0].joints.size(), 67u);
+    EXPECT_EQ(r.scene.meshes.size(), 10u);
+    EXPECT_EQ(r.scene.materials.size(), 9u);
+    EXPECT_EQ(r.scene.textures.size(), 17u);
+    EXPECT_EQ(vertexCount(r.scene), 8026u);
+    int skinnedNodes = 0, facsMeshes = 0;
+    for (const Node& n : r.scene.nodes) skinnedNodes += n.mesh >= 0 && n.skin >= 0;
+    for (const Mesh& m : r.scene.meshes) {
+        if (m.targetFacs.size() != 67) continue;
+        ++facsMeshes;
+        EXPECT_EQ(std::count(m.targetFacs.begin(), m.targetFacs.end(), -1), 15) << m.name;  // the visemes
+    }
+    EXPECT_GE(skinnedNodes, 2);
+    for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+    EXPECT_EQ(facsMeshes, 4);
+}
+
+struct AssetCounts {
+    const char* path;
+    std::size_t nodes, meshes, skins, joints0, animations, materials, images;
+};
+
+// Counts read independently from each file's JSON (python json.load), assets/README.md agrees.
+TEST(GltfLoaderAssets, SampleModelsLoadWithKnownCounts) {
+    SKIP_WITHOUT_ASSETS();
+    const AssetCounts kCounts[] = {
+        {"CesiumMan/CesiumMan.glb", 22, 1, 1, 19, 1, 1, 1},
+        {"Fox/Fox.glb", 26, 1, 1, 24, 3, 1, 1},
+        {"RobotExpressive/RobotExpressive.glb", 74, 14, 2, 43, 14, 3, 0},
+        {"SimpleSkin/SimpleSkin.gltf", 3, 1, 1, 2, 1, 0, 0},
+        {"LeePerrySmith_head/LeePerrySmith.glb", 3, 1, 0, 0, 0, 1, 0},
+        {"DamagedHelmet/DamagedHelmet.glb", 1, 1, 0, 0, 0, 1, 5},
+        {"NormalTangentTest/NormalTangentTest.glb", 2, 1, 0, 0, 0, 1, 3},
+        {"morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", 1, 1, 0, 0, 1, 1, 0},
+        {"morph_conformance/AnimatedMorphSphere/glTF/AnimatedMorphSphere.gltf", 1, 1, 0, 0, 1, 1, 0},
+        {"morph_conformance/MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", 2, 1, 0, 0, 0, 2, 1},
+        {"morph_conformance/MorphStressTest/glTF/MorphStressTest.gltf", 1, 1, 0, 0, 3, 2, 3},
+        {"morph_conformance/SimpleMorph/glTF/SimpleMorph.gltf", 1, 1, 0, 0, 1, 0, 0},
+    };
+    for (const AssetCounts& c : kCounts) {
+        SCOPED_TRACE(c.path);
+        LoadResult r;
+        try {
+            r = loadGltf(kAssets + "/" + c.path);
+        } catch (const InputError& e) {
+            ADD_FAILURE() << e.what();
+            continue;
+        }
+        EXPECT_EQ(r.scene.nodes.size(), c.nodes);
+        EXPECT_EQ(r.scene.meshes.size(), c.meshes);
+        EXPECT_EQ(r.scene.materials.size(), c.materials);
+        EXPECT_EQ(r.scene.textures.size(), c.images);
+        EXPECT_EQ(r.scene.skins.size(), c.skins);
+        if (c.skins) {
+            EXPECT_EQ(r.scene.skins[0].joints.size(), c.joints0);
+        }
+        EXPECT_EQ(r.scene.animations.size(), c.animations);
+        for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+    }
+}
+
+// Fox has no NORMAL: flat normals, so 576 triangles become 1,728 un-indexed vertices.
+TEST(GltfLoaderAssets, FoxGetsFlatNormals) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult r = loadGltf(kAssets + "/Fox/Fox.glb");
+    const Primitive& p = r.scene.meshes[0].primitives[0];
+    EXPECT_EQ(p.indices.size(), 1728u);
+    EXPECT_EQ(p.positions.size(), 1728u);
+    const glm::vec3 cross = glm::cross(p.positions[1] - p.positions[0], p.positions[2] - p.positions[0]);
+    const glm::vec3 face = cross / glm::length(cross);
+    EXPECT_EQ(p.normals[0], face);
+}
+
+// Files without TANGENT get generated ones (ref/scene/tangents.h): unit, perpendicular to N, w = ±1.
+TEST(GltfLoaderAssets, GeneratedTangentsAreUnitAndPerpendicular) {
+    SKIP_WITHOUT_ASSETS();
+    for (const char* name : {"NormalTangentTest/NormalTangentTest.glb", "LeePerrySmith_head/LeePerrySmith.glb"}) {
+        SCOPED_TRACE(name);
+        const LoadResult r = loadGltf(kAssets + "/" + name);
+        int bad = 0;
+        for (const Mesh& m : r.scene.meshes)
+            for (const Primitive& p : m.primitives)
+                for (std::size_t v = 0; v < p.positions.size(); ++v) {
+                    const glm::vec3 t(p.tangents[v]);
+                    // Tolerance: float normalisation and one Gram-Schmidt step, a few ulps.
+                    bad += std::fabs(glm::length(t) - 1.0f) > 1e-5f || std::fabs(glm::dot(t, p.normals[v])) > 1e-4f ||
+                           std::fabs(p.tangents[v].w) != 1.0f;
+                }
+        EXPECT_EQ(bad, 0);
+    }
+}
+
+// KHR_texture_transform is implemented (docs/scene.md "Extensions"): TextureTransformTest loads
+// without a warning, and each textureInfo carries the sample's transform as float.
+TEST(GltfLoaderAssets, TextureTransformTestLoadsItsTransforms) {
+    SKIP_WITHOUT_ASSETS();
+    const std::string path = kAssets + "/TextureTransformTest/TextureTransformTest.gltf";
+    const LoadResult r = loadGltf(path);
+    ASSERT_EQ(r.scene.materials.size(), 9u);
+    for (const std::string& w : r.warnings) EXPECT_FALSE(contains(w, "KHR_texture_transform")) << w;
+    const auto tex = [&](int m) { return r.scene.materials[static_cast<std::size_t>(m)].baseColorTexture; };
+    EXPECT_EQ(r.scene.materials[0].name, "Offset U");
+    EXPECT_TRUE(tex(0).hasTransform);
+    EXPECT_EQ(tex(0).offset, glm::vec2(0.5f, 0.0f));
+    EXPECT_EQ(tex(0).transformScale, glm::vec2(1.0f));
+    EXPECT_EQ(tex(0).rotation, 0.0f);
+    EXPECT_EQ(tex(2).offset, glm::vec2(0.5f, 0.5f));  // "Offset UV"
+    EXPECT_EQ(tex(3).rotation, static_cast<float>(0.39269908169872414));  // "Rotation": 22.5°
+    EXPECT_EQ(tex(3).offset, glm::vec2(0.0f));
+    EXPECT_EQ(tex(4).transformScale, glm::vec2(1.5f, 1.5f));  // "Scale"
+    EXPECT_EQ(tex(5).offset, glm::vec2(-0.2f, -0.1f));  // "All"
+    EXPECT_EQ(tex(5).rotation, 0.3f);
+    EXPECT_EQ(tex(5).transformScale, glm::vec2(1.5f, 1.5f));
+    EXPECT_EQ(tex(5).texCoord, 0);
+    EXPECT_EQ(tex(5).texCoordFallback, -1);
+    EXPECT_EQ(r.scene.materials[6].name, "Correct");
+    EXPECT_FALSE(tex(6).hasTransform);
+}
+
+}  // namespace
+}  // namespace ohref::ref

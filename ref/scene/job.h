@@ -1,0 +1,112 @@
+// ref/scene/job.h: the render job, a JSON file whose keys mirror the engine SDK (docs/job.md).
+//
+// Every key is optional and defaults to the engine's value (PIPELINE.md "Defaults"). Parsing is
+// strict: an unknown key is an error naming it, a wrong type or an out-of-range value is an error
+// with its JSON path ("job.json: /lighting/key/intensity: expected a number, got \"bright\"").
+// Paths inside the job (scene, environment, pose file) are resolved relative to the job file.
+// Colours are kept as given (sRGB hex) and converted to linear by their users
+// (shading/color.h); this unit does no rendering math.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ohref::ref {
+
+enum class Quality { High, Medium, Low };
+enum class MorphOrder { AfterSkinning, BeforeSkinning };
+
+struct LightDesc {
+    glm::vec3 direction{0.0f, 0.0f, 1.0f};  // the direction the light travels
+    std::string color = "#ffffff";          // sRGB hex, "#rrggbb"
+    float intensity = 1.0f;
+};
+
+struct Lighting {
+    LightDesc key{{-1.0f, -1.0f, -1.0f}, "#fff5e6", 1.0f};
+    LightDesc fill{{1.0f, -0.5f, -1.0f}, "#e6f0ff", 0.4f};
+    LightDesc rim{{0.0f, 0.0f, 1.0f}, "#ffffff", 0.6f};
+};
+
+struct CameraDesc {
+    glm::vec3 position{0.0f, 1.62f, 0.75f};
+    glm::vec3 target{0.0f, 1.55f, 0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fovYDegrees = 30.0f;
+    float near = 0.05f;
+    float far = 20.0f;
+};
+
+struct SssDesc {
+    float strength = 0.6f;
+    float widthMetres = 0.012f;  // job key "width"
+};
+
+struct BloomDesc {
+    float threshold = 0.9f;
+    float intensity = 0.15f;
+    float radius = 0.4f;
+};
+
+struct DofDesc {
+    bool enabled = false;
+    float focalDistance = 1.2f;
+    float focalRange = 0.3f;
+    float maxBlur = 8.0f;
+};
+
+// One animation clip sampled at the pose time and blended by weight.
+struct ClipDesc {
+    std::string name;  // glTF animation name, or "#N" for the N-th animation
+    float weight = 1.0f;
+    float speed = 1.0f;     // clip time = pose time * speed + offset
+    float offset = 0.0f;
+    bool loop = true;       // wrap clip time into [0, duration)
+};
+
+struct PoseDesc {
+    float time = 0.0f;  // seconds
+    // Clips to blend. Empty (the default) means: the scene's first animation, weight 1, if any.
+    std::vector<ClipDesc> clips;
+    bool clipsGiven = false;  // "clips": [] explicitly means the rest pose
+    // Explicit FACS weights by name, applied after the clips; each in [0, 1].
+    std::vector<std::pair<int, float>> morphWeights;  // (FACS index, weight), in file order
+    std::string file;  // a PoseFrame JSON (ref/pose/pose_file.h); replaces clips and time when set
+};
+
+struct Job {
+    std::string path;         // the job file, or "builtin:default", for messages
+    std::string scene = "builtin:human";
+    std::string environment = "builtin:studio";
+    CameraDesc camera;
+    int width = 1920;
+    int height = 1080;
+    int supersample = 1;  // output.supersample: K, the forward pass and SSS at K× per axis (docs/job.md)
+    Quality quality = Quality::High;
+    Lighting lighting;
+    SssDesc sss;
+    BloomDesc bloom;
+    DofDesc dof;
+    PoseDesc pose;
+    MorphOrder morphOrder = MorphOrder::AfterSkinning;
+    glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
+};
+
+// The built-in default job: builtin:human in builtin:studio with the engine's defaults.
+Job defaultJob();
+
+// Parses a job file. Throws InputError naming the file and JSON path on any problem.
+// Relative paths in it come back resolved against the job file's folder.
+Job loadJob(const std::string& path);
+
+// Parses job JSON text; `path` is used for messages and to resolve relative paths.
+Job parseJob(const std::string& jsonText, const std::string& path);
+
+// The job as JSON, every key written out (what `export-scene` puts in job.json).
+std::string jobToJson(const Job& job);
+
+}  // namespace ohref::ref

@@ -1,0 +1,588 @@
+#include "ref/verify/diff.h"
+
+#include "post/tonemap.h"
+#include "raster/formats.h"
+#include "ref/io/atomic_file.h"
+#include "ref/io/error.h"
+#include "ref/io/exr_header_check.h"
+#include "ref/verify/flip.h"
+#include "ref/io/output.h"
+#include "raster/parallel.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
+#include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
+#include <tbb/blocked_range.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace ohref::ref {
+
+namespace {
+
+// One layer as loaded: `channels.size()` values per pixel, interleaved, row 0 on top. HALF
+// channels also keep their bits (0 elsewhere) for the ulp test.
+struct LoadedLayer {
+    std::string name;
+    int width = 0, height = 0;
+    std::vector<std::string> channels;
+    std::vector<bool> isHalf;
+    std::vector<double> values;
+    std::vector<std::uint16_t> halfBits;
+    bool eightBit = false;  // read from an 8-bit file (PNG, JPEG): values are code/255
+    bool allHalf() const { return std::all_of(isHalf.begin(), isHalf.end(), [](bool h) { return h; }); }
+};
+
+struct LoadedImage {
+    std::string path;
+    bool isExr = false;
+    std::vector<LoadedLayer> layers;  // EXR: part order, then channel-name order
+};
+
+// R G B A Y first, then any other channel in name order.
+int channelRank(const std::string& c) {
+    static const std::array<const char*, 5> order{"R", "G", "B", "A", "Y"};
+    for (std::size_t i = 0; i < order.size(); ++i)
+        if (c == order[i]) return static_cast<int>(i);
+    return 5;
+}
+
+// Reads every channel of one part into layers grouped by the prefix before the last '.'.
+void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int partIndex, LoadedImage& out) {
+    Imf::InputPart part(file, partIndex);
+    const Imath::Box2i window = part.header().dataWindow();
+    const int width = window.max.x - window.min.x + 1, height = window.max.y - window.min.y + 1;
+    // layer → (channel suffix, type, the channel's name in the file)
+    std::map<std::string, std::vector<std::tuple<std::string, Imf::PixelType, std::string>>> groups;
+    for (auto it = part.header().channels().begin(); it != part.header().channels().end(); ++it) {
+        const std::string full = it.name();
+        const std::size_t dot = full.rfind('.');
+        const std::string layer = dot == std::string::npos ? full : full.substr(0, dot);
+        const std::string channel = dot == std::string::npos ? "Y" : full.substr(dot + 1);
+        groups[layer].emplace_back(channel, it.channel().type, full);
+    }
+    const std::size_t n = static_cast<std::size_t>(width) * height;
+    for (auto& [name, chans] : groups) {
+        std::stable_sort(chans.begin(), chans.end(), [](const auto& a, const auto& b) {
+            const int ra = channelRank(std::get<0>(a)), rb = channelRank(std::get<0>(b));
+            return ra != rb ? ra < rb : std::get<0>(a) < std::get<0>(b);
+        });
+        // Each channel into its own plane in its file type (exact), then interleaved as double.
+        std::vector<std::vector<std::uint32_t>> planes(chans.size(), std::vector<std::uint32_t>(n));
+        Imf::FrameBuffer frameBuffer;
+        for (std::size_t c = 0; c < chans.size(); ++c) {
+            const std::string full = std::get<2>(chans[c]);
+            const std::size_t bytes = std::get<1>(chans[c]) == Imf::HALF ? 2 : 4;
+            frameBuffer.insert(full, Imf::Slice::Make(std::get<1>(chans[c]), reinterpret_cast<char*>(planes[c].data()), window,
+                                                      bytes, bytes * static_cast<std::size_t>(width)));
+        }
+        try {
+            part.setFrameBuffer(frameBuffer);
+            part.readPixels(window.min.y, window.max.y);
+        } catch (const std::exception& e) {
+            throw InputError(path + ": cannot read layer " + name + ": " + e.what());
+        }
+        LoadedLayer layer{name, width, height, {}, {}, std::vector<double>(n * chans.size()),
+                          std::vector<std::uint16_t>(n * chans.size(), 0)};
+        for (std::size_t c = 0; c < chans.size(); ++c) {
+            layer.channels.push_back(std::get<0>(chans[c]));
+            layer.isHalf.push_back(std::get<1>(chans[c]) == Imf::HALF);
+            const auto* half = reinterpret_cast<const std::uint16_t*>(planes[c].data());
+            const auto* f32 = reinterpret_cast<const float*>(planes[c].data());
+            for (std::size_t i = 0; i < n; ++i) {
+                double& v = layer.values[i * chans.size() + c];
+                switch (std::get<1>(chans[c])) {
+                    case Imf::HALF:
+                        layer.halfBits[i * chans.size() + c] = half[i];
+                        v = raster::halfBitsToFloat(half[i]);
+                        break;
+                    case Imf::FLOAT: v = f32[i]; break;
+                    default: v = planes[c][i]; break;  // UINT: exact in double
+                }
+            }
+        }
+        out.layers.push_back(std::move(layer));
+    }
+}
+
+LoadedImage loadExr(const std::string& path) {
+    LoadedImage image{path, true, {}};
+    checkExrHeaders(path);
+    try {
+        Imf::MultiPartInputFile file(path.c_str());
+        for (int p = 0; p < file.parts(); ++p) readExrPart(path, file, p, image);
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot read: " + e.what());
+    }
+    return image;
+}
+
+// PNG, JPEG, ...: one layer "image", values as OpenImageIO normalises them (code/max).
+LoadedImage loadOther(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path + ": cannot read: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    const std::size_t n = static_cast<std::size_t>(spec.width) * spec.height;
+    std::vector<float> data(n * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
+        throw InputError(path + ": cannot read: " + in->geterror());
+    LoadedLayer layer{"image", spec.width, spec.height, {}, {}, std::vector<double>(data.begin(), data.end()),
+                      std::vector<std::uint16_t>(data.size(), 0)};
+    for (int c = 0; c < spec.nchannels; ++c) {
+        layer.channels.push_back(spec.nchannels == 1 ? "Y" : spec.channel_name(c));
+        layer.isHalf.push_back(false);
+    }
+    layer.eightBit = spec.format == OIIO::TypeDesc::UINT8;
+    return LoadedImage{path, false, {std::move(layer)}};
+}
+
+LoadedImage loadImage(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
+    return isExrFile(path) ? loadExr(path) : loadOther(path);
+}
+
+// What one layer is compared with; the tolerance file's keys override the options' values.
+struct Tolerance {
+    double fail, warn, allowedFailShare;
+    int ulp, shift;
+    bool raw;
+};
+
+void applyTolerance(const std::string& file, const std::string& where, const nlohmann::json& j, Tolerance& t) {
+    if (!j.is_object()) throw InputError(file + ": " + where + ": expected an object");
+    auto number = [&](const std::string& key, const nlohmann::json& v) {
+        if (!v.is_number() || v.get<double>() < 0)
+            throw InputError(file + ": " + where + "/" + key + ": expected a number >= 0, got " + v.dump());
+        return v.get<double>();
+    };
+    auto count = [&](const std::string& key, const nlohmann::json& v) {
+        if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000)
+            throw InputError(file + ": " + where + "/" + key + ": expected an integer >= 0, got " + v.dump());
+        return static_cast<int>(v.get<long long>());
+    };
+    for (const auto& [key, v] : j.items()) {
+        if (key == "fail") t.fail = number(key, v);
+        else if (key == "warn") t.warn = number(key, v);
+        else if (key == "allowedFailShare") t.allowedFailShare = number(key, v);
+        else if (key == "ulp") t.ulp = count(key, v);
+        else if (key == "shift") t.shift = count(key, v);
+        else if (key == "raw") {
+            if (!v.is_boolean()) throw InputError(file + ": " + where + "/raw: expected true or false, got " + v.dump());
+            t.raw = v.get<bool>();
+        } else {
+            throw InputError(file + ": " + where + ": unknown key \"" + key +
+                             "\" (expected fail, warn, ulp, shift, allowedFailShare, raw)");
+        }
+    }
+}
+
+// The tolerance of every layer: options, then the file's "default", then its "layers"/<name>.
+class Tolerances {
+  public:
+    explicit Tolerances(const DiffOptions& o) : base_{o.fail, o.warn, o.allowedFailShare, o.ulp, o.shift, o.raw} {
+        if (o.tolerancesFile.empty()) return;
+        file_ = o.tolerancesFile;
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(readFile(file_));
+        } catch (const nlohmann::json::exception& e) {
+            throw InputError(file_ + ": not JSON: " + e.what());
+        }
+        if (!j.is_object()) throw InputError(file_ + ": expected an object with \"default\" and/or \"layers\"");
+        for (const auto& [key, v] : j.items()) {
+            if (key == "default") applyTolerance(file_, "/default", v, base_);
+            else if (key == "layers") {
+                if (!v.is_object()) throw InputError(file_ + ": /layers: expected an object of layer names");
+                layers_ = v;
+            } else {
+                throw InputError(file_ + ": unknown key \"" + key + "\" (expected default, layers)");
+            }
+        }
+        // Check every layer entry now, so a typo fails even when that layer is not compared.
+        for (const auto& [name, v] : layers_.items()) {
+            Tolerance scratch = base_;
+            applyTolerance(file_, "/layers/" + name, v, scratch);
+        }
+    }
+    Tolerance forLayer(const std::string& layer) const {
+        Tolerance t = base_;
+        if (layers_.contains(layer)) applyTolerance(file_, "/layers/" + layer, layers_[layer], t);
+        return t;
+    }
+
+  private:
+    Tolerance base_;
+    std::string file_;
+    nlohmann::json layers_ = nlohmann::json::object();
+};
+
+void checkOptions(const DiffOptions& o) {
+    if (o.ulp < 0) throw InputError("--ulp: expected an integer >= 0, got " + std::to_string(o.ulp));
+    if (o.shift < 0) throw InputError("--shift: expected an integer >= 0, got " + std::to_string(o.shift));
+    if (!(o.fail >= 0) && !std::isnan(o.fail)) throw InputError("--fail: expected a number >= 0");
+    if (!(o.warn >= 0) && !std::isnan(o.warn)) throw InputError("--warn: expected a number >= 0");
+    if (!(o.allowedFailShare >= 0 && o.allowedFailShare <= 1))
+        throw InputError("--allowed-fail-share: expected a share in [0, 1]");
+    if (!(o.flipPpd > 0)) throw InputError("--flip-ppd: expected a number > 0");
+}
+
+std::string listNames(const LoadedImage& image) {
+    std::string s;
+    for (const LoadedLayer& l : image.layers) s += (s.empty() ? "" : ", ") + l.name;
+    return s;
+}
+
+const LoadedLayer* findLayer(const LoadedImage& image, const std::string& name) {
+    if (!image.isExr) return &image.layers.front();  // a PNG's one layer answers to any name
+    for (const LoadedLayer& l : image.layers)
+        if (l.name == name) return &l;
+    return nullptr;
+}
+
+// The layers to compare, in the test file's order.
+std::vector<std::string> chooseLayers(const DiffOptions& o, const LoadedImage& test, const LoadedImage& ref) {
+    const bool all = o.layers.empty() || std::find(o.layers.begin(), o.layers.end(), "all") != o.layers.end();
+    std::vector<std::string> names;
+    if (!all) {
+        for (const std::string& name : o.layers)
+            for (const LoadedImage* image : {&test, &ref})
+                if (!findLayer(*image, name))
+                    throw InputError(image->path + ": no layer '" + name + "' (available: " + listNames(*image) + ")");
+        return o.layers;
+    }
+    if (!test.isExr && !ref.isExr) return {"image"};
+    const LoadedImage& exr = test.isExr ? test : ref;
+    if (!test.isExr || !ref.isExr) {
+        // One side is a plain image: it stands for the EXR's final image.
+        if (findLayer(exr, "final")) return {"final"};
+        if (exr.layers.size() == 1) return {exr.layers.front().name};
+        throw InputError(exr.path + ": has no layer 'final'; name the layer to compare with --layer (available: " +
+                         listNames(exr) + ")");
+    }
+    for (const LoadedLayer& l : test.layers)
+        if (findLayer(ref, l.name)) names.push_back(l.name);
+    if (names.empty())
+        throw InputError(test.path + " and " + ref.path + " share no layer (test: " + listNames(test) +
+                         "; reference: " + listNames(ref) + ")");
+    return names;
+}
+
+bool isLdrName(const std::string& name) { return name == "ldr_tonemap" || name == "ldr_fxaa" || name == "final"; }
+
+// Colour channels R, G, B at these indices, or −1.
+std::array<int, 3> rgbIndices(const LoadedLayer& l) {
+    std::array<int, 3> idx{-1, -1, -1};
+    for (std::size_t c = 0; c < l.channels.size(); ++c)
+        for (int k = 0; k < 3; ++k)
+            if (l.channels[c] == std::array<const char*, 3>{"R", "G", "B"}[k]) idx[k] = static_cast<int>(c);
+    return idx;
+}
+
+// The values compared: HDR colour through post/tonemap's ACESFilm and gamma in float32, as the
+// pipeline computes them before the unorm8 store (which is left out: it would hide small errors).
+// LDR buffers of an EXR (HALF of code/255, ref/io/output.h) are compared as their codes, and a
+// difference is |code − code'|/255, so one code is exactly 1.0/255 apart (the halfs' own rounding
+// would add up to 2⁻¹¹, and code/255 − code'/255 in double is not exactly 1.0/255 either).
+std::vector<double> comparedValues(const LoadedLayer& l, bool tonemapped, bool ldrCodes) {
+    if (ldrCodes) {
+        std::vector<double> v = l.values;
+        for (double& x : v)
+            if (std::isfinite(x)) x = std::round(x * 255.0);
+        return v;
+    }
+    if (!tonemapped) return l.values;
+    std::vector<double> v = l.values;
+    const std::array<int, 3> rgb = rgbIndices(l);
+    const std::size_t nc = l.channels.size();
+    for (std::size_t i = 0; i < v.size() / nc; ++i) {
+        glm::vec3 c = post::ACESFilm(glm::vec3(static_cast<float>(v[i * nc + rgb[0]]), static_cast<float>(v[i * nc + rgb[1]]),
+                                               static_cast<float>(v[i * nc + rgb[2]])));
+        for (int k = 0; k < 3; ++k) v[i * nc + rgb[k]] = std::pow(c[k], post::kDisplayGammaExponent);
+    }
+    return v;
+}
+
+// Half bits as ordered integers: adjacent representable halfs differ by 1, −0 = +0 = 0.
+int orderedHalf(std::uint16_t bits) { return (bits & 0x8000) ? -static_cast<int>(bits & 0x7fff) : static_cast<int>(bits); }
+bool isHalfNan(std::uint16_t bits) { return (bits & 0x7c00) == 0x7c00 && (bits & 0x03ff) != 0; }
+
+double absDiff(double a, double b) {
+    if (a == b || (std::isnan(a) && std::isnan(b))) return 0.0;
+    const double d = std::abs(a - b);
+    return std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
+}
+
+// One layer pair with its compared values and thresholds.
+struct Comparison {
+    const LoadedLayer& test;
+    const LoadedLayer& ref;
+    std::vector<double> tv, rv;
+    Tolerance tol;
+    double unit;  // 255 for LDR codes, else 1: a difference is |a − b|/unit
+
+    // Does test pixel p match reference pixel q within `threshold` (and the ulp allowance)?
+    bool matches(std::size_t p, std::size_t q, double threshold, bool testIsA) const {
+        const std::size_t nc = test.channels.size();
+        const std::vector<double>& a = testIsA ? tv : rv;
+        const std::vector<double>& b = testIsA ? rv : tv;
+        const LoadedLayer& la = testIsA ? test : ref;
+        const LoadedLayer& lb = testIsA ? ref : test;
+        for (std::size_t c = 0; c < nc; ++c) {
+            if (!(absDiff(a[p * nc + c], b[q * nc + c]) / unit > threshold)) continue;
+            if (la.isHalf[c] && lb.isHalf[c]) {
+                const std::uint16_t ha = la.halfBits[p * nc + c], hb = lb.halfBits[q * nc + c];
+                const bool nan = isHalfNan(ha) || isHalfNan(hb);
+                if (!nan && std::abs(orderedHalf(ha) - orderedHalf(hb)) <= tol.ulp) continue;
+            }
+            return false;
+        }
+        return true;
+    }
+
+    // Pixels failing at `threshold`: with shift N, p fails unless some pixel within N in the
+    // other image matches it, checked from the test side and from the reference side.
+    std::vector<std::uint8_t> failMask(double threshold) const {
+        const int w = test.width, h = test.height, n = tol.shift;
+        std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+        ohref::parallelFor(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y < rows.end(); ++y)
+                for (int x = 0; x < w; ++x) {
+                    const std::size_t p = static_cast<std::size_t>(y) * w + x;
+                    for (bool testIsA : {true, false}) {
+                        bool found = false;
+                        for (int dy = -n; dy <= n && !found; ++dy)
+                            for (int dx = -n; dx <= n && !found; ++dx) {
+                                const int qx = x + dx, qy = y + dy;
+                                if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+                                found = matches(p, static_cast<std::size_t>(qy) * w + qx, threshold, testIsA);
+                            }
+                        if (!found) mask[p] = 1;
+                    }
+                }
+        });
+        return mask;
+    }
+};
+
+double share(const std::vector<std::uint8_t>& mask) {
+    std::size_t count = 0;
+    for (std::uint8_t m : mask) count += m;
+    return mask.empty() ? 0.0 : static_cast<double>(count) / static_cast<double>(mask.size());
+}
+
+// Per-channel metrics in scan order (double sums, fixed order), the worst pixel and the error map.
+void measure(const Comparison& cmp, LayerReport& report) {
+    const std::size_t nc = cmp.test.channels.size();
+    const std::size_t n = static_cast<std::size_t>(cmp.test.width) * cmp.test.height;
+    std::vector<double> sumAbs(nc, 0.0), sumSq(nc, 0.0), maxAbs(nc, 0.0);
+    report.errorMap.assign(n, 0.0f);
+    double worst = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+        double pixelMax = 0.0;
+        for (std::size_t c = 0; c < nc; ++c) {
+            const double d = absDiff(cmp.tv[p * nc + c], cmp.rv[p * nc + c]) / cmp.unit;
+            sumAbs[c] += d;
+            sumSq[c] += d * d;
+            maxAbs[c] = std::max(maxAbs[c], d);
+            pixelMax = std::max(pixelMax, d);
+        }
+        report.errorMap[p] = static_cast<float>(pixelMax);
+        if (pixelMax > worst) {
+            worst = pixelMax;
+            report.worstX = static_cast<int>(p % cmp.test.width);
+            report.worstY = static_cast<int>(p / cmp.test.width);
+        }
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+        const double mse = sumSq[c] / static_cast<double>(n);
+        // PSNR with peak 1: display values and raw HDR alike (docs/diff.md).
+        report.channels.push_back({cmp.test.channels[c], maxAbs[c], sumAbs[c] / static_cast<double>(n), std::sqrt(mse),
+                                   mse == 0.0 ? std::numeric_limits<double>::infinity() : -10.0 * std::log10(mse)});
+    }
+}
+
+std::string format(const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, fmt, v);
+    return buf;
+}
+
+std::string summaryLine(const LayerReport& r, const Tolerance& tol) {
+    std::string s = r.layer + ": " + (r.pass ? "PASS" : "FAIL");
+    if (r.sizeMismatch) return s + " " + r.summary;
+    double maxAbs = 0, rmse = 0, psnr = std::numeric_limits<double>::infinity();
+    for (const ChannelMetrics& c : r.channels) {
+        maxAbs = std::max(maxAbs, c.maxAbs);
+        rmse = std::max(rmse, c.rmse);
+        psnr = std::min(psnr, c.psnr);
+    }
+    s += " " + std::to_string(r.width) + "x" + std::to_string(r.height) + " max " + format("%.6g", maxAbs);
+    if (r.worstX >= 0) s += " at (" + std::to_string(r.worstX) + ", " + std::to_string(r.worstY) + ")";
+    s += " rmse " + format("%.6g", rmse) + " psnr " + (std::isinf(psnr) ? std::string("inf") : format("%.2f", psnr)) + " dB";
+    s += " failing " + format("%.4g", 100.0 * r.failShare) + "% (allowed " + format("%.4g", 100.0 * tol.allowedFailShare) + "%)";
+    if (!std::isnan(r.warnShare)) s += " warn " + format("%.4g", 100.0 * r.warnShare) + "%";
+    if (!std::isnan(r.flipMean)) s += " flip " + format("%.6f", r.flipMean);
+    return s;
+}
+
+LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const LoadedLayer& r, const Tolerance& tol,
+                         double ppd) {
+    LayerReport report;
+    report.layer = name;
+    report.width = t.width;
+    report.height = t.height;
+    report.warnShare = std::numeric_limits<double>::quiet_NaN();
+    if (t.width != r.width || t.height != r.height) {
+        report.sizeMismatch = true;
+        report.summary = "size differs: test " + std::to_string(t.width) + "x" + std::to_string(t.height) + ", reference " +
+                         std::to_string(r.width) + "x" + std::to_string(r.height);
+        report.summary = summaryLine(report, tol);
+        return report;
+    }
+    if (t.channels != r.channels) {
+        auto join = [](const std::vector<std::string>& v) {
+            std::string s;
+            for (const std::string& c : v) s += c;
+            return s;
+        };
+        report.summary = name + ": FAIL channels differ: test " + join(t.channels) + ", reference " + join(r.channels);
+        return report;
+    }
+    // HDR: HALF colour layers of an EXR that are not one of the LDR buffers.
+    const std::array<int, 3> rgb = rgbIndices(t);
+    const bool colour = rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0;
+    const bool hdr = colour && t.allHalf() && r.allHalf() && !isLdrName(name) && t.name != "image";
+    const bool tonemapped = hdr && !tol.raw;
+    // 8-bit data on both sides (an EXR's LDR buffer or an 8-bit file) compares as codes.
+    const auto eightBitData = [&](const LoadedLayer& l) { return l.eightBit || (isLdrName(name) && l.allHalf()); };
+    const bool ldrCodes = eightBitData(t) && eightBitData(r);
+    Comparison cmp{t, r, comparedValues(t, tonemapped, ldrCodes), comparedValues(r, tonemapped, ldrCodes), tol,
+                   ldrCodes ? 255.0 : 1.0};
+    measure(cmp, report);
+    report.failShare = share(cmp.failMask(std::isnan(tol.fail) ? 0.0 : tol.fail));
+    if (!std::isnan(tol.warn)) report.warnShare = share(cmp.failMask(tol.warn));
+
+    // ꟻLIP for display-referred colour: LDR layers, and HDR layers after the tonemap.
+    if (colour && (!hdr || tonemapped)) {
+        const std::size_t n = static_cast<std::size_t>(t.width) * t.height, nc = t.channels.size();
+        std::vector<float> a(3 * n), b(3 * n);
+        for (std::size_t p = 0; p < n; ++p)
+            for (int k = 0; k < 3; ++k) {
+                a[3 * p + k] = static_cast<float>(cmp.tv[p * nc + rgb[k]] / cmp.unit);
+                b[3 * p + k] = static_cast<float>(cmp.rv[p * nc + rgb[k]] / cmp.unit);
+            }
+        report.errorMap = flipErrorMap(FlipParams{ppd}, a, b, t.width, t.height);
+        report.flipMean = flipMean(report.errorMap);
+    }
+    report.pass = report.failShare <= tol.allowedFailShare;
+    report.summary = summaryLine(report, tol);
+    return report;
+}
+
+// A magma-like ramp: five colours sampled by eye from matplotlib's "magma" (black, purple,
+// magenta-red, orange, pale yellow), interpolated linearly in sRGB.
+std::array<std::uint8_t, 3> rampColour(double t) {
+    static constexpr std::array<std::array<double, 3>, 5> kStops{
+        {{0, 0, 4}, {81, 18, 124}, {183, 55, 121}, {252, 137, 97}, {252, 253, 191}}};
+    t = std::clamp(std::isnan(t) ? 1.0 : t, 0.0, 1.0) * 4.0;
+    const int i = std::min(3, static_cast<int>(t));
+    const double f = t - i;
+    std::array<std::uint8_t, 3> c{};
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(std::lround(kStops[i][k] + f * (kStops[i + 1][k] - kStops[i][k])));
+    return c;
+}
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json toJson(const DiffOptions& o, const DiffReport& report) {
+    nlohmann::json layers = nlohmann::json::array();
+    for (const LayerReport& l : report.layers) {
+        nlohmann::json channels = nlohmann::json::array();
+        for (const ChannelMetrics& c : l.channels)
+            channels.push_back({{"name", c.name}, {"maxAbs", c.maxAbs}, {"meanAbs", c.meanAbs}, {"rmse", c.rmse},
+                                {"psnr", number(c.psnr)}});
+        layers.push_back({{"layer", l.layer}, {"width", l.width}, {"height", l.height}, {"sizeMismatch", l.sizeMismatch},
+                          {"channels", channels}, {"failShare", l.failShare}, {"warnShare", number(l.warnShare)},
+                          {"worst", {l.worstX, l.worstY}}, {"flipMean", number(l.flipMean)}, {"pass", l.pass},
+                          {"summary", l.summary}});
+    }
+    return {{"test", o.test}, {"reference", o.reference}, {"pass", report.pass}, {"layers", layers},
+            {"note", "psnr null: identical; flipMean null: not computed (not a display-referred colour layer)"}};
+}
+
+}  // namespace
+
+DiffReport diffImages(const DiffOptions& options) {
+    checkOptions(options);
+    const Tolerances tolerances(options);
+    const LoadedImage test = loadImage(options.test);
+    const LoadedImage ref = loadImage(options.reference);
+    DiffReport report;
+    report.pass = true;
+    for (const std::string& name : chooseLayers(options, test, ref)) {
+        LayerReport layer = compareLayer(name, *findLayer(test, name), *findLayer(ref, name), tolerances.forLayer(name),
+                                         options.flipPpd);
+        report.pass = report.pass && layer.pass;
+        report.layers.push_back(std::move(layer));
+    }
+    return report;
+}
+
+void writeHeatmap(const std::string& pngPath, const LayerReport& layer) {
+    constexpr int kLegendRows = 12;
+    const int w = layer.width, h = layer.height;
+    OHREF_CHECK(layer.errorMap.size() == static_cast<std::size_t>(w) * h, "heatmap: an error map of the layer's size");
+    double scale = 1.0;  // ꟻLIP is in [0, 1]; an abs error map is scaled by its worst finite value
+    if (std::isnan(layer.flipMean)) {
+        scale = 0.0;
+        for (float e : layer.errorMap)
+            if (std::isfinite(e)) scale = std::max(scale, static_cast<double>(e));
+        if (scale == 0.0) scale = 1.0;
+    }
+    raster::Image<raster::Rgba8> image(w, h + kLegendRows);
+    for (int y = 0; y < h + kLegendRows; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double t = y < h ? layer.errorMap[static_cast<std::size_t>(y) * w + x] / scale
+                                   : (w > 1 ? static_cast<double>(x) / (w - 1) : 0.0);
+            const auto c = y == h ? std::array<std::uint8_t, 3>{255, 255, 255} : rampColour(t);  // a white rule above the bar
+            image(x, y) = raster::Rgba8{c[0], c[1], c[2], 255};
+        }
+    writePng(pngPath, image);
+}
+
+int runDiff(const DiffOptions& options) {
+    const DiffReport report = diffImages(options);
+    for (const LayerReport& l : report.layers) std::printf("%s\n", l.summary.c_str());
+    if (!options.heatmapPng.empty()) {
+        const std::filesystem::path path(options.heatmapPng);
+        for (const LayerReport& l : report.layers) {
+            if (l.errorMap.empty()) continue;
+            // One layer: the path as given; several: "<stem>.<layer><ext>" beside it.
+            const std::string out = report.layers.size() == 1
+                                        ? options.heatmapPng
+                                        : (path.parent_path() / (path.stem().string() + "." + l.layer + path.extension().string())).string();
+            writeHeatmap(out, l);
+        }
+    }
+    if (!options.jsonOut.empty()) writeFileAtomic(options.jsonOut, toJson(options, report).dump(2) + "\n");
+    std::fflush(stdout);
+    return report.pass ? 0 : 1;
+}
+
+}  // namespace ohref::ref

@@ -1,0 +1,76 @@
+// ref/verify/diff.h: `ohref diff TEST REF`, the oracle a GPU backend's CI runs (issue 6, docs/diff.md).
+//
+// Loads layers from two images (EXR: every part, a layer = the channels "<layer>.<C>"; PNG, JPEG
+// and whatever else OpenImageIO reads: one layer "image", values code/max), compares each chosen
+// layer channel by channel and reports max and mean absolute error, RMSE, PSNR (peak 1), the share
+// of pixels over the fail and warn thresholds, the worst pixel and, for display-referred colour
+// layers, the mean ꟻLIP (ref/verify/flip.h). HDR layers (HALF colour layers other than ldr_tonemap,
+// ldr_fxaa, final) are compared after post/tonemap's ACESFilm and 1/2.2 gamma (exposure 1, as the
+// pipeline), or raw with `raw`; LDR, FLOAT and UINT layers as stored.
+//
+// A pixel fails when some channel differs by more than `fail` and, for a HALF channel, also by
+// more than `ulp` half-float steps (measured on the raw bits mapped to ordered integers, so the
+// steps count representable halfs between the two values; −0 and +0 are 0 steps apart). With `shift` N, a
+// pixel of either image passes when some pixel within Chebyshev distance N in the other image
+// matches it; both directions are checked, as dEQP's position-deviation compare does. A layer
+// passes when its sizes agree and its share of failing pixels is at most `allowedFailShare`.
+//
+// Not here: the command line (ref/app/main.cpp maps InputError to exit 2), rendering.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace ohref::ref {
+
+struct DiffOptions {
+    std::string test, reference;      // the two files
+    std::vector<std::string> layers;  // empty or {"all"}: every layer both files have
+    bool raw = false;                 // compare HDR layers without tonemapping
+    int ulp = 0;                      // HALF channels: differences of up to this many half steps pass
+    int shift = 0;                    // Chebyshev radius of the position-deviation search, pixels
+    double fail = std::numeric_limits<double>::quiet_NaN();  // per-channel threshold; NaN: 0 (exact)
+    double warn = std::numeric_limits<double>::quiet_NaN();  // reported share only; NaN: not reported
+    double allowedFailShare = 0.0;    // a layer passes when at most this share of pixels fails
+    std::string tolerancesFile;       // JSON, per layer; its keys override the values above
+    std::string heatmapPng, jsonOut;  // optional outputs of runDiff
+    double flipPpd = 67.0;            // ꟻLIP pixels per degree
+};
+
+struct ChannelMetrics {
+    std::string name;  // "R", "G", "B", "A" or "Y"
+    double maxAbs = 0, meanAbs = 0, rmse = 0, psnr = 0;  // psnr: +inf when identical
+};
+
+struct LayerReport {
+    std::string layer;
+    int width = 0, height = 0;  // the test image's size
+    bool sizeMismatch = false;  // then only the sizes are reported (and pass is false)
+    std::vector<ChannelMetrics> channels;
+    double failShare = 0, warnShare = 0;  // warnShare: NaN when no warn threshold is set
+    int worstX = -1, worstY = -1;         // largest max-over-channels error; −1 when identical
+    double flipMean = std::numeric_limits<double>::quiet_NaN();  // NaN when not computed
+    bool pass = false;
+    std::string summary;  // one line for stdout
+    std::vector<float> errorMap;  // per pixel: ꟻLIP if computed, else max abs error (for the heatmap)
+};
+
+struct DiffReport {
+    std::vector<LayerReport> layers;
+    bool pass = false;
+};
+
+// Compares the chosen layers. Throws InputError for trouble: an unreadable file, no such layer,
+// no shared layer, a bad tolerance file (unknown keys are named) or a bad option value.
+DiffReport diffImages(const DiffOptions& options);
+
+// diffImages, then the one-line summaries on stdout, the heatmap(s) and the JSON; returns 0 when
+// every layer passes, 1 otherwise. InputError propagates (the caller exits with 2).
+int runDiff(const DiffOptions& options);
+
+// The heatmap of one layer's error map: magma-like colours for error/scale (scale: 1 for ꟻLIP,
+// the worst error otherwise) and a 12-pixel legend bar below, 0 on the left to the scale on the right.
+void writeHeatmap(const std::string& pngPath, const LayerReport& layer);
+
+}  // namespace ohref::ref

@@ -1,0 +1,199 @@
+#include "ref/verify/embree/shadow_check.h"
+
+#include "raster/setup.h"
+#include "ref/verify/embree/embree_scene.h"
+#include "ref/io/error.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ohref::ref {
+
+namespace {
+
+constexpr const char* kCommand = "check-shadows";
+
+glm::vec3 normalizeOrZero(const glm::vec3& v) {
+    const float len = std::sqrt(glm::dot(v, v));
+    return len > 0.0f ? v / len : v;
+}
+
+// What one pixel needs: the frame's triangles, the map and the Embree scene.
+struct Oracle {
+    RTCScene scene;
+    const Scene* gltf;
+    const Frame* frame;
+    const shading::ShadowFit* fit;
+    const shading::ShadowMap* map;
+    glm::vec3 toLight;  // L = −normalize(key direction), as shading/lights.h makes it
+    float rayOffset;    // kShadowRayOffset × r
+};
+
+// The visible surface point of pixel (x, y) and its shading normal, as shading/forward.cpp
+// reconstructs them (ALGORITHMS.md §7.3 barycentrics of the source triangle).
+struct Surface {
+    glm::vec3 posWorld;
+    glm::vec3 normal;
+};
+
+Surface surfaceAt(const Oracle& o, std::uint32_t setupIndex, int x, int y) {
+    const raster::AssembledDraws& assembled = o.frame->buffers.draws;
+    const raster::TriangleSetup& setup = assembled.triangles[setupIndex];
+    const std::uint32_t d = setup.draw;
+    const std::uint32_t t = setup.source - assembled.drawBase[d];
+    const DrawSource& src = o.frame->drawSources[d];
+    const PosedMesh& mesh = o.frame->cpu.posed.meshes[src.posedMesh];
+    const PosedPrimitive& posed = mesh.primitives[src.primitive];
+    const Primitive& prim = o.gltf->meshes[mesh.mesh].primitives[src.primitive];
+    const std::uint32_t i0 = prim.indices[3 * t], i1 = prim.indices[3 * t + 1], i2 = prim.indices[3 * t + 2];
+    const glm::vec3 b = raster::sourceBarycentrics(setup, x, y);
+    Surface s;
+    s.posWorld = (posed.positions[i0] * b.x + posed.positions[i1] * b.y) + posed.positions[i2] * b.z;
+    s.normal = normalizeOrZero((posed.normals[i0] * b.x + posed.normals[i1] * b.y) + posed.normals[i2] * b.z);
+    const bool doubleSided = prim.material >= 0 && o.gltf->materials[prim.material].doubleSided;
+    if (doubleSided && !setup.frontFacing) s.normal = -s.normal;  // glTF: the back face's normal is reversed
+    return s;
+}
+
+// Embree's answer: is the segment from the offset point towards the light, up to the light's eye
+// plane, blocked by any triangle?
+void shadowRay(const Oracle& o, const Surface& s, RTCRay& ray) {
+    const shading::ShadowFit& fit = *o.fit;
+    const glm::vec3 org = s.posWorld + s.normal * o.rayOffset;
+    ray.org_x = org.x;
+    ray.org_y = org.y;
+    ray.org_z = org.z;
+    ray.dir_x = o.toLight.x;
+    ray.dir_y = o.toLight.y;
+    ray.dir_z = o.toLight.z;
+    ray.tnear = 0.0f;
+    ray.tfar = std::max(glm::dot(org - fit.eye, fit.dir), 0.0f);  // the depth from the eye plane
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+}
+
+bool rayOccluded(const Oracle& o, const Surface& s) {
+    RTCRay ray;
+    shadowRay(o, s, ray);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcOccluded1(o.scene, &context, &ray);
+    return ray.tfar < 0.0f;  // Embree sets tfar to −inf on a hit
+}
+
+// The distance from the (offset) point to the nearest occluder along the shadow ray.
+float occluderDistance(const Oracle& o, const Surface& s) {
+    RTCRayHit rh;
+    shadowRay(o, s, rh.ray);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(o.scene, &context, &rh);
+    return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
+}
+
+void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
+    const raster::VisibilityBuffer& vis = o.frame->buffers.visibility;
+    const shading::ShadowMap& map = *o.map;
+    const glm::mat4 lightViewProjection = o.fit->viewProjection();
+    for (int x = 0; x < vis.width; ++x) {
+        const std::uint32_t setupIndex = vis.triangleAt(x, y);
+        if (setupIndex == raster::kNoTriangle) continue;
+        ++row.covered;
+        const Surface s = surfaceAt(o, setupIndex, x, y);
+        const float NdotL = glm::dot(s.normal, o.toLight);
+        if (!(NdotL > 0.0f)) {
+            ++row.facingAway;
+            continue;
+        }
+        ++row.compared;
+        const bool mapShadowed = shading::pcfShadow<shading::PcfKernel::Hard1x1>(map, lightViewProjection, s.posWorld, NdotL) == 1.0f;
+        const float pcf = shading::pcfShadow<shading::PcfKernel::Pcf3x3>(map, lightViewProjection, s.posWorld, NdotL);
+        const bool rayShadowed = rayOccluded(o, s);
+        row.mapShadowed += mapShadowed ? 1 : 0;
+        row.rayShadowed += rayShadowed ? 1 : 0;
+        const bool agree = mapShadowed == rayShadowed;
+        if (pcf > 0.0f && pcf < 1.0f) {
+            ++row.edge;
+            row.agreeAtEdge += agree ? 1 : 0;
+            continue;
+        }
+        if (agree) {
+            ++row.agreeOffEdge;
+            continue;
+        }
+        float distance = 0.0f;
+        if (mapShadowed) {
+            ++row.mapOnlyOffEdge;
+        } else {
+            // The map's depth units are world distance / 2r along the light, so an occluder nearer
+            // than bias·2r (plus the ray offset) is one the dynamic bias hides by design.
+            ++row.rayOnlyOffEdge;
+            distance = occluderDistance(o, s);
+            const float biasWorld = shading::shadowBias(NdotL) * 2.0f * o.fit->radius + o.rayOffset;
+            row.rayOnlyWithinBiasOffEdge += distance <= biasWorld ? 1 : 0;
+        }
+        if (row.firstOffEdge.size() < kShadowMaxReported) row.firstOffEdge.push_back({x, y, mapShadowed, pcf, distance});
+    }
+}
+
+}  // namespace
+
+
+FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& frame) {
+    const Aabb bounds = shadowCasterBounds(frame.cpu.posed);
+    FrameShadow shadow;
+    if (bounds.empty()) return shadow;  // every mesh culled: no map, and no pixel to look it up
+    shadow.fit = shading::fitShadow(bounds.min, bounds.max, job.lighting.key.direction);
+    // The frame's draws (its non-culled meshes), in draw order; renderShadowMap ignores the cull modes.
+    const std::vector<DrawTriangles> triangles = frameDrawTriangles(scene, frame);
+    std::vector<raster::DrawCall> draws;
+    draws.reserve(triangles.size());
+    for (const DrawTriangles& t : triangles) draws.push_back({t.positions, t.indices, raster::CullMode::None});
+    shadow.map = shading::renderShadowMap(draws, shadow.fit, shading::shadowMapSize(qualityIndex(job.quality)));
+    return shadow;
+}
+
+ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map) {
+    OHREF_CHECK(frame.buffers.draws.drawBase.size() == frame.drawSources.size() + 1, "check-shadows: draws and sources differ");
+    OHREF_CHECK(map.size > 0 || frame.drawSources.empty(), "check-shadows: the frame has draws but no shadow map");
+    const EmbreeDevicePtr device = newEmbreeDevice(kCommand);
+    // All triangles, no culling: the shadow pass draws both faces.
+    std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
+    for (DrawTriangles& d : draws) d.cullBack = false;
+    const EmbreeScenePtr rtScene = buildEmbreeScene(device.get(), draws, kCommand);
+    const Oracle oracle{rtScene.get(), &scene, &frame, &fit, &map, -fit.dir, kShadowRayOffset * fit.radius};
+
+    // Per row, then summed in row order.
+    const int height = frame.buffers.visibility.height;
+    std::vector<ShadowCheckReport> rows(static_cast<std::size_t>(height));
+    forEachCheckRow(height, [&](int y) { checkRow(oracle, y, rows[y]); });
+    checkEmbree(device.get(), kCommand, "trace");
+
+    ShadowCheckReport report;
+    for (const ShadowCheckReport& row : rows) {
+        report.covered += row.covered;
+        report.facingAway += row.facingAway;
+        report.compared += row.compared;
+        report.rayShadowed += row.rayShadowed;
+        report.mapShadowed += row.mapShadowed;
+        report.edge += row.edge;
+        report.agreeOffEdge += row.agreeOffEdge;
+        report.agreeAtEdge += row.agreeAtEdge;
+        report.mapOnlyOffEdge += row.mapOnlyOffEdge;
+        report.rayOnlyOffEdge += row.rayOnlyOffEdge;
+        report.rayOnlyWithinBiasOffEdge += row.rayOnlyWithinBiasOffEdge;
+        for (const ShadowMismatch& m : row.firstOffEdge)
+            if (report.firstOffEdge.size() < kShadowMaxReported) report.firstOffEdge.push_back(m);
+    }
+    return report;
+}
+
+}  // namespace ohref::ref
