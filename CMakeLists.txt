@@ -125,7 +125,7 @@ ohref_folder_library(post DIRS post DEPS ohref_shading)
 ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
   TEST_DEPS ohref_scene)
 ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_shading
-  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm)
+  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm TEST_DEPS ohref_pose)
 ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)
 ohref_folder_library(frame DIRS ref/frame DEPS ohref_pose ohref_post TEST_DEPS ohref_verify)
 ohref_folder_library(verify DIRS ref/verify DEPS ohref_frame)
