@@ -10,6 +10,8 @@
 #include "ref/scene/job.h"
 #include "ref/io/output.h"
 
+#include "tests/support/test_temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,9 +34,7 @@ const Fixture& fixture() {
         job.width = 160;
         job.height = 90;
         x.frame = renderFrame(builtinHuman(), job, nullptr);
-        x.dir = fs::path(::testing::TempDir()) / "ohref_backend_tolerance";
-        fs::remove_all(x.dir);
-        fs::create_directories(x.dir);
+        x.dir = testing::processTestDir("ohref_backend_tolerance");
         return x;
     }();
     return f;

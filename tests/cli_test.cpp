@@ -9,6 +9,8 @@
 #include "ref/pose/pose_file.h"
 #include "tests/support/run_ohref.h"
 
+#include "tests/support/test_temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,10 +31,7 @@ using testing::RunResult;
 using testing::runOhref;
 
 fs::path freshDir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("ohref_cli_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return ref::testing::processTestDir("ohref_cli_" + name);
 }
 
 void writeText(const fs::path& path, const std::string& text) {

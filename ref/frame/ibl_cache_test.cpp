@@ -1,6 +1,7 @@
 #include "ref/frame/ibl_cache.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -32,7 +33,9 @@ EnvironmentImage gradient(float scale) {
 
 // A fresh cache folder under the test's temporary directory, set as OHREF_CACHE_DIR.
 std::string freshCacheDir(const std::string& name) {
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("ohref_ibl_cache_" + name);
+    // Per process and test (tests run in parallel processes); not created: a test may put a file there.
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / ("ohref_ibl_cache_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     ::setenv("OHREF_CACHE_DIR", dir.c_str(), 1);
     return dir.string();

@@ -4,6 +4,8 @@
 #include "tests/support/test_scene_util.h"
 
 #include <glm/gtc/matrix_transform.hpp>
+#include "tests/support/test_temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -73,8 +75,8 @@ TEST(PoseFile, BadFilesNameThePathAndProblem) {
 // A job's explicit FACS weights apply on top of a pose file too.
 TEST(PoseFile, JobMorphWeightsOverrideTheFile) {
     const Scene scene = oneJointScene();
-    const std::string dir = ::testing::TempDir();
-    const std::string path = dir + "/ohref_pose_file_test.json";
+    const testing::TempDir dir("ohref_pose_file");
+    const std::string path = dir.file("pose.json");
     PoseFrame pose = evaluatePose(scene, PoseDesc{}, "job.json");
     pose.morphWeights[facsIndex("jawOpen")] = 0.5f;
     {

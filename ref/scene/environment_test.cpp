@@ -3,6 +3,8 @@
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 
+#include "tests/support/test_temp_dir.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,8 +14,7 @@ namespace ohref::ref {
 namespace {
 
 std::string tempPath(const std::string& name) {
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "ohref_environment_test";
-    std::filesystem::create_directories(dir);
+    static const std::filesystem::path dir = testing::processTestDir("ohref_environment_test");
     return (dir / name).string();
 }
 

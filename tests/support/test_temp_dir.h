@@ -45,4 +45,17 @@ class TempDir {
     std::filesystem::path path_;
 };
 
+// A fresh folder for this process and test under the system temporary directory (not removed
+// afterwards: for fixtures that outlive one test). Tests run in parallel processes, so a folder
+// shared by name alone would be clobbered by another test's process.
+inline std::filesystem::path processTestDir(const std::string& prefix) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string test = info ? info->name() : "fixture";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / (prefix + "_" + test + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
 }  // namespace ohref::ref::testing
