@@ -1,0 +1,64 @@
+// ref/app/golden_command.cpp: `ohref golden check|update|merge` (docs/golden.md, docs/cli.md):
+// `check` renders every golden scene and compares bit for bit (optionally one shard of them),
+// `update` re-renders and rewrites the set, `merge` combines the shards' reports.
+#include "ref/app/commands.h"
+#include "ref/io/error.h"
+#include "ref/verify/golden.h"
+#include "ref/verify/shard.h"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace ohref::ref {
+namespace {
+
+class GoldenCommand final : public Command {
+  public:
+    CLI::App* addTo(CLI::App& app) override {
+        CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it, `merge` combines shard reports");
+        golden->require_subcommand(1);
+        check_ = golden->add_subcommand("check", "Render every golden scene and compare with the manifest");
+        update_ = golden->add_subcommand("update", "Re-render and rewrite the manifest and references");
+        for (CLI::App* cmd : {check_, update_}) {
+            cmd->add_option("scene", options_.scenes, "Scene names (default: all)");
+            cmd->add_option("--golden", options_.goldenDir, "Golden folder (default: golden)");
+            cmd->add_option("--shared", options_.sharedDir, "The shared folder (default: <golden>/../../shared)");
+        }
+        check_->add_option("--report", options_.reportDir,
+                           "Folder for a mismatching scene's EXR and JSON (and report.json), or FILE.json: the JSON report, mismatch files beside it");
+        CLI::Option* shard = check_->add_option(
+            "--shard", shard_, "Check shard I/N (0-based) of the scenes, or `auto` (Slurm array, Kubernetes indexed Job)");
+        check_->add_option("--shard-count", shardCount_, "The shard count N for --shard auto in a Kubernetes indexed Job")
+            ->check(CLI::PositiveNumber)
+            ->needs(shard);
+        merge_ = golden->add_subcommand("merge", "Combine the JSON reports of `golden check --shard` into one verdict");
+        merge_->add_option("reports", mergeFiles_, "The shards' reports (shard-*.json)")->required();
+        return golden;
+    }
+    int run() override {
+        if (*check_) {
+            if (!shard_.empty()) options_.shard = parseShard(shard_, shardCount_);
+            return goldenCheck(options_);
+        }
+        if (*merge_) return goldenMerge(mergeFiles_);
+        if (*update_) return goldenUpdate(options_);
+        return kExitBadInput;
+    }
+
+  private:
+    GoldenOptions options_;
+    CLI::App* check_ = nullptr;
+    CLI::App* update_ = nullptr;
+    CLI::App* merge_ = nullptr;
+    std::string shard_;
+    int shardCount_ = 0;
+    std::vector<std::string> mergeFiles_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> goldenCommand() { return std::make_unique<GoldenCommand>(); }
+
+}  // namespace ohref::ref

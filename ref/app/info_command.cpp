@@ -1,0 +1,157 @@
+// ref/app/info_command.cpp: the commands that read a scene without rendering it (docs/cli.md):
+// `ohref info` (a summary and the CPU phase), `ohref pose` (the job's PoseFrame as JSON) and
+// `ohref export-scene` (the scene as .glb, its environment as .exr and job.json, for a GPU
+// backend).
+#include "ref/app/commands.h"
+#include "ref/app/options.h"
+#include "ref/io/atomic_file.h"
+#include "ref/io/error.h"
+#include "ref/io/stopwatch.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/pose/pose_file.h"
+#include "ref/scene/environment.h"
+#include "ref/scene/gltf_export.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace ohref::ref {
+namespace {
+
+int commandPose(const std::string& jobArg, const std::string& out) {
+    const Job job = jobFromArgument(jobArg, false);
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const PoseFrame pose = poseForJob(loaded.scene, job);
+    writeFileAtomic(out, poseToJson(pose));
+    std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
+    return 0;
+}
+
+int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir) {
+    Job job = jobFromArgument(jobArg, false);
+    if (!sceneArg.empty()) job.scene = sceneArg;
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const EnvironmentImage env = loadEnvironment(job.environment);
+
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+    const std::string stem =
+        job.scene == "builtin:human" ? std::string("human") : std::filesystem::path(job.scene).stem().string();
+    const std::string envStem = job.environment == "builtin:studio"
+                                    ? std::string("studio")
+                                    : std::filesystem::path(job.environment).stem().string();
+    const std::filesystem::path folder(dir);
+    exportGlb(loaded.scene, (folder / (stem + ".glb")).string());
+    writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
+    // The exported job names the exported files, relative to itself; a pose file is inlined
+    // as the pose it gives, so the folder is self-contained.
+    Job exported = job;
+    exported.scene = stem + ".glb";
+    exported.environment = envStem + ".exr";
+    if (!job.pose.file.empty()) {
+        writeFileAtomic((folder / "pose.json").string(), poseToJson(poseForJob(loaded.scene, job)));
+        exported.pose.file = "pose.json";
+        exported.pose.morphWeights.clear();
+    }
+    writeFileAtomic((folder / "job.json").string(), jobToJson(exported));
+    std::printf("ohref: wrote %s/{%s.glb, %s.exr, job.json}\n", dir.c_str(), stem.c_str(), envStem.c_str());
+    return 0;
+}
+
+int commandInfo(const std::string& arg) {
+    const Job job = jobFromArgument(arg, true);
+    Stopwatch watch;
+    const LoadResult loaded = loadSceneReporting(job.scene);
+    const double loadMs = watch.ms();
+    const Scene& scene = loaded.scene;
+
+    std::size_t prims = 0, tris = 0, verts = 0, targets = 0, facsMapped = 0;
+    for (const Mesh& m : scene.meshes) {
+        for (const Primitive& p : m.primitives) {
+            ++prims;
+            tris += p.indices.size() / 3;
+            verts += p.positions.size();
+        }
+        if (!m.primitives.empty()) targets += m.primitives[0].targets.size();
+        for (int f : m.targetFacs) facsMapped += f >= 0 ? 1 : 0;
+    }
+    std::size_t joints = 0, sss = 0;
+    for (const Skin& s : scene.skins) joints += s.joints.size();
+    for (const Material& m : scene.materials) sss += m.sss ? 1 : 0;
+    std::printf("scene        %s (loaded in %.1f ms)\n", scene.source.c_str(), loadMs);
+    std::printf("nodes        %zu\nmeshes       %zu (%zu primitives, %zu triangles, %zu vertices)\n", scene.nodes.size(),
+                scene.meshes.size(), prims, tris, verts);
+    std::printf("morphs       %zu targets, %zu mapped to FACS\n", targets, facsMapped);
+    std::printf("skins        %zu (%zu joints)\nmaterials    %zu (%zu skin)\ntextures     %zu\n", scene.skins.size(), joints,
+                scene.materials.size(), sss, scene.textures.size());
+    for (const Animation& a : scene.animations)
+        std::printf("animation    \"%s\" %.3f s, %zu channels\n", a.name.c_str(), a.duration(), a.channels.size());
+
+    watch.restart();
+    const CpuPhase cpu = runCpuPhase(scene, job);
+    const double cpuMs = watch.ms();
+    std::printf("cpu phase    %.1f ms (pose, skinning, culling) at t = %g s\n", cpuMs, cpu.pose.timestamp);
+    for (const PosedMesh& m : cpu.posed.meshes) {
+        const Aabb& b = m.worldBounds;
+        std::printf("  node %-3d %-24s %s%s [%.3f %.3f %.3f] .. [%.3f %.3f %.3f]\n", m.node,
+                    ("\"" + scene.nodes[m.node].name + "\"").c_str(), m.culled ? "culled " : "visible",
+                    m.background ? " background" : "", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    }
+    std::printf("culled       %d of %zu meshes\n", cpu.culledMeshes, cpu.posed.meshes.size());
+    return 0;
+}
+
+class PoseCommand final : public Command {
+  public:
+    CLI::App* addTo(CLI::App& app) override {
+        CLI::App* pose = app.add_subcommand("pose", "Evaluate a job's pose and write its PoseFrame as JSON");
+        pose->add_option("job", job_, "Job file (default: the built-in default job)");
+        pose->add_option("-o,--output", out_, "Output PoseFrame JSON");
+        return pose;
+    }
+    int run() override { return commandPose(job_, out_); }
+
+  private:
+    std::string job_, out_ = "pose.json";
+};
+
+class ExportSceneCommand final : public Command {
+  public:
+    CLI::App* addTo(CLI::App& app) override {
+        CLI::App* exportCmd = app.add_subcommand(
+            "export-scene", "Write a scene as .glb, its environment as .exr and job.json, for a GPU backend");
+        exportCmd->add_option("scene", scene_, "builtin:human or a glTF file (default: the job's scene)");
+        exportCmd->add_option("--job", job_, "Job whose environment, camera and settings go into job.json");
+        exportCmd->add_option("-o,--output", dir_, "Output folder")->required();
+        return exportCmd;
+    }
+    int run() override { return commandExportScene(scene_, job_, dir_); }
+
+  private:
+    std::string scene_, job_, dir_;
+};
+
+class InfoCommand final : public Command {
+  public:
+    CLI::App* addTo(CLI::App& app) override {
+        CLI::App* info = app.add_subcommand("info", "Summarise a scene or job and run its CPU phase (pose, skinning, culling)");
+        info->add_option("job-or-scene", arg_, "Job file, .gltf/.glb, or builtin:human (default: the built-in job)");
+        return info;
+    }
+    int run() override { return commandInfo(arg_); }
+
+  private:
+    std::string arg_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> poseCommand() { return std::make_unique<PoseCommand>(); }
+std::unique_ptr<Command> exportSceneCommand() { return std::make_unique<ExportSceneCommand>(); }
+std::unique_ptr<Command> infoCommand() { return std::make_unique<InfoCommand>(); }
+
+}  // namespace ohref::ref

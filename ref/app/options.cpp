@@ -1,0 +1,89 @@
+#include "ref/app/options.h"
+
+#include "ref/frame/ibl_cache.h"
+#include "ref/io/error.h"
+#include "ref/scene/environment.h"
+
+#include <CLI/CLI.hpp>
+#include <OpenEXR/ImfThreading.h>
+#include <tbb/task_arena.h>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace ohref::ref {
+
+namespace {
+
+bool isSceneFile(const std::string& path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    return ext == ".gltf" || ext == ".glb" || path.rfind("builtin:human", 0) == 0;
+}
+
+}  // namespace
+
+void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
+    cmd.add_option("job", o.job, "Job file (default: the built-in default job)");
+    cmd.add_option("--threads", o.threads, "Worker threads (default: all cores); the output is the same for any")
+        ->check(CLI::Range(1, 1024));
+    cmd.add_option("--width", o.width, "Canvas width, overriding the job's")->check(CLI::Range(1, 16384));
+    cmd.add_option("--height", o.height, "Canvas height, overriding the job's")->check(CLI::Range(1, 16384));
+    cmd.add_option("--quality", o.quality, "Quality preset, overriding the job's")->check(CLI::IsMember({"high", "medium", "low"}));
+    cmd.add_option("--supersample", o.supersample, "K: forward pass and SSS at K x the size per axis, box-filtered down (1-8)")
+        ->check(CLI::Range(1, 8));
+}
+
+Job jobFromArgument(const std::string& arg, bool sceneAllowed) {
+    if (arg.empty() || arg == "builtin:default") return defaultJob();
+    if (sceneAllowed && isSceneFile(arg)) {
+        Job job = defaultJob();
+        job.scene = arg;
+        return job;
+    }
+    return loadJob(arg);
+}
+
+Job jobWithSize(const RenderOptions& o) {
+    Job job = jobFromArgument(o.job, false);
+    if (o.width > 0) job.width = o.width;
+    if (o.height > 0) job.height = o.height;
+    if (o.supersample > 0) job.supersample = o.supersample;
+    if (!o.quality.empty()) job.quality = o.quality == "high" ? Quality::High : o.quality == "medium" ? Quality::Medium : Quality::Low;
+    return job;
+}
+
+LoadResult loadSceneReporting(const std::string& spec) {
+    LoadResult loaded = loadScene(spec);
+    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
+    return loaded;
+}
+
+void withThreads(int threads, const std::function<void()>& f) {
+    const int n = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
+    Imf::setGlobalThreadCount(n > 1 ? n : 0);
+    if (threads <= 0) return f();
+    tbb::task_arena(threads).execute(f);
+}
+
+void checkOutputFolder(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+        throw InputError(path + ": cannot write: no such folder " + parent.string());
+}
+
+std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {
+    const EnvironmentImage env = loadEnvironment(job.environment);
+    return iblForEnvironment(job.environment, env).maps;
+}
+
+void printStats(const Frame& frame) {
+    double total = 0.0;
+    for (const PassTiming& t : frame.timings) {
+        std::fprintf(stderr, "  %-10s %8.2f ms\n", t.pass.c_str(), t.ms);
+        total += t.ms;
+    }
+    std::fprintf(stderr, "  %-10s %8.2f ms\n", "frame", total);
+}
+
+}  // namespace ohref::ref

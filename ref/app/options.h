@@ -1,0 +1,70 @@
+// ref/app/options.h: what the `ohref` commands that render share (docs/cli.md): the render
+// options and their common flags, the JOB argument, the scene load that prints its warnings,
+// the worker-thread arena, the output-folder check, the job's IBL and the --stats lines.
+#pragma once
+
+#include "ref/frame/frame.h"
+#include "ref/pose/cpu_phase.h"
+#include "ref/scene/job.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace ohref::ref {
+
+struct RenderOptions {
+    std::string job;
+    std::string exrOut;
+    std::string pngOut;
+    int threads = 0;  // 0: all cores
+    int width = 0, height = 0;  // 0: the job's
+    bool stats = false;
+    bool quiet = false;
+    std::vector<std::string> aovs;  // empty: all
+    std::string passesSheet;
+    std::string quality;  // "": the job's
+    int supersample = 0;  // 0: the job's
+    std::string from, inputsFile;          // render --from PASS --inputs FILE
+    std::vector<std::string> inputSpecs;   // --input BUFFER=FILE[:LAYER]
+    std::string maxMemory;                 // --max-memory; "": three quarters of the machine's RAM
+    std::string frames;                    // --frames A:B[:STEP]: a sequence
+    double fps = 24.0;
+    bool resume = false;
+    std::string shard;                     // --shard I/N or auto (sequences)
+    int shardCount = 0;
+};
+
+// The options every rendering command takes: the JOB argument, --threads, --width, --height,
+// --quality and --supersample, bound to `o`.
+void addRenderOptions(CLI::App& cmd, RenderOptions& o);
+
+// A JOB argument: a job file, nothing (the default job), or (for `info`) a scene file.
+Job jobFromArgument(const std::string& arg, bool sceneAllowed);
+
+// The job of `o.job` with the overrides of --width, --height, --supersample and --quality.
+Job jobWithSize(const RenderOptions& o);
+
+// loadScene, printing each warning as "ohref: warning: ..." on stderr.
+LoadResult loadSceneReporting(const std::string& spec);
+
+// Runs `f` with at most `threads` worker threads (0: as many as the machine has).
+// Also sizes OpenEXR's compression threads: EXR line blocks are compressed independently, so
+// the file's bytes do not depend on it (tested by the determinism tests of ref/output).
+void withThreads(int threads, const std::function<void()>& f);
+
+// Fails early, before any rendering, when an output's folder does not exist.
+void checkOutputFolder(const std::string& path);
+
+// The job's environment and its image-based light (cached: ref/frame/ibl_cache.h).
+std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job);
+
+// --stats: each pass's wall time and the frame's, on stderr.
+void printStats(const Frame& frame);
+
+}  // namespace ohref::ref

@@ -1,0 +1,230 @@
+// ref/app/render_command.cpp: `ohref render` (docs/cli.md): a job's frame into an EXR (every
+// buffer a layer) and a PNG, optionally from a pass on (--from, --inputs) or with some buffers
+// given (--input); with --frames, a sequence of the job's animation, one EXR and PNG a frame.
+#include "ref/app/commands.h"
+#include "ref/app/options.h"
+#include "ref/app/pass_command.h"
+#include "ref/app/progress.h"
+#include "ref/frame/frame_output.h"
+#include "ref/frame/ibl_cache.h"
+#include "ref/frame/memory_plan.h"
+#include "ref/io/error.h"
+#include "ref/io/output.h"
+#include "ref/io/stopwatch.h"
+#include "ref/scene/environment.h"
+#include "ref/verify/shard.h"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace ohref::ref {
+namespace {
+
+// The --max-memory limit (default: three quarters of the machine's RAM); throws InputError, with
+// the estimate and the limit, when the job's planned peak is above it. Returns the limit.
+std::uint64_t checkMemory(const Job& job, const MemoryPlan& memory, const std::string& maxMemory) {
+    const std::uint64_t limit = maxMemory.empty() ? defaultMemoryLimit() : parseByteSize(maxMemory);
+    if (memory.total() > limit)
+        throw InputError(job.path + ": needs an estimated " + formatBytes(memory.total()) + " at its peak, above --max-memory " +
+                         formatBytes(limit) +
+                         (maxMemory.empty() ? " (three quarters of this machine's " + formatBytes(physicalMemoryBytes()) + ")" : std::string()) +
+                         "; lower output.width/height or output.supersample, or raise --max-memory");
+    return limit;
+}
+
+// The frame numbers of --frames A:B[:STEP] (inclusive).
+std::vector<int> parseFrames(const std::string& text) {
+    int a = 0, b = 0, step = 1;
+    char extra = 0;
+    const int n = std::sscanf(text.c_str(), "%d:%d:%d%c", &a, &b, &step, &extra);
+    const bool twoParts = n == 2 && text.find(':', text.find(':') + 1) == std::string::npos;
+    if (!((n == 3) || twoParts) || a < 0 || b < a || step < 1)
+        throw InputError("--frames " + text + ": expected A:B or A:B:STEP with 0 <= A <= B and STEP >= 1");
+    std::vector<int> frames;
+    for (long long f = a; f <= b; f += step) frames.push_back(static_cast<int>(f));
+    return frames;
+}
+
+// An output name pattern with exactly one printf integer conversion (%d, %04d).
+std::string framePath(const std::string& pattern, int frame) {
+    char out[4096];
+    std::snprintf(out, sizeof out, pattern.c_str(), frame);
+    return out;
+}
+
+void checkFramePattern(const std::string& option, const std::string& pattern) {
+    int conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0')) ++j;
+        if (j >= pattern.size() || pattern[j] != 'd')
+            throw InputError(option + " " + pattern + ": only %d or %0Nd may follow a %");
+        ++conversions;
+        i = j;
+    }
+    if (conversions != 1) throw InputError(option + " " + pattern + ": needs exactly one %d (or %04d) for the frame number");
+}
+
+// `ohref render --frames A:B[:STEP] --fps F`: the job's animation at t = frame/F, one EXR and PNG a
+// frame, the IBL computed once; --resume skips frames whose files exist (written atomically, so
+// a file that exists is complete); --shard renders a deterministic share.
+int commandSequence(RenderOptions o) {
+    const Job base = jobWithSize(o);
+    if (!base.pose.file.empty())
+        throw InputError("--frames: " + base.path + " takes its pose from " + base.pose.file + ", which has no time to animate");
+    if (!o.from.empty() || !o.inputSpecs.empty()) throw InputError("--frames: cannot be combined with --from or --input");
+    if (!(o.fps > 0.0) || !std::isfinite(o.fps)) throw InputError("--fps: must be a positive number of frames per second");
+    const std::vector<int> all = parseFrames(o.frames);
+    const Shard shard = o.shard.empty() ? Shard{} : parseShard(o.shard, o.shardCount);
+    const std::vector<int> frames = takeShard(all, shard);
+    if (o.exrOut.empty()) o.exrOut = "ohref.%04d.exr";
+    checkFramePattern("-o", o.exrOut);
+    if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
+    checkFramePattern("--png", o.pngOut);
+    checkOutputFolder(framePath(o.exrOut, 0));
+    checkOutputFolder(framePath(o.pngOut, 0));
+
+    const PassRun run = planPassRun(base, {});
+    const Stopwatch watch;
+    const LoadResult loaded = o.quiet ? loadScene(base.scene) : loadSceneReporting(base.scene);
+    const EnvironmentImage environment = loadEnvironment(base.environment);
+    checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
+    std::vector<int> todo;
+    int skipped = 0;
+    std::error_code ec;
+    for (int f : frames) {
+        if (o.resume && std::filesystem::is_regular_file(framePath(o.exrOut, f), ec) &&
+            std::filesystem::is_regular_file(framePath(o.pngOut, f), ec)) {
+            ++skipped;
+            continue;
+        }
+        todo.push_back(f);
+    }
+    const std::vector<ProgressStage> stages = frameStages(base, run.passes, run.toRun);
+    std::optional<ProgressLine> progress;
+    progress.emplace(!o.quiet && ::isatty(STDERR_FILENO), stages, static_cast<int>(todo.size()));
+    std::shared_ptr<const shading::IblMaps> ibl;
+    withThreads(o.threads, [&] {
+        ibl = iblForEnvironment(base.environment, environment).maps;  // once for the whole run
+        for (std::size_t i = 0; i < todo.size(); ++i) {
+            Job job = base;
+            job.pose.time = static_cast<float>(static_cast<double>(todo[i]) / o.fps);
+            FrameRequest request{0, -1, nullptr, [&](int ordinal) { progress->begin(static_cast<int>(i), ordinal); }};
+            const Frame frame = runFrame(loaded.scene, job, ibl.get(), request);
+            progress->begin(static_cast<int>(i), static_cast<int>(stages.size()) - 1);
+            writeFrameExr(frame, job, framePath(o.exrOut, todo[i]), o.aovs, {{"ohref:frame", std::to_string(todo[i])}});
+            writePng(framePath(o.pngOut, todo[i]), frame.buffers.finalImage);
+        }
+    });
+    progress.reset();
+    if (!o.quiet)
+        std::printf("ohref: rendered %zu frames of %s%s at %g fps (%d skipped: their files exist) in %.1f s: %s\n", todo.size(),
+                    o.frames.c_str(), shard.count > 1 ? (" shard " + shardLabel(shard)).c_str() : "", o.fps, skipped,
+                    watch.seconds(), o.exrOut.c_str());
+    return 0;
+}
+
+int commandRender(RenderOptions o) {
+    if (!o.frames.empty()) return commandSequence(o);
+    if (o.resume || !o.shard.empty()) throw InputError(o.resume ? "--resume: needs --frames" : "--shard: needs --frames");
+    const Job job = jobWithSize(o);
+    if (o.exrOut.empty()) o.exrOut = "ohref.exr";
+    if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
+    checkOutputFolder(o.exrOut);
+    checkOutputFolder(o.pngOut);
+    if (!o.passesSheet.empty()) checkOutputFolder(o.passesSheet);
+    if (!o.inputsFile.empty() && o.from.empty()) throw InputError("--inputs " + o.inputsFile + ": needs --from PASS");
+    if (!o.from.empty() && o.inputsFile.empty() && o.inputSpecs.empty())
+        throw InputError("--from " + o.from + ": needs the buffers to start from (--inputs FILE.exr or --input BUFFER=FILE)");
+    // Everything about the inputs is checked before the scene is loaded.
+    const PassRun run = planPassRun(job, {o.from, !o.from.empty(), o.inputSpecs, o.inputsFile});
+    Stopwatch watch;
+    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    // The environment is an input like the scene: loaded before the memory is planned.
+    std::optional<EnvironmentImage> environment;
+    if (run.runs("forward")) environment = loadEnvironment(job.environment);
+    const double loadMs = watch.ms();
+    const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
+    const std::uint64_t limit = checkMemory(job, memory, o.maxMemory);
+    if (!o.quiet && job.supersample > 1 && job.quality != Quality::Low)
+        std::fprintf(stderr, "ohref: supersample %d: FXAA is skipped (each pixel is the mean of %d samples)\n", job.supersample,
+                     job.supersample * job.supersample);
+    if (!o.quiet && !run.given.empty()) std::fprintf(stderr, "ohref: %s: %s\n", o.from.empty() ? "render" : ("from " + o.from).c_str(), run.describe().c_str());
+    const std::vector<ProgressStage> stages = frameStages(job, run.passes, run.toRun);
+    std::optional<ProgressLine> progress;  // cleared before the summary is printed
+    progress.emplace(!o.quiet && ::isatty(STDERR_FILENO), stages);
+    Frame frame;
+    std::shared_ptr<const shading::IblMaps> ibl;
+    withThreads(o.threads, [&] {
+        if (environment) ibl = iblForEnvironment(job.environment, *environment).maps;
+        FrameRequest request{run.first, run.last, &run.given, [&](int ordinal) { progress->begin(0, ordinal); }};
+        frame = runFrame(loaded.scene, job, ibl.get(), request);
+    });
+    progress->begin(0, static_cast<int>(stages.size()) - 1);
+    watch.restart();
+    StringMetadata extra;
+    if (!o.from.empty()) extra.push_back({"ohref:from", o.from});
+    writeFrameExr(frame, job, o.exrOut, o.aovs, extra);
+    writePng(o.pngOut, frame.buffers.finalImage);
+    if (!o.passesSheet.empty()) writePassesSheet(frame, o.passesSheet);
+    const double writeMs = watch.ms();
+    progress.reset();
+    if (o.stats) {
+        std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "load", loadMs);
+        printStats(frame);
+        std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "write", writeMs);
+        const std::uint64_t peak = processPeakResidentBytes();
+        std::fprintf(stderr, "  memory (limit %s):\n%s    %-44s %12s (estimate %+.1f %%)\n", formatBytes(limit).c_str(),
+                     memory.describe().c_str(), "measured peak (resident)", formatBytes(peak).c_str(),
+                     100.0 * (static_cast<double>(memory.total()) - static_cast<double>(peak)) / static_cast<double>(peak));
+    }
+    if (!o.quiet) std::printf("ohref: wrote %s and %s (%dx%d)\n", o.exrOut.c_str(), o.pngOut.c_str(), job.width, job.height);
+    return 0;
+}
+
+class RenderCommand final : public Command {
+  public:
+    CLI::App* addTo(CLI::App& app) override {
+        CLI::App* render = app.add_subcommand("render", "Render a job's frame into an EXR (every buffer as a layer) and a PNG");
+        RenderOptions& ro = options_;
+        addRenderOptions(*render, ro);
+        render->add_option("-o,--output", ro.exrOut, "Output EXR (default: ohref.exr)");
+        render->add_option("--png", ro.pngOut, "Output PNG of the final image (default: the EXR's name with .png)");
+        render->add_flag("--stats", ro.stats, "Print each pass's wall time");
+        render->add_flag("--quiet", ro.quiet, "Print nothing but errors");
+        render->add_option("--aov", ro.aovs, "Buffers (EXR layers) to write, comma-separated (default: all)")->delimiter(',');
+        render->add_option("--passes-sheet", ro.passesSheet, "Also write a labelled PNG of every pass's buffer side by side");
+        render->add_option("--max-memory", ro.maxMemory, "Refuse a job whose estimated peak memory is above this (16G, 512M; default: 3/4 of RAM)");
+        render->add_option("--frames", ro.frames, "A:B[:STEP]: render frames A..B of the job's animation, one file each (-o with %04d)");
+        render->add_option("--fps", ro.fps, "Frames per second of --frames (default 24): frame f is at t = f/fps");
+        render->add_flag("--resume", ro.resume, "With --frames: skip frames whose EXR and PNG exist");
+        CLI::Option* renderShard = render->add_option("--shard", ro.shard, "With --frames: render share I/N (0-based) of the frames, or `auto`");
+        render->add_option("--shard-count", ro.shardCount, "N for --shard auto in a Kubernetes indexed Job")->check(CLI::PositiveNumber)->needs(renderShard);
+        render->add_option("--from", ro.from, "Run the frame from this pass on (ohref passes lists them), from --inputs");
+        render->add_option("--inputs", ro.inputsFile, "EXR holding the buffers --from's passes read (layers named as ohref names them)");
+        render->add_option("--input", ro.inputSpecs, "BUFFER=FILE[:LAYER]: use this buffer instead of the reference's (repeatable)");
+        return render;
+    }
+    int run() override { return commandRender(options_); }
+
+  private:
+    RenderOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> renderCommand() { return std::make_unique<RenderCommand>(); }
+
+}  // namespace ohref::ref
