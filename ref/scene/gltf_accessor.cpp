@@ -230,4 +230,11 @@ AccessorValues readAccessor(const tinygltf::Model& model, int index, const std::
     return values;
 }
 
+bool boolExtra(const tinygltf::Value& extras, const char* key, const std::string& place) {
+    if (!extras.IsObject() || !extras.Has(key)) return false;
+    const tinygltf::Value& v = extras.Get(key);
+    if (!v.IsBool()) throw InputError(place + ": extras." + key + ": expected true or false");
+    return v.Get<bool>();
+}
+
 }  // namespace ohref::ref::gltf

@@ -8,7 +8,10 @@
 // Values come back as doubles: every float32 and every 32-bit integer is exact in a double, so
 // a caller narrowing to float or uint32 gets the stored bits back. Does not know what an
 // attribute means; callers check the element type and count they expect.
+// Also the loader's checks of an index into the model (checkIndex) and of a boolean extra.
 #pragma once
+
+#include "ref/io/error.h"
 
 #include <tiny_gltf.h>
 
@@ -32,5 +35,17 @@ AccessorValues readAccessor(const tinygltf::Model& model, int index, const std::
 // components per element.
 AccessorValues readAccessor(const tinygltf::Model& model, int index, const std::string& file, const std::string& what,
                             int components);
+
+// Throws InputError "<place>: <what> <index> does not exist (<n> <what>s)" unless `index` is one
+// of `items`.
+template <class T>
+void checkIndex(int index, const std::vector<T>& items, const std::string& place, const char* what) {
+    if (index < 0 || index >= static_cast<int>(items.size()))
+        throw InputError(place + ": " + what + " " + std::to_string(index) + " does not exist (" +
+                         std::to_string(items.size()) + " " + what + "s)");
+}
+
+// `extras.<key>` as a boolean: false when absent, InputError when not true or false.
+bool boolExtra(const tinygltf::Value& extras, const char* key, const std::string& place);
 
 }  // namespace ohref::ref::gltf

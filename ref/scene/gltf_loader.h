@@ -6,9 +6,10 @@
 // roughness materials with `extras.sss`, every PNG/JPEG image decoded to RGBA8, samplers,
 // KHR_materials_emissive_strength, node `extras.background`, and animations. Accessors go
 // through ref/scene/gltf_accessor.h (bounds-checked, sparse applied, normalized integers decoded);
-// meshes through ref/scene/gltf_mesh.h. glTF's rules hold: a skinned mesh's node transform is ignored
-// (skinning.h), a primitive without normals gets flat normals (un-indexed), one without
-// tangents gets tangents generated from UV0 (ref/scene/tangents.h). docs/scene.md has the details.
+// meshes through ref/scene/gltf_mesh.h, images and materials through ref/scene/gltf_material.h.
+// glTF's rules hold: a skinned mesh's node transform is ignored (skinning.h), a primitive
+// without normals gets flat normals (un-indexed), one without tangents gets tangents generated
+// from UV0 (ref/scene/tangents.h). docs/scene.md has the details.
 //
 // Bad input throws InputError "<file>: <place>: <problem>": a missing or truncated file,
 // malformed JSON, an `extensionsRequired` entry ohref does not support (all of them named, and
