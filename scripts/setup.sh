@@ -12,6 +12,7 @@ packages=(
   libopenimageio-dev openimageio-tools   # OIIO's CMake config requires its tools to exist
   libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
+  libssl-dev                             # SHA-256 (libcrypto's EVP digests)
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # ohref-gles on Mesa llvmpipe (optional)

@@ -3,6 +3,7 @@
 #include "raster/formats.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/sha256.h"
 
 #include <atomic>
 #include <cstdint>
@@ -38,33 +39,15 @@ struct Fnv1a64 {
     }
 };
 
-// A second, independent 64-bit hash over 8-byte words: multiply by the golden-ratio constant and
-// fold the high bits down (a murmur/splitmix-style step); the tail is zero-padded, the length mixed.
-struct WordHash64 {
-    std::uint64_t h = 0x6a09e667f3bcc909ull;
-    void add(const void* data, std::size_t n) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        std::size_t i = 0;
-        for (; i + 8 <= n; i += 8) {
-            std::uint64_t w;
-            std::memcpy(&w, p + i, 8);
-            mix(w);
-        }
-        std::uint64_t tail = 0;
-        std::memcpy(&tail, p + i, n - i);
-        mix(tail ^ (static_cast<std::uint64_t>(n) << 56));
-    }
-    void mix(std::uint64_t w) {
-        h = (h ^ w) * 0x9E3779B97F4A7C15ull;
-        h ^= h >> 29;
-    }
-};
+// A cache key: the first 128 bits of the SHA-256 of the bytes given, as 32 hex digits.
+class CacheKey {
+  public:
+    void add(const void* data, std::size_t n) { sha_.update(std::span<const std::byte>(static_cast<const std::byte*>(data), n)); }
+    std::string hex() { return toHex(sha_.finish()).substr(0, kKeyChars); }
 
-std::string hex64(std::uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
-}
+  private:
+    Sha256 sha_;
+};
 
 void expectedSizes(const shading::IblSizes& s, int out[7]) {
     out[0] = s.environment;
@@ -208,32 +191,24 @@ std::optional<shading::IblMaps> loadFromDisk(const std::string& file, const std:
 }  // namespace
 
 std::string iblCacheKey(const EnvironmentImage& image, const shading::IblSizes& sizes) {
-    Fnv1a64 a;
-    WordHash64 b;
+    CacheKey key;
     const int header[8] = {image.width,    image.height,  sizes.environment,       sizes.irradiance,
                            sizes.prefiltered, sizes.prefilteredLevels, sizes.brdfLut, sizes.sampleCount};
     const int rounding = static_cast<int>(raster::kHalfRounding);
-    a.add(kIblVersion, std::strlen(kIblVersion));
-    b.add(kIblVersion, std::strlen(kIblVersion));
-    a.add(header, sizeof header);
-    b.add(header, sizeof header);
-    a.add(&rounding, sizeof rounding);
-    b.add(&rounding, sizeof rounding);
-    a.add(image.pixels.data(), image.pixels.size() * sizeof(raster::Rgb32f));
-    b.add(image.pixels.data(), image.pixels.size() * sizeof(raster::Rgb32f));
-    return hex64(a.h) + hex64(b.h);
+    key.add(kIblVersion, std::strlen(kIblVersion));
+    key.add(header, sizeof header);
+    key.add(&rounding, sizeof rounding);
+    key.add(image.pixels.data(), image.pixels.size() * sizeof(raster::Rgb32f));
+    return key.hex();
 }
 
 std::string brdfLutCacheKey(const shading::IblSizes& sizes) {
-    Fnv1a64 a;
-    WordHash64 b;
+    CacheKey key;
     const std::string tag = std::string("brdf-lut;") + kIblVersion;
     const int header[3] = {sizes.brdfLut, sizes.sampleCount, static_cast<int>(raster::kHalfRounding)};
-    a.add(tag.data(), tag.size());
-    b.add(tag.data(), tag.size());
-    a.add(header, sizeof header);
-    b.add(header, sizeof header);
-    return hex64(a.h) + hex64(b.h);
+    key.add(tag.data(), tag.size());
+    key.add(header, sizeof header);
+    return key.hex();
 }
 
 std::string serializeBrdfLut(const raster::Image<shading::Rg32f>& lut, const std::string& key) {

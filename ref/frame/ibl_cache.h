@@ -1,10 +1,9 @@
 // ref/frame/ibl_cache.h: the IBL maps of an environment, built once and reused (shading/ibl.h).
 //
 // Building the maps of a 1k–2k equirect takes seconds (docs/ibl.md), so a render asks here
-// instead of calling shading::buildIbl. The key is a content hash: a 128-bit hash (FNV-1a 64 over
-// the bytes plus a 64-bit multiply-xorshift over 8-byte words) of the equirect's size and float32
-// pixels and of kIblVersion with the map sizes; the spec string is used only in messages. Two
-// levels:
+// instead of calling shading::buildIbl. The key is a content hash: the first 128 bits of the
+// SHA-256 (ref/io/sha256.h) of the equirect's size and float32 pixels and of kIblVersion with the
+// map sizes; the spec string is used only in messages. Two levels:
 //   - in process: a map from key to shared maps, and the environment-independent BRDF LUT built
 //     once per process (clearIblMemoryCache() empties both, for tests);
 //   - on disk: "<dir>/ibl-<key>.bin", dir = $OHREF_CACHE_DIR, else $XDG_CACHE_HOME/ohref, else

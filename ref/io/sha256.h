@@ -1,16 +1,19 @@
-// ref/io/sha256.h: SHA-256, FIPS 180-4 §6.2, written from the standard.
+// ref/io/sha256.h: SHA-256 (FIPS 180-4) through OpenSSL's libcrypto (the EVP digest interface).
 //
-// Used by the golden set (ref/verify/golden.h) to name a buffer's pixel bytes by a digest. Incremental:
-// update() any number of times, then finish() once. Not constant-time and not meant for secrets;
-// it only has to give the standard's digests (tested with the FIPS 180-2 appendix vectors).
+// Used by the golden set (ref/verify/golden.h) to name a buffer's pixel bytes by a digest, and by
+// the IBL cache (ref/frame/ibl_cache.h) for its content keys. Incremental: update() any number of
+// times, then finish() once. Tested with the FIPS 180-2 appendix vectors.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX
 
 namespace ohref::ref {
 
@@ -21,15 +24,14 @@ class Sha256 {
     Sha256();
     void update(std::span<const std::byte> bytes);
     void update(std::string_view text) { update(std::as_bytes(std::span<const char>(text.data(), text.size()))); }
-    // Pads (§5.1.1), processes the last block(s) and returns H(N) (§6.2.2 step 4). Call once.
+    // The digest of everything given to update(). Call once.
     Digest finish();
 
   private:
-    void compress(const std::uint8_t* block);
-    std::array<std::uint32_t, 8> h_;
-    std::array<std::uint8_t, 64> block_{};
-    std::size_t blockFill_ = 0;
-    std::uint64_t totalBytes_ = 0;
+    struct ContextDeleter {
+        void operator()(evp_md_ctx_st* context) const;
+    };
+    std::unique_ptr<evp_md_ctx_st, ContextDeleter> context_;
 };
 
 // 64 lowercase hex digits.
