@@ -2,10 +2,9 @@
 
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/json_reader.h"
 
 #include <nlohmann/json.hpp>
-
-#include <cmath>
 
 namespace ohref::ref {
 
@@ -29,24 +28,16 @@ json matrices(const std::vector<glm::mat4>& ms) {
     return a;
 }
 
-[[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
-    throw InputError(path + ": " + where + ": " + what);
-}
-
-std::vector<float> readFloats(const json& v, const std::string& path, const std::string& where, std::size_t expected,
-                              const std::string& expectedWhat) {
-    if (!v.is_array()) fail(path, where, "expected an array, got " + v.dump());
+// `expected` numbers, each finite as a float; the count names what they are.
+std::vector<float> readFloats(const JsonReader& r, const JsonReader::Json& v, const std::string& pointer,
+                              std::size_t expected, const std::string& expectedWhat) {
+    r.array(v, pointer);
     if (v.size() != expected)
-        fail(path, where, "expected " + std::to_string(expected) + " numbers (" + expectedWhat + "), got " +
-                              std::to_string(v.size()));
+        r.fail(pointer, "expected " + std::to_string(expected) + " numbers (" + expectedWhat + "), got " +
+                            std::to_string(v.size()));
     std::vector<float> out;
     out.reserve(expected);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-        if (!v[i].is_number()) fail(path, where + "/" + std::to_string(i), "expected a number, got " + v[i].dump());
-        const float f = v[i].get<float>();
-        if (!std::isfinite(f)) fail(path, where + "/" + std::to_string(i), "not a finite float");
-        out.push_back(f);
-    }
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(r.floatNumber(v[i], jsonChild(pointer, i)));
     return out;
 }
 
@@ -70,32 +61,24 @@ std::string poseToJson(const PoseFrame& pose) {
 }
 
 PoseFrame parsePoseFile(const std::string& text, const std::string& path, const Scene& scene) {
-    json j = json::parse(text, nullptr, false);
-    if (j.is_discarded()) fail(path, "/", "malformed JSON");
-    if (!j.is_object()) fail(path, "/", "expected an object, got " + j.dump());
-    for (const auto& [key, value] : j.items())
-        if (key != "timestamp" && key != "morphWeights" && key != "joints" && key != "nodeWorld")
-            fail(path, "/" + key, "unknown key (expected one of: timestamp, morphWeights, joints, nodeWorld)");
+    const JsonReader r(path, text);
+    const JsonReader::Json& j = r.topObject({"timestamp", "morphWeights", "joints", "nodeWorld"});
 
     PoseFrame pose;
-    if (j.contains("timestamp")) {
-        if (!j["timestamp"].is_number()) fail(path, "/timestamp", "expected a number, got " + j["timestamp"].dump());
-        pose.timestamp = j["timestamp"].get<double>();
-    }
-    if (!j.contains("morphWeights")) fail(path, "/morphWeights", "missing (52 FACS weights)");
-    const std::vector<float> w = readFloats(j["morphWeights"], path, "/morphWeights", kFacsCount, "the 52 FACS weights");
+    if (const JsonReader::Json* t = jsonFind(j, "timestamp")) pose.timestamp = r.number(*t, "/timestamp");
+    const std::vector<float> w =
+        readFloats(r, r.required(j, "", "morphWeights", "52 FACS weights"), "/morphWeights", kFacsCount, "the 52 FACS weights");
     for (int i = 0; i < kFacsCount; ++i) {
         if (w[i] < 0.0f || w[i] > 1.0f)
-            fail(path, "/morphWeights/" + std::to_string(i),
-                 std::to_string(w[i]) + " (" + std::string(kFacsNames[i]) + ") is out of range [0, 1]");
+            r.fail("/morphWeights/" + std::to_string(i),
+                   std::to_string(w[i]) + " (" + std::string(kFacsNames[i]) + ") is out of range [0, 1]");
         pose.morphWeights[i] = w[i];
     }
     const std::size_t joints = static_cast<std::size_t>(paletteSize(scene));
-    if (!j.contains("joints")) fail(path, "/joints", "missing (the joint palette)");
-    pose.joints = toMatrices(readFloats(j["joints"], path, "/joints", 16 * joints,
+    pose.joints = toMatrices(readFloats(r, r.required(j, "", "joints", "the joint palette"), "/joints", 16 * joints,
                                         "16 per joint of " + scene.source + "'s " + std::to_string(joints) + " joints"));
-    if (j.contains("nodeWorld")) {
-        pose.nodeWorld = toMatrices(readFloats(j["nodeWorld"], path, "/nodeWorld", 16 * scene.nodes.size(),
+    if (const JsonReader::Json* nodeWorld = jsonFind(j, "nodeWorld")) {
+        pose.nodeWorld = toMatrices(readFloats(r, *nodeWorld, "/nodeWorld", 16 * scene.nodes.size(),
                                                "16 per node of " + scene.source + "'s " +
                                                    std::to_string(scene.nodes.size()) + " nodes"));
     } else {

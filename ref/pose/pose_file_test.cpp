@@ -52,7 +52,7 @@ TEST(PoseFile, BadFilesNameThePathAndProblem) {
     for (int i = 1; i < kFacsCount; ++i) weights += ",0";
     weights += "]";
     const std::string joint = "[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]";
-    EXPECT_NE(expectError("{", scene).find("pose.json: /: malformed JSON"), std::string::npos);
+    EXPECT_NE(expectError("{", scene).find("pose.json: malformed JSON at line 1"), std::string::npos);
     EXPECT_NE(expectError("{\"morphWeights\":" + weights + ",\"joints\":" + joint + ",\"tiemstamp\":1}", scene)
                   .find("/tiemstamp: unknown key"),
               std::string::npos);

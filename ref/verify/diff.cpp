@@ -5,6 +5,8 @@
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/io/exr_header_check.h"
+#include "ref/io/json_reader.h"
+#include "ref/io/text.h"
 #include "ref/verify/flip.h"
 #include "ref/io/output.h"
 #include "raster/parallel.h"
@@ -26,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -164,31 +167,17 @@ struct Tolerance {
     bool raw;
 };
 
-void applyTolerance(const std::string& file, const std::string& where, const nlohmann::json& j, Tolerance& t) {
-    if (!j.is_object()) throw InputError(file + ": " + where + ": expected an object");
-    auto number = [&](const std::string& key, const nlohmann::json& v) {
-        if (!v.is_number() || v.get<double>() < 0)
-            throw InputError(file + ": " + where + "/" + key + ": expected a number >= 0, got " + v.dump());
-        return v.get<double>();
-    };
-    auto count = [&](const std::string& key, const nlohmann::json& v) {
-        if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000)
-            throw InputError(file + ": " + where + "/" + key + ": expected an integer >= 0, got " + v.dump());
-        return static_cast<int>(v.get<long long>());
-    };
+// Applies the keys of one tolerance object (at `pointer`) over `t`.
+void applyTolerance(const JsonReader& r, const std::string& pointer, const JsonReader::Json& j, Tolerance& t) {
+    r.object(j, pointer, {"fail", "warn", "ulp", "shift", "allowedFailShare", "raw"});
     for (const auto& [key, v] : j.items()) {
-        if (key == "fail") t.fail = number(key, v);
-        else if (key == "warn") t.warn = number(key, v);
-        else if (key == "allowedFailShare") t.allowedFailShare = number(key, v);
-        else if (key == "ulp") t.ulp = count(key, v);
-        else if (key == "shift") t.shift = count(key, v);
-        else if (key == "raw") {
-            if (!v.is_boolean()) throw InputError(file + ": " + where + "/raw: expected true or false, got " + v.dump());
-            t.raw = v.get<bool>();
-        } else {
-            throw InputError(file + ": " + where + ": unknown key \"" + key +
-                             "\" (expected fail, warn, ulp, shift, allowedFailShare, raw)");
-        }
+        const std::string at = jsonChild(pointer, key);
+        if (key == "fail") t.fail = r.numberAtLeast(v, at, 0.0);
+        else if (key == "warn") t.warn = r.numberAtLeast(v, at, 0.0);
+        else if (key == "allowedFailShare") t.allowedFailShare = r.numberAtLeast(v, at, 0.0);
+        else if (key == "ulp") t.ulp = r.integerIn(v, at, 0, 1000000);
+        else if (key == "shift") t.shift = r.integerIn(v, at, 0, 1000000);
+        else t.raw = r.boolean(v, at);
     }
 }
 
@@ -197,39 +186,31 @@ class Tolerances {
   public:
     explicit Tolerances(const DiffOptions& o) : base_{o.fail, o.warn, o.allowedFailShare, o.ulp, o.shift, o.raw} {
         if (o.tolerancesFile.empty()) return;
-        file_ = o.tolerancesFile;
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(readFile(file_));
-        } catch (const nlohmann::json::exception& e) {
-            throw InputError(file_ + ": not JSON: " + e.what());
-        }
-        if (!j.is_object()) throw InputError(file_ + ": expected an object with \"default\" and/or \"layers\"");
-        for (const auto& [key, v] : j.items()) {
-            if (key == "default") applyTolerance(file_, "/default", v, base_);
-            else if (key == "layers") {
-                if (!v.is_object()) throw InputError(file_ + ": /layers: expected an object of layer names");
-                layers_ = v;
-            } else {
-                throw InputError(file_ + ": unknown key \"" + key + "\" (expected default, layers)");
-            }
+        reader_.emplace(JsonReader::fromFile(o.tolerancesFile));
+        const JsonReader& r = *reader_;
+        if (!r.root().is_object()) r.fail("", "expected an object with \"default\" and/or \"layers\"");
+        const JsonReader::Json& j = r.object(r.root(), "", {"default", "layers"});
+        if (const JsonReader::Json* v = jsonFind(j, "default")) applyTolerance(r, "/default", *v, base_);
+        if (const JsonReader::Json* v = jsonFind(j, "layers")) {
+            if (!v->is_object()) r.fail("/layers", "expected an object of layer names, got " + jsonCompact(*v));
+            layers_ = *v;
         }
         // Check every layer entry now, so a typo fails even when that layer is not compared.
         for (const auto& [name, v] : layers_.items()) {
             Tolerance scratch = base_;
-            applyTolerance(file_, "/layers/" + name, v, scratch);
+            applyTolerance(r, jsonChild("/layers", name), v, scratch);
         }
     }
     Tolerance forLayer(const std::string& layer) const {
         Tolerance t = base_;
-        if (layers_.contains(layer)) applyTolerance(file_, "/layers/" + layer, layers_[layer], t);
+        if (const JsonReader::Json* v = jsonFind(layers_, layer)) applyTolerance(*reader_, jsonChild("/layers", layer), *v, t);
         return t;
     }
 
   private:
     Tolerance base_;
-    std::string file_;
-    nlohmann::json layers_ = nlohmann::json::object();
+    std::optional<JsonReader> reader_;  // the file's reader, for the file name in messages
+    JsonReader::Json layers_ = JsonReader::Json::object();
 };
 
 void checkOptions(const DiffOptions& o) {
@@ -243,9 +224,9 @@ void checkOptions(const DiffOptions& o) {
 }
 
 std::string listNames(const LoadedImage& image) {
-    std::string s;
-    for (const LoadedLayer& l : image.layers) s += (s.empty() ? "" : ", ") + l.name;
-    return s;
+    std::vector<std::string> names;
+    for (const LoadedLayer& l : image.layers) names.push_back(l.name);
+    return joinNames(names);
 }
 
 const LoadedLayer* findLayer(const LoadedImage& image, const std::string& name) {
@@ -456,12 +437,8 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
         return report;
     }
     if (t.channels != r.channels) {
-        auto join = [](const std::vector<std::string>& v) {
-            std::string s;
-            for (const std::string& c : v) s += c;
-            return s;
-        };
-        report.summary = name + ": FAIL channels differ: test " + join(t.channels) + ", reference " + join(r.channels);
+        report.summary = name + ": FAIL channels differ: test " + joinNames(t.channels, "") + ", reference " +
+                         joinNames(r.channels, "");
         return report;
     }
     // HDR: HALF colour layers of an EXR that are not one of the LDR buffers.

@@ -190,7 +190,9 @@ TEST(Diff, ToleranceFileUnknownKeyIsInputErrorAndKnownKeysApply) {
         diffImages(o);
         FAIL() << "expected InputError";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("\"fial\""), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("tol.json: /layers/depth/fial: unknown key (expected one of: fail, warn,"),
+                  std::string::npos)
+            << e.what();
     }
     writeFileAtomic(o.tolerancesFile, R"({"default": {"shift": 0}, "layers": {"depth": {"shift": 1}}})");
     EXPECT_TRUE(diffImages(o).pass);

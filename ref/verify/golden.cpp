@@ -7,13 +7,13 @@
 #include "ref/frame/frame_output.h"
 #include "ref/frame/ibl_cache.h"
 #include "ref/scene/job.h"
+#include "ref/io/json_reader.h"
 #include "ref/io/output.h"
 #include "ref/io/sha256.h"
-
-#include <nlohmann/json.hpp>
+#include "ref/io/stopwatch.h"
+#include "ref/io/text.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -23,7 +23,7 @@ namespace ohref::ref {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using Json = JsonReader::Json;
 using LayerHashes = std::vector<std::pair<std::string, std::string>>;
 namespace fs = std::filesystem;
 
@@ -89,9 +89,9 @@ std::vector<std::size_t> selectedScenes(const GoldenManifest& m, const GoldenOpt
     for (const std::string& want : o.scenes) {
         const auto it = std::find_if(m.scenes.begin(), m.scenes.end(), [&](const GoldenScene& s) { return s.name == want; });
         if (it == m.scenes.end()) {
-            std::string known;
-            for (const GoldenScene& s : m.scenes) known += (known.empty() ? "" : ", ") + s.name;
-            throw InputError("golden: no scene named \"" + want + "\" in the manifest (it has: " + known + ")");
+            std::vector<std::string> known;
+            for (const GoldenScene& s : m.scenes) known.push_back(s.name);
+            throw InputError("golden: no scene named \"" + want + "\" in the manifest (it has: " + joinNames(known) + ")");
         }
     }
     for (std::size_t i = 0; i < m.scenes.size(); ++i)
@@ -128,12 +128,6 @@ class GoldenRenderer {
     std::map<std::string, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
 
-std::string joinNames(const std::vector<std::string>& names) {
-    std::string s;
-    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
-
 // On a mismatch: the render's EXR and a JSON of the differing hashes, for inspection.
 std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const Job& job, const Frame& frame,
                         const LayerHashes& actual, const GoldenDivergence& d) {
@@ -162,10 +156,6 @@ std::vector<std::string> committedAovs(const Frame& frame) {
         if (layer != "shadow_depth" && layer.rfind("bloom_down_", 0) != 0 && layer.rfind("bloom_up_", 0) != 0)
             aovs.push_back(layer);
     return aovs;
-}
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool anyMismatch(const std::vector<GoldenSceneResult>& results) {
@@ -208,42 +198,28 @@ GoldenDivergence compareGoldenLayers(const LayerHashes& expected, const LayerHas
 }
 
 GoldenManifest parseGoldenManifest(const std::string& jsonText, const std::string& path) {
-    Json j;
-    try {
-        j = Json::parse(jsonText);
-    } catch (const Json::exception& e) {
-        throw InputError(path + ": malformed JSON: " + e.what());
-    }
-    if (!j.is_object() || !j.contains("scenes") || !j["scenes"].is_array())
-        throw InputError(path + ": expected an object with an array \"scenes\"");
+    const JsonReader r(path, jsonText);
+    const Json& j = r.root();
+    const Json* scenes = j.is_object() ? jsonFind(j, "scenes") : nullptr;
+    if (!scenes || !scenes->is_array()) r.fail("", "expected an object with an array \"scenes\"");
     GoldenManifest m;
-    for (std::size_t i = 0; i < j["scenes"].size(); ++i) {
-        const Json& s = j["scenes"][i];
-        const std::string where = path + ": /scenes/" + std::to_string(i);
-        if (!s.is_object()) throw InputError(where + ": expected an object");
-        for (const auto& [key, value] : s.items())
-            if (key != "name" && key != "job" && key != "needsShared" && key != "layers")
-                throw InputError(where + "/" + key + ": unknown key (expected one of: name, job, needsShared, layers)");
+    for (std::size_t i = 0; i < scenes->size(); ++i) {
+        const std::string where = jsonChild("/scenes", i);
+        const Json& s = r.object((*scenes)[i], where, {"name", "job", "needsShared", "layers"});
         GoldenScene scene;
-        if (!s.contains("name") || !s["name"].is_string() || s["name"].get<std::string>().empty())
-            throw InputError(where + "/name: expected a non-empty string");
-        if (!s.contains("job") || !s["job"].is_string()) throw InputError(where + "/job: expected a string");
-        scene.name = s["name"].get<std::string>();
-        scene.job = s["job"].get<std::string>();
-        if (s.contains("needsShared")) {
-            if (!s["needsShared"].is_boolean()) throw InputError(where + "/needsShared: expected true or false");
-            scene.needsShared = s["needsShared"].get<bool>();
-        }
-        if (s.contains("layers")) {
-            if (!s["layers"].is_object()) throw InputError(where + "/layers: expected an object of layer: sha256");
-            for (const auto& [layer, hash] : s["layers"].items()) {
+        scene.name = r.nonEmptyString(r.required(s, where, "name"), where + "/name");
+        scene.job = r.string(r.required(s, where, "job"), where + "/job");
+        if (const Json* x = jsonFind(s, "needsShared")) scene.needsShared = r.boolean(*x, where + "/needsShared");
+        if (const Json* x = jsonFind(s, "layers")) {
+            if (!x->is_object()) r.fail(where + "/layers", "expected an object of layer: sha256, got " + jsonCompact(*x));
+            for (const auto& [layer, hash] : x->items()) {
                 if (!hash.is_string() || hash.get<std::string>().size() != 64)
-                    throw InputError(where + "/layers/" + layer + ": expected 64 hex digits");
+                    r.fail(jsonChild(where + "/layers", layer), "expected 64 hex digits");
                 scene.layers.emplace_back(layer, hash.get<std::string>());
             }
         }
         for (const GoldenScene& other : m.scenes)
-            if (other.name == scene.name) throw InputError(where + "/name: \"" + scene.name + "\" is named twice");
+            if (other.name == scene.name) r.fail(where + "/name", "\"" + scene.name + "\" is named twice");
         m.scenes.push_back(std::move(scene));
     }
     return m;
@@ -286,12 +262,12 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
             results.push_back(r);
             continue;
         }
-        const auto start = std::chrono::steady_clock::now();
+        const Stopwatch watch;
         const Frame frame = renderer.render(job);
         const LayerHashes actual = frameLayerHashes(frame);
         r.divergence = compareGoldenLayers(scene.layers, actual);
         char took[32];
-        std::snprintf(took, sizeof took, " (%.2f s)", secondsSince(start));
+        std::snprintf(took, sizeof took, " (%.2f s)", watch.seconds());
         if (r.divergence.changedLayers.empty()) {
             // The time is printed, not kept: the JSON report holds no times.
             r.message = "golden: " + scene.name + ": ok, " + std::to_string(actual.size()) + " layers";
@@ -380,10 +356,10 @@ std::string goldenSummary(const std::vector<GoldenSceneResult>& results) {
 }
 
 int goldenCheck(const GoldenOptions& o) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     const std::vector<GoldenSceneResult> results = goldenCheckScenes(o);
     char took[32];
-    std::snprintf(took, sizeof took, " (%.1f s)", secondsSince(start));
+    std::snprintf(took, sizeof took, " (%.1f s)", watch.seconds());
     printLine(o, goldenSummary(results) + took);
     return anyMismatch(results) ? 1 : 0;
 }
@@ -410,52 +386,37 @@ const char* statusName(GoldenStatus status) {
     return "";
 }
 
-// Strict readers of a report: every problem names the file and the JSON place.
-void onlyKeys(const Json& object, std::initializer_list<const char*> keys, const std::string& where) {
-    if (!object.is_object()) throw InputError(where + ": expected an object");
-    std::string known;
-    for (const char* key : keys) known += (known.empty() ? "" : ", ") + std::string(key);
-    for (const auto& [key, value] : object.items())
-        // clang 14 cannot capture a structured binding (P1091), so capture it by an init-capture.
-        if (std::none_of(keys.begin(), keys.end(), [&name = key](const char* k) { return name == k; }))
-            throw InputError(where + "/" + key + ": unknown key (expected " + known + ")");
-    for (const char* key : keys)
-        if (!object.contains(key)) throw InputError(where + "/" + key + ": missing");
+// A report's fields, all required, through the strict reader (ref/io/json_reader.h): every
+// problem names the file and the JSON place.
+std::string stringAt(const JsonReader& r, const Json& object, const std::string& where, std::string_view key) {
+    return r.string(r.required(object, where, key), jsonChild(where, key));
 }
 
-std::string stringAt(const Json& object, const char* key, const std::string& where) {
-    if (!object[key].is_string()) throw InputError(where + "/" + key + ": expected a string");
-    return object[key].get<std::string>();
+std::size_t countAt(const JsonReader& r, const Json& object, const std::string& where, std::string_view key) {
+    return r.wholeNumber(r.required(object, where, key), jsonChild(where, key));
 }
 
-std::size_t countAt(const Json& object, const char* key, const std::string& where) {
-    if (!object[key].is_number_unsigned()) throw InputError(where + "/" + key + ": expected a whole number");
-    return object[key].get<std::size_t>();
-}
-
-std::vector<std::string> stringsAt(const Json& object, const char* key, const std::string& where) {
-    if (!object[key].is_array()) throw InputError(where + "/" + key + ": expected an array of strings");
+std::vector<std::string> stringsAt(const JsonReader& r, const Json& object, const std::string& where, std::string_view key) {
+    const std::string at = jsonChild(where, key);
+    const Json& array = r.array(r.required(object, where, key), at, "an array of strings");
     std::vector<std::string> strings;
-    for (std::size_t i = 0; i < object[key].size(); ++i) {
-        if (!object[key][i].is_string()) throw InputError(where + "/" + key + "/" + std::to_string(i) + ": expected a string");
-        strings.push_back(object[key][i].get<std::string>());
-    }
+    for (std::size_t i = 0; i < array.size(); ++i) strings.push_back(r.string(array[i], jsonChild(at, i)));
     return strings;
 }
 
-GoldenSceneResult parseReportScene(const Json& j, const std::string& where) {
-    onlyKeys(j, {"name", "position", "status", "firstPass", "changedLayers", "message"}, where);
+GoldenSceneResult parseReportScene(const JsonReader& reader, const Json& j, const std::string& where) {
+    reader.object(j, where, {"name", "position", "status", "firstPass", "changedLayers", "message"});
     GoldenSceneResult r;
-    r.name = stringAt(j, "name", where);
-    r.position = countAt(j, "position", where);
-    const std::string status = stringAt(j, "status", where);
+    r.name = stringAt(reader, j, where, "name");
+    r.position = countAt(reader, j, where, "position");
+    const std::string status = stringAt(reader, j, where, "status");
     if (status == "match") r.status = GoldenStatus::Match;
     else if (status == "mismatch") r.status = GoldenStatus::Mismatch;
     else if (status == "skipped") r.status = GoldenStatus::Skipped;
-    else throw InputError(where + "/status: \"" + status + "\": expected match, mismatch or skipped");
-    r.divergence.firstPass = stringAt(j, "firstPass", where);
-    r.divergence.changedLayers = stringsAt(j, "changedLayers", where);
-    r.message = stringAt(j, "message", where);
+    else reader.fail(where + "/status", "\"" + status + "\": expected match, mismatch or skipped");
+    r.divergence.firstPass = stringAt(reader, j, where, "firstPass");
+    r.divergence.changedLayers = stringsAt(reader, j, where, "changedLayers");
+    r.message = stringAt(reader, j, where, "message");
     return r;
 }
 
@@ -490,44 +451,38 @@ std::string goldenReportToJson(const GoldenReport& report) {
 }
 
 GoldenReport parseGoldenReport(const std::string& jsonText, const std::string& path) {
-    Json j;
-    try {
-        j = Json::parse(jsonText);
-    } catch (const Json::exception& e) {
-        throw InputError(path + ": malformed JSON: " + e.what());
-    }
-    if (!j.is_object()) throw InputError(path + ": expected a golden check report (a JSON object)");
-    const std::string where = path + ": ";
-    onlyKeys(j, {"manifest", "manifestSha256", "shard", "selectedCount", "selected", "scenes"}, where);
+    const JsonReader r(path, jsonText);
+    if (!r.root().is_object()) r.fail("", "expected a golden check report (a JSON object)");
+    const Json& j = r.object(r.root(), "", {"manifest", "manifestSha256", "shard", "selectedCount", "selected", "scenes"});
     GoldenReport report;
-    report.manifest = stringAt(j, "manifest", where);
-    report.manifestSha256 = stringAt(j, "manifestSha256", where);
-    onlyKeys(j["shard"], {"index", "count"}, where + "/shard");
-    const std::size_t index = countAt(j["shard"], "index", where + "/shard"), count = countAt(j["shard"], "count", where + "/shard");
+    report.manifest = stringAt(r, j, "", "manifest");
+    report.manifestSha256 = stringAt(r, j, "", "manifestSha256");
+    const Json& shard = r.object(r.required(j, "", "shard"), "/shard", {"index", "count"});
+    const std::size_t index = countAt(r, shard, "/shard", "index"), count = countAt(r, shard, "/shard", "count");
     if (count < 1 || index >= count || count > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        throw InputError(where + "/shard: expected 0 <= index < count, got " + std::to_string(index) + "/" + std::to_string(count));
+        r.fail("/shard", "expected 0 <= index < count, got " + std::to_string(index) + "/" + std::to_string(count));
     report.shard = Shard{static_cast<int>(index), static_cast<int>(count)};
-    report.selectedCount = countAt(j, "selectedCount", where);
-    const std::vector<std::string> selected = stringsAt(j, "selected", where);
-    if (!j["scenes"].is_array()) throw InputError(where + "/scenes: expected an array");
-    for (std::size_t i = 0; i < j["scenes"].size(); ++i)
-        report.scenes.push_back(parseReportScene(j["scenes"][i], where + "/scenes/" + std::to_string(i)));
+    report.selectedCount = countAt(r, j, "", "selectedCount");
+    const std::vector<std::string> selected = stringsAt(r, j, "", "selected");
+    const Json& scenes = r.array(r.required(j, "", "scenes"), "/scenes");
+    for (std::size_t i = 0; i < scenes.size(); ++i) report.scenes.push_back(parseReportScene(r, scenes[i], jsonChild("/scenes", i)));
 
     // The scenes are exactly the shard's positions of the selection, in order, as `selected` names them.
     std::size_t expected = 0;
     for (std::size_t p = 0; p < report.selectedCount; ++p) expected += inShard(p, report.shard) ? 1 : 0;
     if (report.scenes.size() != expected || selected.size() != expected)
-        throw InputError(where + "/scenes: shard " + shardLabel(report.shard) + " of " + std::to_string(report.selectedCount) +
-                         " selected scenes holds " + std::to_string(expected) + ", but the report has " +
-                         std::to_string(report.scenes.size()) + " scenes and " + std::to_string(selected.size()) + " selected");
+        r.fail("/scenes", "shard " + shardLabel(report.shard) + " of " + std::to_string(report.selectedCount) +
+                              " selected scenes holds " + std::to_string(expected) + ", but the report has " +
+                              std::to_string(report.scenes.size()) + " scenes and " + std::to_string(selected.size()) +
+                              " selected");
     for (std::size_t i = 0; i < report.scenes.size(); ++i) {
-        const std::string at = where + "/scenes/" + std::to_string(i);
+        const std::string at = jsonChild("/scenes", i);
         if (report.scenes[i].position != index + i * count)
-            throw InputError(at + "/position: expected " + std::to_string(index + i * count) + " (shard " +
-                             shardLabel(report.shard) + "), got " + std::to_string(report.scenes[i].position));
+            r.fail(at + "/position", "expected " + std::to_string(index + i * count) + " (shard " + shardLabel(report.shard) +
+                                         "), got " + std::to_string(report.scenes[i].position));
         if (report.scenes[i].name != selected[i])
-            throw InputError(at + "/name: \"" + report.scenes[i].name + "\" but /selected/" + std::to_string(i) + " is \"" +
-                             selected[i] + "\"");
+            r.fail(at + "/name", "\"" + report.scenes[i].name + "\" but /selected/" + std::to_string(i) + " is \"" +
+                                     selected[i] + "\"");
     }
     return report;
 }
