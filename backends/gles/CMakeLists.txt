@@ -7,7 +7,7 @@ add_library(ohref_gles STATIC
   shaders_skin.cpp shaders_forward.cpp shaders_post.cpp)
 target_include_directories(ohref_gles PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(ohref_gles PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
-target_link_libraries(ohref_gles PUBLIC ohref_verify_embree ${OHREF_EGL_LIBRARY} ${OHREF_GLESV2_LIBRARY})
+target_link_libraries(ohref_gles PUBLIC ohref_verify ${OHREF_EGL_LIBRARY} ${OHREF_GLESV2_LIBRARY})
 
 add_executable(ohref-gles main.cpp)
 target_compile_options(ohref-gles PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})

@@ -1,8 +1,5 @@
 #include "backends/gles/ids_check.h"
 
-#include "raster/rasterizer.h"
-#include "ref/verify/embree/visibility_check.h"
-
 #include <cstdio>
 
 namespace ohref::gles {
@@ -23,8 +20,6 @@ bool nearBoundary(const std::vector<std::uint32_t>& ids, int width, int height, 
 
 }  // namespace
 
-bool IdsReport::passes() const { return agreement() >= ref::kVisibilityMinAgreement && disagreeOffEdge == 0; }
-
 std::string IdsReport::summary() const {
     char buf[256];
     std::snprintf(buf, sizeof buf, "%llu covered, %llu agree (%.4f %%), %llu disagree, %llu off an edge",
@@ -36,22 +31,15 @@ std::string IdsReport::summary() const {
 IdsReport compareIds(const std::vector<std::uint32_t>& ohrefSources, const std::vector<std::uint32_t>& glesSources,
                      int width, int height) {
     IdsReport r;
-    r.pixels = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const std::size_t i = static_cast<std::size_t>(y) * width + x;
-            const std::uint32_t a = ohrefSources[i], b = glesSources[i];
-            if (a == raster::kNoTriangle && b == raster::kNoTriangle) continue;
-            ++r.coveredEither;
-            if (a == b) {
-                ++r.agree;
-                continue;
-            }
-            ++r.disagree;
-            if (nearBoundary(ohrefSources, width, height, x, y) || nearBoundary(glesSources, width, height, x, y)) continue;
-            ++r.disagreeOffEdge;
-            if (r.firstOffEdge.size() < ref::kVisibilityMaxReported) r.firstOffEdge.push_back({x, y, a, b});
-        }
+    for (int y = 0; y < height; ++y) {
+        const std::size_t start = static_cast<std::size_t>(y) * width;
+        ref::countIdAgreementRow(ohrefSources.data() + start, glesSources.data() + start, width, y,
+                                 [&](int x, std::uint32_t, std::uint32_t) {
+                                     return nearBoundary(ohrefSources, width, height, x, y) ||
+                                            nearBoundary(glesSources, width, height, x, y);
+                                 },
+                                 r);
+    }
     return r;
 }
 

@@ -8,10 +8,10 @@
 // edge when some pixel of its 3×3 neighbourhood holds a different ID than it in either image
 // (an ID boundary: a triangle edge or a silhouette). The fill rule (top-left in ohref's image
 // orientation, the GPU's in its own), sub-pixel snapping and depth ties between surfaces that
-// interpenetrate only move such pixels.
+// interpenetrate only move such pixels. The counting is ref/verify/id_agreement.h's.
 #pragma once
 
-#include "raster/image.h"
+#include "ref/verify/id_agreement.h"
 
 #include <cstdint>
 #include <string>
@@ -24,11 +24,8 @@ struct IdsMismatch {
     std::uint32_t ohref = 0, gles = 0;
 };
 
-struct IdsReport {
-    std::uint64_t pixels = 0, coveredEither = 0, agree = 0, disagree = 0, disagreeOffEdge = 0;
-    std::vector<IdsMismatch> firstOffEdge;  // up to 10, in row order
-    double agreement() const { return coveredEither ? static_cast<double>(agree) / static_cast<double>(coveredEither) : 1.0; }
-    bool passes() const;
+// The counts (first: ohref, second: the backend), up to ref::kVisibilityMaxReported pixels off an edge.
+struct IdsReport : ref::IdAgreement<IdsMismatch> {
     std::string summary() const;  // one line
 };
 

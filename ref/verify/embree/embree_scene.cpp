@@ -31,7 +31,50 @@ void cullBackFaces(const RTCFilterFunctionNArguments* args) {
     }
 }
 
+// The RTCRay of a CheckRay: one ray, mask all ones, time 0.
+RTCRay rtcRay(const CheckRay& r) {
+    RTCRay ray;
+    ray.org_x = r.org.x;
+    ray.org_y = r.org.y;
+    ray.org_z = r.org.z;
+    ray.dir_x = r.dir.x;
+    ray.dir_y = r.dir.y;
+    ray.dir_z = r.dir.z;
+    ray.tnear = r.tnear;
+    ray.tfar = r.tfar;
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    return ray;
+}
+
 }  // namespace
+
+CheckHit nearestHit(RTCScene scene, const CheckRay& ray) {
+    RTCRayHit rh;
+    rh.ray = rtcRay(ray);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(scene, &context, &rh);
+    CheckHit hit;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+    hit.geomID = rh.hit.geomID;
+    hit.primID = rh.hit.primID;
+    hit.t = rh.ray.tfar;
+    return hit;
+}
+
+bool occluded(RTCScene scene, const CheckRay& ray) {
+    RTCRay r = rtcRay(ray);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcOccluded1(scene, &context, &r);
+    return r.tfar < 0.0f;  // Embree sets tfar to −inf on a hit
+}
 
 std::vector<DrawTriangles> frameDrawTriangles(const Scene& scene, const Frame& frame) {
     std::vector<DrawTriangles> draws;

@@ -5,18 +5,17 @@
 // vertices copied bit for bit from the skinned, morphed world-space positions the frame drew.
 // A draw marked cullBack rejects hits on back faces (GL: counter-clockwise is front) in an
 // intersection filter; the shadow check marks none. The scene is built RTC_SCENE_FLAG_ROBUST.
-// The checks' row loops share one fixed partition (forEachCheckRow). Does not cast rays.
+// Both checks cast their rays through nearestHit / occluded, and run their rows with
+// ohref::parallelRows in chunks of kCheckRowGrain rows (a fixed partition).
 #pragma once
 
 #include "ref/frame/frame.h"
 #include "ref/scene/scene.h"
-#include "raster/parallel.h"
 
 #include <embree3/rtcore.h>
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string_view>
@@ -56,17 +55,30 @@ void checkEmbree(RTCDevice device, std::string_view command, std::string_view st
 // The scene of `draws` (which must outlive it: the filter reads them through the user pointer).
 EmbreeScenePtr buildEmbreeScene(RTCDevice device, const std::vector<DrawTriangles>& draws, std::string_view command);
 
-inline constexpr int kCheckRowGrain = 4;  // rows per task: a constant, so the partition is too
+// A ray segment of a check: org + t·dir for t in [tnear, tfar], in float as Embree takes it.
+struct CheckRay {
+    glm::vec3 org{0.0f};
+    glm::vec3 dir{0.0f};
+    float tnear = 0.0f;
+    float tfar = 0.0f;
+};
 
-// Runs f(y) for every row in fixed chunks of kCheckRowGrain rows (the partition is a constant).
-template <class F>
-void forEachCheckRow(int height, F&& f) {
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, height, kCheckRowGrain),
-        [&](const tbb::blocked_range<int>& r) {
-            for (int y = r.begin(); y != r.end(); ++y) f(y);
-        },
-        tbb::simple_partitioner());
-}
+// The nearest hit along a CheckRay: the draw (geomID = draw index), its triangle (primID) and the
+// ray parameter t; geomID is RTC_INVALID_GEOMETRY_ID and t infinite when the segment hits nothing.
+struct CheckHit {
+    unsigned geomID = RTC_INVALID_GEOMETRY_ID;
+    unsigned primID = RTC_INVALID_GEOMETRY_ID;
+    float t = std::numeric_limits<float>::infinity();
+
+    bool hit() const { return geomID != RTC_INVALID_GEOMETRY_ID; }
+};
+
+// The checks' one ray query: rtcIntersect1 of the segment against `scene` (the cull filters of
+// buildEmbreeScene apply), one ray, mask all ones, time 0.
+CheckHit nearestHit(RTCScene scene, const CheckRay& ray);
+// Whether anything blocks the segment (rtcOccluded1, the same ray).
+bool occluded(RTCScene scene, const CheckRay& ray);
+
+inline constexpr int kCheckRowGrain = 4;  // rows per task of the checks: a constant, so the partition is too
 
 }  // namespace ohref::ref

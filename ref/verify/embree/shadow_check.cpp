@@ -1,5 +1,6 @@
 #include "ref/verify/embree/shadow_check.h"
 
+#include "raster/parallel.h"
 #include "raster/setup.h"
 #include "ref/verify/embree/embree_scene.h"
 #include "ref/io/error.h"
@@ -8,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace ohref::ref {
 
@@ -58,46 +58,18 @@ Surface surfaceAt(const Oracle& o, std::uint32_t setupIndex, int x, int y) {
     return s;
 }
 
-// Embree's answer: is the segment from the offset point towards the light, up to the light's eye
-// plane, blocked by any triangle?
-void shadowRay(const Oracle& o, const Surface& s, RTCRay& ray) {
+// The shadow ray: from the offset point towards the light, up to the light's eye plane.
+CheckRay shadowRay(const Oracle& o, const Surface& s) {
     const shading::ShadowFit& fit = *o.fit;
     const glm::vec3 org = s.posWorld + s.normal * o.rayOffset;
-    ray.org_x = org.x;
-    ray.org_y = org.y;
-    ray.org_z = org.z;
-    ray.dir_x = o.toLight.x;
-    ray.dir_y = o.toLight.y;
-    ray.dir_z = o.toLight.z;
-    ray.tnear = 0.0f;
-    ray.tfar = std::max(glm::dot(org - fit.eye, fit.dir), 0.0f);  // the depth from the eye plane
-    ray.time = 0.0f;
-    ray.mask = 0xFFFFFFFFu;
-    ray.id = 0;
-    ray.flags = 0;
+    return {org, o.toLight, 0.0f, std::max(glm::dot(org - fit.eye, fit.dir), 0.0f)};  // tfar: the depth from the eye plane
 }
 
-bool rayOccluded(const Oracle& o, const Surface& s) {
-    RTCRay ray;
-    shadowRay(o, s, ray);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcOccluded1(o.scene, &context, &ray);
-    return ray.tfar < 0.0f;  // Embree sets tfar to −inf on a hit
-}
+// Embree's answer: is the shadow ray blocked by any triangle?
+bool rayOccluded(const Oracle& o, const Surface& s) { return occluded(o.scene, shadowRay(o, s)); }
 
 // The distance from the (offset) point to the nearest occluder along the shadow ray.
-float occluderDistance(const Oracle& o, const Surface& s) {
-    RTCRayHit rh;
-    shadowRay(o, s, rh.ray);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcIntersect1(o.scene, &context, &rh);
-    return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
-}
+float occluderDistance(const Oracle& o, const Surface& s) { return nearestHit(o.scene, shadowRay(o, s)).t; }
 
 void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
     const raster::VisibilityBuffer& vis = o.frame->buffers.visibility;
@@ -174,7 +146,7 @@ ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const sha
     // Per row, then summed in row order.
     const int height = frame.buffers.visibility.height;
     std::vector<ShadowCheckReport> rows(static_cast<std::size_t>(height));
-    forEachCheckRow(height, [&](int y) { checkRow(oracle, y, rows[y]); });
+    ohref::parallelRows(height, [&](int y) { checkRow(oracle, y, rows[y]); }, kCheckRowGrain);
     checkEmbree(device.get(), kCommand, "trace");
 
     ShadowCheckReport report;

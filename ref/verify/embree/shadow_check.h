@@ -15,7 +15,7 @@
 //    towards L = −normalize(key direction), up to the light's eye plane (tfar = the point's depth
 //    from the eye, at most 2r), against all triangles with no culling, as the shadow pass draws them.
 // A pixel is on a shadow edge when its 3×3 PCF term is strictly between 0 and 1: the difference
-// there is what PCF is for. The acceptance: agreement >= 99 % away from edges.
+// there is what PCF is for. The check passes with agreement >= 99 % away from edges.
 // Measured on the default job at 640×360: 99.296 % away from edges (1582 of 224760 pixels), 86.76 %
 // at edges (302 pixels); at 1920×1080 99.294 % and 84.57 % (docs/shadows.md). Every disagreement
 // away from edges is a ray blocked by an occluder nearer than the bias (bias·2r + the offset):
@@ -35,7 +35,7 @@
 
 namespace ohref::ref {
 
-inline constexpr double kShadowMinAgreementOffEdge = 0.99;  // the 99 %
+inline constexpr double kShadowMinAgreementOffEdge = 0.99;  // agreement away from edges to pass
 inline constexpr float kShadowRayOffset = 1e-4f;           // × the fitted radius, along N
 inline constexpr std::size_t kShadowMaxReported = 10;
 

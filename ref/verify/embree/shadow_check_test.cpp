@@ -148,7 +148,7 @@ TEST(ShadowCheck, FrameShadowPassMatchesAnIndependentRender) {
     EXPECT_TRUE(frame.buffers.shadowMap.depth == shadow.map.depth);
 }
 
-// The acceptance on the built-in frame at 640×360: >= 99 % agreement away from edges.
+// The check passes on the built-in frame at 640×360: >= 99 % agreement away from edges.
 TEST(ShadowCheck, DefaultFrameAt640x360) {
     const Scene scene = builtinHuman();
     Job job = defaultJob();

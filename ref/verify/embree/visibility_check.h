@@ -17,13 +17,15 @@
 // within one pixel (screen space) of an edge of either triangle. At 1920×1080 the default frame
 // has one of the second kind, 0.64 px from an edge (eyeball vs eyelid, ~3 depth codes apart);
 // every other disagreement there and at 640×360 is within 0.005 px of an edge.
-// The acceptance: agreement >= 99.9 % of the pixels either method covers, and no
-// disagreement off an edge. Does not render: the caller passes the frame (ref/frame/frame.h).
+// The check passes with agreement >= 99.9 % of the pixels either method covers and no
+// disagreement off an edge; the counting and the thresholds are ref/verify/id_agreement.h's.
+// Does not render: the caller passes the frame (ref/frame/frame.h).
 #pragma once
 
 #include "ref/frame/frame.h"
 #include "ref/scene/job.h"
 #include "ref/scene/scene.h"
+#include "ref/verify/id_agreement.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -31,9 +33,7 @@
 
 namespace ohref::ref {
 
-inline constexpr double kVisibilityMinAgreement = 0.999;  // the 99.9 %
 inline constexpr double kVisibilityEdgeDistancePx = 1.0;  // "within one pixel of an edge"
-inline constexpr std::size_t kVisibilityMaxReported = 10;
 
 // One pixel where the rasterizer and Embree see different source triangles.
 struct VisibilityMismatch {
@@ -42,20 +42,13 @@ struct VisibilityMismatch {
     std::uint32_t embreeSource = 0;  // likewise
 };
 
-struct VisibilityReport {
-    std::uint64_t pixels = 0;           // width × height
-    std::uint64_t coveredEither = 0;    // covered by the rasterizer or hit by Embree
-    std::uint64_t agree = 0;            // of those, the same source triangle
-    std::uint64_t disagree = 0;         // coveredEither − agree
-    std::uint64_t disagreeOffEdge = 0;  // of those, farther than one pixel from every edge
-    std::vector<VisibilityMismatch> firstOffEdge;  // up to kVisibilityMaxReported, in row order
+// The agreement counts (first: the rasterizer, second: Embree), and how close to the edge
+// tolerance the disagreements on an edge come.
+struct VisibilityReport : IdAgreement<VisibilityMismatch> {
     // Of the disagreements on an edge, the largest distance from the pixel centre to the nearest
-    // edge of the two triangles (0 when none), and where: how close to the tolerance they come.
+    // edge of the two triangles (0 when none), and where.
     double maxOnEdgeDistancePx = 0.0;
     VisibilityMismatch farthestOnEdge;
-
-    double agreement() const { return coveredEither ? static_cast<double>(agree) / static_cast<double>(coveredEither) : 1.0; }
-    bool passes() const { return agreement() >= kVisibilityMinAgreement && disagreeOffEdge == 0; }
 };
 
 // Embree's answer alone: for each pixel centre of `frame` (row-major, row 0 at the top), the
@@ -63,8 +56,7 @@ struct VisibilityReport {
 // oneTBB arena, parallel over rows.
 std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame);
 
-// The rasterizer's answer in the same terms: the source triangle of each pixel's winner.
-std::vector<std::uint32_t> rasterSources(const Frame& frame);
+// The rasterizer's answer in the same terms is rasterSources (ref/verify/id_agreement.h).
 
 // Casts one ray per pixel centre of `frame` (rendered from `scene` and `job` by renderFrame)
 // and compares. Runs on the caller's oneTBB arena, parallel over rows; the counts and the list of

@@ -138,7 +138,7 @@ TEST(VisibilityCheck, WrongWinnerInsideATriangleIsReported) {
     EXPECT_FALSE(r.passes());
 }
 
-// The acceptance on the built-in frame: >= 99.9 % of covered pixels agree and every
+// The check passes on the built-in frame: >= 99.9 % of covered pixels agree and every
 // disagreement lies within one pixel of an edge.
 void expectFrameAgrees(const Job& job) {
     const Scene scene = builtinHuman();
