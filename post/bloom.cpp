@@ -1,6 +1,7 @@
 #include "post/bloom.h"
 
 #include "shading/color.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <source_location>
 #include <utility>
 #include <vector>
 
@@ -23,32 +25,27 @@ using raster::Half;
 using raster::ImageView;
 using raster::Rgba16f;
 
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
-
-void checkSameSize(const char* what, int w0, int h0, int w1, int h1) {
-    if (w0 != w1 || h0 != h1) {
-        std::fprintf(stderr, "ohref: bloom: %s: %dx%d vs %dx%d (expected the same size)\n", what, w0, h0, w1, h1);
-        std::abort();
-    }
+// The bloom passes' size checks (OHREF_CHECK's failure, raster/check.h), with the sizes in the
+// message and the caller's line.
+void checkSameSize(const char* what, int w0, int h0, int w1, int h1,
+                   std::source_location where = std::source_location::current()) {
+    if (w0 == w1 && h0 == h1) return;
+    char message[160];
+    std::snprintf(message, sizeof message, "bloom: %s: %dx%d vs %dx%d (expected the same size)", what, w0, h0, w1, h1);
+    ohref::checkFailed("w0 == w1 && h0 == h1", where.file_name(), static_cast<int>(where.line()), message);
 }
 
-void checkNotEmpty(const char* what, int w, int h) {
-    if (w < 1 || h < 1) {
-        std::fprintf(stderr, "ohref: bloom: %s is %dx%d (expected at least 1x1)\n", what, w, h);
-        std::abort();
-    }
+void checkNotEmpty(const char* what, int w, int h, std::source_location where = std::source_location::current()) {
+    if (w >= 1 && h >= 1) return;
+    char message[160];
+    std::snprintf(message, sizeof message, "bloom: %s is %dx%d (expected at least 1x1)", what, w, h);
+    ohref::checkFailed("w >= 1 && h >= 1", where.file_name(), static_cast<int>(where.line()), message);
 }
 
-// Runs rowFn(y) for every row, in fixed chunks of kRowsPerTask rows; each row has one writer.
+// Runs rowFn(y) for every row: ohref::parallelRows, fixed chunks of ohref::kRowsPerTask rows.
 template <class RowFn>
 void forEachRow(int height, const RowFn& rowFn) {
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y) rowFn(y);
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(height, rowFn);
 }
 
 // Four float32 lanes, r g b a (GCC's and clang's vector extension). Each lane's +, × and ÷ is the

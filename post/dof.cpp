@@ -1,15 +1,11 @@
 #include "post/dof.h"
 #include "post/gpu_math.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <utility>
 
 namespace ohref::post {
@@ -20,10 +16,6 @@ using raster::Half;
 using raster::ImageView;
 using raster::Rgba16f;
 using raster::Rgba32f;
-
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
-
 
 // GLSL mix(a, b, t) = a·(1 − t) + b·t, per channel.
 glm::vec4 mix(glm::vec4 a, glm::vec4 b, float t) {
@@ -100,11 +92,6 @@ glm::vec4 gather(const UnitSpiral& spiral, ImageView<const Rgba32f> hdr, ImageVi
     return {sum.r / weight, sum.g / weight, sum.b / weight, sum.a / weight};
 }
 
-[[noreturn]] void fail(const char* what) {
-    std::fprintf(stderr, "ohref: dof: %s\n", what);
-    std::abort();
-}
-
 template <class A, class B>
 bool sameSize(const ImageView<A>& a, const ImageView<B>& b) {
     return a.width == b.width && a.height == b.height;
@@ -127,51 +114,39 @@ glm::vec2 goldenSpiralTap(int i, int n, float radiusPx) {
 
 void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
          ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
-    if (!sameSize(hdrIn, backgroundMask) || !sameSize(hdrIn, viewDepth) || !sameSize(hdrIn, hdrOut)) {
-        std::fprintf(stderr, "ohref: dof: sizes differ: hdrIn %dx%d, backgroundMask %dx%d, viewDepth %dx%d, hdrOut %dx%d\n",
-                     hdrIn.width, hdrIn.height, backgroundMask.width, backgroundMask.height, viewDepth.width,
-                     viewDepth.height, hdrOut.width, hdrOut.height);
-        std::abort();
-    }
+    OHREF_CHECK(sameSize(hdrIn, backgroundMask) && sameSize(hdrIn, viewDepth) && sameSize(hdrIn, hdrOut),
+                "dof: hdrIn, backgroundMask, viewDepth and hdrOut of one size");
     if (hdrIn.width == 0 || hdrIn.height == 0) return;
-    if (static_cast<const void*>(hdrIn.data) == static_cast<const void*>(hdrOut.data))
-        fail("hdrOut must not be hdrIn (the gather reads neighbours)");
-    if (!std::isfinite(params.focalDistance) || !std::isfinite(params.focalRange) || !std::isfinite(params.maxBlur) ||
-        !(params.focalRange > 0.0f) || !(params.maxBlur >= 0.0f) || !std::isfinite(clearDepthMetres))
-        fail("parameters must be finite with focalRange > 0 and maxBlur >= 0");
+    OHREF_CHECK(static_cast<const void*>(hdrIn.data) != static_cast<const void*>(hdrOut.data),
+                "dof: hdrOut is not hdrIn (the gather reads neighbours)");
+    OHREF_CHECK(std::isfinite(params.focalDistance) && std::isfinite(params.focalRange) && std::isfinite(params.maxBlur) &&
+                    params.focalRange > 0.0f && params.maxBlur >= 0.0f && std::isfinite(clearDepthMetres),
+                "dof: parameters finite with focalRange > 0 and maxBlur >= 0");
 
     // One float32 copy of hdrIn (exact: every half is a float), so the 33·4 fetches per pixel do
     // not convert halves.
     raster::Image<Rgba32f> hdr(hdrIn.width, hdrIn.height);
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < hdrIn.width; ++x) {
-                    const Rgba16f& c = hdrIn(x, y);
-                    hdr(x, y) = {c.r.toFloat(), c.g.toFloat(), c.b.toFloat(), c.a.toFloat()};
-                }
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(hdrIn.height, [&](int y) {
+        for (int x = 0; x < hdrIn.width; ++x) {
+            const Rgba16f& c = hdrIn(x, y);
+            hdr(x, y) = {c.r.toFloat(), c.g.toFloat(), c.b.toFloat(), c.a.toFloat()};
+        }
+    });
 
     // Gather each background pixel; copy character pixels and pixels in focus. One writer per pixel.
     const UnitSpiral spiral = unitSpiral();
     const ImageView<const Rgba32f> hdrView = std::as_const(hdr).view();
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < hdrIn.width; ++x) {
-                    hdrOut(x, y) = hdrIn(x, y);
-                    if (backgroundMask(x, y) == 0) continue;
-                    const float d = viewDepth(x, y);
-                    const bool drawn = std::isfinite(d) && d > 0.0f;
-                    const float coc = circleOfConfusion(params, drawn ? d : clearDepthMetres);
-                    if (!(coc > 0.0f)) continue;
-                    hdrOut(x, y) = store(gather(spiral, hdrView, backgroundMask, x, y, coc));
-                }
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(hdrIn.height, [&](int y) {
+        for (int x = 0; x < hdrIn.width; ++x) {
+            hdrOut(x, y) = hdrIn(x, y);
+            if (backgroundMask(x, y) == 0) continue;
+            const float d = viewDepth(x, y);
+            const bool drawn = std::isfinite(d) && d > 0.0f;
+            const float coc = circleOfConfusion(params, drawn ? d : clearDepthMetres);
+            if (!(coc > 0.0f)) continue;
+            hdrOut(x, y) = store(gather(spiral, hdrView, backgroundMask, x, y, coc));
+        }
+    });
 }
 
 }  // namespace ohref::post

@@ -1,23 +1,16 @@
 #include "post/fxaa.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 
 namespace ohref::post {
 
 namespace {
-
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
 
 // ALGORITHMS.md §1.2: FXAA_QUALITY__PS and P0…P(PS−1) of the two presets ohref uses.
 struct Preset15 {
@@ -294,21 +287,15 @@ Float2 rcpFrame(int width, int height) {
 template <class Preset, bool kGreenLuma>
 void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
     const Float2 rcp = rcpFrame(ldrOut.width, ldrOut.height);
-    // Filter each row chunk; every pixel has one writer, and the input is never written.
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, ldrOut.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y) {
-                raster::Rgba8* out = ldrOut.row(y).data();
-                for (int x = 0; x < ldrOut.width; ++x) {
-                    const raster::Rgba32f c = fxaaPixelShader<Preset, kGreenLuma>(
-                        params, tex, pixelCentreUv(x, y, ldrOut.width, ldrOut.height), rcp, nullptr);
-                    out[x] = {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b),
-                              raster::toUnorm8(c.a)};
-                }
-            }
-        },
-        tbb::simple_partitioner());
+    // Filter each row; every pixel has one writer, and the input is never written.
+    ohref::parallelRows(ldrOut.height, [&](int y) {
+        raster::Rgba8* out = ldrOut.row(y).data();
+        for (int x = 0; x < ldrOut.width; ++x) {
+            const raster::Rgba32f c = fxaaPixelShader<Preset, kGreenLuma>(
+                params, tex, pixelCentreUv(x, y, ldrOut.width, ldrOut.height), rcp, nullptr);
+            out[x] = {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b), raster::toUnorm8(c.a)};
+        }
+    });
 }
 
 // The preset and the luma channel, chosen once per call (STYLE.md §8).
@@ -325,11 +312,7 @@ auto dispatch(const FxaaParams& params, Fn&& fn) {
 
 raster::Rgba32f fxaaPixel(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn, int x, int y,
                           FxaaTrace* trace) {
-    if (x < 0 || y < 0 || x >= ldrIn.width || y >= ldrIn.height) {
-        std::fprintf(stderr, "ohref: fxaa: pixel (%d, %d) outside the %dx%d image\n", x, y, ldrIn.width,
-                     ldrIn.height);
-        std::abort();
-    }
+    OHREF_CHECK(x >= 0 && y >= 0 && x < ldrIn.width && y < ldrIn.height, "fxaa: the pixel inside the image");
     const std::array<float, 256> unorm = unormTable();
     const Sampler tex{ldrIn, static_cast<float>(ldrIn.width), static_cast<float>(ldrIn.height), &unorm};
     const Float2 pos = pixelCentreUv(x, y, ldrIn.width, ldrIn.height);
@@ -341,21 +324,15 @@ raster::Rgba32f fxaaPixel(const FxaaParams& params, raster::ImageView<const rast
 
 void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
           raster::ImageView<raster::Rgba8> ldrOut) {
-    if (ldrIn.width != ldrOut.width || ldrIn.height != ldrOut.height) {
-        std::fprintf(stderr, "ohref: fxaa: LDR input is %dx%d but the output is %dx%d\n", ldrIn.width,
-                     ldrIn.height, ldrOut.width, ldrOut.height);
-        std::abort();
-    }
+    OHREF_CHECK(ldrIn.width == ldrOut.width && ldrIn.height == ldrOut.height, "fxaa: the output has the LDR input's size");
     if (ldrIn.width == 0 || ldrIn.height == 0) return;
     // FXAA reads neighbours (up to 31 texels away), so it cannot run in place.
     const raster::Rgba8* inBegin = ldrIn.data;
     const raster::Rgba8* inEnd = ldrIn.data + (ldrIn.height - 1) * ldrIn.stride + ldrIn.width;
     const raster::Rgba8* outBegin = ldrOut.data;
     const raster::Rgba8* outEnd = ldrOut.data + (ldrOut.height - 1) * ldrOut.stride + ldrOut.width;
-    if (std::less<const raster::Rgba8*>()(inBegin, outEnd) && std::less<const raster::Rgba8*>()(outBegin, inEnd)) {
-        std::fprintf(stderr, "ohref: fxaa: the output overlaps the input (the pass cannot run in place)\n");
-        std::abort();
-    }
+    const bool overlap = std::less<const raster::Rgba8*>()(inBegin, outEnd) && std::less<const raster::Rgba8*>()(outBegin, inEnd);
+    OHREF_CHECK(!overlap, "fxaa: the output does not overlap the input (the pass cannot run in place)");
     const std::array<float, 256> unorm = unormTable();
     const Sampler tex{ldrIn, static_cast<float>(ldrIn.width), static_cast<float>(ldrIn.height), &unorm};
     dispatch(params, [&]<class Preset, bool kGreenLuma>() { fxaaRows<Preset, kGreenLuma>(params, tex, ldrOut); });

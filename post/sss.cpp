@@ -1,14 +1,12 @@
 #include "post/sss.h"
 #include "post/gpu_math.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <source_location>
 #include <utility>
 
 namespace ohref::post {
@@ -19,10 +17,6 @@ using raster::Half;
 using raster::ImageView;
 using raster::Rgb16f;
 using raster::Rgba16f;
-
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
-
 
 // SeparableSSS::gaussian: per channel, rr = r/(0.001 + falloff), exp(−rr²/(2v))/(2·3.14·v), in
 // that float32 order; the literal 3.14 is the original's (ALGORITHMS.md §2.2 step 3).
@@ -44,11 +38,13 @@ glm::vec3 profile(float r, glm::vec3 falloff) {
            0.078f * gaussian(7.41f, r, falloff);
 }
 
-void checkSize(const char* pass, const char* name, int w, int h, int width, int height) {
-    if (w != width || h != height) {
-        std::fprintf(stderr, "ohref: %s: %s is %dx%d but SSS_ACCUM is %dx%d\n", pass, name, w, h, width, height);
-        std::abort();
-    }
+// A buffer of the pass has SSS_ACCUM's size; the failure names both sizes and the caller's line.
+void checkSize(const char* pass, const char* name, int w, int h, int width, int height,
+               std::source_location where = std::source_location::current()) {
+    if (w == width && h == height) return;
+    char what[160];
+    std::snprintf(what, sizeof what, "%s: %s is %dx%d but SSS_ACCUM is %dx%d", pass, name, w, h, width, height);
+    ohref::checkFailed("w == width && h == height", where.file_name(), static_cast<int>(where.line()), what);
 }
 
 Rgb16f store(glm::vec3 c) {
@@ -77,16 +73,12 @@ int floorToInt(float p) {
 // pass, so the taps do not decode halves.
 void decode(ImageView<const Rgb16f> in, raster::Image<raster::Rgb32f>& out) {
     if (out.width != in.width || out.height != in.height) out = raster::Image<raster::Rgb32f>(in.width, in.height);
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, in.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < in.width; ++x) {
-                    const Rgb16f p = in(x, y);
-                    out(x, y) = {p.r.toFloat(), p.g.toFloat(), p.b.toFloat()};
-                }
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(in.height, [&](int y) {
+        for (int x = 0; x < in.width; ++x) {
+            const Rgb16f p = in(x, y);
+            out(x, y) = {p.r.toFloat(), p.g.toFloat(), p.b.toFloat()};
+        }
+    });
 }
 
 struct BlurConstants {
@@ -105,11 +97,7 @@ template <bool kVertical, bool kFollowSurface>
 glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int y) {
     const glm::vec3 colorM = load(in.colour(x, y));
     const float depthM = in.viewDepth(x, y);
-    if (!(depthM > 0.0f) || !std::isfinite(depthM)) {
-        std::fprintf(stderr, "ohref: sss: skin pixel (%d, %d) has view depth %g; expected a finite depth > 0\n", x,
-                     y, static_cast<double>(depthM));
-        std::abort();
-    }
+    OHREF_CHECK(depthM > 0.0f && std::isfinite(depthM), "sss: every skin pixel has a finite view depth > 0");
     const float stepPx = sssStepPx(k.sssWidth, k.d2pw, depthM, in.colour.height);
     const int extent = kVertical ? in.colour.height : in.colour.width;
     const float centre = static_cast<float>(kVertical ? y : x);
@@ -151,15 +139,10 @@ glm::vec3 ssssBlurPixel(const BlurConstants& k, const BlurInputs& in, int x, int
 // One pass over the image: skin pixels blurred, every other pixel a copy of the pass's input.
 template <bool kVertical, bool kFollowSurface>
 void ssssBlurRows(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in, ImageView<Rgb16f> out) {
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, colour.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < colour.width; ++x)
-                    out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel<kVertical, kFollowSurface>(k, in, x, y))
-                                                       : colour(x, y);
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(colour.height, [&](int y) {
+        for (int x = 0; x < colour.width; ++x)
+            out(x, y) = in.skinMask(x, y) != 0 ? store(ssssBlurPixel<kVertical, kFollowSurface>(k, in, x, y)) : colour(x, y);
+    });
 }
 
 void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const BlurInputs& in,
@@ -178,10 +161,7 @@ void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const 
 //   then the centre moves to index 0, each channel is divided by its sum, and strength s gives
 //   w_0 ← (1 − s)·1 + s·w_0, w_i ← s·w_i, so each channel still sums to 1.
 std::vector<glm::vec4> sssKernel(int taps, glm::vec3 falloff, glm::vec3 strength) {
-    if (taps < 3 || taps % 2 == 0) {
-        std::fprintf(stderr, "ohref: sss: kernel of %d taps; expected an odd count >= 3\n", taps);
-        std::abort();
-    }
+    OHREF_CHECK(taps >= 3 && taps % 2 != 0, "sss: a kernel of an odd tap count >= 3");
     const float range = taps > 20 ? 3.0f : 2.0f;
     const float exponent = 2.0f;
     std::vector<glm::vec4> kernel(static_cast<std::size_t>(taps), glm::vec4(0.0f));
@@ -285,22 +265,17 @@ void sssComposite(const SssParams& params, ImageView<const Rgba16f> hdrIn, Image
     const auto mixChannel = [strength](Half hdr, Half blurred, Half accum) {
         return Half::fromFloat(hdr.toFloat() + strength * (blurred.toFloat() - accum.toFloat()));
     };
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, h, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y)
-                for (int x = 0; x < w; ++x) {
-                    const Rgba16f in = hdrIn(x, y);
-                    if (skinMask(x, y) == 0) {
-                        hdrOut(x, y) = in;
-                        continue;
-                    }
-                    const Rgb16f b = sssBlurred(x, y), a = sssAccum(x, y);
-                    hdrOut(x, y) = {mixChannel(in.r, b.r, a.r), mixChannel(in.g, b.g, a.g),
-                                    mixChannel(in.b, b.b, a.b), in.a};
-                }
-        },
-        tbb::simple_partitioner());
+    ohref::parallelRows(h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            const Rgba16f in = hdrIn(x, y);
+            if (skinMask(x, y) == 0) {
+                hdrOut(x, y) = in;
+                continue;
+            }
+            const Rgb16f b = sssBlurred(x, y), a = sssAccum(x, y);
+            hdrOut(x, y) = {mixChannel(in.r, b.r, a.r), mixChannel(in.g, b.g, a.g), mixChannel(in.b, b.b, a.b), in.a};
+        }
+    });
 }
 
 }  // namespace ohref::post

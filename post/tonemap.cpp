@@ -1,22 +1,14 @@
 #include "post/tonemap.h"
 #include "post/gpu_math.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 
 namespace ohref::post {
 
 namespace {
-
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
-
 
 // Narkowicz 2016, one channel, in the seed's order: (x*(a*x + b)) / (x*(c*x + d) + e).
 float acesFilmChannel(float x) {
@@ -74,28 +66,20 @@ const GammaTable& gammaTable() {
 
 void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rgba16f> hdrIn,
              raster::ImageView<raster::Rgba8> ldrOut) {
-    if (hdrIn.width != ldrOut.width || hdrIn.height != ldrOut.height) {
-        std::fprintf(stderr, "ohref: tonemap: HDR_COLOR is %dx%d but the LDR target is %dx%d\n", hdrIn.width,
-                     hdrIn.height, ldrOut.width, ldrOut.height);
-        std::abort();
-    }
+    OHREF_CHECK(hdrIn.width == ldrOut.width && hdrIn.height == ldrOut.height,
+                "tonemap: the LDR target has HDR_COLOR's size");
     const GammaTable& table = gammaTable();
-    // Tone-map each row chunk; every pixel has one writer. Equal to tonemapPixel per pixel
-    // (tonemap_test.cpp checks every half of each channel and the luma).
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, hdrIn.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y) {
-                const raster::Rgba16f* in = hdrIn.row(y).data();
-                raster::Rgba8* out = ldrOut.row(y).data();
-                for (int x = 0; x < hdrIn.width; ++x) {
-                    const std::uint16_t r = in[x].r.bits, g = in[x].g.bits, b = in[x].b.bits;
-                    const float luma = ((table.gamma[r] * 0.299f) + (table.gamma[g] * 0.587f)) + (table.gamma[b] * 0.114f);
-                    out[x] = {table.code[r], table.code[g], table.code[b], raster::toUnorm8(luma)};
-                }
-            }
-        },
-        tbb::simple_partitioner());
+    // Tone-map each row (fixed chunks of kRowsPerTask rows); every pixel has one writer. Equal to
+    // tonemapPixel per pixel (tonemap_test.cpp checks every half of each channel and the luma).
+    ohref::parallelRows(hdrIn.height, [&](int y) {
+        const raster::Rgba16f* in = hdrIn.row(y).data();
+        raster::Rgba8* out = ldrOut.row(y).data();
+        for (int x = 0; x < hdrIn.width; ++x) {
+            const std::uint16_t r = in[x].r.bits, g = in[x].g.bits, b = in[x].b.bits;
+            const float luma = ((table.gamma[r] * 0.299f) + (table.gamma[g] * 0.587f)) + (table.gamma[b] * 0.114f);
+            out[x] = {table.code[r], table.code[g], table.code[b], raster::toUnorm8(luma)};
+        }
+    });
 }
 
 }  // namespace ohref::post

@@ -1,13 +1,9 @@
 #include "post/upscale.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 namespace ohref::post {
@@ -15,9 +11,6 @@ namespace ohref::post {
 namespace {
 
 using raster::Rgba8;
-
-// Rows per task: a fixed partition (STYLE.md §7), independent of the thread count.
-constexpr int kRowsPerTask = 16;
 
 // GLSL mix(a, b, t) = a·(1 − t) + b·t.
 float mix(float a, float b, float t) {
@@ -59,41 +52,33 @@ std::uint8_t blend(const Unorm8Table& t, std::uint8_t c00, std::uint8_t c10, std
 
 // PIPELINE.md step 7 with ALGORITHMS.md §7.5.
 void upscaleBilinear(raster::ImageView<const Rgba8> src, raster::ImageView<Rgba8> dst, bool opaque) {
-    if (src.width <= 0 || src.height <= 0 || dst.width <= 0 || dst.height <= 0) {
-        std::fprintf(stderr, "ohref: blit: empty image (source %dx%d, canvas %dx%d)\n", src.width, src.height,
-                     dst.width, dst.height);
-        std::abort();
-    }
+    OHREF_CHECK(src.width > 0 && src.height > 0 && dst.width > 0 && dst.height > 0,
+                "blit: a source and a canvas of at least 1x1");
     const bool copy = src.width == dst.width && src.height == dst.height;
     // The column axes are the same for every row: computed once per pass.
     std::vector<Axis> columns(static_cast<std::size_t>(dst.width));
     for (int x = 0; x < dst.width; ++x) columns[static_cast<std::size_t>(x)] = axis(x, dst.width, src.width);
     const Unorm8Table table;
-    // Filter (or copy) each row chunk; every pixel has one writer.
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, dst.height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y) {
-                Rgba8* out = dst.row(y).data();
-                if (copy) {
-                    const Rgba8* in = src.row(y).data();
-                    for (int x = 0; x < dst.width; ++x) out[x] = {in[x].r, in[x].g, in[x].b, opaque ? std::uint8_t{255} : in[x].a};
-                    continue;
-                }
-                const Axis ay = axis(y, dst.height, src.height);
-                const Rgba8* row0 = src.row(ay.i0).data();
-                const Rgba8* row1 = src.row(ay.i1).data();
-                for (int x = 0; x < dst.width; ++x) {
-                    const Axis& ax = columns[static_cast<std::size_t>(x)];
-                    const Rgba8 &t00 = row0[ax.i0], &t10 = row0[ax.i1], &t01 = row1[ax.i0], &t11 = row1[ax.i1];
-                    const float a = ax.alpha, b = ay.alpha;
-                    out[x] = {blend(table, t00.r, t10.r, t01.r, t11.r, a, b), blend(table, t00.g, t10.g, t01.g, t11.g, a, b),
-                              blend(table, t00.b, t10.b, t01.b, t11.b, a, b),
-                              opaque ? std::uint8_t{255} : blend(table, t00.a, t10.a, t01.a, t11.a, a, b)};
-                }
-            }
-        },
-        tbb::simple_partitioner());
+    // Filter (or copy) each row; every pixel has one writer.
+    ohref::parallelRows(dst.height, [&](int y) {
+        Rgba8* out = dst.row(y).data();
+        if (copy) {
+            const Rgba8* in = src.row(y).data();
+            for (int x = 0; x < dst.width; ++x) out[x] = {in[x].r, in[x].g, in[x].b, opaque ? std::uint8_t{255} : in[x].a};
+            return;
+        }
+        const Axis ay = axis(y, dst.height, src.height);
+        const Rgba8* row0 = src.row(ay.i0).data();
+        const Rgba8* row1 = src.row(ay.i1).data();
+        for (int x = 0; x < dst.width; ++x) {
+            const Axis& ax = columns[static_cast<std::size_t>(x)];
+            const Rgba8 &t00 = row0[ax.i0], &t10 = row0[ax.i1], &t01 = row1[ax.i0], &t11 = row1[ax.i1];
+            const float a = ax.alpha, b = ay.alpha;
+            out[x] = {blend(table, t00.r, t10.r, t01.r, t11.r, a, b), blend(table, t00.g, t10.g, t01.g, t11.g, a, b),
+                      blend(table, t00.b, t10.b, t01.b, t11.b, a, b),
+                      opaque ? std::uint8_t{255} : blend(table, t00.a, t10.a, t01.a, t11.a, a, b)};
+        }
+    });
 }
 
 }  // namespace ohref::post

@@ -4,16 +4,11 @@
 #include "shading/brdf.h"
 #include "raster/parallel.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/partitioner.h>
-
 #include <cmath>
 
 namespace ohref::shading {
 
 namespace {
-
-constexpr int kRowsPerTask = 16;
 
 glm::vec3 normalizeOrZero(const glm::vec3& v) {
     const float len = std::sqrt(glm::dot(v, v));
@@ -171,40 +166,35 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
     const raster::Rgba16f clear{raster::Half::fromFloat(params.clearColor.r), raster::Half::fromFloat(params.clearColor.g),
                                 raster::Half::fromFloat(params.clearColor.b), raster::Half::fromFloat(params.clearColor.a)};
     const raster::Rgb16f noSss{raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f)};
-    ohref::parallelFor(
-        tbb::blocked_range<int>(0, height, kRowsPerTask),
-        [&](const tbb::blocked_range<int>& rows) {
-            for (int y = rows.begin(); y != rows.end(); ++y) {
-                for (int x = 0; x < width; ++x) {
-                    const std::uint32_t id = visibility.triangleAt(x, y);
-                    if (id == raster::kNoTriangle) {
-                        out.hdrColor(x, y) = clear;
-                        out.sssAccum(x, y) = noSss;
-                        out.skinMask(x, y) = 0;
-                        out.viewDepth(x, y) = 0.0f;
-                        continue;
-                    }
-                    const raster::TriangleSetup& setup = assembled.triangles[id];
-                    const std::uint32_t d = setup.draw;
-                    const ForwardDraw& draw = draws[d];
-                    const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height,
-                                                  hasTextures(draw.material));
-                    const Shaded c = shade(params, draw.material, s);
-                    out.hdrColor(x, y) = {raster::Half::fromFloat(c.color.r), raster::Half::fromFloat(c.color.g),
-                                          raster::Half::fromFloat(c.color.b), raster::Half::fromFloat(1.0f)};
-                    const bool skin = draw.material.sss;
-                    out.sssAccum(x, y) = skin ? raster::Rgb16f{raster::Half::fromFloat(c.diffuse.r),
-                                                               raster::Half::fromFloat(c.diffuse.g),
-                                                               raster::Half::fromFloat(c.diffuse.b)}
-                                              : noSss;
-                    out.skinMask(x, y) = skin ? 1 : 0;
-                    // Linear view depth: metres in front of the camera (view space looks down −z).
-                    out.viewDepth(x, y) = -(params.view[0][2] * s.posWorld.x + params.view[1][2] * s.posWorld.y +
-                                            params.view[2][2] * s.posWorld.z + params.view[3][2]);
-                }
+    ohref::parallelRows(height, [&](int y) {
+        for (int x = 0; x < width; ++x) {
+            const std::uint32_t id = visibility.triangleAt(x, y);
+            if (id == raster::kNoTriangle) {
+                out.hdrColor(x, y) = clear;
+                out.sssAccum(x, y) = noSss;
+                out.skinMask(x, y) = 0;
+                out.viewDepth(x, y) = 0.0f;
+                continue;
             }
-        },
-        tbb::simple_partitioner());
+            const raster::TriangleSetup& setup = assembled.triangles[id];
+            const std::uint32_t d = setup.draw;
+            const ForwardDraw& draw = draws[d];
+            const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height,
+                                          hasTextures(draw.material));
+            const Shaded c = shade(params, draw.material, s);
+            out.hdrColor(x, y) = {raster::Half::fromFloat(c.color.r), raster::Half::fromFloat(c.color.g),
+                                  raster::Half::fromFloat(c.color.b), raster::Half::fromFloat(1.0f)};
+            const bool skin = draw.material.sss;
+            out.sssAccum(x, y) = skin ? raster::Rgb16f{raster::Half::fromFloat(c.diffuse.r),
+                                                       raster::Half::fromFloat(c.diffuse.g),
+                                                       raster::Half::fromFloat(c.diffuse.b)}
+                                      : noSss;
+            out.skinMask(x, y) = skin ? 1 : 0;
+            // Linear view depth: metres in front of the camera (view space looks down −z).
+            out.viewDepth(x, y) = -(params.view[0][2] * s.posWorld.x + params.view[1][2] * s.posWorld.y +
+                                    params.view[2][2] * s.posWorld.z + params.view[3][2]);
+        }
+    });
 }
 
 }  // namespace ohref::shading
