@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <source_location>
 #include <utility>
 #include <vector>
 
@@ -26,20 +25,21 @@ using raster::ImageView;
 using raster::Rgba16f;
 
 // The bloom passes' size checks (OHREF_CHECK's failure, raster/check.h), with the sizes in the
-// message and the caller's line.
-void checkSameSize(const char* what, int w0, int h0, int w1, int h1,
-                   std::source_location where = std::source_location::current()) {
+// message and the caller's file and line (__builtin_FILE and __builtin_LINE as default arguments:
+// GCC and clang 14 both have them, clang 14 has no std::source_location).
+void checkSameSize(const char* what, int w0, int h0, int w1, int h1, const char* file = __builtin_FILE(),
+                   int line = __builtin_LINE()) {
     if (w0 == w1 && h0 == h1) return;
     char message[160];
     std::snprintf(message, sizeof message, "bloom: %s: %dx%d vs %dx%d (expected the same size)", what, w0, h0, w1, h1);
-    ohref::checkFailed("w0 == w1 && h0 == h1", where.file_name(), static_cast<int>(where.line()), message);
+    ohref::checkFailed("w0 == w1 && h0 == h1", file, line, message);
 }
 
-void checkNotEmpty(const char* what, int w, int h, std::source_location where = std::source_location::current()) {
+void checkNotEmpty(const char* what, int w, int h, const char* file = __builtin_FILE(), int line = __builtin_LINE()) {
     if (w >= 1 && h >= 1) return;
     char message[160];
     std::snprintf(message, sizeof message, "bloom: %s is %dx%d (expected at least 1x1)", what, w, h);
-    ohref::checkFailed("w >= 1 && h >= 1", where.file_name(), static_cast<int>(where.line()), message);
+    ohref::checkFailed("w >= 1 && h >= 1", file, line, message);
 }
 
 // Runs rowFn(y) for every row: ohref::parallelRows, fixed chunks of ohref::kRowsPerTask rows.

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <source_location>
 #include <utility>
 
 namespace ohref::post {
@@ -38,13 +37,14 @@ glm::vec3 profile(float r, glm::vec3 falloff) {
            0.078f * gaussian(7.41f, r, falloff);
 }
 
-// A buffer of the pass has SSS_ACCUM's size; the failure names both sizes and the caller's line.
-void checkSize(const char* pass, const char* name, int w, int h, int width, int height,
-               std::source_location where = std::source_location::current()) {
+// A buffer of the pass has SSS_ACCUM's size; the failure (raster/check.h) names both sizes and the
+// caller's file and line (__builtin_FILE and __builtin_LINE: GCC and clang 14 have them).
+void checkSize(const char* pass, const char* name, int w, int h, int width, int height, const char* file = __builtin_FILE(),
+               int line = __builtin_LINE()) {
     if (w == width && h == height) return;
     char what[160];
     std::snprintf(what, sizeof what, "%s: %s is %dx%d but SSS_ACCUM is %dx%d", pass, name, w, h, width, height);
-    ohref::checkFailed("w == width && h == height", where.file_name(), static_cast<int>(where.line()), what);
+    ohref::checkFailed("w == width && h == height", file, line, what);
 }
 
 Rgb16f store(glm::vec3 c) {
