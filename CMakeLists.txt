@@ -29,6 +29,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 
@@ -123,7 +124,7 @@ ohref_folder_library(raster DIRS raster DEPS glm::glm TBB::tbb Imath::Imath)
 ohref_folder_library(shading DIRS shading DEPS ohref_raster)
 ohref_folder_library(post DIRS post DEPS ohref_shading)
 ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-  TEST_DEPS ohref_scene)
+  nlohmann_json::nlohmann_json OpenSSL::Crypto TEST_DEPS ohref_scene)
 ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_shading
   TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm TEST_DEPS ohref_pose)
 ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)
