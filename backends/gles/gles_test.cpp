@@ -11,7 +11,7 @@
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/ids_check.h"
 #include "ref/pose/cpu_phase.h"
-#include "ref/verify/embree/visibility_check.h"
+#include "ref/verify/id_agreement.h"
 
 #include <gtest/gtest.h>
 

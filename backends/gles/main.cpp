@@ -22,7 +22,7 @@
 #include "ref/frame/ibl_cache.h"
 #include "ref/scene/job.h"
 #include "ref/io/output.h"
-#include "ref/verify/embree/visibility_check.h"
+#include "ref/verify/id_agreement.h"
 
 #include <CLI/CLI.hpp>
 
