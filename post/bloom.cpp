@@ -1,6 +1,7 @@
 #include "post/bloom.h"
 
 #include "shading/color.h"
+#include "raster/check.h"
 #include "raster/parallel.h"
 
 #include <tbb/blocked_range.h>
@@ -163,6 +164,8 @@ void ensureSize(raster::Image<Rgba16f>& img, int w, int h) {
     if (img.width != w || img.height != h) img = raster::Image<Rgba16f>(w, h);
 }
 
+void checkLevel(int level) { OHREF_CHECK(level >= 1 && level <= kBloomLevels, "bloom: a level of the chain, 1..4"); }
+
 }  // namespace
 
 // ALGORITHMS.md §9.2: offset = 1 + 2·radius.
@@ -237,8 +240,6 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
     });
 }
 
-// ALGORITHMS.md §3.2 with §9.2's choices (see bloom.h): bright pass, 4 Downs, the additive Up
-// chain, a last Up to the internal size, then HDR += intensity·bloom.
 // hdr.rgb + intensity·bloom.rgb in float32, one fp16 store; alpha is hdrIn's bits. Each pixel
 // is read then written by the same iteration, so hdrOut may alias hdrIn.
 void bloomComposite(float intensity, ImageView<const Rgba16f> hdrIn, ImageView<const Rgba16f> glowIn,
@@ -258,36 +259,47 @@ void bloomComposite(float intensity, ImageView<const Rgba16f> hdrIn, ImageView<c
     });
 }
 
+void bloomBrightStep(float threshold, ImageView<const Rgba16f> hdrIn, BloomScratch& scratch) {
+    ensureSize(scratch.bright, hdrIn.width, hdrIn.height);
+    bloomBrightPass(threshold, hdrIn, scratch.bright.view());
+}
+
+void bloomDownStep(int level, float offset, BloomScratch& scratch) {
+    checkLevel(level);
+    const raster::Image<Rgba16f>& above = level == 1 ? scratch.bright : scratch.down[level - 2];
+    raster::Image<Rgba16f>& out = scratch.down[level - 1];
+    ensureSize(out, bloomLevelSize(above.width), bloomLevelSize(above.height));
+    kawaseDown(above.view(), offset, out.view());
+}
+
+void bloomUpStep(int level, float offset, BloomScratch& scratch) {
+    checkLevel(level);
+    const raster::Image<Rgba16f>& down = scratch.down[level - 1];
+    raster::Image<Rgba16f>& out = scratch.up[level - 1];
+    if (level == kBloomLevels) {
+        out = down;
+        return;
+    }
+    ensureSize(out, down.width, down.height);
+    kawaseUpAdd(std::as_const(scratch.up[level]).view(), offset, down.view(), out.view());
+}
+
+void bloomUpsampleStep(float offset, int width, int height, BloomScratch& scratch) {
+    ensureSize(scratch.bloom, width, height);
+    kawaseUp(std::as_const(scratch.up[0]).view(), offset, scratch.bloom.view());
+}
+
+// ALGORITHMS.md §3.2 with §9.2's choices (see bloom.h): bright pass, 4 Downs, the additive Up
+// chain, a last Up to the internal size, then HDR += intensity·bloom; the frame's own passes.
 void bloom(const BloomParams& params, ImageView<const Rgba16f> hdrIn, BloomScratch& scratch,
            ImageView<Rgba16f> hdrOut) {
     checkSameSize("hdrIn vs hdrOut", hdrIn.width, hdrIn.height, hdrOut.width, hdrOut.height);
     checkNotEmpty("hdrIn", hdrIn.width, hdrIn.height);
     const float offset = bloomOffset(params.radius);
-
-    // Bright pass at the internal size (L0)
-    ensureSize(scratch.bright, hdrIn.width, hdrIn.height);
-    bloomBrightPass(params.threshold, hdrIn, scratch.bright.view());
-
-    // L1..L4, each Down from the level above, sizes max(1, floor(size/2))
-    ImageView<const Rgba16f> above = std::as_const(scratch.bright).view();
-    for (raster::Image<Rgba16f>& level : scratch.down) {
-        ensureSize(level, bloomLevelSize(above.width), bloomLevelSize(above.height));
-        kawaseDown(above, offset, level.view());
-        above = std::as_const(level).view();
-    }
-
-    // U4 = L4; U_k = Up(U_{k+1}) + L_k for k = 3, 2, 1 (up[k] holds U_{k+1})
-    scratch.up[3] = scratch.down[3];
-    for (int k = 2; k >= 0; --k) {
-        const raster::Image<Rgba16f>& level = scratch.down[k];
-        ensureSize(scratch.up[k], level.width, level.height);
-        kawaseUpAdd(std::as_const(scratch.up[k + 1]).view(), offset, level.view(), scratch.up[k].view());
-    }
-
-    // bloom = Up(U1) at the internal size
-    ensureSize(scratch.bloom, hdrIn.width, hdrIn.height);
-    kawaseUp(std::as_const(scratch.up[0]).view(), offset, scratch.bloom.view());
-
+    bloomBrightStep(params.threshold, hdrIn, scratch);
+    for (int k = 1; k <= kBloomLevels; ++k) bloomDownStep(k, offset, scratch);
+    for (int k = kBloomLevels; k >= 1; --k) bloomUpStep(k, offset, scratch);
+    bloomUpsampleStep(offset, hdrIn.width, hdrIn.height, scratch);
     bloomComposite(params.intensity, hdrIn, std::as_const(scratch.bloom).view(), hdrOut);
 }
 

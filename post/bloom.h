@@ -37,8 +37,11 @@ struct BloomParams {
     float radius = 0.4f;      // tap spread: offset = 1 + 2·radius (ALGORITHMS.md §9.2)
 };
 
-// The levels of one bloom pass, kept so that `ohref render` can write them as EXR layers. bloom()
-// resizes each image to its level's size (and leaves it alone when it already has that size).
+// The number of Down levels (and of Up levels) of the chain.
+inline constexpr int kBloomLevels = 4;
+
+// The levels of one bloom pass, kept so that `ohref render` can write them as EXR layers. Each step
+// below resizes its image to the level's size (and leaves it alone when it already has that size).
 //   bright  — the bright pass, internal size (L0 of ALGORITHMS.md §3.2);
 //   down[0] — L1 at ½, down[1] — L2 at ¼, down[2] — L3 at ⅛, down[3] — L4 at 1/16 (each size
 //             max(1, floor(size/2)) of the one before);
@@ -46,8 +49,8 @@ struct BloomParams {
 //   bloom   — Up(U1), internal size (before the intensity scale).
 struct BloomScratch {
     raster::Image<raster::Rgba16f> bright;
-    std::array<raster::Image<raster::Rgba16f>, 4> down;
-    std::array<raster::Image<raster::Rgba16f>, 4> up;
+    std::array<raster::Image<raster::Rgba16f>, kBloomLevels> down;
+    std::array<raster::Image<raster::Rgba16f>, kBloomLevels> up;
     raster::Image<raster::Rgba16f> bloom;
 };
 
@@ -81,6 +84,18 @@ void kawaseUpAdd(raster::ImageView<const raster::Rgba16f> src, float offset,
 // hdrOut.a = hdrIn.a. All three the same size (checked); hdrOut may be hdrIn.
 void bloomComposite(float intensity, raster::ImageView<const raster::Rgba16f> hdrIn,
                     raster::ImageView<const raster::Rgba16f> bloom, raster::ImageView<raster::Rgba16f> hdrOut);
+
+// The chain's steps, one per pass of the frame (ref/frame/pass_table.h: bloom_bright, bloom_down_k,
+// bloom_up_k, bloom_upsample, then bloomComposite); bloom() runs them in that order.
+//   bloomBrightStep:   bright = the bright pass of hdrIn, at hdrIn's size;
+//   bloomDownStep(k):  L_k = down[k − 1] = Down(L_{k−1}) at max(1, floor(size/2)) of L_{k−1} (L0 = bright), k = 1..4;
+//   bloomUpStep(k):    U_k = up[k − 1]: U4 = L4 (a copy), U_k = Up(U_{k+1}) + L_k for k = 3, 2, 1;
+//   bloomUpsampleStep: bloom = Up(U1) at width × height (the internal size).
+// Each reads only the levels the chain says (the caller has made them, or given them).
+void bloomBrightStep(float threshold, raster::ImageView<const raster::Rgba16f> hdrIn, BloomScratch& scratch);
+void bloomDownStep(int level, float offset, BloomScratch& scratch);
+void bloomUpStep(int level, float offset, BloomScratch& scratch);
+void bloomUpsampleStep(float offset, int width, int height, BloomScratch& scratch);
 
 // The pass. hdrIn and hdrOut have the same size (checked; abort on mismatch) and may be the same
 // memory (hdrIn is read only by the bright pass and, pixel by pixel, by the composite). With

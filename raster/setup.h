@@ -43,6 +43,10 @@ struct TriangleSetup {
     std::uint32_t draw = 0;    // the draw call of `source` (raster/draw.h), so shading needs no lookup
 };
 
+// The bytes of the setups of `triangles` source triangles that clipping leaves whole (one setup
+// each; a clipped triangle adds up to six more): what assembleDraws' list holds per triangle.
+inline std::uint64_t assembledTriangleBytes(std::uint64_t triangles) { return triangles * sizeof(TriangleSetup); }
+
 // Edge value at the centre of pixel (px, py): X = 256·px + 128, Y = 256·py + 128.
 inline std::int64_t edgeAt(const TriangleSetup& t, int i, int px, int py) {
     return t.a[i] * (px * kSubPixelScale + kSubPixelScale / 2) + t.b[i] * (py * kSubPixelScale + kSubPixelScale / 2) + t.c[i];

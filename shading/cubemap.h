@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace ohref::shading {
@@ -48,6 +49,16 @@ int fullMipLevels(int size);
 
 // A cube of `size`² with `levels` levels per face, every texel zero.
 CubeMap makeCubeMap(int size, int levels);
+
+// The texel bytes makeCubeMap(size, levels) allocates: six faces, each level W_l², Rgb32f texels.
+inline std::uint64_t cubeMapBytes(int size, int levels) {
+    std::uint64_t texels = 0;
+    for (int l = 0; l < levels; ++l) {
+        const std::uint64_t s = static_cast<std::uint64_t>(std::max(1, size >> l));
+        texels += s * s;
+    }
+    return 6 * texels * sizeof(raster::Rgb32f);
+}
 
 // ALGORITHMS.md §7.5: the face of direction d (major axis, ties x > y > z) and its s, t in [0, 1].
 // Inline (below): it is in the innermost loop of the IBL convolutions.

@@ -15,6 +15,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <string_view>
+#include <utility>
 
 namespace ohref::gles {
 
@@ -25,20 +27,33 @@ struct GlesRenderer::Programs {
 
 namespace {
 
+using ref::BufferId;
 using ref::Frame;
+using ref::GroupId;
 using ref::Job;
+using ref::PassId;
 
 const float kClearDepth = 1.0f;
 
-// Runs one pass, waits for the GL to finish it, records its wall time under its kPasses name.
+// Runs one pass, waits for the GL to finish it, records its wall time under its name: a kPasses
+// group (ref/frame/pass_table.h), or a stage of the GL frame's own ("upload", "skin").
 template <class F>
-void timed(Frame& frame, const char* pass, F&& f) {
+void timed(Frame& frame, std::string_view pass, F&& f) {
+    const std::string name(pass);
     const auto start = std::chrono::steady_clock::now();
     f();
     glFinish();
-    checkGl(pass);
-    frame.timings.push_back({pass, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+    checkGl(name.c_str());
+    frame.timings.push_back({name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
 }
+
+template <class F>
+void timed(Frame& frame, GroupId group, F&& f) {
+    timed(frame, ref::groupName(group), std::forward<F>(f));
+}
+
+// A program named after the pass it runs.
+std::string programName(PassId pass) { return std::string(ref::passName(pass)); }
 
 // Every buffer of the frame, each its own target.
 struct Targets {
@@ -256,11 +271,11 @@ void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
         fb.viewDepth.pixels[i] = surface.pixels[i].r;
         fb.skinMask.pixels[i] = surface.pixels[i].g != 0.0f ? 1 : 0;
     }
-    if (frame.ran("sss")) {
+    if (frame.ran(GroupId::Sss)) {
         fb.sssBlurred = readRgb16f(t.sssBlurred);
         fb.hdrSss = readRgba16f(t.hdrSss);
     }
-    if (frame.ran("bloom")) {
+    if (frame.ran(GroupId::Bloom)) {
         fb.bloom.bright = readRgba16f(t.bright);
         for (int k = 0; k < 4; ++k) {
             fb.bloom.down[k] = readRgba16f(t.down[k]);
@@ -269,13 +284,13 @@ void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
         fb.bloom.bloom = readRgba16f(t.bloom);
         fb.hdrBloom = readRgba16f(t.hdrBloom);
     }
-    if (frame.ran("dof")) {
+    if (frame.ran(GroupId::Dof)) {
         fb.backgroundMask = raster::Image<std::uint8_t>(w, h);
         for (std::size_t i = 0; i < surface.pixels.size(); ++i) fb.backgroundMask.pixels[i] = surface.pixels[i].b != 0.0f ? 1 : 0;
         fb.hdrDof = readRgba16f(t.hdrDof);
     }
     fb.ldrTonemap = readRgba8(t.ldrTonemap);
-    if (frame.ran("fxaa")) fb.ldrFxaa = readRgba8(t.ldrFxaa);
+    if (frame.ran(GroupId::Fxaa)) fb.ldrFxaa = readRgba8(t.ldrFxaa);
     fb.finalImage = readRgba8(t.finalImage);
 }
 
@@ -285,8 +300,8 @@ GlesRenderer::GlesRenderer(const GlesOptions& options) : options_(options), prog
     namespace s = shaders;
     Programs& p = *programs_;
     p.ids = Program("ids", s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kIdsFragment);
-    p.depthOnly = Program("shadow", s::kGeometryVertex, s::kDepthOnlyFragment);
-    p.forward = Program("forward", s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kForwardFragment);
+    p.depthOnly = Program(programName(PassId::Shadow), s::kGeometryVertex, s::kDepthOnlyFragment);
+    p.forward = Program(programName(PassId::Forward), s::kGeometryVertex, std::string(s::kMaterialPrologue) + s::kForwardFragment);
     p.depthCopy = Program("depth copy", s::kFullscreenVertex, s::kDepthCopyFragment);
     p.sssBlur = Program("sss blur", s::kFullscreenVertex, s::kSssBlurFragment);
     p.sssComposite = Program("sss composite", s::kFullscreenVertex, s::kSssCompositeFragment);
@@ -294,10 +309,10 @@ GlesRenderer::GlesRenderer(const GlesOptions& options) : options_(options), prog
     p.down = Program("kawase down", s::kFullscreenVertex, s::kKawaseDownFragment);
     p.up = Program("kawase up", s::kFullscreenVertex, s::kKawaseUpFragment);
     p.bloomComposite = Program("bloom composite", s::kFullscreenVertex, s::kBloomCompositeFragment);
-    p.dof = Program("dof", s::kFullscreenVertex, s::kDofFragment);
-    p.tonemap = Program("tonemap", s::kFullscreenVertex, s::kTonemapFragment);
-    p.fxaa = Program("fxaa", s::kFullscreenVertex, s::kFxaaFragment);
-    p.blit = Program("blit", s::kFullscreenVertex, s::kBlitFragment);
+    p.dof = Program(programName(PassId::Dof), s::kFullscreenVertex, s::kDofFragment);
+    p.tonemap = Program(programName(PassId::Tonemap), s::kFullscreenVertex, s::kTonemapFragment);
+    p.fxaa = Program(programName(PassId::Fxaa), s::kFullscreenVertex, s::kFxaaFragment);
+    p.blit = Program(programName(PassId::Blit), s::kFullscreenVertex, s::kBlitFragment);
 }
 
 GlesRenderer::~GlesRenderer() = default;
@@ -308,10 +323,15 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
     const int w = frame.internalWidth, h = frame.internalHeight;
     const int quality = ref::qualityIndex(job.quality);
-    const bool high = job.quality == ref::Quality::High, low = job.quality == ref::Quality::Low;
+    const bool high = job.quality == ref::Quality::High;
+    // Which groups run: the table's (ref/frame/pass_table.h) for the job at the internal size
+    // (this backend does not supersample).
+    ref::Job internal = job;
+    internal.supersample = 1;
+    const auto runs = [&](GroupId group) { return ref::groupRuns(group, internal); };
     Targets t;
 
-    timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scene, job); });
     std::unique_ptr<GpuScene> gpu;
     timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, false, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
@@ -320,7 +340,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     glDepthFunc(GL_LESS);
     shading::ShadowFit fit;
     bool hasShadow = false;
-    timed(frame, "shadow", [&] {
+    timed(frame, GroupId::Shadow, [&] {
         // Culled meshes are skipped by the shadow pass too (they make no draws).
         const ref::Aabb casters = ref::shadowCasterBounds(frame.cpu.posed);
         if (casters.empty()) return;
@@ -337,7 +357,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
         glEnable(GL_DEPTH_TEST);
     });
 
-    timed(frame, "forward", [&] {
+    timed(frame, GroupId::Forward, [&] {
         t.hdrColor = makeTarget(w, h, TargetFormat::Rgba16f, /*withDepth=*/true);
         t.sssAccum = makeTarget(w, h, TargetFormat::Rgba16f);
         t.surface = makeTarget(w, h, TargetFormat::Rgba32f);
@@ -367,21 +387,21 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     });
     for (int unit = 4; unit < 4 + kSlotCount; ++unit) glBindSampler(static_cast<GLuint>(unit), 0);
 
-    // PIPELINE.md steps 5–7; a pass the preset disables does not run (ref::kPasses).
+    // PIPELINE.md steps 5–7; a pass the preset disables does not run.
     const RenderTarget* hdr = &t.hdrColor;
-    if (!low) timed(frame, "sss", [&] {
+    if (runs(GroupId::Sss)) timed(frame, GroupId::Sss, [&] {
         sssPasses(P, job, t, w, h);
         hdr = &t.hdrSss;
     });
-    if (!low) timed(frame, "bloom", [&] {
+    if (runs(GroupId::Bloom)) timed(frame, GroupId::Bloom, [&] {
         bloomPasses(P, job, *hdr, t, w, h);
         hdr = &t.hdrBloom;
     });
-    if (high && job.dof.enabled) timed(frame, "dof", [&] {
+    if (runs(GroupId::Dof)) timed(frame, GroupId::Dof, [&] {
         dofPass(P, job, *hdr, t, w, h);
         hdr = &t.hdrDof;
     });
-    timed(frame, "tonemap", [&] {
+    timed(frame, GroupId::Tonemap, [&] {
         t.ldrTonemap = makeTarget(w, h, TargetFormat::Rgba8);
         bindTarget(t.ldrTonemap);
         P.tonemap.use();
@@ -389,12 +409,12 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
         drawFullscreen();
     });
     const RenderTarget* ldr = &t.ldrTonemap;
-    if (!low) timed(frame, "fxaa", [&] {
+    if (runs(GroupId::Fxaa)) timed(frame, GroupId::Fxaa, [&] {
         t.ldrFxaa = makeTarget(w, h, TargetFormat::Rgba8);
         fxaaPass(P.fxaa, high, t.ldrTonemap, t.ldrFxaa);
         ldr = &t.ldrFxaa;
     });
-    timed(frame, "blit", [&] {
+    timed(frame, GroupId::Blit, [&] {
         t.finalImage = makeTarget(job.width, job.height, TargetFormat::Rgba8);
         bindTarget(t.finalImage);
         P.blit.use();
@@ -414,11 +434,11 @@ Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
     ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
     const int w = frame.internalWidth, h = frame.internalHeight;
     RenderTarget ids, depthCopy;
-    timed(frame, "cpu", [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scene, job); });
     std::unique_ptr<GpuScene> gpu;
     timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, /*deindexed=*/true, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
-    timed(frame, "raster", [&] {
+    timed(frame, GroupId::Raster, [&] {
         ids = makeTarget(w, h, TargetFormat::R32ui, /*withDepth=*/true);
         bindTarget(ids);
         const GLuint none[4] = {raster::kNoTriangle, 0, 0, 0};
@@ -444,9 +464,10 @@ Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
 }
 
 std::vector<std::string> glesAovs(const Frame& frame, bool idsMode) {
-    if (idsMode) return {"depth", "triangle_id"};
+    const std::string depth(ref::bufferName(BufferId::Depth)), triangleId(ref::bufferName(BufferId::TriangleId));
+    if (idsMode) return {depth, triangleId};
     std::vector<std::string> names = ref::frameAovNames(frame);
-    names.erase(std::remove(names.begin(), names.end(), "triangle_id"), names.end());
+    names.erase(std::remove(names.begin(), names.end(), triangleId), names.end());
     return names;
 }
 

@@ -130,7 +130,7 @@ PassRun planPassRun(const Job& job, const PassRunRequest& request) {
         const std::vector<std::string> layers = exrLayerNames(request.inputsFile);
         std::vector<std::string> missing;
         for (const std::string& b : external) {
-            if (b == "posed_vertices" || std::any_of(specs.begin(), specs.end(), [&](const InputSpec& s) { return s.buffer == b; })) continue;
+            if (b == bufferName(BufferId::PosedVertices) || std::any_of(specs.begin(), specs.end(), [&](const InputSpec& s) { return s.buffer == b; })) continue;
             if (!contains(layers, b))
                 missing.push_back(b);
             else

@@ -3,25 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace ohref::ref {
 
 namespace {
 
-// Milliseconds per million pixels of each group on 2 threads at 1080p (docs/forward.md's
-// figures); the shadow pass per million texels of its map, writing per MiB of buffers.
+// The group's cost per million pixels (kPasses, ref/frame/pass_table.h); writing is per MiB below.
 double groupCostPerMpx(const std::string& group) {
-    if (group == "forward") return 130.0;
-    if (group == "sss") return 55.0;
-    if (group == "bloom") return 138.0;
-    if (group == "dof") return 140.0;
-    if (group == "fxaa") return 39.0;
-    if (group == "tonemap") return 22.0;
-    if (group == "raster") return 5.3;
-    if (group == "shadow") return 2.6;
-    if (group == "resolve") return 5.0;
-    if (group == "blit") return 0.7;
-    return 0.5;  // cpu
+    const std::optional<GroupId> id = findGroupId(group);
+    return kPasses[toIndex(id.value_or(GroupId::Cpu))].costMsPerMpx;
 }
 
 std::string seconds(double s) {

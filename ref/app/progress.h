@@ -1,10 +1,11 @@
-// ref/app/progress.h: the progress line of a long render on a terminal (issue 9; docs/cli.md).
+// ref/app/progress.h: the progress line of a long render on a terminal (docs/cli.md).
 //
 //   ohref: [#########...............]  38 %  frame 2/10  forward (4/21)  12.4 s, about 20 s left
 //
 // The work is a list of stages (the frame's passes, then writing the files), each with a weight:
-// its expected cost, from a cost model of ohref's passes (per pixel of the size the pass runs at,
-// measured at 1080p on the development machine; only the ratios matter). A background thread
+// its expected cost, from the cost model of ohref's passes (kPasses' costMsPerMpx in
+// ref/frame/pass_table.h: per pixel of the size the pass writes, measured at 1080p on the
+// development machine, shared by the passes of a group; only the ratios matter). A background thread
 // redraws the line four times a second: done weight plus the running stage's elapsed share (by
 // the rate of the stages done so far, capped at 95 % of the stage), elapsed time, and the time
 // left at that rate. A sequence adds "frame i/n" and counts whole frames. Nothing is printed,

@@ -1,13 +1,15 @@
-// ref/frame/frame.h: one OpenHuman frame, PIPELINE.md "Passes, in order", as a short list of calls.
+// ref/frame/frame.h: one OpenHuman frame, docs/pipeline.md §5 "Passes, in order", as a short list of calls.
 //
 // The frame is framePasses(job): each pass reads named buffers and writes named buffers, and
-// nothing else (docs/passes.md). A pass the quality preset disables (PIPELINE.md "Quality
-// presets") is not in the list, and its buffers stay empty. kPasses is the coarse view the
-// timings, `--stats`, `ohref bench` and the golden set use: every pass of framePasses belongs to
-// one of its groups ("sss_blur_h" to "sss", "bloom_down_2" to "bloom"); `Frame::timings` lists the
+// nothing else (docs/passes.md). Which passes and buffers exist, what each reads and writes, and
+// which presets run it are one table, ref/frame/pass_table.h; this header is the frame as the
+// command line sees it (names), and runFrame runs it. A pass the quality preset disables
+// (docs/pipeline.md §4 "Quality presets") is not in the list, and its buffers stay empty. kPasses is the
+// coarse view the timings, `--stats`, `ohref bench` and the golden set use: every pass belongs to
+// one of its groups (sss_blur_h to sss, bloom_down_2 to bloom); `Frame::timings` lists the
 // groups that ran, in order.
 //
-// Pass isolation (issue 8): runFrame runs a range of the passes with some of their input
+// Pass isolation: runFrame runs a range of the passes with some of their input
 // buffers given (GivenBuffers, read from a backend's files by ref/frame/pass_inputs.h); every other
 // buffer a pass of the range needs is produced by running the earlier passes that write it
 // (passesToRun). A given buffer always wins: it replaces the reference's own wherever that is
@@ -20,6 +22,7 @@
 #include "raster/formats.h"
 #include "raster/image.h"
 #include "raster/rasterizer.h"
+#include "ref/frame/pass_table.h"
 #include "ref/pose/cpu_phase.h"
 #include "ref/scene/job.h"
 #include "ref/pose/posed_vertices.h"
@@ -41,29 +44,6 @@
 
 namespace ohref::ref {
 
-struct PassInfo {
-    std::string_view name;     // the CLI's, the stats' and the EXR layer's name
-    std::string_view inputs;
-    std::string_view outputs;
-    std::string_view presets;  // "" when every preset runs it, else which presets do
-};
-
-// PIPELINE.md's passes in order.
-inline constexpr std::array<PassInfo, 12> kPasses = {{
-    {"cpu", "scene, job", "pose, posed meshes, culling", ""},
-    {"shadow", "posed meshes", "shadow_depth", ""},
-    {"textures", "scene textures", "mip chains", ""},
-    {"raster", "posed meshes, camera, mip chains (alpha test)", "visibility (depth, triangle_id)", ""},
-    {"forward", "visibility, materials, lights, shadow_depth, ibl", "hdr_color, sss_accum, skin_mask, view_depth", ""},
-    {"sss", "hdr_color, sss_accum, skin_mask, view_depth", "sss_horizontal, sss_blurred, hdr_sss", "high, medium"},
-    {"resolve", "hdr (latest), view_depth", "hdr_resolved, view_depth_resolved", "with output.supersample > 1"},
-    {"bloom", "hdr (latest)", "bloom levels, hdr_bloom", "high, medium"},
-    {"dof", "hdr (latest), view_depth, triangle_id", "background_mask, hdr_dof", "high, when dof.enabled"},
-    {"tonemap", "hdr (latest)", "ldr_tonemap", ""},
-    {"fxaa", "ldr_tonemap", "ldr_fxaa", "high (preset 29), medium (15); not when supersampled"},
-    {"blit", "ldr (latest)", "final (canvas size)", ""},
-}};
-
 struct PassTiming {
     std::string pass;
     double ms = 0.0;
@@ -76,7 +56,7 @@ struct DrawSource {
 };
 
 struct FrameBuffers {
-    shading::ShadowFit shadowFit;         // the key light's orthographic fit (PIPELINE.md step 3)
+    shading::ShadowFit shadowFit;         // the key light's orthographic fit (docs/pipeline.md §5.3)
     shading::ShadowMap shadowMap;         // DEPTH_COMPONENT24, the preset's size
     raster::AssembledDraws draws;        // the rasterized triangles, in submission order
     raster::VisibilityBuffer visibility;  // depth (DEPTH_COMPONENT24) and triangle_id
@@ -108,18 +88,30 @@ struct Frame {
     int shadingWidth = 0, shadingHeight = 0;      // K × the internal size: raster, forward, SSS
     std::vector<std::string> passesRun;  // framePasses names, in order
     bool ran(std::string_view pass) const;  // a kPasses group
+    bool ran(GroupId group) const;
 };
 
-// The preset's index as shading/shadow.h counts them: 0 high, 1 medium, 2 low.
-int qualityIndex(Quality q);
+// Where the frame keeps each buffer (the table's BufferId): an image of FrameBuffers, or for
+// depth, triangle_id and shadow_depth the DEPTH_COMPONENT24 / R32UI codes of the visibility buffer
+// and the shadow map. posed_vertices is the CPU phase's posed meshes (neither).
+using ImageSlot = std::variant<std::monostate, raster::Image<raster::Rgba16f>*, raster::Image<raster::Rgb16f>*,
+                               raster::Image<raster::Rgba8>*, raster::Image<float>*, raster::Image<std::uint8_t>*>;
+using ConstImageSlot =
+    std::variant<std::monostate, const raster::Image<raster::Rgba16f>*, const raster::Image<raster::Rgb16f>*,
+                 const raster::Image<raster::Rgba8>*, const raster::Image<float>*, const raster::Image<std::uint8_t>*>;
+// The image of buffer `id`; monostate for the code buffers and posed_vertices.
+ImageSlot imageSlot(FrameBuffers& fb, BufferId id);
+ConstImageSlot imageSlot(const FrameBuffers& fb, BufferId id);
 
-// The internal resolution of a preset (PIPELINE.md "Quality presets").
+struct CodePlane {
+    const raster::PixelVector<std::uint32_t>* codes = nullptr;  // null: not a code buffer
+    int width = 0, height = 0;
+};
+// The codes of depth, triangle_id and shadow_depth (empty when not produced).
+CodePlane codePlane(const FrameBuffers& fb, BufferId id);
+
+// The internal resolution of a preset (docs/pipeline.md §4 "Quality presets").
 void internalSize(Quality q, int canvasWidth, int canvasHeight, int& width, int& height);
-
-// How a buffer is stored (PIPELINE.md "Buffers the reference keeps"; docs/passes.md lists how
-// each is read from and written to files).
-enum class BufferFormat { Rgba16f, Rgb16f, R32f, Mask8, Depth24, R32ui, Rgba8, Vertices };
-std::string_view formatName(BufferFormat format);
 
 struct BufferDesc {
     std::string name;  // the EXR layer's name, the --input name

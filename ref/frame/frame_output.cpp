@@ -12,7 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
+#include <optional>
+#include <utility>
 
 namespace ohref::ref {
 
@@ -20,9 +21,9 @@ namespace {
 
 using raster::Image;
 
-// Owned conversions of buffers that are not stored as an EXR pixel type (codes, masks).
+// Owned conversions of buffers that are not stored as an EXR pixel type (codes, masks), by BufferId.
 struct Converted {
-    Image<float> depth, skinMask, backgroundMask, shadowDepth;
+    std::array<Image<float>, kBufferCount> asFloat;
     Image<std::uint32_t> triangleId;
 };
 
@@ -32,67 +33,65 @@ struct Aov {
     ExrLayer layer;
 };
 
-template <class T>
-Image<float> toFloat(const Image<T>& in, const std::function<float(T)>& f) {
-    Image<float> out(in.width, in.height);
-    for (std::size_t i = 0; i < in.pixels.size(); ++i) out.pixels[i] = f(in.pixels[i]);
-    return out;
+// The EXR layer of buffer `id`, or null when the frame did not produce it: depths as window z
+// (FLOAT), triangle IDs as UINT, masks as 0/1 FLOAT, every other image as stored. Either of depth
+// and triangle_id may be absent (a pass run on a given triangle_id has no depth).
+const Image<float>* asFloat(const Frame& frame, BufferId id, Converted& c) {
+    Image<float>& out = c.asFloat[toIndex(id)];
+    if (const CodePlane plane = codePlane(frame.buffers, id); plane.codes) {
+        if (plane.codes->empty() || plane.width <= 0) return nullptr;
+        out = Image<float>(plane.width, plane.height);
+        for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = raster::fromDepth24((*plane.codes)[i]);
+        return &out;
+    }
+    const ConstImageSlot slot = imageSlot(frame.buffers, id);
+    const Image<std::uint8_t>* mask = *std::get_if<const Image<std::uint8_t>*>(&slot);
+    if (mask->empty()) return nullptr;
+    out = Image<float>(mask->width, mask->height);
+    for (std::size_t i = 0; i < mask->pixels.size(); ++i) out.pixels[i] = static_cast<float>(mask->pixels[i]);
+    return &out;
 }
 
+std::optional<ExrLayer> layerOf(const Frame& frame, BufferId id, Converted& c) {
+    const std::string name(bufferName(id));
+    switch (bufferRow(id).format) {
+        case BufferFormat::Depth24:
+        case BufferFormat::Mask8: {
+            const Image<float>* image = asFloat(frame, id, c);
+            if (!image) return std::nullopt;
+            return ExrLayer{name, image};
+        }
+        case BufferFormat::R32ui: {
+            const CodePlane plane = codePlane(frame.buffers, id);
+            if (plane.codes->empty()) return std::nullopt;
+            c.triangleId = Image<std::uint32_t>(plane.width, plane.height);
+            for (std::size_t i = 0; i < c.triangleId.pixels.size(); ++i) c.triangleId.pixels[i] = (*plane.codes)[i];
+            return ExrLayer{name, &c.triangleId};
+        }
+        case BufferFormat::Vertices: return std::nullopt;
+        default: break;
+    }
+    return std::visit(
+        [&](auto image) -> std::optional<ExrLayer> {
+            using Slot = decltype(image);
+            if constexpr (std::is_same_v<Slot, std::monostate> || std::is_same_v<Slot, const Image<std::uint8_t>*>) {
+                return std::nullopt;  // masks are converted above
+            } else {
+                if (image->empty()) return std::nullopt;
+                return ExrLayer{name, image};
+            }
+        },
+        imageSlot(frame.buffers, id));
+}
+
+// The frame's layers in file order (ref/frame/pass_table.h's exrLayerOrder), each with its part.
 std::vector<Aov> frameAovs(const Frame& frame, Converted& c) {
     const FrameBuffers& fb = frame.buffers;
-    const int w = frame.internalWidth, h = frame.internalHeight;
-    // depth and triangle_id: either may be absent (a pass run on a given triangle_id has no depth).
-    const raster::VisibilityBuffer& vis = fb.visibility;
-    if (!vis.depth.empty()) {
-        c.depth = Image<float>(vis.width, vis.height);
-        for (std::size_t i = 0; i < c.depth.pixels.size(); ++i) c.depth.pixels[i] = raster::fromDepth24(vis.depth[i]);
-    }
-    if (!vis.triangle.empty()) {
-        c.triangleId = Image<std::uint32_t>(vis.width, vis.height);
-        for (std::size_t i = 0; i < c.triangleId.pixels.size(); ++i) c.triangleId.pixels[i] = vis.triangle[i];
-    }
-    const std::function<float(std::uint8_t)> byte = [](std::uint8_t v) { return static_cast<float>(v); };
-    if (!fb.skinMask.empty()) c.skinMask = toFloat(fb.skinMask, byte);
+    const bool canvasIsInternal = fb.finalImage.width == frame.internalWidth && fb.finalImage.height == frame.internalHeight;
     std::vector<Aov> aovs;
-    const auto add = [&](const std::string& name, const std::string& part, auto* image) {
-        if (image && !image->empty()) aovs.push_back({name, part, ExrLayer{name, image}});
-    };
-    // Supersampled, the raster, forward and SSS buffers are K× the internal size: a part of their own.
-    const std::string shaded = frame.supersample > 1 ? "supersampled" : "frame";
-    add("hdr_color", shaded, &fb.hdrColor);
-    add("sss_accum", shaded, &fb.sssAccum);
-    add("skin_mask", shaded, &c.skinMask);
-    add("view_depth", shaded, &fb.viewDepth);
-    add("depth", shaded, &c.depth);
-    add("triangle_id", shaded, &c.triangleId);
-    add("sss_horizontal", shaded, &fb.sssHorizontal);
-    add("sss_blurred", shaded, &fb.sssBlurred);
-    add("hdr_sss", shaded, &fb.hdrSss);
-    add("hdr_resolved", "frame", &fb.hdrResolved);
-    add("view_depth_resolved", "frame", &fb.viewDepthResolved);
-    add("hdr_bloom", "frame", &fb.hdrBloom);
-    if (!fb.backgroundMask.empty()) {
-        c.backgroundMask = toFloat(fb.backgroundMask, byte);
-        add("background_mask", "frame", &c.backgroundMask);
-    }
-    add("hdr_dof", "frame", &fb.hdrDof);
-    add("ldr_tonemap", "frame", &fb.ldrTonemap);
-    add("ldr_fxaa", "frame", &fb.ldrFxaa);
-    const bool sameSize = fb.finalImage.width == w && fb.finalImage.height == h;
-    add("final", sameSize ? "frame" : "canvas", &fb.finalImage);
-    if (fb.shadowMap.size > 0) {
-        c.shadowDepth = Image<float>(fb.shadowMap.size, fb.shadowMap.size);
-        for (std::size_t i = 0; i < c.shadowDepth.pixels.size(); ++i) c.shadowDepth.pixels[i] = raster::fromDepth24(fb.shadowMap.depth[i]);
-        add("shadow_depth", "shadow", &c.shadowDepth);
-    }
-    add("bloom_bright", "frame", &fb.bloom.bright);
-    for (int k = 0; k < 4; ++k) {
-        const std::string level = std::to_string(k + 1);
-        add("bloom_down_" + level, "bloom_" + level, &fb.bloom.down[k]);
-        add("bloom_up_" + level, "bloom_" + level, &fb.bloom.up[k]);
-    }
-    add("bloom", "frame", &fb.bloom.bloom);
+    for (BufferId id : exrLayerOrder())
+        if (std::optional<ExrLayer> layer = layerOf(frame, id, c))
+            aovs.push_back({std::string(bufferName(id)), std::string(bufferPart(id, frame.supersample > 1, canvasIsInternal)), *layer});
     return aovs;
 }
 
@@ -115,7 +114,7 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, 
             for (const Aov& a : aovs) have += (have.empty() ? "" : ", ") + a.name;
             throw InputError("--aov: " + name + " is not a buffer of this frame (it has: " + have + ")");
         }
-    // Parts in first-appearance order, part "frame" first.
+    // Parts in first-appearance order, part kFramePart first.
     std::vector<ExrPart> parts;
     for (const Aov& a : aovs) {
         if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), a.name) == wanted.end()) continue;
@@ -126,7 +125,7 @@ void writeFrameExr(const Frame& frame, const Job& job, const std::string& path, 
         }
         it->layers.push_back(a.layer);
     }
-    std::stable_partition(parts.begin(), parts.end(), [](const ExrPart& p) { return p.name == "frame"; });
+    std::stable_partition(parts.begin(), parts.end(), [](const ExrPart& p) { return p.name == kFramePart; });
     StringMetadata metadata{{"ohref:version", OHREF_VERSION}, {"ohref:job", jobToJson(job)}};
     metadata.insert(metadata.end(), extra.begin(), extra.end());
     writeExrParts(path, parts, metadata);

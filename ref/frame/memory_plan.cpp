@@ -2,7 +2,6 @@
 
 #include "raster/setup.h"
 #include "ref/io/error.h"
-#include "shading/cubemap.h"
 #include "shading/ibl.h"
 
 #include <sys/resource.h>
@@ -42,21 +41,6 @@ std::uint64_t writeBytesPerPixel(const BufferDesc& b) {
         case BufferFormat::Rgba8: return 8;
         default: return 0;  // written from the frame's own memory
     }
-}
-
-std::uint64_t cubeBytes(int size, int levels) {
-    std::uint64_t texels = 0;
-    for (int l = 0; l < levels; ++l) {
-        const std::uint64_t s = std::max(1, size >> l);
-        texels += s * s;
-    }
-    return 6 * texels * sizeof(raster::Rgb32f);
-}
-
-std::uint64_t iblBytes() {
-    const shading::IblSizes s;
-    return cubeBytes(s.environment, shading::fullMipLevels(s.environment)) + cubeBytes(s.irradiance, shading::fullMipLevels(s.irradiance)) +
-           cubeBytes(s.prefiltered, s.prefilteredLevels) + static_cast<std::uint64_t>(s.brdfLut) * s.brdfLut * 2 * sizeof(float);
 }
 
 // The mip chains of every (texture, colour space) a material of a mesh samples (an upper bound
@@ -104,9 +88,14 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
                       std::uint64_t baselineBytes) {
     MemoryPlan plan;
     plan.items.push_back({"process, scene and environment (resident now)", baselineBytes});
-    const bool forward = std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].name == "forward"; });
-    const bool shades = forward || std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].name == "raster"; });
-    if (forward) plan.items.push_back({"IBL maps", iblBytes()});
+    // The table's row of each pass that runs.
+    std::vector<const PassRow*> rows;
+    for (int i : passesRun) rows.push_back(&passRow(*findPassId(passes[i].name)));
+    const auto anyRuns = [&](auto&& pred) { return std::any_of(rows.begin(), rows.end(), [&](const PassRow* p) { return pred(*p); }); };
+    // The forward pass reads the IBL maps; it and the raster pass the materials' mip chains.
+    const bool forward = anyRuns([](const PassRow& p) { return p.id == PassId::Forward; });
+    const bool shades = anyRuns([](const PassRow& p) { return p.materials; });
+    if (forward) plan.items.push_back({"IBL maps", shading::iblMapsBytes()});
     if (shades) plan.items.push_back({"material mip chains", textureBytes(scene)});
 
     std::uint64_t vertices = 0, triangles = 0;
@@ -118,7 +107,7 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
     // Posed positions, normals, tangents; the rasterized triangles (each scene node may instance
     // a mesh once more; counted once: the builtin and typical characters instance each mesh once).
     plan.items.push_back({"posed vertices", vertices * 40});
-    if (shades) plan.items.push_back({"rasterized triangles", triangles * sizeof(raster::TriangleSetup)});
+    if (shades) plan.items.push_back({"rasterized triangles", raster::assembledTriangleBytes(triangles)});
 
     const std::vector<BufferDesc> buffers = frameBufferDescs(job);
     std::uint64_t held = 0, written = 0;
@@ -133,9 +122,9 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
 
     // The largest transient: the shadow pass's visibility buffer, the SSS blur's float copy, or
     // the writer's conversions.
-    const BufferDesc* shadow = findBuffer(buffers, "shadow_depth");
-    const BufferDesc* shaded = findBuffer(buffers, "hdr_color");
-    const bool sss = std::any_of(passesRun.begin(), passesRun.end(), [&](int i) { return passes[i].group == "sss"; });
+    const BufferDesc* shadow = findBuffer(buffers, bufferName(BufferId::ShadowDepth));
+    const BufferDesc* shaded = findBuffer(buffers, bufferName(BufferId::HdrColor));
+    const bool sss = anyRuns([](const PassRow& p) { return p.group == GroupId::Sss; });
     const std::uint64_t shadowScratch = static_cast<std::uint64_t>(shadow->width) * shadow->height * 8;
     const std::uint64_t sssScratch = sss ? static_cast<std::uint64_t>(shaded->width) * shaded->height * sizeof(raster::Rgb32f) : 0;
     const std::uint64_t transient = std::max({shadowScratch, sssScratch, written});

@@ -1,15 +1,15 @@
 // ref/frame/memory_plan.h: the peak memory of a render, planned before the frame allocates
-// (issue 9; docs/cli.md "Memory").
+// (docs/cli.md "Memory").
 //
 // planMemory adds up what a `ohref render` holds at its peak, item by item:
 //   - the process as it is when planning: code, libraries, the loaded scene and environment
 //     (their resident size now, from /proc/self/status; the caller plans after loading them);
-//   - the IBL maps (shading/ibl.h's sizes, float32 faces and every mip) and the materials' mip
+//   - the IBL maps (shading/ibl.h's iblMapsBytes: float32 faces and every mip) and the materials' mip
 //     chains (float32 RGBA and 4/3 for the chain, per texture and colour space a drawn material
 //     samples);
 //   - every buffer the passes that run write (frameBufferDescs: width × height × the bytes of the
 //     format as the frame holds it; the two depth-like codes of the visibility buffer, 4 bytes
-//     each), the posed vertices and the rasterized triangles;
+//     each), the posed vertices and the rasterized triangles (raster/setup.h's assembledTriangleBytes);
 //   - the largest transient of a pass or of writing: the shadow pass's own visibility buffer
 //     (8 bytes a texel), the SSS blur's float copy (12 bytes a pixel), or the EXR writer's
 //     conversions (depths, IDs and masks as 4-byte floats, RGBA8 layers as 8-byte halves) — all

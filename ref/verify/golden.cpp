@@ -158,9 +158,10 @@ std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const 
 // committed files several times larger (docs/golden.md); their hashes are in the manifest.
 std::vector<std::string> committedAovs(const Frame& frame) {
     std::vector<std::string> aovs;
-    for (const std::string& layer : frameAovNames(frame))
-        if (layer != "shadow_depth" && layer.rfind("bloom_down_", 0) != 0 && layer.rfind("bloom_up_", 0) != 0)
-            aovs.push_back(layer);
+    for (const std::string& layer : frameAovNames(frame)) {
+        const BufferSize size = bufferRow(*findBufferId(layer)).size;
+        if (size != BufferSize::ShadowMap && size != BufferSize::BloomLevel) aovs.push_back(layer);
+    }
     return aovs;
 }
 
@@ -175,17 +176,10 @@ bool anyMismatch(const std::vector<GoldenSceneResult>& results) {
 }  // namespace
 
 std::string_view goldenLayerPass(std::string_view layer) {
-    if (layer == "hdr_color" || layer == "sss_accum" || layer == "skin_mask" || layer == "view_depth") return "forward";
-    if (layer == "depth" || layer == "triangle_id") return "raster";
-    if (layer == "shadow_depth") return "shadow";
-    if (layer == "sss_horizontal" || layer == "sss_blurred" || layer == "hdr_sss") return "sss";
-    if (layer == "hdr_resolved" || layer == "view_depth_resolved") return "resolve";
-    if (layer == "hdr_bloom" || layer.rfind("bloom", 0) == 0) return "bloom";
-    if (layer == "hdr_dof" || layer == "background_mask") return "dof";
-    if (layer == "ldr_tonemap") return "tonemap";
-    if (layer == "ldr_fxaa") return "fxaa";
-    if (layer == "final") return "blit";
-    return "";
+    // The group of the pass that writes it (posed_vertices is no layer).
+    const std::optional<BufferId> id = findBufferId(layer);
+    if (!id || *id == BufferId::PosedVertices) return "";
+    return groupName(passRow(bufferWriter(*id)).group);
 }
 
 LayerHashes frameLayerHashes(const Frame& frame) {

@@ -1,0 +1,256 @@
+#include "ref/frame/frame_passes.h"
+
+#include "post/bloom.h"
+#include "post/dof.h"
+#include "post/dof_mask.h"
+#include "post/fxaa.h"
+#include "post/resolve.h"
+#include "post/sss.h"
+#include "post/tonemap.h"
+#include "post/upscale.h"
+#include "ref/io/error.h"
+#include "shading/lights.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace ohref::ref {
+
+namespace {
+
+template <class T>
+raster::ImageView<const T> cview(const raster::Image<T>& image) {
+    return image.view();
+}
+
+template <class T>
+raster::Image<T>& fresh(raster::Image<T>& image, int width, int height) {
+    image = raster::Image<T>(width, height);
+    return image;
+}
+
+std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
+    return {shading::makeDirectionalLight(l.key.direction, l.key.color, l.key.intensity),
+            shading::makeDirectionalLight(l.fill.direction, l.fill.color, l.fill.intensity),
+            shading::makeDirectionalLight(l.rim.direction, l.rim.color, l.rim.intensity)};
+}
+
+// The rasterized triangle list that triangle_id indexes (the raster pass builds it; a pass that
+// reads a given triangle_id builds it alone).
+void ensureAssembled(FrameContext& c) {
+    if (c.assembled) return;
+    ensureDraws(c);
+    c.assembled = true;
+    c.fb().draws = raster::assembleDraws(c.draws, c.frame.cpu.camera.viewProjection(), c.frame.shadingWidth, c.frame.shadingHeight);
+}
+
+// A given triangle_id must name triangles of this frame.
+void checkTriangleIds(FrameContext& c) {
+    if (!c.isGiven(BufferId::TriangleId)) return;
+    const raster::VisibilityBuffer& vis = c.fb().visibility;
+    const std::size_t count = c.fb().draws.triangles.size();
+    const std::string name(bufferName(BufferId::TriangleId));
+    for (std::size_t i = 0; i < vis.triangle.size(); ++i)
+        if (vis.triangle[i] != raster::kNoTriangle && vis.triangle[i] >= count)
+            throw InputError(c.given->at(name).source + ": " + name + " at pixel (" + std::to_string(i % vis.width) + ", " +
+                             std::to_string(i / vis.width) + ") is " + std::to_string(vis.triangle[i]) + ", but the frame has " +
+                             std::to_string(count) + " triangles (and " + std::to_string(raster::kNoTriangle) + " for none)");
+}
+
+// Given SSS inputs must give every skin pixel a positive, finite view depth (the blur divides by it).
+void checkSkinDepths(FrameContext& c) {
+    if (!c.isGiven(BufferId::SkinMask) && !c.isGiven(BufferId::ViewDepth)) return;
+    const FrameBuffers& fb = c.fb();
+    const std::string_view skin = bufferName(BufferId::SkinMask), depth = bufferName(BufferId::ViewDepth);
+    for (std::size_t i = 0; i < fb.skinMask.pixels.size(); ++i) {
+        const float d = fb.viewDepth.pixels[i];
+        if (fb.skinMask.pixels[i] != 0 && !(d > 0.0f && std::isfinite(d)))
+            throw InputError(std::string(groupName(GroupId::Sss)) + ": skin pixel (" + std::to_string(i % fb.skinMask.width) + ", " +
+                             std::to_string(i / fb.skinMask.width) + ") has view depth " + std::to_string(d) + "; " + std::string(skin) +
+                             " and " + std::string(depth) + " must give every skin pixel a depth > 0");
+    }
+}
+
+void ensureShadowFit(FrameContext& c) {
+    const Aabb casters = shadowCasterBounds(c.frame.cpu.posed);
+    if (!casters.empty()) c.fb().shadowFit = shading::fitShadow(casters.min, casters.max, c.job.lighting.key.direction);
+}
+
+post::SssParams sssParams(const Job& job) {
+    post::SssParams p;
+    p.taps = job.quality == Quality::High ? 25 : 17;
+    p.widthMetres = job.sss.widthMetres;
+    p.strength = job.sss.strength;
+    p.fovYDegrees = job.camera.fovYDegrees;
+    return p;
+}
+
+float bloomOffset(const FrameContext& c) { return post::bloomOffset(c.job.bloom.radius); }
+
+}  // namespace
+
+void ensureDraws(FrameContext& c) {
+    if (c.drawsBuilt) return;
+    c.drawsBuilt = true;
+    const Scene& scene = c.scene;
+    for (std::size_t m = 0; m < c.frame.cpu.posed.meshes.size(); ++m) {
+        const PosedMesh& mesh = c.frame.cpu.posed.meshes[m];
+        if (mesh.culled) continue;
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const Primitive& prim = scene.meshes[mesh.mesh].primitives[p];
+            requireTextures(scene, prim.material, c.textures);
+            const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
+            const bool masked = prim.material >= 0 && scene.materials[prim.material].alphaMode != AlphaMode::Opaque;
+            c.draws.push_back({mesh.primitives[p].positions, prim.indices, doubleSided ? raster::CullMode::None : raster::CullMode::Back,
+                               masked});
+            c.frame.drawSources.push_back({static_cast<int>(m), static_cast<int>(p)});
+        }
+    }
+}
+
+void ensureForwardDraws(FrameContext& c) {
+    if (c.forwardDrawsBuilt) return;
+    ensureDraws(c);
+    const auto start = std::chrono::steady_clock::now();
+    c.textures.build();
+    c.frame.timings.push_back({std::string(groupName(GroupId::Textures)),
+                               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+    c.forwardDrawsBuilt = true;
+    for (const DrawSource& src : c.frame.drawSources) {
+        const PosedMesh& mesh = c.frame.cpu.posed.meshes[src.posedMesh];
+        const PosedPrimitive& posed = mesh.primitives[src.primitive];
+        const Primitive& prim = c.scene.meshes[mesh.mesh].primitives[src.primitive];
+        c.forwardDraws.push_back({posed.positions, posed.normals, posed.tangents, prim.uv0, prim.uv1, prim.indices,
+                                  surfaceMaterial(c.scene, prim.material, c.textures)});
+    }
+}
+
+void runSkinning(FrameContext& c, const FramePass&) { c.frame.cpu = runCpuPhase(c.scene, c.job); }
+
+void runShadow(FrameContext& c, const FramePass&) {
+    // Nothing drawn: no shadow map (size 0); no pixel will look it up. renderShadowMap draws
+    // without back-face culling (docs/pipeline.md §5.3) and without the alpha test (no coverage
+    // test is given): masked texels cast shadows.
+    ensureShadowFit(c);
+    if (shadowCasterBounds(c.frame.cpu.posed).empty()) return;
+    c.fb().shadowMap = shading::renderShadowMap(c.draws, c.fb().shadowFit, shading::shadowMapSize(c.quality));
+}
+
+void runRaster(FrameContext& c, const FramePass&) {
+    FrameBuffers& fb = c.fb();
+    ensureAssembled(c);
+    fb.visibility = raster::VisibilityBuffer(c.frame.shadingWidth, c.frame.shadingHeight);
+    const shading::ForwardCoverage coverage{c.forwardDraws, &fb.draws, c.frame.shadingHeight};
+    raster::rasterizeVisibility(fb.draws.triangles, fb.visibility, {&shading::alphaCovered, &coverage});
+}
+
+void runForward(FrameContext& c, const FramePass&) {
+    FrameBuffers& fb = c.fb();
+    ensureAssembled(c);
+    checkTriangleIds(c);
+    ensureShadowFit(c);  // the same fit the shadow pass used, also when shadow_depth is given
+    const int width = c.frame.shadingWidth, height = c.frame.shadingHeight;
+    shading::ForwardParams params;
+    params.cameraPosWorld = c.job.camera.position;
+    params.view = c.frame.cpu.camera.view;
+    params.lights = lightRig(c.job.lighting);
+    params.clearColor = c.job.background;
+    params.shadowMap = fb.shadowMap.size > 0 ? &fb.shadowMap : nullptr;
+    params.shadow = {shading::pcfKernel(c.quality), fb.shadowFit.viewProjection()};
+    params.ibl = c.ibl;
+    shading::forwardPass(params, c.forwardDraws, fb.draws, fb.visibility,
+                         {fresh(fb.hdrColor, width, height).view(), fresh(fb.sssAccum, width, height).view(),
+                          fresh(fb.skinMask, width, height).view(), fresh(fb.viewDepth, width, height).view()});
+}
+
+void runSssBlur(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    checkSkinDepths(c);
+    const bool vertical = p.pass == PassId::SssBlurV;
+    const raster::Image<raster::Rgb16f>& in = imageOf<raster::Rgb16f>(fb, p.inputs[0]);
+    raster::Image<raster::Rgb16f>& out = fresh(imageOf<raster::Rgb16f>(fb, p.outputs[0]), in.width, in.height);
+    post::sssBlurPass(sssParams(c.job), vertical ? post::SssDirection::Vertical : post::SssDirection::Horizontal, in.view(),
+                      cview(fb.skinMask), cview(fb.viewDepth), c.sssDecoded, out.view());
+}
+
+void runSssComposite(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
+    post::sssComposite(sssParams(c.job), hdr.view(), cview(fb.sssAccum), cview(fb.sssBlurred), cview(fb.skinMask),
+                       fresh(fb.hdrSss, hdr.width, hdr.height).view());
+}
+
+// Supersampled (output.supersample K > 1): the HDR's K×K blocks averaged, and each block's
+// centre view depth (post/resolve.h), at the internal size.
+void runResolve(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    const Frame& frame = c.frame;
+    const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
+    post::resolveBlocks(frame.supersample, hdr.view(), fresh(fb.hdrResolved, frame.internalWidth, frame.internalHeight).view());
+    post::resolveCentres(frame.supersample, cview(fb.viewDepth),
+                         fresh(fb.viewDepthResolved, frame.internalWidth, frame.internalHeight).view());
+}
+
+// The bloom chain, one step of post/bloom.h per pass, on the frame's levels.
+void runBloomBright(FrameContext& c, const FramePass& p) {
+    post::bloomBrightStep(c.job.bloom.threshold, cview(imageOf<raster::Rgba16f>(c.fb(), p.inputs[0])), c.fb().bloom);
+}
+
+void runBloomDown(FrameContext& c, const FramePass& p) { post::bloomDownStep(passRow(p.pass).level, bloomOffset(c), c.fb().bloom); }
+
+void runBloomUp(FrameContext& c, const FramePass& p) { post::bloomUpStep(passRow(p.pass).level, bloomOffset(c), c.fb().bloom); }
+
+void runBloomUpsample(FrameContext& c, const FramePass&) {
+    post::bloomUpsampleStep(bloomOffset(c), c.frame.internalWidth, c.frame.internalHeight, c.fb().bloom);
+}
+
+void runBloomComposite(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
+    post::bloomComposite(c.job.bloom.intensity, hdr.view(), cview(fb.bloom.bloom), fresh(fb.hdrBloom, hdr.width, hdr.height).view());
+}
+
+// background_mask (post/dof_mask.h): each rasterized triangle is background when its mesh's node
+// or an ancestor is `extras.background` (docs/pipeline.md §5.6).
+void runDofMask(FrameContext& c, const FramePass&) {
+    ensureAssembled(c);
+    checkTriangleIds(c);
+    FrameBuffers& fb = c.fb();
+    const Frame& frame = c.frame;
+    std::vector<std::uint8_t> background(fb.draws.triangles.size());
+    for (std::size_t i = 0; i < background.size(); ++i) {
+        const DrawSource& src = frame.drawSources[fb.draws.triangles[i].draw];
+        background[i] = frame.cpu.posed.meshes[src.posedMesh].background ? 1 : 0;
+    }
+    const raster::VisibilityBuffer& vis = fb.visibility;
+    post::dofBackgroundMask(frame.supersample, {vis.triangle.data(), vis.width, vis.height, vis.width}, background,
+                            fresh(fb.backgroundMask, frame.internalWidth, frame.internalHeight).view());
+}
+
+void runDof(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
+    post::dof(post::DofParams{c.job.dof.focalDistance, c.job.dof.focalRange, c.job.dof.maxBlur}, c.job.camera.far, hdr.view(),
+              cview(fb.backgroundMask), cview(imageOf<float>(fb, p.inputs[1])), fresh(fb.hdrDof, hdr.width, hdr.height).view());
+}
+
+void runTonemap(FrameContext& c, const FramePass& p) {
+    const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(c.fb(), p.inputs[0]);
+    post::tonemap(post::TonemapParams{}, hdr.view(), fresh(c.fb().ldrTonemap, hdr.width, hdr.height).view());
+}
+
+void runFxaa(FrameContext& c, const FramePass& p) {
+    FrameBuffers& fb = c.fb();
+    const raster::Image<raster::Rgba8>& ldr = imageOf<raster::Rgba8>(fb, p.inputs[0]);
+    post::FxaaParams params;
+    params.preset = c.job.quality == Quality::High ? post::FxaaPreset::P29 : post::FxaaPreset::P15;
+    post::fxaa(params, ldr.view(), fresh(fb.ldrFxaa, ldr.width, ldr.height).view());
+}
+
+// docs/pipeline.md §5.7: to the canvas, bilinear when the internal resolution is lower; alpha 1.
+void runBlit(FrameContext& c, const FramePass& p) {
+    const raster::Image<raster::Rgba8>& ldr = imageOf<raster::Rgba8>(c.fb(), p.inputs[0]);
+    post::upscaleBilinear(ldr.view(), fresh(c.fb().finalImage, c.job.width, c.job.height).view(), /*opaque=*/true);
+}
+
+}  // namespace ohref::ref
