@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -283,6 +284,52 @@ TEST(Bloom, OneAndFourThreadsBitIdentical) {
         EXPECT_EQ(s1.down[k].pixels, s4.down[k].pixels) << "L" << (k + 1);
         EXPECT_EQ(s1.up[k].pixels, s4.up[k].pixels) << "U" << (k + 1);
     }
+}
+
+// The frame runs the chain as its passes, one step each (bloomBrightStep … bloomUpsampleStep);
+// bloom() is the same steps. Each step reads the levels of docs/algorithms.md §3.2: written out here
+// with the filters themselves, the levels are bit for bit the steps'.
+TEST(Bloom, StepsAreTheChainOfTheFilters) {
+    const Image<Rgba16f> hdr = hashImage(67, 41);
+    const float offset = bloomOffset(0.4f);
+    // By hand: L0 = bright, L_k = Down(L_{k−1}), U4 = L4, U_k = Up(U_{k+1}) + L_k, bloom = Up(U1).
+    Image<Rgba16f> bright(67, 41);
+    bloomBrightPass(0.9f, hdr.view(), bright.view());
+    std::array<Image<Rgba16f>, kBloomLevels> down, up;
+    const Image<Rgba16f>* above = &bright;
+    for (int k = 0; k < kBloomLevels; ++k) {
+        down[k] = Image<Rgba16f>(bloomLevelSize(above->width), bloomLevelSize(above->height));
+        kawaseDown(above->view(), offset, down[k].view());
+        above = &down[k];
+    }
+    up[3] = down[3];
+    for (int k = 2; k >= 0; --k) {
+        up[k] = Image<Rgba16f>(down[k].width, down[k].height);
+        kawaseUpAdd(std::as_const(up[k + 1]).view(), offset, std::as_const(down[k]).view(), up[k].view());
+    }
+    Image<Rgba16f> glow(67, 41);
+    kawaseUp(std::as_const(up[0]).view(), offset, glow.view());
+
+    // The steps, in the frame's pass order, on an empty scratch and on one already sized.
+    BloomScratch s;
+    for (int run = 0; run < 2; ++run) {
+        bloomBrightStep(0.9f, hdr.view(), s);
+        for (int k = 1; k <= kBloomLevels; ++k) bloomDownStep(k, offset, s);
+        for (int k = kBloomLevels; k >= 1; --k) bloomUpStep(k, offset, s);
+        bloomUpsampleStep(offset, 67, 41, s);
+        EXPECT_EQ(s.bright.pixels, bright.pixels);
+        for (int k = 0; k < kBloomLevels; ++k) {
+            EXPECT_EQ(s.down[k].pixels, down[k].pixels) << "L" << (k + 1);
+            EXPECT_EQ(s.up[k].pixels, up[k].pixels) << "U" << (k + 1);
+        }
+        EXPECT_EQ(s.bloom.pixels, glow.pixels);
+    }
+    // bloom() is the steps, then the composite.
+    BloomScratch fresh;
+    Image<Rgba16f> out(67, 41), expected(67, 41);
+    bloom({}, hdr.view(), fresh, out.view());
+    bloomComposite(BloomParams{}.intensity, hdr.view(), std::as_const(glow).view(), expected.view());
+    EXPECT_EQ(out.pixels, expected.pixels);
 }
 
 }  // namespace

@@ -89,10 +89,10 @@ std::vector<IrradianceSample> irradianceSampleSet();
 // Non-finite texels are read as an RGB16F store saturates them: ±INF as ±65504, NaN as 0.
 IblMaps buildIbl(const raster::Image<raster::Rgb32f>& equirect, const IblSizes& sizes = {});
 
-// The bytes of the maps buildIbl(…, sizes) returns: the environment and irradiance cubes with full
-// chains, the prefiltered cube's levels, and the BRDF LUT.
+// The bytes of the maps buildIbl(…, sizes) returns: the environment cube with its full chain, the
+// irradiance cube's one level (convolveIrradiance), the prefiltered cube's levels, the BRDF LUT.
 inline std::uint64_t iblMapsBytes(const IblSizes& sizes = {}) {
-    return cubeMapBytes(sizes.environment, fullMipLevels(sizes.environment)) + cubeMapBytes(sizes.irradiance, fullMipLevels(sizes.irradiance)) +
+    return cubeMapBytes(sizes.environment, fullMipLevels(sizes.environment)) + cubeMapBytes(sizes.irradiance, 1) +
            cubeMapBytes(sizes.prefiltered, sizes.prefilteredLevels) +
            static_cast<std::uint64_t>(sizes.brdfLut) * static_cast<std::uint64_t>(sizes.brdfLut) * sizeof(Rg32f);
 }

@@ -62,7 +62,7 @@ struct Targets {
     Framebuffer forwardFbo;
     RenderTarget sssHorizontal, sssBlurred, hdrSss;
     RenderTarget bright, bloom, hdrBloom;
-    std::array<RenderTarget, 4> down, up;
+    std::array<RenderTarget, post::kBloomLevels> down, up;
     RenderTarget hdrDof, ldrTonemap, ldrFxaa, finalImage;
 };
 
@@ -184,7 +184,7 @@ void bloomPasses(const GlesRenderer::Programs& P, const Job& job, const RenderTa
     P.bright.set("u_threshold", job.bloom.threshold);
     drawFullscreen();
     const RenderTarget* above = &t.bright;
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < post::kBloomLevels; ++k) {
         t.down[k] = makeTarget(post::bloomLevelSize(above->width), post::bloomLevelSize(above->height), TargetFormat::Rgba16f);
         kawase(P.down, *above, nullptr, offset, t.down[k]);
         above = &t.down[k];
@@ -277,7 +277,7 @@ void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
     }
     if (frame.ran(GroupId::Bloom)) {
         fb.bloom.bright = readRgba16f(t.bright);
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k < post::kBloomLevels; ++k) {
             fb.bloom.down[k] = readRgba16f(t.down[k]);
             fb.bloom.up[k] = readRgba16f(t.up[k]);
         }

@@ -120,7 +120,8 @@ struct BufferDesc {
     std::string part;           // the EXR part `ohref render` writes it in ("" for posed_vertices)
 };
 
-// Every buffer of the job's frame, whether or not its preset produces it, in pipeline order.
+// Every buffer of the job's frame, whether or not its preset produces it, in pipeline order: the
+// table's buffers with their sizes and parts for the job.
 std::vector<BufferDesc> frameBufferDescs(const Job& job);
 // The description of `name`; null when there is no such buffer.
 const BufferDesc* findBuffer(const std::vector<BufferDesc>& buffers, std::string_view name);
@@ -131,7 +132,8 @@ struct PassDesc {
     std::vector<std::string> inputs, outputs;  // buffer names, for this job
 };
 
-// The passes the job's preset runs, in pipeline order, with the buffers each reads and writes.
+// The passes the job's preset runs, in pipeline order, with the buffers each reads and writes
+// (framePassList, by name).
 std::vector<PassDesc> framePasses(const Job& job);
 
 // The index of the pass called `name`, or of the first pass of the kPasses group `name`
