@@ -1,11 +1,10 @@
 #include "ref/frame/frame.h"
 
 #include "ref/frame/frame_passes.h"
-#include "ref/io/error.h"
 
 #include <algorithm>
 #include <chrono>
-#include <utility>
+#include <optional>
 
 namespace ohref::ref {
 
