@@ -229,8 +229,8 @@ void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<cons
                  raster::Image<raster::Rgb32f>& decoded, ImageView<Rgb16f> out) {
     const int w = in.width, h = in.height;
     const char* pass = direction == SssDirection::Horizontal ? "sss horizontal" : "sss vertical";
-    checkSize(pass, "skin_mask", skinMask.width, skinMask.height, w, h);
-    checkSize(pass, "view_depth", viewDepth.width, viewDepth.height, w, h);
+    checkSize(pass, "skinMask", skinMask.width, skinMask.height, w, h);
+    checkSize(pass, "viewDepth", viewDepth.width, viewDepth.height, w, h);
     checkSize(pass, "output", out.width, out.height, w, h);
     const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
     const BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
@@ -242,7 +242,7 @@ void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<cons
 void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageView<const std::uint8_t> skinMask,
              ImageView<const float> viewDepth, SssScratch& scratch, ImageView<Rgb16f> sssBlurred) {
     const int w = sssAccum.width, h = sssAccum.height;
-    checkSize("sss", "sss_blurred", sssBlurred.width, sssBlurred.height, w, h);
+    checkSize("sss", "sssBlurred", sssBlurred.width, sssBlurred.height, w, h);
     if (scratch.horizontal.width != w || scratch.horizontal.height != h)
         scratch.horizontal = raster::Image<Rgb16f>(w, h);
     // dir = (1, 0) into the temp RT, then (0, 1) from it into SSS_BLURRED (§2.3)
@@ -257,10 +257,10 @@ void sssComposite(const SssParams& params, ImageView<const Rgba16f> hdrIn, Image
                   ImageView<const Rgb16f> sssBlurred, ImageView<const std::uint8_t> skinMask,
                   ImageView<Rgba16f> hdrOut) {
     const int w = sssAccum.width, h = sssAccum.height;
-    checkSize("sss composite", "hdr_color", hdrIn.width, hdrIn.height, w, h);
-    checkSize("sss composite", "sss_blurred", sssBlurred.width, sssBlurred.height, w, h);
-    checkSize("sss composite", "skin_mask", skinMask.width, skinMask.height, w, h);
-    checkSize("sss composite", "hdr_color out", hdrOut.width, hdrOut.height, w, h);
+    checkSize("sss composite", "hdrIn", hdrIn.width, hdrIn.height, w, h);
+    checkSize("sss composite", "sssBlurred", sssBlurred.width, sssBlurred.height, w, h);
+    checkSize("sss composite", "skinMask", skinMask.width, skinMask.height, w, h);
+    checkSize("sss composite", "hdrOut", hdrOut.width, hdrOut.height, w, h);
     const float strength = params.strength;
     const auto mixChannel = [strength](Half hdr, Half blurred, Half accum) {
         return Half::fromFloat(hdr.toFloat() + strength * (blurred.toFloat() - accum.toFloat()));

@@ -1,6 +1,7 @@
 // ref/app/check_commands.cpp: the commands that check a rendered frame against Embree
 // (docs/cli.md): `ohref check-visibility` (the triangle-ID buffer against camera rays) and
 // `ohref check-shadows` (the shadow map's hard term against shadow rays).
+#include "ref/frame/pass_table.h"
 #include "ref/app/commands.h"
 #include "ref/app/options.h"
 #include "ref/io/stopwatch.h"
@@ -71,7 +72,7 @@ int commandCheckShadows(const RenderOptions& o) {
     });
     double shadowMs = 0.0;
     for (const PassTiming& t : frame.timings)
-        if (t.pass == "shadow") shadowMs = t.ms;
+        if (t.pass == groupName(GroupId::Shadow)) shadowMs = t.ms;
     const auto count = [](std::uint64_t n) { return static_cast<unsigned long long>(n); };
     const int size = frame.buffers.shadowMap.size;
     std::printf("ohref check-shadows: %s, %dx%d, shadow map %dx%d, r = %.4f (shadow pass %.1f ms, Embree check %.1f ms)\n",

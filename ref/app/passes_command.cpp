@@ -1,6 +1,7 @@
 // ref/app/passes_command.cpp: `ohref passes` (the job's passes with the buffers each reads and
 // writes) and `ohref pass NAME` (one pass or group on given buffers); their core is
 // ref/app/pass_command.h (docs/passes.md, docs/cli.md).
+#include "ref/frame/pass_table.h"
 #include "ref/app/commands.h"
 #include "ref/app/options.h"
 #include "ref/app/pass_command.h"
@@ -33,7 +34,7 @@ int commandPass(const std::string& name, RenderOptions o) {
     Frame frame;
     std::shared_ptr<const shading::IblMaps> ibl;
     withThreads(o.threads, [&] {
-        if (run.runs("forward")) ibl = loadIbl(job);
+        if (run.runs(passName(PassId::Forward))) ibl = loadIbl(job);
         frame = runFrame(loaded.scene, job, ibl.get(), {run.first, run.last, &run.given, {}});
     });
     if (vertices) {

@@ -1,6 +1,7 @@
 // ref/app/render_command.cpp: `ohref render` (docs/cli.md): a job's frame into an EXR (every
 // buffer a layer) and a PNG, optionally from a pass on (--from, --inputs) or with some buffers
 // given (--input); with --frames, a sequence of the job's animation, one EXR and PNG a frame.
+#include "ref/frame/pass_table.h"
 #include "ref/app/commands.h"
 #include "ref/app/options.h"
 #include "ref/app/pass_command.h"
@@ -154,7 +155,7 @@ int commandRender(RenderOptions o) {
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
     // The environment is an input like the scene: loaded before the memory is planned.
     std::optional<EnvironmentImage> environment;
-    if (run.runs("forward")) environment = loadEnvironment(job.environment);
+    if (run.runs(passName(PassId::Forward))) environment = loadEnvironment(job.environment);
     const double loadMs = watch.ms();
     const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
     const std::uint64_t limit = checkMemory(job, memory, o.maxMemory);
