@@ -1,6 +1,6 @@
 // ref/app/diff_command.cpp: `ohref diff TEST REFERENCE` (docs/diff.md, docs/cli.md): two images
 // (EXR layers, PNG, ...) or two posed vertex files compared within tolerances; exit 0 within
-// them, 1 not, 2 trouble.
+// them, 1 not (or a layer of the reference missing from the test), 2 trouble.
 #include "ref/app/commands.h"
 #include "ref/io/error.h"
 #include "ref/pose/posed_vertices.h"
@@ -19,7 +19,10 @@ class DiffCommand final : public Command {
         CLI::App* diff = app.add_subcommand("diff", "Compare a test image (EXR layers, PNG, ...) with a reference: exit 0 within tolerance, 1 not, 2 trouble");
         diff->add_option("test", diffOptions.test, "Test image")->required();
         diff->add_option("reference", diffOptions.reference, "Reference image")->required();
-        diff->add_option("--layer", diffOptions.layers, "Layer to compare (repeatable; `all`: every shared layer, the default)");
+        diff->add_option("--layer", diffOptions.layers,
+                         "Layer to compare (repeatable; `all`: every layer of the reference, the default); a chosen layer the test lacks fails");
+        diff->add_flag("--allow-missing", diffOptions.allowMissing,
+                       "Skip (and report) the reference's layers that the test lacks instead of failing");
         diff->add_flag("--raw", diffOptions.raw, "Compare HDR layers as stored, not after ACES + gamma");
         diff->add_option("--ulp", diffOptions.ulp, "Half-float layers: accept up to N half steps")->check(CLI::Range(0, 1 << 15));
         diff->add_option("--shift", diffOptions.shift, "Accept a pixel matched within N pixels in the other image")->check(CLI::Range(0, 64));

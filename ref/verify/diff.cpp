@@ -165,11 +165,12 @@ struct Tolerance {
     double fail, warn, allowedFailShare;
     int ulp, shift;
     bool raw;
+    bool allowMissing;  // the test may lack the layer: then it is skipped, not failed
 };
 
 // Applies the keys of one tolerance object (at `pointer`) over `t`.
 void applyTolerance(const JsonReader& r, const std::string& pointer, const JsonReader::Json& j, Tolerance& t) {
-    r.object(j, pointer, {"fail", "warn", "ulp", "shift", "allowedFailShare", "raw"});
+    r.object(j, pointer, {"fail", "warn", "ulp", "shift", "allowedFailShare", "raw", "allowMissing"});
     for (const auto& [key, v] : j.items()) {
         const std::string at = jsonChild(pointer, key);
         if (key == "fail") t.fail = r.numberAtLeast(v, at, 0.0);
@@ -177,14 +178,16 @@ void applyTolerance(const JsonReader& r, const std::string& pointer, const JsonR
         else if (key == "allowedFailShare") t.allowedFailShare = r.numberAtLeast(v, at, 0.0);
         else if (key == "ulp") t.ulp = r.integerIn(v, at, 0, 1000000);
         else if (key == "shift") t.shift = r.integerIn(v, at, 0, 1000000);
-        else t.raw = r.boolean(v, at);
+        else if (key == "raw") t.raw = r.boolean(v, at);
+        else t.allowMissing = r.boolean(v, at);
     }
 }
 
 // The tolerance of every layer: options, then the file's "default", then its "layers"/<name>.
 class Tolerances {
   public:
-    explicit Tolerances(const DiffOptions& o) : base_{o.fail, o.warn, o.allowedFailShare, o.ulp, o.shift, o.raw} {
+    explicit Tolerances(const DiffOptions& o)
+        : base_{o.fail, o.warn, o.allowedFailShare, o.ulp, o.shift, o.raw, o.allowMissing} {
         if (o.tolerancesFile.empty()) return;
         reader_.emplace(JsonReader::fromFile(o.tolerancesFile));
         const JsonReader& r = *reader_;
@@ -205,6 +208,12 @@ class Tolerances {
         Tolerance t = base_;
         if (const JsonReader::Json* v = jsonFind(layers_, layer)) applyTolerance(*reader_, jsonChild("/layers", layer), *v, t);
         return t;
+    }
+    // The layer names of the file's "layers", in the file's order.
+    std::vector<std::string> layerNames() const {
+        std::vector<std::string> names;
+        for (const auto& [name, v] : layers_.items()) names.push_back(name);
+        return names;
     }
 
   private:
@@ -236,32 +245,42 @@ const LoadedLayer* findLayer(const LoadedImage& image, const std::string& name) 
     return nullptr;
 }
 
-// The layers to compare, in the test file's order.
-std::vector<std::string> chooseLayers(const DiffOptions& o, const LoadedImage& test, const LoadedImage& ref) {
+// Which layers are compared and which are absent from one side (docs/diff.md "Which layers must
+// be there").
+struct LayerPlan {
+    std::vector<std::string> compared;  // in the test file's order (chosen: in the order given)
+    std::vector<std::string> missing;   // of the reference (or chosen), absent from the test
+    std::vector<std::string> testOnly;  // in the test only
+};
+
+LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const LoadedImage& ref) {
+    if (ref.layers.empty()) throw InputError(ref.path + ": the reference has no layer to compare with");
     const bool all = o.layers.empty() || std::find(o.layers.begin(), o.layers.end(), "all") != o.layers.end();
-    std::vector<std::string> names;
+    LayerPlan plan;
     if (!all) {
-        for (const std::string& name : o.layers)
-            for (const LoadedImage* image : {&test, &ref})
-                if (!findLayer(*image, name))
-                    throw InputError(image->path + ": no layer '" + name + "' (available: " + listNames(*image) + ")");
-        return o.layers;
+        // Asking the reference for a layer it lacks is a wrong command (trouble); the test
+        // lacking a chosen layer is the test's failure.
+        for (const std::string& name : o.layers) {
+            if (!findLayer(ref, name))
+                throw InputError(ref.path + ": the reference has no layer '" + name + "' (available: " + listNames(ref) + ")");
+            (findLayer(test, name) ? plan.compared : plan.missing).push_back(name);
+        }
+        return plan;
     }
-    if (!test.isExr && !ref.isExr) return {"image"};
+    if (!test.isExr && !ref.isExr) return {{"image"}, {}, {}};
     const LoadedImage& exr = test.isExr ? test : ref;
     if (!test.isExr || !ref.isExr) {
-        // One side is a plain image: it stands for the EXR's final image.
-        if (findLayer(exr, "final")) return {"final"};
-        if (exr.layers.size() == 1) return {exr.layers.front().name};
+        // One side is a plain image: it stands for the EXR's final image (or its only layer).
+        if (findLayer(exr, "final")) return {{"final"}, {}, {}};
+        if (exr.layers.size() == 1) return {{exr.layers.front().name}, {}, {}};
+        if (test.isExr) return {{}, {"final"}, {}};  // the reference image is a final image the test lacks
         throw InputError(exr.path + ": has no layer 'final'; name the layer to compare with --layer (available: " +
                          listNames(exr) + ")");
     }
-    for (const LoadedLayer& l : test.layers)
-        if (findLayer(ref, l.name)) names.push_back(l.name);
-    if (names.empty())
-        throw InputError(test.path + " and " + ref.path + " share no layer (test: " + listNames(test) +
-                         "; reference: " + listNames(ref) + ")");
-    return names;
+    for (const LoadedLayer& l : test.layers) (findLayer(ref, l.name) ? plan.compared : plan.testOnly).push_back(l.name);
+    for (const LoadedLayer& l : ref.layers)
+        if (!findLayer(test, l.name)) plan.missing.push_back(l.name);
+    return plan;
 }
 
 bool isLdrName(const std::string& name) { return name == "ldr_tonemap" || name == "ldr_fxaa" || name == "final"; }
@@ -472,35 +491,39 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
     return report;
 }
 
-// A magma-like ramp: five colours sampled by eye from matplotlib's "magma" (black, purple,
-// magenta-red, orange, pale yellow), interpolated linearly in sRGB.
-std::array<std::uint8_t, 3> rampColour(double t) {
-    static constexpr std::array<std::array<double, 3>, 5> kStops{
-        {{0, 0, 4}, {81, 18, 124}, {183, 55, 121}, {252, 137, 97}, {252, 253, 191}}};
-    t = std::clamp(std::isnan(t) ? 1.0 : t, 0.0, 1.0) * 4.0;
-    const int i = std::min(3, static_cast<int>(t));
-    const double f = t - i;
-    std::array<std::uint8_t, 3> c{};
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>(std::lround(kStops[i][k] + f * (kStops[i + 1][k] - kStops[i][k])));
-    return c;
+std::string countOf(std::size_t n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
+// "diff: PASS: 3 layers compared, all within tolerance; 1 skipped (...): triangle_id", naming
+// every failing, missing, skipped and test-only layer.
+std::string verdictLine(const DiffReport& r) {
+    std::vector<std::string> failing, unskipped;
+    for (const LayerReport& l : r.layers)
+        if (!l.pass) failing.push_back(l.layer);
+    for (const std::string& name : r.missingLayers)
+        if (std::find(r.skippedLayers.begin(), r.skippedLayers.end(), name) == r.skippedLayers.end()) unskipped.push_back(name);
+    std::string s = std::string("diff: ") + (r.pass ? "PASS" : "FAIL") + ": ";
+    if (r.layers.empty()) s += "no layer compared";
+    else
+        s += countOf(r.layers.size(), "layer") + " compared, " +
+             (failing.empty() ? std::string("all within tolerance") : std::to_string(failing.size()) + " failing (" + joinNames(failing) + ")");
+    if (!unskipped.empty()) s += "; " + countOf(unskipped.size(), "layer") + " missing from the test: " + joinNames(unskipped);
+    if (!r.skippedLayers.empty())
+        s += "; " + std::to_string(r.skippedLayers.size()) + " skipped (missing from the test, allowed): " + joinNames(r.skippedLayers);
+    if (!r.testOnlyLayers.empty())
+        s += "; " + std::to_string(r.testOnlyLayers.size()) + " only in the test (not compared): " + joinNames(r.testOnlyLayers);
+    return s;
 }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json toJson(const DiffOptions& o, const DiffReport& report) {
-    nlohmann::json layers = nlohmann::json::array();
-    for (const LayerReport& l : report.layers) {
-        nlohmann::json channels = nlohmann::json::array();
-        for (const ChannelMetrics& c : l.channels)
-            channels.push_back({{"name", c.name}, {"maxAbs", c.maxAbs}, {"meanAbs", c.meanAbs}, {"rmse", c.rmse},
-                                {"psnr", number(c.psnr)}});
-        layers.push_back({{"layer", l.layer}, {"width", l.width}, {"height", l.height}, {"sizeMismatch", l.sizeMismatch},
-                          {"channels", channels}, {"failShare", l.failShare}, {"warnShare", number(l.warnShare)},
-                          {"worst", {l.worstX, l.worstY}}, {"flipMean", number(l.flipMean)}, {"pass", l.pass},
-                          {"summary", l.summary}});
-    }
-    return {{"test", o.test}, {"reference", o.reference}, {"pass", report.pass}, {"layers", layers},
-            {"note", "psnr null: identical; flipMean null: not computed (not a display-referred colour layer)"}};
+// The tolerance file's layer entries that name a layer of neither file (a typo, or a layer this
+// job does not write): reported, not failed, since one file serves many jobs and presets.
+std::vector<std::string> unusedTolerances(const Tolerances& t, const LoadedImage& test, const LoadedImage& ref) {
+    std::vector<std::string> unused;
+    const auto has = [](const LoadedImage& image, const std::string& name) {
+        return std::any_of(image.layers.begin(), image.layers.end(), [&](const LoadedLayer& l) { return l.name == name; });
+    };
+    for (const std::string& name : t.layerNames())
+        if (!has(test, name) && !has(ref, name)) unused.push_back(name);
+    return unused;
 }
 
 }  // namespace
@@ -510,56 +533,25 @@ DiffReport diffImages(const DiffOptions& options) {
     const Tolerances tolerances(options);
     const LoadedImage test = loadImage(options.test);
     const LoadedImage ref = loadImage(options.reference);
+    const LayerPlan plan = planLayers(options, test, ref);
     DiffReport report;
-    report.pass = true;
-    for (const std::string& name : chooseLayers(options, test, ref)) {
+    report.missingLayers = plan.missing;
+    report.testOnlyLayers = plan.testOnly;
+    report.unusedTolerances = unusedTolerances(tolerances, test, ref);
+    bool pass = !plan.compared.empty();  // a diff that compares nothing proves nothing
+    for (const std::string& name : plan.compared) {
         LayerReport layer = compareLayer(name, *findLayer(test, name), *findLayer(ref, name), tolerances.forLayer(name),
                                          options.flipPpd);
-        report.pass = report.pass && layer.pass;
+        pass = pass && layer.pass;
         report.layers.push_back(std::move(layer));
     }
+    for (const std::string& name : plan.missing) {
+        if (tolerances.forLayer(name).allowMissing) report.skippedLayers.push_back(name);
+        else pass = false;
+    }
+    report.pass = pass;
+    report.summary = verdictLine(report);
     return report;
-}
-
-void writeHeatmap(const std::string& pngPath, const LayerReport& layer) {
-    constexpr int kLegendRows = 12;
-    const int w = layer.width, h = layer.height;
-    OHREF_CHECK(layer.errorMap.size() == static_cast<std::size_t>(w) * h, "heatmap: an error map of the layer's size");
-    double scale = 1.0;  // ꟻLIP is in [0, 1]; an abs error map is scaled by its worst finite value
-    if (std::isnan(layer.flipMean)) {
-        scale = 0.0;
-        for (float e : layer.errorMap)
-            if (std::isfinite(e)) scale = std::max(scale, static_cast<double>(e));
-        if (scale == 0.0) scale = 1.0;
-    }
-    raster::Image<raster::Rgba8> image(w, h + kLegendRows);
-    for (int y = 0; y < h + kLegendRows; ++y)
-        for (int x = 0; x < w; ++x) {
-            const double t = y < h ? layer.errorMap[static_cast<std::size_t>(y) * w + x] / scale
-                                   : (w > 1 ? static_cast<double>(x) / (w - 1) : 0.0);
-            const auto c = y == h ? std::array<std::uint8_t, 3>{255, 255, 255} : rampColour(t);  // a white rule above the bar
-            image(x, y) = raster::Rgba8{c[0], c[1], c[2], 255};
-        }
-    writePng(pngPath, image);
-}
-
-int runDiff(const DiffOptions& options) {
-    const DiffReport report = diffImages(options);
-    for (const LayerReport& l : report.layers) std::printf("%s\n", l.summary.c_str());
-    if (!options.heatmapPng.empty()) {
-        const std::filesystem::path path(options.heatmapPng);
-        for (const LayerReport& l : report.layers) {
-            if (l.errorMap.empty()) continue;
-            // One layer: the path as given; several: "<stem>.<layer><ext>" beside it.
-            const std::string out = report.layers.size() == 1
-                                        ? options.heatmapPng
-                                        : (path.parent_path() / (path.stem().string() + "." + l.layer + path.extension().string())).string();
-            writeHeatmap(out, l);
-        }
-    }
-    if (!options.jsonOut.empty()) writeFileAtomic(options.jsonOut, toJson(options, report).dump(2) + "\n");
-    std::fflush(stdout);
-    return report.pass ? 0 : 1;
 }
 
 }  // namespace ohref::ref

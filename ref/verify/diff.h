@@ -15,6 +15,12 @@
 // matches it; both directions are checked, as dEQP's position-deviation compare does. A layer
 // passes when its sizes agree and its share of failing pixels is at most `allowedFailShare`.
 //
+// Never a silent pass (docs/diff.md "Which layers must be there"): a layer of the reference that
+// the test lacks fails the diff unless it is allowed to be missing (`allowMissing`, or the
+// tolerance file's "allowMissing"), and then it is reported as skipped; with `layers` chosen,
+// only those must be in both. A diff that compares no layer fails. Layers only in the test, and
+// tolerance entries that name a layer of neither file, are reported and do not fail.
+//
 // Not here: the command line (ref/app/main.cpp maps InputError to exit 2), rendering.
 #pragma once
 
@@ -26,7 +32,8 @@ namespace ohref::ref {
 
 struct DiffOptions {
     std::string test, reference;      // the two files
-    std::vector<std::string> layers;  // empty or {"all"}: every layer both files have
+    std::vector<std::string> layers;  // empty or {"all"}: every layer of the reference
+    bool allowMissing = false;        // reference layers absent from the test are skipped, not failed
     bool raw = false;                 // compare HDR layers without tonemapping
     int ulp = 0;                      // HALF channels: differences of up to this many half steps pass
     int shift = 0;                    // Chebyshev radius of the position-deviation search, pixels
@@ -57,16 +64,23 @@ struct LayerReport {
 };
 
 struct DiffReport {
-    std::vector<LayerReport> layers;
-    bool pass = false;
+    std::vector<LayerReport> layers;          // the compared layers, in the test file's order
+    std::vector<std::string> missingLayers;   // the reference's (or chosen) layers the test lacks
+    std::vector<std::string> skippedLayers;   // those of missingLayers allowed to be missing
+    std::vector<std::string> testOnlyLayers;  // layers only the test has (informational)
+    std::vector<std::string> unusedTolerances;  // tolerance entries naming a layer of neither file
+    bool pass = false;  // some layer compared, every compared layer passes, none missing unskipped
+    std::string summary;  // the verdict line, "diff: PASS: ..." or "diff: FAIL: ..."
 };
 
-// Compares the chosen layers. Throws InputError for trouble: an unreadable file, no such layer,
-// no shared layer, a bad tolerance file (unknown keys are named) or a bad option value.
+// Compares the chosen layers. Throws InputError for trouble: an unreadable file, a reference
+// without layers, a chosen layer the reference lacks, a bad tolerance file (unknown keys are
+// named) or a bad option value. A layer the test lacks is a failure, not trouble.
 DiffReport diffImages(const DiffOptions& options);
 
-// diffImages, then the one-line summaries on stdout, the heatmap(s) and the JSON; returns 0 when
-// every layer passes, 1 otherwise. InputError propagates (the caller exits with 2).
+// diffImages, then the one-line summaries on stdout (a line per compared and per missing layer,
+// then the verdict), the heatmap(s) and the JSON; returns 0 when the report passes, 1 otherwise.
+// InputError propagates (the caller exits with 2).
 int runDiff(const DiffOptions& options);
 
 // The heatmap of one layer's error map: magma-like colours for error/scale (scale: 1 for ꟻLIP,

@@ -7,6 +7,7 @@
 #include "ref/io/error.h"
 #include "ref/io/output.h"
 
+#include <OpenEXR/ImfRgbaFile.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -138,7 +139,7 @@ TEST(Diff, ChannelMismatchFails) {
     EXPECT_NE(report.layers[0].summary.find("channels differ"), std::string::npos) << report.layers[0].summary;
 }
 
-// A layer that is not in the files is an InputError naming it and listing what there is.
+// A chosen layer the reference lacks is an InputError naming it and listing what there is.
 TEST(Diff, MissingLayerIsInputError) {
     TempDir dir;
     const std::string ref = writeFloatLayer(dir, "ref.exr", "depth", edgeImage(4));
@@ -281,6 +282,192 @@ TEST(Diff, PngLayerWithFlipHeatmapAndJson) {
     EXPECT_NEAR(report.layers[0].channels[0].maxAbs, 1.0, 0.0);
     o.test = o.reference;
     EXPECT_EQ(diffImages(o).layers[0].flipMean, 0.0);
+}
+
+// Float layers `names` (each 4x4 of `value`) in one EXR.
+std::string writeFloatLayers(const TempDir& dir, const std::string& file, const std::vector<std::string>& names,
+                             float value = 0.5f) {
+    const Image<float> image(4, 4, value);
+    std::vector<ExrLayer> layers;
+    for (const std::string& name : names) layers.push_back({name, &image});
+    writeExr(dir.file(file), layers, {});
+    return dir.file(file);
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// A layer of the reference that the test lacks fails the diff (exit 1), named in the verdict and
+// in the JSON; the layers present in both are still compared and pass.
+TEST(DiffMissing, ReferenceLayerMissingFromTheTestFails) {
+    TempDir dir;
+    const std::string ref = writeFloatLayers(dir, "ref.exr", {"depth", "view_depth", "skin_mask"});
+    const std::string test = writeFloatLayers(dir, "test.exr", {"depth"});
+    DiffOptions o = options(test, ref);
+    o.jsonOut = dir.file("d.json");
+    const DiffReport report = diffImages(o);
+    EXPECT_FALSE(report.pass);
+    ASSERT_EQ(report.layers.size(), 1u);
+    EXPECT_TRUE(report.layers[0].pass);
+    EXPECT_EQ(report.missingLayers, (std::vector<std::string>{"skin_mask", "view_depth"})) << "in the file's (sorted) order";
+    EXPECT_TRUE(report.skippedLayers.empty());
+    EXPECT_TRUE(contains(report.summary, "diff: FAIL: 1 layer compared, all within tolerance; 2 layers missing from the test: "
+                                         "skin_mask, view_depth"))
+        << report.summary;
+    EXPECT_EQ(runDiff(o), 1);
+    const std::string json = readFile(o.jsonOut);
+    EXPECT_TRUE(contains(json, "\"missingLayers\": [\n    \"skin_mask\",\n    \"view_depth\"\n  ]")) << json;
+    EXPECT_TRUE(contains(json, "\"pass\": false")) << json;
+}
+
+// --allow-missing: the missing layers are skipped, listed as such, and the verdict covers the
+// layers present in both (here: passes; a failing shared layer still fails).
+TEST(DiffMissing, AllowMissingSkipsAndListsThem) {
+    TempDir dir;
+    const std::string ref = writeFloatLayers(dir, "ref.exr", {"depth", "view_depth"});
+    DiffOptions o = options(writeFloatLayers(dir, "test.exr", {"depth"}), ref);
+    o.allowMissing = true;
+    o.jsonOut = dir.file("d.json");
+    const DiffReport report = diffImages(o);
+    EXPECT_TRUE(report.pass) << report.summary;
+    EXPECT_EQ(report.missingLayers, std::vector<std::string>{"view_depth"});
+    EXPECT_EQ(report.skippedLayers, std::vector<std::string>{"view_depth"});
+    EXPECT_TRUE(contains(report.summary, "diff: PASS: 1 layer compared, all within tolerance; 1 skipped (missing from the "
+                                         "test, allowed): view_depth"))
+        << report.summary;
+    EXPECT_EQ(runDiff(o), 0);
+    EXPECT_TRUE(contains(readFile(o.jsonOut), "\"skippedLayers\": [\n    \"view_depth\"\n  ]")) << readFile(o.jsonOut);
+    o.test = writeFloatLayers(dir, "off.exr", {"depth"}, 0.75f);
+    EXPECT_FALSE(diffImages(o).pass) << "the layers present in both must still pass";
+}
+
+// The tolerance file's "allowMissing" allows one layer to be missing, not the others.
+TEST(DiffMissing, ToleranceFileAllowsOneLayerToBeMissing) {
+    TempDir dir;
+    const std::string ref = writeFloatLayers(dir, "ref.exr", {"depth", "triangle_id", "view_depth"});
+    DiffOptions o = options(writeFloatLayers(dir, "test.exr", {"depth", "view_depth"}), ref);
+    o.tolerancesFile = dir.file("tol.json");
+    writeFileAtomic(o.tolerancesFile, R"({"layers": {"triangle_id": {"allowMissing": true}}})");
+    const DiffReport report = diffImages(o);
+    EXPECT_TRUE(report.pass) << report.summary;
+    EXPECT_EQ(report.skippedLayers, std::vector<std::string>{"triangle_id"});
+    o.test = writeFloatLayers(dir, "test2.exr", {"depth"});
+    const DiffReport stricter = diffImages(o);
+    EXPECT_FALSE(stricter.pass);
+    EXPECT_TRUE(contains(stricter.summary, "1 layer missing from the test: view_depth")) << stricter.summary;
+    EXPECT_TRUE(contains(stricter.summary, "1 skipped (missing from the test, allowed): triangle_id")) << stricter.summary;
+    writeFileAtomic(o.tolerancesFile, R"({"layers": {"triangle_id": {"allowMissing": 1}}})");
+    EXPECT_THROW(diffImages(o), InputError) << "allowMissing is a boolean";
+}
+
+// Layers only the test has are reported and do not fail.
+TEST(DiffMissing, TestOnlyLayersAreReportedNotFailed) {
+    TempDir dir;
+    const DiffOptions o = options(writeFloatLayers(dir, "test.exr", {"depth", "debug"}), writeFloatLayers(dir, "ref.exr", {"depth"}));
+    const DiffReport report = diffImages(o);
+    EXPECT_TRUE(report.pass) << report.summary;
+    EXPECT_EQ(report.testOnlyLayers, std::vector<std::string>{"debug"});
+    EXPECT_TRUE(contains(report.summary, "; 1 only in the test (not compared): debug")) << report.summary;
+}
+
+// --layer: only the chosen layers must be in both. A chosen layer the test lacks fails (exit 1);
+// one the reference lacks is trouble (InputError, exit 2); --allow-missing skips the first.
+TEST(DiffMissing, ChosenLayersMustBeInBoth) {
+    TempDir dir;
+    const std::string ref = writeFloatLayers(dir, "ref.exr", {"depth", "view_depth"});
+    DiffOptions o = options(writeFloatLayers(dir, "test.exr", {"depth"}), ref);
+    o.layers = {"depth"};
+    EXPECT_TRUE(diffImages(o).pass) << "view_depth was not chosen";
+    o.layers = {"depth", "view_depth"};
+    const DiffReport report = diffImages(o);
+    EXPECT_FALSE(report.pass);
+    EXPECT_EQ(report.missingLayers, std::vector<std::string>{"view_depth"});
+    EXPECT_EQ(runDiff(o), 1);
+    o.allowMissing = true;
+    EXPECT_TRUE(diffImages(o).pass);
+    o.layers = {"depth", "skin_mask"};
+    try {
+        diffImages(o);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        EXPECT_TRUE(contains(e.what(), "ref.exr: the reference has no layer 'skin_mask' (available: depth, view_depth)")) << e.what();
+    }
+}
+
+// A diff that compares no layer never passes: a test sharing no layer with the reference fails
+// (exit 1, naming what is missing), and so does one whose every layer was skipped.
+TEST(DiffMissing, NothingComparedFails) {
+    TempDir dir;
+    DiffOptions o = options(writeFloatLayers(dir, "test.exr", {"colour"}), writeFloatLayers(dir, "ref.exr", {"depth", "view_depth"}));
+    const DiffReport report = diffImages(o);
+    EXPECT_FALSE(report.pass);
+    EXPECT_TRUE(report.layers.empty());
+    EXPECT_TRUE(contains(report.summary, "diff: FAIL: no layer compared; 2 layers missing from the test: depth, view_depth; "
+                                         "1 only in the test (not compared): colour"))
+        << report.summary;
+    EXPECT_EQ(runDiff(o), 1);
+    o.allowMissing = true;
+    const DiffReport skipped = diffImages(o);
+    EXPECT_FALSE(skipped.pass) << "every layer skipped is no pass";
+    EXPECT_EQ(skipped.skippedLayers.size(), 2u);
+    EXPECT_TRUE(contains(skipped.summary, "diff: FAIL: no layer compared; 2 skipped")) << skipped.summary;
+    o.layers = {"depth"};
+    EXPECT_FALSE(diffImages(o).pass) << "the one chosen layer skipped";
+}
+
+// A tolerance entry naming a layer of neither file is reported (a typo shows), not failed: one
+// tolerance file serves jobs and presets with other layers.
+TEST(DiffMissing, UnusedToleranceEntriesAreReported) {
+    TempDir dir;
+    const std::string ref = writeFloatLayers(dir, "ref.exr", {"depth"});
+    DiffOptions o = options(ref, ref);
+    o.tolerancesFile = dir.file("tol.json");
+    writeFileAtomic(o.tolerancesFile, R"({"layers": {"depth": {"shift": 1}, "dpeth": {"shift": 1}}})");
+    const DiffReport report = diffImages(o);
+    EXPECT_TRUE(report.pass);
+    EXPECT_EQ(report.unusedTolerances, std::vector<std::string>{"dpeth"});
+}
+
+// Images without layers keep working: a PNG stands for an EXR's final image (the EXR's other
+// layers are not expected of it), two PNGs compare as "image", and an EXR test without `final`
+// against a PNG reference lacks the final image it stands for.
+TEST(DiffMissing, PlainImagesStandForTheFinalImage) {
+    TempDir dir;
+    const Image<Rgba8> finalImage(4, 4, Rgba8{10, 20, 30, 255});
+    const Image<float> depth(4, 4, 0.5f);
+    const ExrLayer layers[] = {{"depth", &depth}, {"final", &finalImage}};
+    writeExr(dir.file("ref.exr"), layers, {});
+    writePng(dir.file("final.png"), finalImage);
+    const DiffReport png = diffImages(options(dir.file("final.png"), dir.file("ref.exr")));
+    EXPECT_TRUE(png.pass) << png.summary;
+    ASSERT_EQ(png.layers.size(), 1u);
+    EXPECT_EQ(png.layers[0].layer, "final");
+    EXPECT_TRUE(png.missingLayers.empty());
+    EXPECT_TRUE(diffImages(options(dir.file("ref.exr"), dir.file("final.png"))).pass);
+    EXPECT_TRUE(diffImages(options(dir.file("final.png"), dir.file("final.png"))).pass);
+    const DiffReport noFinal = diffImages(options(writeFloatLayers(dir, "nofinal.exr", {"depth", "view_depth"}), dir.file("final.png")));
+    EXPECT_FALSE(noFinal.pass);
+    EXPECT_EQ(noFinal.missingLayers, std::vector<std::string>{"final"});
+}
+
+// An EXR of plain R, G, B (and A) channels, no layer prefix: each channel is a layer of its own
+// name, so the same file passes and one without A lacks the reference's layer A.
+TEST(DiffMissing, PlainRgbaExrChannelsAreLayers) {
+    TempDir dir;
+    const auto write = [&](const std::string& name, Imf::RgbaChannels channels) {
+        std::vector<Imf::Rgba> pixels(16, Imf::Rgba(0.25f, 0.5f, 0.75f, 1.0f));
+        Imf::RgbaOutputFile file(dir.file(name).c_str(), 4, 4, channels);
+        file.setFrameBuffer(pixels.data(), 1, 4);
+        file.writePixels(4);
+        return dir.file(name);
+    };
+    const std::string rgba = write("rgba.exr", Imf::WRITE_RGBA), rgb = write("rgb.exr", Imf::WRITE_RGB);
+    const DiffReport same = diffImages(options(rgba, rgba));
+    EXPECT_TRUE(same.pass) << same.summary;
+    EXPECT_EQ(same.layers.size(), 4u);
+    const DiffReport noAlpha = diffImages(options(rgb, rgba));
+    EXPECT_FALSE(noAlpha.pass);
+    EXPECT_EQ(noAlpha.missingLayers, std::vector<std::string>{"A"});
+    EXPECT_TRUE(diffImages(options(rgba, rgb)).pass) << "A only in the test is informational";
 }
 
 }  // namespace
