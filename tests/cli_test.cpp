@@ -254,3 +254,72 @@ TEST(Cli, DiffExitCodes) {
 
 }  // namespace
 }  // namespace ohref
+
+namespace ohref {
+namespace {
+
+// `ohref diff` never passes silently: a layer of the reference the test lacks is exit 1 naming it
+// (--allow-missing skips it, saying so), a chosen layer the test lacks is exit 1, one the
+// reference lacks exit 2; layers only in the test are reported and pass. The JSON lists them.
+TEST(Cli, DiffOfATestMissingLayers) {
+    const fs::path dir = freshDir("diff_missing");
+    ASSERT_EQ(runOhref("render --width 48 --height 27 --quiet -o " + (dir / "all.exr").string()).exitCode, 0);
+    ASSERT_EQ(runOhref("render --width 48 --height 27 --quiet --aov hdr_color,final -o " + (dir / "two.exr").string()).exitCode, 0);
+    const std::string all = (dir / "all.exr").string(), two = (dir / "two.exr").string(), json = (dir / "d.json").string();
+    const RunResult missing = runOhref("diff " + two + " " + all + " --json " + json);
+    EXPECT_EQ(missing.exitCode, 1) << missing.output;
+    EXPECT_NE(missing.output.find("final: PASS"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("depth: FAIL: missing from the test"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("diff: FAIL: 2 layers compared, all within tolerance; "), std::string::npos) << missing.output;
+    std::ifstream in(json);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("\"missingLayers\": [\n"), std::string::npos) << text.str();
+    EXPECT_NE(text.str().find("\"depth\""), std::string::npos) << text.str();
+
+    const RunResult allowed = runOhref("diff " + two + " " + all + " --allow-missing");
+    EXPECT_EQ(allowed.exitCode, 0) << allowed.output;
+    EXPECT_NE(allowed.output.find("depth: SKIPPED: missing from the test (allowed)"), std::string::npos) << allowed.output;
+    EXPECT_NE(allowed.output.find("diff: PASS: 2 layers compared"), std::string::npos) << allowed.output;
+
+    const RunResult extra = runOhref("diff " + all + " " + two);
+    EXPECT_EQ(extra.exitCode, 0) << extra.output;
+    EXPECT_NE(extra.output.find("depth: only in the test, not compared"), std::string::npos) << extra.output;
+    EXPECT_EQ(runOhref("diff " + two + " " + all + " --layer final").exitCode, 0);
+    EXPECT_EQ(runOhref("diff " + two + " " + all + " --layer final --layer depth").exitCode, 1);
+    const RunResult noRef = runOhref("diff " + all + " " + two + " --layer depth");
+    EXPECT_EQ(noRef.exitCode, 2) << noRef.output;
+    EXPECT_NE(noRef.output.find("the reference has no layer 'depth'"), std::string::npos) << noRef.output;
+}
+
+// `ohref golden check` never passes silently: an empty manifest is exit 2; a check whose every
+// scene is skipped is exit 1 saying why; an empty or all-skipped shard is exit 0, and the merge
+// of shards that together rendered nothing is exit 1.
+TEST(Cli, GoldenCheckOfNothingFails) {
+    const fs::path dir = freshDir("golden_nothing");
+    fs::create_directories(dir / "jobs");
+    writeText(dir / "manifest.json", "{\"scenes\": []}");
+    const std::string golden = " --golden " + dir.string() + " --shared " + (dir / "no-shared").string();
+    const RunResult empty = runOhref("golden check" + golden);
+    EXPECT_EQ(empty.exitCode, 2) << empty.output;
+    EXPECT_NE(empty.output.find("lists no scene"), std::string::npos) << empty.output;
+
+    writeText(dir / "jobs" / "cesium.json", "{\"scene\": \"../../../shared/assets/CesiumMan/CesiumMan.glb\"}");
+    writeText(dir / "manifest.json", "{\"scenes\": [{\"name\": \"cesium\", \"job\": \"jobs/cesium.json\", \"needsShared\": true}]}");
+    const RunResult skipped = runOhref("golden check" + golden);
+    EXPECT_EQ(skipped.exitCode, 1) << skipped.output;
+    EXPECT_NE(skipped.output.find("1 skipped (needs ../shared: "), std::string::npos) << skipped.output;
+    EXPECT_NE(skipped.output.find("golden: FAIL: no scene was rendered"), std::string::npos) << skipped.output;
+
+    const std::string s0 = (dir / "s0.json").string(), s1 = (dir / "s1.json").string();
+    EXPECT_EQ(runOhref("golden check" + golden + " --shard 0/2 --report " + s0).exitCode, 0);
+    const RunResult emptyShard = runOhref("golden check" + golden + " --shard 1/2 --report " + s1);
+    EXPECT_EQ(emptyShard.exitCode, 0) << emptyShard.output;
+    EXPECT_NE(emptyShard.output.find("shard 1/2 rendered no scene"), std::string::npos) << emptyShard.output;
+    const RunResult merged = runOhref("golden merge " + s0 + " " + s1);
+    EXPECT_EQ(merged.exitCode, 1) << merged.output;
+    EXPECT_NE(merged.output.find("shards together rendered no scene"), std::string::npos) << merged.output;
+}
+
+}  // namespace
+}  // namespace ohref

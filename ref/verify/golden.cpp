@@ -85,6 +85,8 @@ void createFolder(const std::string& folder) {
 
 // The scenes the options select, in manifest order; an unknown name is an error listing the known ones.
 std::vector<std::size_t> selectedScenes(const GoldenManifest& m, const GoldenOptions& o) {
+    if (m.scenes.empty())
+        throw InputError(manifestPath(o) + ": lists no scene: a golden check of nothing would pass without checking anything");
     std::vector<std::size_t> picked;
     for (const std::string& want : o.scenes) {
         const auto it = std::find_if(m.scenes.begin(), m.scenes.end(), [&](const GoldenScene& s) { return s.name == want; });
@@ -160,6 +162,15 @@ std::vector<std::string> committedAovs(const Frame& frame) {
 
 bool anyMismatch(const std::vector<GoldenSceneResult>& results) {
     return std::any_of(results.begin(), results.end(), [](const GoldenSceneResult& r) { return r.status == GoldenStatus::Mismatch; });
+}
+
+// Why `results` prove nothing, "" when some scene was rendered and compared: no scene at all,
+// or every one skipped (docs/golden.md "When a check proves nothing").
+std::string nothingChecked(const std::vector<GoldenSceneResult>& results) {
+    if (std::any_of(results.begin(), results.end(), [](const GoldenSceneResult& r) { return r.status != GoldenStatus::Skipped; }))
+        return {};
+    if (results.empty()) return "no scene";
+    return results.size() == 1 ? "its one scene was skipped" : "all " + std::to_string(results.size()) + " scenes were skipped";
 }
 
 }  // namespace
@@ -252,12 +263,13 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
     for (std::size_t position = 0; position < selected.size(); ++position) {
         if (!inShard(position, o.shard)) continue;
         const GoldenScene& scene = m.scenes[selected[position]];
-        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position};
+        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position, {}};
         const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
         const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
         if (!missing.empty()) {
             r.status = GoldenStatus::Skipped;
-            r.message = "golden: " + scene.name + ": skipped (needs ../shared: " + missing + ")";
+            r.skipReason = "needs ../shared: " + missing;
+            r.message = "golden: " + scene.name + ": skipped (" + r.skipReason + ")";
             printLine(o, r.message);
             results.push_back(r);
             continue;
@@ -307,12 +319,13 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
     const fs::path refs = fs::path(o.goldenDir) / "refs";
     for (std::size_t i : selectedScenes(m, o)) {
         GoldenScene& scene = m.scenes[i];
-        GoldenSceneResult r{scene.name, GoldenStatus::Unchanged, {}, {}};
+        GoldenSceneResult r{scene.name, GoldenStatus::Unchanged, {}, {}, 0, {}};
         const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
         const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
         if (!missing.empty()) {
             r.status = GoldenStatus::Skipped;
-            r.message = "golden: " + scene.name + ": skipped, hashes kept (needs ../shared: " + missing + ")";
+            r.skipReason = "needs ../shared: " + missing;
+            r.message = "golden: " + scene.name + ": skipped, hashes kept (" + r.skipReason + ")";
             printLine(o, r.message);
             results.push_back(r);
             continue;
@@ -349,10 +362,15 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
 
 std::string goldenSummary(const std::vector<GoldenSceneResult>& results) {
     int matched = 0, mismatched = 0, skipped = 0;
-    for (const GoldenSceneResult& r : results)
+    std::vector<std::string> reasons;  // distinct, in order of first appearance
+    for (const GoldenSceneResult& r : results) {
         (r.status == GoldenStatus::Mismatch ? mismatched : r.status == GoldenStatus::Skipped ? skipped : matched)++;
+        const std::string reason = r.skipReason.empty() ? std::string("no reason recorded") : r.skipReason;
+        if (r.status == GoldenStatus::Skipped && std::find(reasons.begin(), reasons.end(), reason) == reasons.end())
+            reasons.push_back(reason);
+    }
     return "golden: " + std::to_string(matched) + " match, " + std::to_string(mismatched) + " differ, " +
-           std::to_string(skipped) + " skipped";
+           std::to_string(skipped) + " skipped" + (reasons.empty() ? "" : " (" + joinNames(reasons, "; ") + ")");
 }
 
 int goldenCheck(const GoldenOptions& o) {
@@ -361,7 +379,18 @@ int goldenCheck(const GoldenOptions& o) {
     char took[32];
     std::snprintf(took, sizeof took, " (%.1f s)", watch.seconds());
     printLine(o, goldenSummary(results) + took);
-    return anyMismatch(results) ? 1 : 0;
+    if (anyMismatch(results)) return 1;
+    const std::string nothing = nothingChecked(results);
+    if (nothing.empty()) return 0;
+    // One shard of several may render nothing (more shards than scenes, or only skipped scenes
+    // in it); `golden merge` then judges all shards together.
+    if (o.shard.count > 1) {
+        printLine(o, "golden: shard " + shardLabel(o.shard) + " rendered no scene (" + nothing +
+                         "); `golden merge` of all the shards' reports gives the verdict");
+        return 0;
+    }
+    printLine(o, "golden: FAIL: no scene was rendered (" + nothing + "): a check that compares nothing does not pass");
+    return 1;
 }
 
 int goldenUpdate(const GoldenOptions& o) {
@@ -405,7 +434,7 @@ std::vector<std::string> stringsAt(const JsonReader& r, const Json& object, cons
 }
 
 GoldenSceneResult parseReportScene(const JsonReader& reader, const Json& j, const std::string& where) {
-    reader.object(j, where, {"name", "position", "status", "firstPass", "changedLayers", "message"});
+    reader.object(j, where, {"name", "position", "status", "firstPass", "changedLayers", "message", "skipReason"});
     GoldenSceneResult r;
     r.name = stringAt(reader, j, where, "name");
     r.position = countAt(reader, j, where, "position");
@@ -417,6 +446,7 @@ GoldenSceneResult parseReportScene(const JsonReader& reader, const Json& j, cons
     r.divergence.firstPass = stringAt(reader, j, where, "firstPass");
     r.divergence.changedLayers = stringsAt(reader, j, where, "changedLayers");
     r.message = stringAt(reader, j, where, "message");
+    if (jsonFind(j, "skipReason")) r.skipReason = stringAt(reader, j, where, "skipReason");
     return r;
 }
 
@@ -438,6 +468,7 @@ std::string goldenReportToJson(const GoldenReport& report) {
         scene["firstPass"] = r.divergence.firstPass;
         scene["changedLayers"] = r.divergence.changedLayers;
         scene["message"] = r.message;
+        if (r.status == GoldenStatus::Skipped) scene["skipReason"] = r.skipReason;
         scenes.push_back(scene);
     }
     Json root = Json::object();
@@ -544,7 +575,12 @@ int goldenMerge(const std::vector<std::string>& reportFiles, std::function<void(
     const GoldenReport merged = mergeGoldenReports(reports, reportFiles);
     for (const GoldenSceneResult& r : merged.scenes) printLine(print, r.message);
     printLine(print, goldenSummary(merged.scenes));
-    return anyMismatch(merged.scenes) ? 1 : 0;
+    if (anyMismatch(merged.scenes)) return 1;
+    const std::string nothing = nothingChecked(merged.scenes);
+    if (nothing.empty()) return 0;
+    printLine(print, "golden: FAIL: the " + std::to_string(reports.size()) + " shards together rendered no scene (" + nothing +
+                         "): a check that compares nothing does not pass");
+    return 1;
 }
 
 }  // namespace ohref::ref

@@ -14,6 +14,10 @@
 // that need no ../shared, golden/refs/NAME.exr and NAME.png. Scenes that need ../shared are
 // skipped, saying so, when their files are absent. Not here: image diffs (ohref diff).
 //
+// Never a silent pass (docs/golden.md "When a check proves nothing"): a manifest without scenes
+// is an InputError, and a check (or the merge of a sharded check's reports) in which no scene
+// was rendered fails; only one shard of a sharded check may render nothing on its own.
+//
 // Sharding (issue 9, docs/batches.md): a check can take one shard (ref/verify/shard.h) of the selected
 // scenes, by position in manifest order, and writes a JSON report (GoldenReport) that holds no
 // times, so a report is a function of the manifest, the code and the options. goldenMerge checks
@@ -87,14 +91,16 @@ struct GoldenSceneResult {
     GoldenDivergence divergence;
     std::string message;       // the line printed for the scene, less the render time printed after "ok"
     std::size_t position = 0;  // among the selected scenes (manifest order), before sharding
+    std::string skipReason;    // Skipped: why ("needs ../shared: … is absent"); "" otherwise
 };
 
 // The work of goldenCheck / goldenUpdate, scene by scene, for tests and callers that want details.
 std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& options);
 std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& options);
 
-// `ohref golden check`: 0 when every scene rendered matches, 1 when any differs. Throws InputError
-// for a missing or malformed manifest or job, or an unknown scene name.
+// `ohref golden check`: 0 when every scene rendered matches, 1 when any differs or when no scene
+// was rendered (all skipped), unless this is one shard of several (then `golden merge` judges).
+// Throws InputError for a missing, malformed or empty manifest or job, or an unknown scene name.
 int goldenCheck(const GoldenOptions& options);
 // `ohref golden update`: rewrites the manifest (and refs/) and prints what changed; returns 0.
 int goldenUpdate(const GoldenOptions& options);
@@ -120,11 +126,13 @@ GoldenReport parseGoldenReport(const std::string& jsonText, const std::string& p
 // appears twice.
 GoldenReport mergeGoldenReports(const std::vector<GoldenReport>& reports, const std::vector<std::string>& paths);
 
-// "golden: 13 match, 1 differ, 0 skipped": check prints it with its time, merge as it is.
+// "golden: 8 match, 0 differ, 6 skipped (needs ../shared: … is absent)": check prints it with its
+// time, merge as it is; the distinct reasons of the skips follow the count.
 std::string goldenSummary(const std::vector<GoldenSceneResult>& results);
 
 // `ohref golden merge FILES...`: prints the merged scenes' lines in manifest order and the
-// summary; 0 when no scene differs (skips allowed, as in check), 1 when any does. Throws
+// summary; 0 when no scene differs (skips allowed, as in check), 1 when any does or when the
+// shards together rendered no scene. Throws
 // InputError for an unreadable or malformed report or an incomplete or inconsistent set.
 int goldenMerge(const std::vector<std::string>& reportFiles, std::function<void(const std::string&)> print = {});
 

@@ -188,7 +188,8 @@ TEST(GoldenCheck, OneUlpInHdrColorNamesForwardBeforeLaterPasses) {
     EXPECT_EQ(r[0].divergence.changedLayers, (std::vector<std::string>{"hdr_color", "hdr_sss", "final"}));
 }
 
-// A needsShared scene is skipped, saying so, when the shared folder is absent; the check passes.
+// A needsShared scene is skipped, saying so, when the shared folder is absent. Here it is the
+// only scene, so nothing is rendered and the check fails (exit 1), saying why.
 TEST(GoldenCheck, NeedsSharedSceneSkippedWhenSharedAbsent) {
     const TempGolden g;
     writeFileAtomic((g.dir / "jobs" / "cesium.json").string(),
@@ -198,15 +199,19 @@ TEST(GoldenCheck, NeedsSharedSceneSkippedWhenSharedAbsent) {
     o.sharedDir = (g.dir / "no-such-shared").string();
     std::vector<std::string> lines;
     o.print = [&](const std::string& line) { lines.push_back(line); };
-    EXPECT_EQ(goldenCheck(o), 0);
-    ASSERT_GE(lines.size(), 1u);
+    EXPECT_EQ(goldenCheck(o), 1);
+    ASSERT_EQ(lines.size(), 3u);
     EXPECT_NE(lines[0].find("small: skipped (needs ../shared"), std::string::npos) << lines[0];
-    EXPECT_NE(lines.back().find("1 skipped"), std::string::npos) << lines.back();
+    EXPECT_NE(lines[1].find("golden: 0 match, 0 differ, 1 skipped (needs ../shared: " +
+                            (g.dir / "no-such-shared" / "assets").string() + " is absent) ("),
+              std::string::npos)
+        << lines[1];
+    EXPECT_EQ(lines[2], "golden: FAIL: no scene was rendered (its one scene was skipped): a check that compares nothing does not pass");
 
     // The default shared folder, <golden>/../../shared, is absent beside a temporary folder too.
     lines.clear();
     o.sharedDir.clear();
-    EXPECT_EQ(goldenCheck(o), 0);
+    EXPECT_EQ(goldenCheck(o), 1);
     ASSERT_GE(lines.size(), 1u);
     EXPECT_NE(lines[0].find("skipped"), std::string::npos) << lines[0];
 
@@ -216,6 +221,47 @@ TEST(GoldenCheck, NeedsSharedSceneSkippedWhenSharedAbsent) {
     ASSERT_EQ(m.scenes.size(), 1u);
     EXPECT_EQ(m.scenes[0].layers, (LayerHashes{{"final", std::string(64, '0')}}));
     EXPECT_FALSE(fs::exists(g.dir / "refs" / "small.exr"));
+}
+
+// When some scenes are skipped and the others match, the check passes (CI without ../shared),
+// and the summary says how many were skipped and why.
+TEST(GoldenCheck, SkippedScenesBesideMatchingOnesPass) {
+    const TempGolden g;
+    writeFileAtomic((g.dir / "jobs" / "cesium.json").string(),
+                    R"({ "scene": "../../../shared/assets/CesiumMan/CesiumMan.glb", "output": { "width": 96, "height": 54 } })");
+    GoldenManifest m;
+    m.scenes.push_back({"small", "jobs/small.json", false, frameLayerHashes(smallFrame())});
+    m.scenes.push_back({"cesium", "jobs/cesium.json", true, {{"final", std::string(64, '0')}}});
+    writeFileAtomic((g.dir / "manifest.json").string(), goldenManifestToJson(m));
+    std::vector<std::string> lines;
+    GoldenOptions o = g.options(&lines);
+    o.sharedDir = (g.dir / "no-such-shared").string();
+    EXPECT_EQ(goldenCheck(o), 0);
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_NE(lines[2].find("golden: 1 match, 0 differ, 1 skipped (needs ../shared: " +
+                            (g.dir / "no-such-shared" / "assets").string() + " is absent) ("),
+              std::string::npos)
+        << lines[2];
+    // Selecting only the skipped scene renders nothing: that fails.
+    o.scenes = {"cesium"};
+    EXPECT_EQ(goldenCheck(o), 1);
+}
+
+// A manifest without scenes is an error (exit 2) for check and update: a check of nothing would
+// pass without checking anything.
+TEST(GoldenCheck, EmptyManifestIsAnError) {
+    const TempGolden g;
+    writeFileAtomic((g.dir / "manifest.json").string(), goldenManifestToJson(GoldenManifest{}));
+    try {
+        goldenCheck(g.options());
+        ADD_FAILURE() << "an empty manifest was checked";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("manifest.json: lists no scene"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(goldenUpdate(g.options()), InputError);
+    GoldenOptions sharded = g.options();
+    sharded.shard = Shard{0, 2};
+    EXPECT_THROW(goldenCheck(sharded), InputError) << "an empty manifest is an error in every shard";
 }
 
 // An unknown scene name is an error listing the manifest's scenes.
@@ -298,7 +344,8 @@ TEST(GoldenShard, MergeOfShardReportsIsTheUnshardedReport) {
     const ShardedGolden s;
     const std::vector<GoldenSceneResult> all = goldenCheckScenes(s.options("all.json"));
     ASSERT_EQ(all.size(), 6u);
-    EXPECT_EQ(goldenSummary(all), "golden: 2 match, 3 differ, 1 skipped");
+    EXPECT_EQ(goldenSummary(all), "golden: 2 match, 3 differ, 1 skipped (needs ../shared: " +
+                                      (s.g.dir / "no-such-shared" / "assets").string() + " is absent)");
     const std::string unsharded = readFile(s.path("all.json"));
     const GoldenReport allReport = parseGoldenReport(unsharded, "all.json");
     EXPECT_EQ(allReport.shard.count, 1);
@@ -359,8 +406,57 @@ TEST(GoldenShard, ShardChecksOnlyItsScenes) {
     int exitCode = -1;
     const std::vector<std::string> merged = mergeLines({s.path("s1.json"), s.path("s0.json")}, &exitCode);
     EXPECT_EQ(exitCode, 1);
-    EXPECT_EQ(merged.back(), "golden: 2 match, 3 differ, 1 skipped");
+    EXPECT_EQ(merged.back().rfind("golden: 2 match, 3 differ, 1 skipped (needs ../shared: ", 0), 0u) << merged.back();
     EXPECT_NE(mergeError({s.path("s0.json")}).find("no report of shard 1/2"), std::string::npos);
+}
+
+// An empty shard (7 shards of 6 scenes) passes on its own, saying so; so does a shard whose
+// scenes were all skipped. The merge judges them together.
+TEST(GoldenShard, EmptyShardPassesOnItsOwn) {
+    const ShardedGolden s;
+    std::vector<std::string> lines;
+    EXPECT_EQ(goldenCheck(s.options("s6.json", Shard{6, 7}, &lines)), 0);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[1], "golden: shard 6/7 rendered no scene (no scene); `golden merge` of all the shards' reports gives the verdict");
+    lines.clear();
+    EXPECT_EQ(goldenCheck(s.options("s2.json", Shard{2, 7}, &lines)), 0) << "shard 2/7 holds only c, which is skipped";
+    EXPECT_NE(lines.back().find("rendered no scene (its one scene was skipped)"), std::string::npos) << lines.back();
+}
+
+// Shards that together rendered no scene (every scene skipped) each pass, but their merge fails,
+// saying why; an unsharded check of the same fails too.
+TEST(GoldenShard, MergeOfShardsThatRenderedNothingFails) {
+    const TempGolden g;
+    writeFileAtomic((g.dir / "jobs" / "cesium.json").string(),
+                    R"({ "scene": "../../../shared/assets/CesiumMan/CesiumMan.glb", "output": { "width": 96, "height": 54 } })");
+    GoldenManifest m;
+    m.scenes.push_back({"cesium", "jobs/cesium.json", true, {{"final", std::string(64, '0')}}});
+    m.scenes.push_back({"fox", "jobs/cesium.json", true, {{"final", std::string(64, '1')}}});
+    m.scenes.push_back({"robot", "jobs/cesium.json", true, {{"final", std::string(64, '2')}}});
+    writeFileAtomic((g.dir / "manifest.json").string(), goldenManifestToJson(m));
+    std::vector<std::string> files;
+    for (int index = 0; index < 4; ++index) {  // shard 3/4 is empty
+        GoldenOptions o = g.options();
+        o.sharedDir = (g.dir / "no-such-shared").string();
+        o.reportDir = (g.dir / ("s" + std::to_string(index) + ".json")).string();
+        o.shard = Shard{index, 4};
+        EXPECT_EQ(goldenCheck(o), 0) << "shard " << index;
+        files.push_back(o.reportDir);
+    }
+    int exitCode = -1;
+    const std::vector<std::string> lines = mergeLines(files, &exitCode);
+    EXPECT_EQ(exitCode, 1);
+    ASSERT_EQ(lines.size(), 5u);
+    EXPECT_NE(lines[3].find("golden: 0 match, 0 differ, 3 skipped (needs ../shared: "), std::string::npos) << lines[3];
+    EXPECT_EQ(lines[4], "golden: FAIL: the 4 shards together rendered no scene (all 3 scenes were skipped): a check that "
+                        "compares nothing does not pass");
+    const GoldenReport r = parseGoldenReport(readFile(files[0]), files[0]);
+    ASSERT_EQ(r.scenes.size(), 1u);
+    EXPECT_NE(r.scenes[0].skipReason.find("needs ../shared: "), std::string::npos) << "the report keeps the reason";
+
+    GoldenOptions whole = g.options();
+    whole.sharedDir = (g.dir / "no-such-shared").string();
+    EXPECT_EQ(goldenCheck(whole), 1);
 }
 
 // Merge refuses an incomplete or inconsistent set of reports, naming the problem.
@@ -388,8 +484,8 @@ TEST(GoldenShard, MergeRejectsMissingRepeatedAndForeignReports) {
 TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
     const std::string sha(64, 'f');
     GoldenReport r0{"golden/manifest.json", sha, Shard{0, 2}, 3, {}};
-    r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0});
-    r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2});
+    r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0, {}});
+    r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2, {}});
     const std::string text = goldenReportToJson(r0);
     const GoldenReport back = parseGoldenReport(text, "r0.json");
     EXPECT_EQ(goldenReportToJson(back), text);
@@ -406,7 +502,7 @@ TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
     EXPECT_THROW(parseGoldenReport("[]", "r0.json"), InputError);
 
     GoldenReport r1{"golden/manifest.json", sha, Shard{1, 2}, 3, {}};
-    r1.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 1});
+    r1.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 1, {}});
     try {
         mergeGoldenReports({r0, r1}, {"r0.json", "r1.json"});
         ADD_FAILURE() << "a scene in two shards merged";
