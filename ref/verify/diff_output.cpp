@@ -6,6 +6,7 @@
 #include "raster/image.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/output.h"
+#include "ref/io/text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -86,9 +87,9 @@ int runDiff(const DiffOptions& options) {
         std::printf("%s: %s\n", name.c_str(), skipped ? "SKIPPED: missing from the test (allowed)" : "FAIL: missing from the test");
     }
     for (const std::string& name : report.testOnlyLayers) std::printf("%s: only in the test, not compared\n", name.c_str());
-    for (const std::string& name : report.unusedTolerances)
-        std::printf("note: %s: the tolerance file's entry for '%s' matches no layer of either file\n",
-                    options.tolerancesFile.c_str(), name.c_str());
+    if (!report.unusedTolerances.empty())
+        std::printf("note: %s: entries that match no layer of either file (not used): %s\n", options.tolerancesFile.c_str(),
+                    joinNames(report.unusedTolerances).c_str());
     std::printf("%s\n", report.summary.c_str());
     if (!options.heatmapPng.empty()) {
         const std::filesystem::path path(options.heatmapPng);
