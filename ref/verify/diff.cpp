@@ -9,6 +9,7 @@
 #include "ref/io/text.h"
 #include "ref/verify/flip.h"
 #include "ref/io/output.h"
+#include "ref/frame/pass_table.h"
 #include "raster/parallel.h"
 
 #include <OpenEXR/ImfChannelList.h>
@@ -271,10 +272,11 @@ LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const Loaded
     const LoadedImage& exr = test.isExr ? test : ref;
     if (!test.isExr || !ref.isExr) {
         // One side is a plain image: it stands for the EXR's final image (or its only layer).
-        if (findLayer(exr, "final")) return {{"final"}, {}, {}};
+        const std::string final(bufferName(BufferId::Final));
+        if (findLayer(exr, final)) return {{final}, {}, {}};
         if (exr.layers.size() == 1) return {{exr.layers.front().name}, {}, {}};
-        if (test.isExr) return {{}, {"final"}, {}};  // the reference image is a final image the test lacks
-        throw InputError(exr.path + ": has no layer 'final'; name the layer to compare with --layer (available: " +
+        if (test.isExr) return {{}, {final}, {}};  // the reference image is a final image the test lacks
+        throw InputError(exr.path + ": has no layer '" + final + "'; name the layer to compare with --layer (available: " +
                          listNames(exr) + ")");
     }
     for (const LoadedLayer& l : test.layers) (findLayer(ref, l.name) ? plan.compared : plan.testOnly).push_back(l.name);
@@ -283,7 +285,11 @@ LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const Loaded
     return plan;
 }
 
-bool isLdrName(const std::string& name) { return name == "ldr_tonemap" || name == "ldr_fxaa" || name == "final"; }
+// The frame's RGBA8 buffers (ldr_tonemap, ldr_fxaa, final).
+bool isLdrName(const std::string& name) {
+    const std::optional<BufferId> id = findBufferId(name);
+    return id && bufferRow(*id).format == BufferFormat::Rgba8;
+}
 
 // Colour channels R, G, B at these indices, or −1.
 std::array<int, 3> rgbIndices(const LoadedLayer& l) {
