@@ -2,6 +2,7 @@
 // (EXR layers, PNG, ...) or two posed vertex files compared within tolerances; exit 0 within
 // them, 1 not, 2 trouble.
 #include "ref/app/commands.h"
+#include "ref/app/options.h"
 #include "ref/io/error.h"
 #include "ref/pose/posed_vertices.h"
 #include "ref/verify/diff.h"
@@ -34,6 +35,10 @@ class DiffCommand final : public Command {
     }
     int run() override {
         const DiffOptions& diffOptions = options_;
+        // The outputs before the images are read and compared (docs/cli.md "Outputs"); with
+        // several layers the heatmaps are "<stem>.<layer><ext>" beside --heatmap's path.
+        checkOutputs({{"--heatmap", diffOptions.heatmapPng}, {"--json", diffOptions.jsonOut}},
+                     {{"test", diffOptions.test}, {"reference", diffOptions.reference}});
         const bool testPosed = isPosedVertexFile(diffOptions.test), refPosed = isPosedVertexFile(diffOptions.reference);
         if (testPosed != refPosed)
             throw InputError((testPosed ? diffOptions.reference : diffOptions.test) +

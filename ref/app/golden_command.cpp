@@ -2,17 +2,34 @@
 // `check` renders every golden scene and compares bit for bit (optionally one shard of them),
 // `update` re-renders and rewrites the set, `merge` combines the shards' reports.
 #include "ref/app/commands.h"
+#include "ref/app/options.h"
+#include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/verify/golden.h"
 #include "ref/verify/shard.h"
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace ohref::ref {
 namespace {
+
+// --report DIR|FILE.json, before any scene renders (docs/cli.md "Outputs"): the folder (created
+// on a mismatch) can be made or written, and FILE.json can be written.
+void checkReportOutputs(const std::string& report) {
+    if (report.empty()) return;
+    const std::filesystem::path path(report);
+    if (path.extension() != ".json") return probeOutputFolder(report);
+    const std::string folder = path.parent_path().empty() ? std::string(".") : path.parent_path().string();
+    std::error_code ec;
+    if (std::filesystem::is_directory(folder, ec))
+        checkOutputs({{"--report", report}});
+    else
+        probeOutputFolder(folder);
+}
 
 class GoldenCommand final : public Command {
   public:
@@ -40,10 +57,18 @@ class GoldenCommand final : public Command {
     int run() override {
         if (*check_) {
             if (!shard_.empty()) options_.shard = parseShard(shard_, shardCount_);
+            checkReportOutputs(options_.reportDir);
             return goldenCheck(options_);
         }
         if (*merge_) return goldenMerge(mergeFiles_);
-        if (*update_) return goldenUpdate(options_);
+        if (*update_) {
+            // The manifest and the references are rewritten after every scene has rendered:
+            // check first that they can be.
+            const std::filesystem::path golden(options_.goldenDir);
+            checkOutputs({{"--golden", (golden / "manifest.json").string()}});
+            probeOutputFolder((golden / "refs").string());
+            return goldenUpdate(options_);
+        }
         return kExitBadInput;
     }
 

@@ -23,6 +23,7 @@ namespace {
 
 int commandPose(const std::string& jobArg, const std::string& out) {
     const Job job = jobFromArgument(jobArg, false);
+    checkOutputs({{"-o", out}});
     const LoadResult loaded = loadSceneReporting(job.scene);
     const PoseFrame pose = poseForJob(loaded.scene, job);
     writeFileAtomic(out, poseToJson(pose));
@@ -33,6 +34,7 @@ int commandPose(const std::string& jobArg, const std::string& out) {
 int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir) {
     Job job = jobFromArgument(jobArg, false);
     if (!sceneArg.empty()) job.scene = sceneArg;
+    probeOutputFolder(dir);
     const LoadResult loaded = loadSceneReporting(job.scene);
     const EnvironmentImage env = loadEnvironment(job.environment);
 

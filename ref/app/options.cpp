@@ -1,6 +1,7 @@
 #include "ref/app/options.h"
 
 #include "ref/frame/ibl_cache.h"
+#include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/scene/environment.h"
 
@@ -10,6 +11,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 namespace ohref::ref {
 
@@ -65,11 +67,34 @@ void withThreads(int threads, const std::function<void()>& f) {
     tbb::task_arena(threads).execute(f);
 }
 
-void checkOutputFolder(const std::string& path) {
-    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-    std::error_code ec;
-    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-        throw InputError(path + ": cannot write: no such folder " + parent.string());
+void checkOutputs(const std::vector<FileOption>& outputs, const std::vector<FileOption>& inputs) {
+    for (const FileOption& o : outputs)
+        if (!o.path.empty()) probeOutput(o.path);
+    checkDistinctOutputs(outputs, inputs);
+}
+
+void checkDistinctOutputs(const std::vector<FileOption>& outputs, const std::vector<FileOption>& inputs) {
+    std::map<std::string, const FileOption*> inputIds, outputIds;
+    for (const FileOption& i : inputs) {
+        if (i.path.empty()) continue;
+        try {
+            inputIds.emplace(outputIdentity(i.path), &i);
+        } catch (const InputError&) {
+            // not a regular file (a FIFO, say): no output can be it, and reading it is its own check
+        }
+    }
+    const auto describe = [](const FileOption& f) { return f.option + " " + f.path; };
+    for (const FileOption& o : outputs) {
+        if (o.path.empty()) continue;
+        const std::string id = outputIdentity(o.path);
+        if (const auto in = inputIds.find(id); in != inputIds.end())
+            throw InputError(describe(o) + ": is the same file as the input " + describe(*in->second) +
+                             "; an output may not replace an input");
+        const auto [it, added] = outputIds.emplace(id, &o);
+        if (!added)
+            throw InputError(describe(*it->second) + " and " + describe(o) +
+                             " are the same file; each output needs a file of its own");
+    }
 }
 
 std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {

@@ -58,8 +58,22 @@ LoadResult loadSceneReporting(const std::string& spec);
 // the file's bytes do not depend on it (tested by the determinism tests of ref/output).
 void withThreads(int threads, const std::function<void()>& f);
 
-// Fails early, before any rendering, when an output's folder does not exist.
-void checkOutputFolder(const std::string& path);
+// A file a command writes (or reads), for the checks before any work: the option that names
+// it ("-o", "--png", "--png (frame 12)") and its path.
+struct FileOption {
+    std::string option;
+    std::string path;  // "": not given, skipped
+};
+
+// Before any work (docs/cli.md "Outputs"): each output can be written (ref/io/atomic_file.h
+// probeOutput: a regular file or a new one, in a folder where its temporary can be created),
+// and checkDistinctOutputs.
+void checkOutputs(const std::vector<FileOption>& outputs, const std::vector<FileOption>& inputs = {});
+
+// No two outputs are one file, and no output is one of the inputs: paths compared as they
+// resolve (symbolic links followed, the device and inode of existing files, the weakly
+// canonical path of new ones). Throws InputError naming both options.
+void checkDistinctOutputs(const std::vector<FileOption>& outputs, const std::vector<FileOption>& inputs = {});
 
 // The job's environment and its image-based light (cached: ref/frame/ibl_cache.h).
 std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job);

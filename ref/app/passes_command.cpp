@@ -5,6 +5,7 @@
 #include "ref/app/options.h"
 #include "ref/app/pass_command.h"
 #include "ref/frame/frame_output.h"
+#include "ref/frame/pass_inputs.h"
 #include "ref/io/text.h"
 #include "ref/pose/posed_vertices.h"
 
@@ -27,7 +28,9 @@ int commandPass(const std::string& name, RenderOptions o) {
     const std::vector<std::string> outputs = run.outputs();
     const bool vertices = contains(outputs, "posed_vertices");
     if (o.exrOut.empty()) o.exrOut = vertices ? "posed_vertices.ohpv" : name + ".exr";
-    checkOutputFolder(o.exrOut);
+    std::vector<FileOption> inputs;
+    for (const std::string& spec : o.inputSpecs) inputs.push_back({"--input", parseInputSpec(spec).file});
+    checkOutputs({{"-o", o.exrOut}}, inputs);
     const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
     if (!o.quiet) std::fprintf(stderr, "ohref: pass %s: %s\n", name.c_str(), run.describe().c_str());
     Frame frame;

@@ -8,6 +8,7 @@
 #include "ref/frame/frame_output.h"
 #include "ref/frame/ibl_cache.h"
 #include "ref/frame/memory_plan.h"
+#include "ref/frame/pass_inputs.h"
 #include "ref/io/error.h"
 #include "ref/io/output.h"
 #include "ref/io/stopwatch.h"
@@ -77,9 +78,40 @@ void checkFramePattern(const std::string& option, const std::string& pattern) {
     if (conversions != 1) throw InputError(option + " " + pattern + ": needs exactly one %d (or %04d) for the frame number");
 }
 
+// Before a sequence renders: no two files of any of its frames are one (a pattern's frames can
+// meet another's: "a%d.exr" frame 10 is "a1%d.exr" frame 0), and the first frame's files can be
+// written.
+void checkSequenceOutputs(const RenderOptions& o, const std::vector<int>& frames) {
+    std::vector<FileOption> all;
+    all.reserve(frames.size() * 2);
+    for (int f : frames) {
+        const std::string frame = " (frame " + std::to_string(f) + ")";
+        all.push_back({"-o" + frame, framePath(o.exrOut, f)});
+        all.push_back({"--png" + frame, framePath(o.pngOut, f)});
+    }
+    checkDistinctOutputs(all);
+    if (!frames.empty()) checkOutputs({all[0], all[1]});
+}
+
+// --resume: a frame is done when its EXR and PNG exist and are complete. Writes are atomic, so a
+// file ohref wrote is; one truncated by another program (or an older ohref on a full disk) is
+// rendered again, saying so.
+bool frameIsDone(const RenderOptions& o, int frame) {
+    std::error_code ec;
+    for (const std::string& path : {framePath(o.exrOut, frame), framePath(o.pngOut, frame)}) {
+        if (!std::filesystem::is_regular_file(path, ec)) return false;
+        if (const std::string defect = outputDefect(path); !defect.empty()) {
+            std::fprintf(stderr, "ohref: warning: frame %d: %s is incomplete (%s): rendering it again\n", frame, path.c_str(),
+                         defect.c_str());
+            return false;
+        }
+    }
+    return true;
+}
+
 // `ohref render --frames A:B[:STEP] --fps F`: the job's animation at t = frame/F, one EXR and PNG a
-// frame, the IBL computed once; --resume skips frames whose files exist (written atomically, so
-// a file that exists is complete); --shard renders a deterministic share.
+// frame, the IBL computed once; --resume skips frames whose files exist and are complete;
+// --shard renders a deterministic share.
 int commandSequence(RenderOptions o) {
     const Job base = jobWithSize(o);
     if (!base.pose.file.empty())
@@ -93,8 +125,7 @@ int commandSequence(RenderOptions o) {
     checkFramePattern("-o", o.exrOut);
     if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
     checkFramePattern("--png", o.pngOut);
-    checkOutputFolder(framePath(o.exrOut, 0));
-    checkOutputFolder(framePath(o.pngOut, 0));
+    checkSequenceOutputs(o, frames);
 
     const PassRun run = planPassRun(base, {});
     const Stopwatch watch;
@@ -103,10 +134,8 @@ int commandSequence(RenderOptions o) {
     checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
     int skipped = 0;
-    std::error_code ec;
     for (int f : frames) {
-        if (o.resume && std::filesystem::is_regular_file(framePath(o.exrOut, f), ec) &&
-            std::filesystem::is_regular_file(framePath(o.pngOut, f), ec)) {
+        if (o.resume && frameIsDone(o, f)) {
             ++skipped;
             continue;
         }
@@ -142,9 +171,9 @@ int commandRender(RenderOptions o) {
     const Job job = jobWithSize(o);
     if (o.exrOut.empty()) o.exrOut = "ohref.exr";
     if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
-    checkOutputFolder(o.exrOut);
-    checkOutputFolder(o.pngOut);
-    if (!o.passesSheet.empty()) checkOutputFolder(o.passesSheet);
+    std::vector<FileOption> inputs{{"--inputs", o.inputsFile}};
+    for (const std::string& spec : o.inputSpecs) inputs.push_back({"--input", parseInputSpec(spec).file});
+    checkOutputs({{"-o", o.exrOut}, {"--png", o.pngOut}, {"--passes-sheet", o.passesSheet}}, inputs);
     if (!o.inputsFile.empty() && o.from.empty()) throw InputError("--inputs " + o.inputsFile + ": needs --from PASS");
     if (!o.from.empty() && o.inputsFile.empty() && o.inputSpecs.empty())
         throw InputError("--from " + o.from + ": needs the buffers to start from (--inputs FILE.exr or --input BUFFER=FILE)");

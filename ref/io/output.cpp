@@ -8,15 +8,20 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfMultiPartOutputFile.h>
 #include <OpenEXR/ImfOutputPart.h>
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -54,15 +59,21 @@ const std::array<std::uint16_t, 256>& unorm8HalfTable() {
     throw InputError(path + ": cannot write: " + reason);
 }
 
-std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+// OpenEXR's output stream over the temporary's checked descriptor (ref/io/atomic_file.h): a
+// failed write(2) throws from write() and is remembered by the file, so a failure inside a
+// destructor OpenEXR guards with catch (...) still fails the write.
+class ExrStream final : public Imf::OStream {
+  public:
+    explicit ExrStream(OutputFile& file) : Imf::OStream(file.path().c_str()), file_(file) {}
+    void write(const char c[], int n) override { file_.write(c, static_cast<std::size_t>(n)); }
+    std::uint64_t tellp() override { return file_.position(); }
+    void seekp(std::uint64_t pos) override { file_.seek(pos); }
 
-// A missing folder is named as such, not through the temporary file's name.
-void checkFolder(const std::string& path) {
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    std::error_code ec;
-    if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
-        cannotWrite(path, "no such folder " + folder.string());
-}
+  private:
+    OutputFile& file_;
+};
+
+std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
 // PIPELINE.md's buffer names in snake_case: a lower-case letter, then lower-case letters, digits, '_'.
 bool isSnakeCase(const std::string& name) {
@@ -222,7 +233,6 @@ void writeExrParts(const std::string& path, std::span<const ExrPart> parts, cons
         if (parts.size() > 1 && !(isSnakeCase(part.name) && partNames.insert(part.name).second))
             cannotWrite(path, "part name '" + part.name + "' is not a unique snake_case name");
     }
-    checkFolder(path);
     std::vector<ExrChannels> data;
     for (const ExrPart& part : parts) data.push_back(gatherChannels(part.layers));
     // OpenEXR directly, not OpenImageIO: OIIO 2.4's EXR writer always adds a capDate attribute
@@ -253,22 +263,31 @@ void writeExrParts(const std::string& path, std::span<const ExrPart> parts, cons
         }
         headers.push_back(header);
     }
-    writeAtomically(path, [&](const std::string& tmp) {
+    writeExrAtomically(path, [&](Imf::OStream& stream) {
+        if (parts.size() == 1) {
+            Imf::OutputFile file(stream, headers[0]);
+            file.setFrameBuffer(frameBuffers[0]);
+            file.writePixels(data[0].height);
+            return;
+        }
+        Imf::MultiPartOutputFile file(stream, headers.data(), static_cast<int>(headers.size()));
+        for (std::size_t p = 0; p < parts.size(); ++p) {
+            Imf::OutputPart part(file, static_cast<int>(p));
+            part.setFrameBuffer(frameBuffers[p]);
+            part.writePixels(data[p].height);
+        }
+    });
+}
+
+void writeExrAtomically(const std::string& path, const std::function<void(Imf::OStream&)>& write) {
+    writeAtomically(path, [&](OutputFile& file) {
+        ExrStream stream(file);
         try {
-            if (parts.size() == 1) {
-                Imf::OutputFile file(tmp.c_str(), headers[0]);
-                file.setFrameBuffer(frameBuffers[0]);
-                file.writePixels(data[0].height);
-                return;
-            }
-            Imf::MultiPartOutputFile file(tmp.c_str(), headers.data(), static_cast<int>(headers.size()));
-            for (std::size_t p = 0; p < parts.size(); ++p) {
-                Imf::OutputPart part(file, static_cast<int>(p));
-                part.setFrameBuffer(frameBuffers[p]);
-                part.writePixels(data[p].height);
-            }
+            write(stream);
+        } catch (const InputError&) {
+            throw;  // a failed write(2): already names the path
         } catch (const std::exception& e) {
-            // OpenEXR's messages name the temporary; name the path the caller asked for
+            // OpenEXR's messages name the stream, which has the caller's path already
             cannotWrite(path, e.what());
         }
     });
@@ -277,19 +296,23 @@ void writeExrParts(const std::string& path, std::span<const ExrPart> parts, cons
 void writePng(const std::string& path, const Image<Rgba8>& image) {
     static_assert(sizeof(Rgba8) == 4, "Rgba8 pixels are packed bytes");
     if (image.empty()) cannotWrite(path, "the image is empty");
-    checkFolder(path);
-    writeAtomically(path, [&](const std::string& tmp) {
-        auto out = OIIO::ImageOutput::create("png");
-        if (!out) cannotWrite(path, "no PNG writer: " + OIIO::geterror());
-        OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-        // The bytes are straight (unassociated) alpha, as the framebuffer holds them: write them as
-        // they are instead of letting OIIO un-premultiply
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-        if (!out->open(tmp, spec)) cannotWrite(path, out->geterror());
-        const bool ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
-        const bool closed = out->close();
-        if (!ok || !closed) cannotWrite(path, out->geterror());
-    });
+    outputTarget(path);  // a device or FIFO is refused before the image is encoded
+    // Encoded into memory: OIIO 2.4's PNG writer records a failed write but its close() still
+    // succeeds, and its file's last buffered bytes are flushed unchecked. The bytes are the same.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    auto out = OIIO::ImageOutput::create("png");
+    if (!out) cannotWrite(path, "no PNG writer: " + OIIO::geterror());
+    if (!out->set_ioproxy(&memory)) cannotWrite(path, "the PNG writer cannot write to memory");
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    // The bytes are straight (unassociated) alpha, as the framebuffer holds them: write them as
+    // they are instead of letting OIIO un-premultiply
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (!out->open(path, spec)) cannotWrite(path, out->geterror());
+    const bool ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
+    const bool closed = out->close();
+    if (!ok || !closed) cannotWrite(path, out->geterror());
+    writeAtomically(path, [&](OutputFile& file) { file.write(bytes.data(), bytes.size()); });
 }
 
 ExrContents readExrHeader(const std::string& path) {
@@ -335,6 +358,53 @@ std::vector<std::uint32_t> readExrUintChannel(const std::string& path, const std
                                       static_cast<std::size_t>(window.max.y - window.min.y + 1));
     readChannels(path, *file, {name}, Imf::UINT, reinterpret_cast<char*>(result.data()));
     return result;
+}
+
+namespace {
+
+// Whether the EXR's line blocks are all there: every part complete by its offset table, and the
+// last part's last line block (the end of the file as ohref writes it) decodes.
+std::string exrDefect(const std::string& path) {
+    try {
+        checkExrHeaders(path);
+        Imf::MultiPartInputFile file(path.c_str());
+        for (int p = 0; p < file.parts(); ++p)
+            if (!Imf::InputPart(file, p).isComplete()) return "part " + std::to_string(p) + " lacks line blocks";
+        Imf::InputPart last(file, file.parts() - 1);
+        const Imath::Box2i window = last.header().dataWindow();
+        const std::size_t width = static_cast<std::size_t>(window.max.x - window.min.x + 1);
+        std::vector<char> row;
+        Imf::FrameBuffer frameBuffer;
+        std::size_t channels = 0;
+        for (auto it = last.header().channels().begin(); it != last.header().channels().end(); ++it) ++channels;
+        row.resize(width * 4 * channels);
+        std::size_t c = 0;
+        for (auto it = last.header().channels().begin(); it != last.header().channels().end(); ++it, ++c) {
+            const Imf::PixelType type = it.channel().type;
+            const std::size_t sample = type == Imf::HALF ? 2 : 4;
+            // yStride 0: every line lands in the one row; x from the data window's left edge
+            char* base = row.data() + c * width * 4 - static_cast<std::ptrdiff_t>(window.min.x) * static_cast<std::ptrdiff_t>(sample);
+            frameBuffer.insert(it.name(), Imf::Slice(type, base, sample, 0));
+        }
+        last.setFrameBuffer(frameBuffer);
+        last.readPixels(window.max.y, window.max.y);
+        return {};
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+}  // namespace
+
+std::string outputDefect(const std::string& path) {
+    char magic[8] = {};
+    std::ifstream in(path, std::ios::binary);
+    if (!in.read(magic, sizeof magic)) return "shorter than any image file";
+    static const unsigned char kPng[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+    static const unsigned char kExr[4] = {0x76, 0x2f, 0x31, 0x01};
+    if (std::memcmp(magic, kPng, 8) == 0) return pngDefect(path);
+    if (std::memcmp(magic, kExr, 4) == 0) return exrDefect(path);
+    return {};
 }
 
 }  // namespace ohref::ref

@@ -16,9 +16,12 @@
 // caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
 // the same inputs give the same bytes (STYLE.md §7). The file is written with OpenEXR itself,
 // because OpenImageIO 2.4's EXR writer always adds the current time as capDate. Writes are
-// atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched. PNG
-// output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs, IDAT, IEND: no
-// time or text chunk), also atomic.
+// atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched.
+// OpenEXR writes through a stream over the temporary's descriptor (writeExrAtomically) whose
+// every write(2) is checked: its own file stream loses the last buffered bytes silently when the
+// disk is full. PNG output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs,
+// IDAT, IEND: no time or text chunk), encoded into memory (OIIO's PNG writer ignores the result
+// of its writes) and then written with checked writes, also atomic.
 //
 // Not here: choosing which buffers to write, flipping GL-order framebuffers, tonemapping.
 #pragma once
@@ -26,7 +29,10 @@
 #include "raster/formats.h"
 #include "raster/image.h"
 
+#include <OpenEXR/ImfIO.h>
+
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <utility>
@@ -67,6 +73,19 @@ struct ExrPart {
 void writeExrParts(const std::string& path, std::span<const ExrPart> parts, const StringMetadata& metadata);
 
 void writePng(const std::string& path, const raster::Image<raster::Rgba8>& image);
+
+// Writes an EXR atomically (ref/io/atomic_file.h) through a checked stream: `write` builds the
+// OpenEXR writer (Imf::OutputFile, Imf::MultiPartOutputFile) on the stream it is given and
+// writes the pixels. A failed write(2), also one OpenEXR's destructors swallow (they write the
+// line offset table), fails the whole write; OpenEXR's exceptions become InputError
+// "<path>: cannot write: <reason>". The bytes are those OpenEXR writes to a file by name.
+void writeExrAtomically(const std::string& path, const std::function<void(Imf::OStream& stream)>& write);
+
+// "" when the file at `path` is complete as far as a cheap check can tell, else why not: a PNG
+// must be whole (pngDefect: chunks up to IEND at the end of the file); an EXR must open, every
+// part must have all its line blocks, and the last part's last block (the end of the file ohref
+// writes) must read. Other formats are not checked (""). For `render --resume`.
+std::string outputDefect(const std::string& path);
 
 // What readExrHeader reports: the data window's size, the channel names in the file's order
 // (EXR keeps them sorted by name: "final.A" before "final.B"), and every string attribute of the

@@ -1,6 +1,6 @@
 #include "ref/scene/environment.h"
 
-#include "ref/io/atomic_file.h"
+#include "ref/io/output.h"
 #include "ref/scene/builtin/builtin_studio.h"
 #include "ref/io/error.h"
 
@@ -52,24 +52,22 @@ void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path)
     OHREF_CHECK(!image.empty(), "an environment to write");
     // OpenEXR directly, as ref/io/output.cpp does: OpenImageIO 2.4's EXR writer always adds the
     // current time (capDate), and the file must be the same bytes every time (STYLE.md §7).
-    writeAtomically(path, [&](const std::string& tmp) {
-        try {
-            Imf::Header header(image.width, image.height);
-            header.compression() = Imf::ZIP_COMPRESSION;
-            header.lineOrder() = Imf::INCREASING_Y;
-            Imf::FrameBuffer frameBuffer;
-            const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
-            char* base = reinterpret_cast<char*>(const_cast<raster::Rgb32f*>(image.pixels.data()));
-            for (const auto& [name, offset] : {std::pair<const char*, std::size_t>{"R", 0}, {"G", 4}, {"B", 8}}) {
-                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-                frameBuffer.insert(name, Imf::Slice(Imf::FLOAT, base + offset, pixel, row));
-            }
-            Imf::OutputFile file(tmp.c_str(), header);
-            file.setFrameBuffer(frameBuffer);
-            file.writePixels(image.height);
-        } catch (const std::exception& e) {
-            throw InputError(path + ": cannot write: " + e.what());
+    // Through ref/io/output.h's checked stream, atomically: a full disk is an error, never a
+    // short file.
+    writeExrAtomically(path, [&](Imf::OStream& stream) {
+        Imf::Header header(image.width, image.height);
+        header.compression() = Imf::ZIP_COMPRESSION;
+        header.lineOrder() = Imf::INCREASING_Y;
+        Imf::FrameBuffer frameBuffer;
+        const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
+        char* base = reinterpret_cast<char*>(const_cast<raster::Rgb32f*>(image.pixels.data()));
+        for (const auto& [name, offset] : {std::pair<const char*, std::size_t>{"R", 0}, {"G", 4}, {"B", 8}}) {
+            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+            frameBuffer.insert(name, Imf::Slice(Imf::FLOAT, base + offset, pixel, row));
         }
+        Imf::OutputFile file(stream, header);
+        file.setFrameBuffer(frameBuffer);
+        file.writePixels(image.height);
     });
 }
 
