@@ -25,10 +25,12 @@ void checkReportOutputs(const std::string& report) {
     if (path.extension() != ".json") return probeOutputFolder(report);
     const std::string folder = path.parent_path().empty() ? std::string(".") : path.parent_path().string();
     std::error_code ec;
-    if (std::filesystem::is_directory(folder, ec))
-        checkOutputs({{"--report", report}});
-    else
+    if (std::filesystem::is_directory(folder, ec)) return checkOutputs({{"--report", report}});
+    try {
         probeOutputFolder(folder);
+    } catch (const InputError& e) {
+        throw InputError("--report " + report + ": " + e.what());
+    }
 }
 
 class GoldenCommand final : public Command {

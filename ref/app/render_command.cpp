@@ -159,7 +159,7 @@ int commandSequence(RenderOptions o) {
     });
     progress.reset();
     if (!o.quiet)
-        std::printf("ohref: rendered %zu frames of %s%s at %g fps (%d skipped: their files exist) in %.1f s: %s\n", todo.size(),
+        std::printf("ohref: rendered %zu frames of %s%s at %g fps (%d skipped: their files exist and are complete) in %.1f s: %s\n", todo.size(),
                     o.frames.c_str(), shard.count > 1 ? (" shard " + shardLabel(shard)).c_str() : "", o.fps, skipped,
                     watch.seconds(), o.exrOut.c_str());
     return 0;

@@ -311,10 +311,11 @@ void probeOutputFolder(const std::string& folder) {
     for (;;) {
         struct stat st {};
         if (::stat(current.c_str(), &st) == 0) {
-            if (!S_ISDIR(st.st_mode)) cannotWrite(folder, current.string() + " is not a folder");
-            break;
+            if (S_ISDIR(st.st_mode)) break;
+            if (missing.empty()) cannotWrite(folder, "is not a folder");
+            cannotWrite(folder, "cannot create the folder: " + current.string() + " is not a folder");
         }
-        if (errno != ENOENT && errno != ENOTDIR) cannotWrite(folder, current.string() + ": " + std::strerror(errno));
+        if (errno != ENOENT && errno != ENOTDIR && errno != ENAMETOOLONG) cannotWrite(folder, current.string() + ": " + std::strerror(errno));
         missing.push_back(current.filename().string());
         const fs::path parent = current.parent_path();
         if (parent.empty() || parent == current) {

@@ -3,9 +3,12 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -54,6 +57,57 @@ inline pid_t startOhref(const std::vector<std::string>& args, const std::string&
         _exit(127);
     }
     return pid;
+}
+
+// How runOhrefLimited starts ohref.
+struct RunLimits {
+    // RLIMIT_FSIZE in bytes (< 0: unchanged): a write(2) past it fails with EFBIG, as on a full
+    // disk, without root or a small file system.
+    long long fileSizeBytes = -1;
+    // SIGXFSZ ignored in the child (inherited through exec): write(2) fails instead of the signal
+    // killing the process. false: the default action, to check that ohref ignores it itself.
+    bool ignoreSigxfsz = true;
+};
+
+// Runs `ohref ARGS` without a shell under `limits`, stdout and stderr captured through a pipe
+// (a pipe is no file, so the size limit never cuts the messages). exitCode is -1 when a signal
+// ended it.
+inline RunResult runOhrefLimited(const std::vector<std::string>& args, const RunLimits& limits = {}) {
+    int fds[2];
+    if (::pipe(fds) != 0) return {};
+    const pid_t pid = fork();
+    if (pid == 0) {
+        ::close(fds[0]);
+        dup2(fds[1], 1);
+        dup2(fds[1], 2);
+        if (limits.ignoreSigxfsz) ::signal(SIGXFSZ, SIG_IGN);
+        else ::signal(SIGXFSZ, SIG_DFL);
+        if (limits.fileSizeBytes >= 0) {
+            rlimit limit{};
+            ::getrlimit(RLIMIT_FSIZE, &limit);
+            limit.rlim_cur = static_cast<rlim_t>(limits.fileSizeBytes);
+            ::setrlimit(RLIMIT_FSIZE, &limit);
+        }
+        std::vector<char*> argv{const_cast<char*>(OHREF_BINARY)};
+        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        execv(OHREF_BINARY, argv.data());
+        _exit(127);
+    }
+    ::close(fds[1]);
+    RunResult r;
+    char buffer[4096];
+    for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) != 0;) {
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) break;
+        r.output.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
 }
 
 // A whole file as text ("" when missing).
