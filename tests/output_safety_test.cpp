@@ -295,6 +295,10 @@ TEST(OutputSafety, UncreatableOutputsFailBeforeRendering) {
     const std::string job = missingSceneJob(dir);
     writeText(dir.file("plain"), "a file, not a folder");
     writeText(dir.file("test.png"), "not read: the outputs are checked first");
+    // The real manifest, without the jobs it names: an error about refs/ comes before any job.
+    fs::create_directory(dir.path() / "golden");
+    fs::copy_file(fs::path(OHREF_SOURCE_DIR) / "golden" / "manifest.json", dir.path() / "golden" / "manifest.json");
+    writeText(dir.file("golden/refs"), "a file, not a folder");
     const long max = ::pathconf(dir.path().c_str(), _PC_NAME_MAX);
     ASSERT_GT(max, 20);
     const std::string stem = std::string(static_cast<std::size_t>(max) - 5, 'n');  // stem + ".exr" fits, + ".tmp-PID" does not
@@ -319,7 +323,7 @@ TEST(OutputSafety, UncreatableOutputsFailBeforeRendering) {
          "--report " + dir.file("plain/r.json") + ": " + dir.file("plain") + ": cannot write: is not a folder"},
         {{"golden", "check", "--golden", dir.file("no_golden"), "--report", dir.file("plain/reports")},
          dir.file("plain/reports") + ": cannot write: cannot create the folder: " + dir.file("plain") + " is not a folder"},
-        {{"golden", "update", "--golden", dir.file("plain/golden")}, dir.file("plain/golden/manifest.json") + ": cannot write: no such folder"},
+        {{"golden", "update", "--golden", dir.file("golden")}, dir.file("golden/refs") + ": cannot write: is not a folder"},
         {{"export-scene", "-o", dir.file("plain/export")}, dir.file("plain/export") + ": cannot write: cannot create the folder"},
     };
     for (const auto& [args, message] : cases) {
@@ -328,7 +332,7 @@ TEST(OutputSafety, UncreatableOutputsFailBeforeRendering) {
         EXPECT_TRUE(contains(r.output, message)) << args[0] << ": " << r.output;
         EXPECT_TRUE(!contains(message, "file name is") || contains(r.output, tooLong)) << r.output;
     }
-    EXPECT_EQ(dir.entries(), (std::vector<std::string>{"missing_scene.json", "plain", "test.png"}));
+    EXPECT_EQ(dir.entries(), (std::vector<std::string>{"golden", "missing_scene.json", "plain", "test.png"}));
 }
 
 // A read-only folder fails before rendering. Root writes into read-only folders, so this runs

@@ -65,10 +65,13 @@ class GoldenCommand final : public Command {
         if (*merge_) return goldenMerge(mergeFiles_);
         if (*update_) {
             // The manifest and the references are rewritten after every scene has rendered:
-            // check first that they can be.
+            // check first that they can be (a missing golden folder is left to the manifest's read).
             const std::filesystem::path golden(options_.goldenDir);
-            checkOutputs({{"--golden", (golden / "manifest.json").string()}});
-            probeOutputFolder((golden / "refs").string());
+            std::error_code ec;
+            if (std::filesystem::is_directory(golden, ec)) {
+                checkOutputs({{"--golden", (golden / "manifest.json").string()}});
+                probeOutputFolder((golden / "refs").string());
+            }
             return goldenUpdate(options_);
         }
         return kExitBadInput;

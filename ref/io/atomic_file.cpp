@@ -299,7 +299,13 @@ void probeOutput(const std::string& path) {
     checkFolder(path, target);
     const std::string tmp = tempPathFor(target);
     setActiveTemp(tmp);
-    const int fd = createTemp(path, target, tmp);
+    int fd = -1;
+    try {
+        fd = createTemp(path, target, tmp);
+    } catch (...) {
+        gHaveActiveTemp = 0;
+        throw;
+    }
     ::close(fd);
     ::unlink(tmp.c_str());
     gHaveActiveTemp = 0;
