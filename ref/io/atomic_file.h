@@ -1,4 +1,4 @@
-// ref/io/atomic_file.h: outputs that appear whole or not at all (STYLE.md §5, docs/robustness.md
+// ref/io/atomic_file.h: outputs that appear whole or not at all (docs/robustness.md
 // "Outputs").
 //
 // An output path names its target: the path itself, or, for a symbolic link, the file the link
