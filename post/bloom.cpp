@@ -57,7 +57,7 @@ Float4 load4(const Rgba16f& p) {
     return Float4{p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat()};
 }
 
-// An RGBA16F render-target store (ALGORITHMS.md §7.7, §9.5: raster::Half rounds as the GPU does).
+// An RGBA16F render-target store (docs/algorithms.md §7.7, §9.5: raster::Half rounds as the GPU does).
 Rgba16f store4(Float4 c) {
     return {Half::fromFloat(c[0]), Half::fromFloat(c[1]), Half::fromFloat(c[2]), Half::fromFloat(c[3])};
 }
@@ -82,7 +82,7 @@ struct FloatTexture {
     const Float4* row(int y) const { return texels.data() + static_cast<std::size_t>(y) * width; }
 };
 
-// One axis of a LINEAR, CLAMP_TO_EDGE fetch (ALGORITHMS.md §7.5): x = u·W − 0.5, i0 = floor(x),
+// One axis of a LINEAR, CLAMP_TO_EDGE fetch (docs/algorithms.md §7.5): x = u·W − 0.5, i0 = floor(x),
 // α = x − i0, texels clamp(i0, 0, W − 1) and clamp(i0 + 1, 0, W − 1) with weights 1 − α and α
 // (float32, without the 8-bit quantization of some GPUs, §9.10). A tap's x depends on the column
 // only and its y on the row only, so each is computed once per column or row, not per tap.
@@ -108,7 +108,7 @@ Float4 bilinear(const FloatTexture& src, const AxisTap& tx, const AxisTap& ty) {
     return (top * ty.w0) + (bottom * ty.w1);
 }
 
-// ALGORITHMS.md §3.1 and §9.2: the halfpixel of the texture being read, h = offset·(0.5/W, 0.5/H).
+// docs/algorithms.md §3.1 and §9.2: the halfpixel of the texture being read, h = offset·(0.5/W, 0.5/H).
 glm::vec2 halfpixel(ImageView<const Rgba16f> src, float offset) {
     return offset * glm::vec2(0.5f / static_cast<float>(src.width), 0.5f / static_cast<float>(src.height));
 }
@@ -139,7 +139,7 @@ std::vector<AxisTaps> columnTaps(int dstWidth, float h, int srcWidth) {
     return columns;
 }
 
-// ALGORITHMS.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
+// docs/algorithms.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
 // taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12. (KWin's
 // shader interleaves axis and diagonal taps around the circle; the engine's shader is not in the
 // spec, so §3.1's grouping is the reference. The orders differ by float32 round-off only.)
@@ -164,12 +164,12 @@ void checkLevel(int level) { OHREF_CHECK(level >= 1 && level <= kBloomLevels, "b
 
 }  // namespace
 
-// ALGORITHMS.md §9.2: offset = 1 + 2·radius.
+// docs/algorithms.md §9.2: offset = 1 + 2·radius.
 float bloomOffset(float radius) {
     return 1.0f + (2.0f * radius);
 }
 
-// ALGORITHMS.md §9.2 and PIPELINE.md step 5: Rec.709 luminance of the linear colour, kept when it
+// docs/algorithms.md §9.2 and docs/pipeline.md §5.5: Rec.709 luminance of the linear colour, kept when it
 // exceeds the threshold (strictly greater; a NaN luminance is not greater, so it gives black).
 void bloomBrightPass(float threshold, ImageView<const Rgba16f> src, ImageView<Rgba16f> dst) {
     checkSameSize("bright pass", src.width, src.height, dst.width, dst.height);
@@ -183,7 +183,7 @@ void bloomBrightPass(float threshold, ImageView<const Rgba16f> src, ImageView<Rg
     });
 }
 
-// ALGORITHMS.md §3.1 Down (Bjørge 2015; KWin's blur shader order): 4·centre, then the diagonals
+// docs/algorithms.md §3.1 Down (Bjørge 2015; KWin's blur shader order): 4·centre, then the diagonals
 // −h, +h, (h.x, −h.y), (−h.x, h.y), divided by 8. With a 2:1 ratio and offset 1 this is a 2×2 box.
 void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("down source", src.width, src.height);
@@ -205,7 +205,7 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
     });
 }
 
-// ALGORITHMS.md §3.1 Up (Bjørge 2015), stored once.
+// docs/algorithms.md §3.1 Up (Bjørge 2015), stored once.
 void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("up source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
@@ -218,7 +218,7 @@ void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst
     });
 }
 
-// ALGORITHMS.md §3.2 step 3 and §9.2, the additive chain: U_k = Up(U_{k+1}) + L_k. The sum is
+// docs/algorithms.md §3.2 step 3 and §9.2, the additive chain: U_k = Up(U_{k+1}) + L_k. The sum is
 // formed in float32 and rounded to fp16 once, as a shader that reads L_k and returns the sum does.
 void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgba16f> add,
                  ImageView<Rgba16f> dst) {
@@ -285,7 +285,7 @@ void bloomUpsampleStep(float offset, int width, int height, BloomScratch& scratc
     kawaseUp(std::as_const(scratch.up[0]).view(), offset, scratch.bloom.view());
 }
 
-// ALGORITHMS.md §3.2 with §9.2's choices (see bloom.h): bright pass, 4 Downs, the additive Up
+// docs/algorithms.md §3.2 with §9.2's choices (see bloom.h): bright pass, 4 Downs, the additive Up
 // chain, a last Up to the internal size, then HDR += intensity·bloom; the frame's own passes.
 void bloom(const BloomParams& params, ImageView<const Rgba16f> hdrIn, BloomScratch& scratch,
            ImageView<Rgba16f> hdrOut) {

@@ -1,14 +1,14 @@
 // post/bloom.h: dual-Kawase bloom on HDR_COLOR (RGBA16F), in place or into another buffer.
 //
-// ALGORITHMS.md §3 (Bjørge 2015, "Bandwidth-Efficient Rendering"), with the choices of §9.2 and
-// PIPELINE.md step 5:
+// docs/algorithms.md §3 (Bjørge 2015, "Bandwidth-Efficient Rendering"), with the choices of §9.2 and
+// docs/pipeline.md §5.5:
 //   bright = hdrIn where luminanceRec709(hdrIn.rgb) > threshold (strictly: "exceeds"), else 0;
 //   L1 = Down(bright), L_{k+1} = Down(L_k) for k = 1..3, size_{k+1} = max(1, floor(size_k/2));
 //   U4 = L4, U_k = Up(U_{k+1}) + L_k for k = 3, 2, 1 (one fp16 store of the sum);
 //   bloom = Up(U1) at the internal size;  hdrOut.rgb = hdrIn.rgb + intensity·bloom.rgb.
 // Down and Up are §3.1's filters with the halfpixel h = offset·(0.5/srcW, 0.5/srcH) of the texture
 // being read and offset = 1 + 2·radius (radius 0: the plain 2×2-box chain). Taps are bilinear
-// fetches with CLAMP_TO_EDGE (ALGORITHMS.md §7.5: x = u·W − 0.5, clamp(i, 0, W − 1)), the sampler
+// fetches with CLAMP_TO_EDGE (docs/algorithms.md §7.5: x = u·W − 0.5, clamp(i, 0, W − 1)), the sampler
 // the engine uses for its ping-pong buffers, at the destination's texel-centre UV (x + 0.5)/dstW;
 // the bilinear weights are not quantized (§9.10). Every level is an RGBA16F target: each pass's
 // output goes through raster::Half::fromFloat (§7.7, §9.5), and the composite is stored the same
@@ -30,11 +30,11 @@
 
 namespace ohref::post {
 
-// PIPELINE.md's defaults (the engine's setBloom).
+// docs/pipeline.md §3's defaults (the engine's setBloom).
 struct BloomParams {
     float threshold = 0.9f;  // Rec.709 luminance of linear HDR that a pixel must exceed
     float intensity = 0.15f;  // scale of the bloom added to HDR
-    float radius = 0.4f;      // tap spread: offset = 1 + 2·radius (ALGORITHMS.md §9.2)
+    float radius = 0.4f;      // tap spread: offset = 1 + 2·radius (docs/algorithms.md §9.2)
 };
 
 // The number of Down levels (and of Up levels) of the chain.
@@ -42,7 +42,7 @@ inline constexpr int kBloomLevels = 4;
 
 // The levels of one bloom pass, kept so that `ohref render` can write them as EXR layers. Each step
 // below resizes its image to the level's size (and leaves it alone when it already has that size).
-//   bright  — the bright pass, internal size (L0 of ALGORITHMS.md §3.2);
+//   bright  — the bright pass, internal size (L0 of docs/algorithms.md §3.2);
 //   down[0] — L1 at ½, down[1] — L2 at ¼, down[2] — L3 at ⅛, down[3] — L4 at 1/16 (each size
 //             max(1, floor(size/2)) of the one before);
 //   up[k]   — U_{k+1}: up[3] = U4 (a copy of L4), up[2] = U3, up[1] = U2, up[0] = U1 (L1's size);
@@ -54,10 +54,10 @@ struct BloomScratch {
     raster::Image<raster::Rgba16f> bloom;
 };
 
-// offset = 1 + 2·radius (ALGORITHMS.md §9.2), in float32.
+// offset = 1 + 2·radius (docs/algorithms.md §9.2), in float32.
 float bloomOffset(float radius);
 
-// Size of the next level: max(1, floor(size/2)) (ALGORITHMS.md §3.2).
+// Size of the next level: max(1, floor(size/2)) (docs/algorithms.md §3.2).
 inline int bloomLevelSize(int size) {
     return size / 2 > 1 ? size / 2 : 1;
 }
@@ -67,11 +67,11 @@ inline int bloomLevelSize(int size) {
 void bloomBrightPass(float threshold, raster::ImageView<const raster::Rgba16f> src,
                      raster::ImageView<raster::Rgba16f> dst);
 
-// ALGORITHMS.md §3.1 Down: (4·S(uv) + S(uv − h) + S(uv + h) + S(uv + (h.x, −h.y)) + S(uv + (−h.x, h.y)))/8
+// docs/algorithms.md §3.1 Down: (4·S(uv) + S(uv − h) + S(uv + h) + S(uv + (h.x, −h.y)) + S(uv + (−h.x, h.y)))/8
 // at every texel centre of dst, h from src's size. Any sizes (bloom() passes dst = src/2).
 void kawaseDown(raster::ImageView<const raster::Rgba16f> src, float offset, raster::ImageView<raster::Rgba16f> dst);
 
-// ALGORITHMS.md §3.1 Up: (S(uv ± (2h.x, 0)) + S(uv ± (0, 2h.y)) + 2·Σ S(uv + (±h.x, ±h.y)))/12 at every
+// docs/algorithms.md §3.1 Up: (S(uv ± (2h.x, 0)) + S(uv ± (0, 2h.y)) + 2·Σ S(uv + (±h.x, ±h.y)))/12 at every
 // texel centre of dst, h from src's size. Any sizes (bloom() passes dst = the next larger level).
 void kawaseUp(raster::ImageView<const raster::Rgba16f> src, float offset, raster::ImageView<raster::Rgba16f> dst);
 

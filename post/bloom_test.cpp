@@ -37,7 +37,7 @@ float maxRed(const Image<Rgba16f>& img) {
     return m;
 }
 
-// A fixed hash of (x, y, channel) to [0, 1): test inputs without a generator (STYLE.md §7).
+// A fixed hash of (x, y, channel) to [0, 1): test inputs without a generator (docs/architecture.md §7).
 float hash01(int x, int y, int c) {
     std::uint32_t h = static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u ^
                       static_cast<std::uint32_t>(c) * 83492791u;
@@ -57,7 +57,7 @@ Image<Rgba16f> hashImage(int w, int h) {
     return img;
 }
 
-// The 64×64 impulse of ALGORITHMS.md §3.2 step 4: one texel of value 1 at (31, 31).
+// The 64×64 impulse of docs/algorithms.md §3.2 step 4: one texel of value 1 at (31, 31).
 Image<Rgba16f> impulse64() {
     Image<Rgba16f> img(64, 64, Rgba16f{});
     img(31, 31) = rgba(1.0f, 1.0f, 1.0f, 1.0f);
@@ -70,13 +70,13 @@ double fp16Tolerance(double value, int stores) {
     return stores * std::ldexp(std::fabs(value), -10) + stores * std::ldexp(1.0, -24);
 }
 
-// ALGORITHMS.md §9.2: offset = 1 + 2·radius; radius 0 is offset 1, the default 0.4 is 1.8.
+// docs/algorithms.md §9.2: offset = 1 + 2·radius; radius 0 is offset 1, the default 0.4 is 1.8.
 TEST(Bloom, RadiusZeroIsOffsetOne) {
     EXPECT_EQ(bloomOffset(0.0f), 1.0f);
     EXPECT_EQ(bloomOffset(0.4f), 1.8f);
 }
 
-// ALGORITHMS.md §3.2 step 4: with offset 1 each Down of the impulse is a 2×2 box, so every level
+// docs/algorithms.md §3.2 step 4: with offset 1 each Down of the impulse is a 2×2 box, so every level
 // keeps the energy exactly (Σ·area = 1) and L4 (4×4) is 0.00390625 at (1, 1), zero elsewhere.
 TEST(Bloom, ImpulseDownLevelsKeepEnergy) {
     const Image<Rgba16f> hdr = impulse64();
@@ -102,7 +102,7 @@ TEST(Bloom, ImpulseDownLevelsKeepEnergy) {
     }
 }
 
-// ALGORITHMS.md §3.2 step 4, additive chain (U_k = Up(U_{k+1}) + L_k, then Up to 64×64):
+// docs/algorithms.md §3.2 step 4, additive chain (U_k = Up(U_{k+1}) + L_k, then Up to 64×64):
 // Σ = 3.976471304 and 6.352087e-2 at (31, 31), float64 values; ours are fp16 levels rounded toward
 // zero, 4 lossy stores deep (L1..L4 are exact, then U3, U2, U1, bloom), hence the tolerance.
 // Measured: Σ = 3.971182, (31, 31) = 6.347656e-2 (toward zero biases every store down, 0.13%).
@@ -120,7 +120,7 @@ TEST(Bloom, ImpulseAdditiveChainMatchesAlgorithms32) {
     EXPECT_EQ(out(0, 0).r, scratch.bloom(0, 0).r);
 }
 
-// ALGORITHMS.md §3.2 step 4, Bjørge's pure chain (each Up reads only the previous Up) from L4 back
+// docs/algorithms.md §3.2 step 4, Bjørge's pure chain (each Up reads only the previous Up) from L4 back
 // to 64×64: Σ = 0.976471304 (border leakage), U0(31,31) = 6.104886e-4, U0(32,32) = 5.745286e-4,
 // max = 7.323268e-4. Four fp16 stores after the exact L4. Measured: Σ = 0.975002,
 // 6.093979e-4, 5.736351e-4, max 7.314682e-4.
@@ -142,7 +142,7 @@ TEST(Bloom, ImpulsePureChainMatchesAlgorithms32) {
     EXPECT_NEAR(maxRed(u), 7.323268e-4, fp16Tolerance(7.323268e-4, 4) + 5e-11);
 }
 
-// ALGORITHMS.md §9.2 "exceeds": a pixel whose Rec.709 luminance equals the threshold is black; one
+// docs/algorithms.md §9.2 "exceeds": a pixel whose Rec.709 luminance equals the threshold is black; one
 // float below the luminance keeps the whole pixel (alpha included); one float above is black.
 TEST(Bloom, BrightPassKeepsOnlyLuminanceAboveThreshold) {
     Image<Rgba16f> src(1, 1, rgba(1.25f, 0.75f, 0.5f, 0.625f));
@@ -165,7 +165,7 @@ TEST(Bloom, BrightPassKeepsOnlyLuminanceAboveThreshold) {
     EXPECT_EQ(out(0, 0), p) << "nothing bright: the bloom is 0";
 }
 
-// STYLE.md §6 property: a Kawase step (Down or Up, any offset, odd sizes) preserves a constant
+// docs/architecture.md §6 property: a Kawase step (Down or Up, any offset, odd sizes) preserves a constant
 // image to one fp16 ulp (the bilinear mix and the /8, /12 are float32; the store rounds toward zero).
 TEST(Bloom, KawaseStepPreservesConstant) {
     const float c = Half::fromFloat(0.7269474f).toFloat();  // 0.7265625, fp16 ulp 2^-11 in [0.5, 1)
@@ -188,7 +188,7 @@ TEST(Bloom, KawaseStepPreservesConstant) {
     }
 }
 
-// ALGORITHMS.md §3.1: with an exact 2:1 ratio and offset 1, Down is the 2×2 box. Inputs are
+// docs/algorithms.md §3.1: with an exact 2:1 ratio and offset 1, Down is the 2×2 box. Inputs are
 // multiples of 1/8 below 4, so every float32 step is exact and the bits can be compared.
 TEST(Bloom, DownWithOffsetOneIsTwoByTwoBox) {
     Image<Rgba16f> src(16, 8);
@@ -208,7 +208,7 @@ TEST(Bloom, DownWithOffsetOneIsTwoByTwoBox) {
         }
 }
 
-// ALGORITHMS.md §3.2 step 2: level sizes max(1, floor(size/2)); 17×9 → 8×4, 4×2, 2×1, 1×1. Each
+// docs/algorithms.md §3.2 step 2: level sizes max(1, floor(size/2)); 17×9 → 8×4, 4×2, 2×1, 1×1. Each
 // up[k] has down[k]'s size; bright and bloom have the internal size.
 TEST(Bloom, LevelSizesForOddSizes) {
     const Image<Rgba16f> hdr = hashImage(17, 9);
@@ -240,7 +240,7 @@ TEST(Bloom, LevelSizesForOddSizes) {
     EXPECT_EQ(bloomLevelSize(1081), 540);
 }
 
-// PIPELINE.md step 5: HDR += 0·bloom leaves HDR bit for bit (finite, non-negative inputs).
+// docs/pipeline.md §5.5: HDR += 0·bloom leaves HDR bit for bit (finite, non-negative inputs).
 TEST(Bloom, IntensityZeroLeavesHdrUnchanged) {
     const Image<Rgba16f> hdr = hashImage(37, 23);
     Image<Rgba16f> out(37, 23);
@@ -271,7 +271,7 @@ TEST(Bloom, KeepsAlphaAndWorksInPlace) {
     EXPECT_TRUE(anyChanged);
 }
 
-// STYLE.md §7 metamorphic: 1 thread and 4 threads give the same bits, at every level.
+// docs/architecture.md §7 metamorphic: 1 thread and 4 threads give the same bits, at every level.
 TEST(Bloom, OneAndFourThreadsBitIdentical) {
     const Image<Rgba16f> hdr = hashImage(131, 77);
     Image<Rgba16f> out1(131, 77), out4(131, 77);

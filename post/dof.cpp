@@ -34,7 +34,7 @@ int floorToInt(float x) {
     return x < static_cast<float>(i) ? i - 1 : i;
 }
 
-// ALGORITHMS.md §7.5 bilinear with CLAMP_TO_EDGE at the pixel position p (= u·W, v·H).
+// docs/algorithms.md §7.5 bilinear with CLAMP_TO_EDGE at the pixel position p (= u·W, v·H).
 glm::vec4 bilinearClamp(ImageView<const Rgba32f> img, float px, float py) {
     const float x = px - 0.5f, y = py - 0.5f;
     const int i0 = floorToInt(x), j0 = floorToInt(y);
@@ -46,7 +46,7 @@ glm::vec4 bilinearClamp(ImageView<const Rgba32f> img, float px, float py) {
     return mix(top, bottom, b);
 }
 
-// ALGORITHMS.md §7.5 NEAREST with CLAMP_TO_EDGE at the pixel position p: floor(p) clamped.
+// docs/algorithms.md §7.5 NEAREST with CLAMP_TO_EDGE at the pixel position p: floor(p) clamped.
 bool nearestIsBackground(ImageView<const std::uint8_t> mask, float px, float py) {
     const int x = std::clamp(floorToInt(px), 0, mask.width - 1);
     const int y = std::clamp(floorToInt(py), 0, mask.height - 1);
@@ -74,7 +74,7 @@ Rgba16f store(glm::vec4 c) {
     return {Half::fromFloat(c.r), Half::fromFloat(c.g), Half::fromFloat(c.b), Half::fromFloat(c.a)};
 }
 
-// ALGORITHMS.md §9.6: the gathered colour of background pixel (x, y) with CoC coc > 0. The
+// docs/algorithms.md §9.6: the gathered colour of background pixel (x, y) with CoC coc > 0. The
 // centre tap is the texel itself (bilinear at a texel centre, α = β = 0, is that texel exactly).
 glm::vec4 gather(const UnitSpiral& spiral, ImageView<const Rgba32f> hdr, ImageView<const std::uint8_t> mask, int x,
                  int y, float coc) {
@@ -99,13 +99,13 @@ bool sameSize(const ImageView<A>& a, const ImageView<B>& b) {
 
 }  // namespace
 
-// ALGORITHMS.md §9.6.
+// docs/algorithms.md §9.6.
 float circleOfConfusion(const DofParams& params, float viewDepthMetres) {
     const float outside = std::fabs(viewDepthMetres - params.focalDistance) - params.focalRange;
     return params.maxBlur * saturate(outside / params.focalRange);
 }
 
-// ALGORITHMS.md §8.2 (Vogel's golden-angle spiral), float32 in the formula's order.
+// docs/algorithms.md §8.2 (Vogel's golden-angle spiral), float32 in the formula's order.
 glm::vec2 goldenSpiralTap(int i, int n, float radiusPx) {
     const float r = std::sqrt((static_cast<float>(i) + 0.5f) / static_cast<float>(n)) * radiusPx;
     const float theta = static_cast<float>(i) * kGoldenAngle;

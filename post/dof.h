@@ -1,6 +1,6 @@
 // post/dof.h: depth of field on HDR_COLOR (RGBA16F): a bokeh gather over background pixels only.
 //
-// ALGORITHMS.md §9.6 (the model chosen among §8.2's) and PIPELINE.md step 6:
+// docs/algorithms.md §9.6 (the model chosen among §8.2's) and docs/pipeline.md §5.6:
 //   coc_px = maxBlur·saturate((|d − focalDistance| − focalRange)/focalRange),
 // d the linear view depth (metres) of the background pixel being written. The gather takes the
 // centre tap and 32 taps on the golden-angle spiral r_i = sqrt((i + 0.5)/32)·coc_px,
@@ -47,7 +47,7 @@
 
 namespace ohref::post {
 
-// PIPELINE.md's defaults (the engine's setDoF).
+// docs/pipeline.md §3's defaults (the engine's setDoF).
 struct DofParams {
     float focalDistance = 1.2f;  // metres from the camera, along the view axis
     float focalRange = 0.3f;     // metres either side of focalDistance that stay sharp; > 0
@@ -58,11 +58,11 @@ struct DofParams {
 inline constexpr int kDofTaps = 32;
 inline constexpr float kGoldenAngle = 2.399963230f;
 
-// ALGORITHMS.md §9.6: coc_px = maxBlur·saturate((|d − focalDistance| − focalRange)/focalRange),
+// docs/algorithms.md §9.6: coc_px = maxBlur·saturate((|d − focalDistance| − focalRange)/focalRange),
 // float32 in that order; saturate is GPU clamp (a NaN gives 0).
 float circleOfConfusion(const DofParams& params, float viewDepthMetres);
 
-// ALGORITHMS.md §8.2/§9.6: tap i of n on the golden-angle spiral of radius radiusPx, in pixels:
+// docs/algorithms.md §8.2/§9.6: tap i of n on the golden-angle spiral of radius radiusPx, in pixels:
 // r = sqrt((i + 0.5)/n)·radiusPx, θ = i·2.399963230, (r·cos θ, r·sin θ) in float32.
 glm::vec2 goldenSpiralTap(int i, int n, float radiusPx);
 

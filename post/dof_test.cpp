@@ -35,7 +35,7 @@ Image<Rgba16f> run(const DofParams& params, const Frame& f, float clearDepth = 1
     return out;
 }
 
-// A deterministic, varied HDR pattern (no randomness: STYLE.md §7).
+// A deterministic, varied HDR pattern (no randomness: docs/architecture.md §7).
 Rgba16f pattern(int x, int y) {
     return hdr(0.05f + 0.13f * static_cast<float>((x * 7 + y * 3) % 11), 0.5f + 0.25f * static_cast<float>((x + 2 * y) % 5),
                2.0f * static_cast<float>((x * y) % 3), 1.0f);
@@ -44,7 +44,7 @@ Rgba16f pattern(int x, int y) {
 // Exactly representable parameters so the CoC arithmetic is exact in float32.
 const DofParams kExact{2.0f, 0.5f, 8.0f};
 
-// ALGORITHMS.md §9.6: 0 inside the focal range, maxBlur at focalDistance ± 2·focalRange and
+// docs/algorithms.md §9.6: 0 inside the focal range, maxBlur at focalDistance ± 2·focalRange and
 // beyond, maxBlur/2 halfway; all exact here (every intermediate is a short binary fraction).
 TEST(Dof, CircleOfConfusionValues) {
     EXPECT_EQ(circleOfConfusion(kExact, 2.0f), 0.0f);
@@ -56,14 +56,14 @@ TEST(Dof, CircleOfConfusionValues) {
     EXPECT_EQ(circleOfConfusion(kExact, 1.25f), 4.0f);
     EXPECT_EQ(circleOfConfusion(kExact, 50.0f), 8.0f);  // saturated
     EXPECT_EQ(circleOfConfusion(kExact, std::numeric_limits<float>::quiet_NaN()), 0.0f);  // GPU clamp
-    // PIPELINE.md's defaults (1.2, 0.3, 8): float32 round-off of 0.3 and 1.2, a few ulps of 8.
+    // docs/pipeline.md §3's defaults (1.2, 0.3, 8): float32 round-off of 0.3 and 1.2, a few ulps of 8.
     const DofParams defaults;
     EXPECT_EQ(circleOfConfusion(defaults, 1.2f), 0.0f);
     EXPECT_NEAR(circleOfConfusion(defaults, 1.8f), 8.0f, 1e-5f);
     EXPECT_NEAR(circleOfConfusion(defaults, 1.65f), 4.0f, 1e-5f);
 }
 
-// ALGORITHMS.md §8.2/§9.6: r_i = sqrt((i + 0.5)/N)·R, θ_i = i·2.399963230; values from a float64
+// docs/algorithms.md §8.2/§9.6: r_i = sqrt((i + 0.5)/N)·R, θ_i = i·2.399963230; values from a float64
 // evaluation, to float32 round-off of cos/sin of a large angle (θ_31 ≈ 74.4 rad).
 TEST(Dof, GoldenSpiralTapPositions) {
     const glm::vec2 t0 = goldenSpiralTap(0, kDofTaps, 1.0f);
@@ -85,7 +85,7 @@ TEST(Dof, GoldenSpiralTapPositions) {
     }
 }
 
-// ALGORITHMS.md §9.6: pixels covered by the character never change, bit for bit, whatever the
+// docs/algorithms.md §9.6: pixels covered by the character never change, bit for bit, whatever the
 // background around them does; the background does blur (the pass is not a copy).
 TEST(Dof, CharacterPixelsBitIdentical) {
     Frame f(16, 16, hdr(0, 0, 0), 50.0f);
@@ -193,7 +193,7 @@ TEST(Dof, TapsOnCharacterExcluded) {
     EXPECT_EQ(out(1, 8).r.toFloat(), 0.0f);
 }
 
-// STYLE.md §7: one thread and the default arena give the same bits.
+// docs/architecture.md §7: one thread and the default arena give the same bits.
 TEST(Dof, OneThreadMatchesMany) {
     Frame f(40, 70, hdr(0, 0, 0), 100.0f);
     for (int y = 0; y < 70; ++y)

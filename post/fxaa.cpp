@@ -12,7 +12,7 @@ namespace ohref::post {
 
 namespace {
 
-// ALGORITHMS.md §1.2: FXAA_QUALITY__PS and P0…P(PS−1) of the two presets ohref uses.
+// docs/algorithms.md §1.2: FXAA_QUALITY__PS and P0…P(PS−1) of the two presets ohref uses.
 struct Preset15 {
     static constexpr int kPS = 8;
     static constexpr std::array<float, kPS> kP = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 12.0f};
@@ -48,7 +48,7 @@ float floorSmall(float x) {
     return t > x ? t - 1.0f : t;
 }
 
-// ALGORITHMS.md §7.5 bilinear, CLAMP_TO_EDGE: x = u·W − 0.5, i0 = floor(x), α = frac(x), same in
+// docs/algorithms.md §7.5 bilinear, CLAMP_TO_EDGE: x = u·W − 0.5, i0 = floor(x), α = frac(x), same in
 // y; no weight quantization (§9.10). (u, v) are GL texture coordinates, v = 0 at the bottom, so
 // GL texel row j is image row H − 1 − j (§7.1). The search never goes further than 30.5 texels
 // off the image, so floorSmall and the float → int conversions are exact. The fetches are forced
@@ -114,7 +114,7 @@ float fxaaSat(float x) {
     return std::fmin(std::fmax(x, 0.0f), 1.0f);
 }
 
-// Lottes, FXAA 3.11 FxaaPixelShader, quality path (ALGORITHMS.md §1.3), line for line in the
+// Lottes, FXAA 3.11 FxaaPixelShader, quality path (docs/algorithms.md §1.3), line for line in the
 // header's order and association; the header's unrolled search is the loop over Preset::kP.
 template <class Preset, bool kGreenLuma>
 raster::Rgba32f fxaaPixelShader(const FxaaParams& params, const Sampler& tex, Float2 pos, Float2 rcp,
@@ -298,7 +298,7 @@ void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<ra
     });
 }
 
-// The preset and the luma channel, chosen once per call (STYLE.md §8).
+// The preset and the luma channel, chosen once per call (docs/architecture.md §8).
 template <class Fn>
 auto dispatch(const FxaaParams& params, Fn&& fn) {
     if (params.preset == FxaaPreset::P15)

@@ -1,15 +1,15 @@
 // post/fxaa.h: FXAA 3.11, quality path (FXAA_PC = 1), on the LDR image.
 //
-// ALGORITHMS.md §1 and §9.1: a port of Lottes' FxaaPixelShader (Fxaa3_11.h, `#if (FXAA_PC == 1)`,
+// docs/algorithms.md §1 and §9.1: a port of Lottes' FxaaPixelShader (Fxaa3_11.h, `#if (FXAA_PC == 1)`,
 // no gather4, FXAA_DISCARD = 0) in float32, operation for operation in the header's order: the
 // early exit, the edge direction, the end-of-edge search with the preset's step table (preset 29
 // for high, 15 for medium, §1.2), the subpixel blend. Every texture fetch is a bilinear fetch of
-// the RGBA8 input (each channel code/255 as a float, CLAMP_TO_EDGE, ALGORITHMS.md §7.5, no weight
+// the RGBA8 input (each channel code/255 as a float, CLAMP_TO_EDGE, docs/algorithms.md §7.5, no weight
 // quantization, §9.10), at the shader's UV positions; integer-offset fetches are fetches at
 // pos + offset·rcpFrame (§1.1).
 //
 // Rows: ohref images keep row 0 at the TOP; the shader runs in GL's window order, row 0 at the
-// BOTTOM (ALGORITHMS.md §7.1). The port keeps GL's coordinates throughout (pos.y = (jGL + 0.5)/H
+// BOTTOM (docs/algorithms.md §7.1). The port keeps GL's coordinates throughout (pos.y = (jGL + 0.5)/H
 // with jGL = H − 1 − y) and only the sampler maps a GL row to an image row. So the shader's "N"
 // (offset y = −1) is the image row BELOW (y + 1), its "S" the image row above, and the
 // tie-breaks horzSpan (≥), pairN (≥) and directionN (<) fall as on the GPU (§1.4).
@@ -44,7 +44,7 @@ struct FxaaParams {
     bool lumaFromGreen = false;
 };
 
-// What one pixel decided, for tests and for replaying one pixel (STYLE.md §5). Distances are in
+// What one pixel decided, for tests and for replaying one pixel (docs/architecture.md §5). Distances are in
 // texels along the edge (the shader's UV distance times W or H); the rest are the shader's values.
 struct FxaaTrace {
     bool earlyExit = false;

@@ -17,7 +17,7 @@ struct Rgb {
     float r, g, b;
 };
 
-// ALGORITHMS.md §1.5 defines its images in GL rows (j = 0 at the bottom). An ohref image keeps
+// docs/algorithms.md §1.5 defines its images in GL rows (j = 0 at the bottom). An ohref image keeps
 // row 0 at the top, so GL row j is image row H − 1 − j. Alpha holds the §9.1 luma, quantized to
 // 8 bits as the tonemap pass stores it.
 Image<Rgba8> fromGlRows(int w, int h, const std::function<Rgb(int, int)>& colourAt) {
@@ -274,7 +274,7 @@ TEST(Fxaa, SymmetricLineGivesSymmetricOutput) {
     }
 }
 
-// Deterministic (STYLE.md §7): 1 thread and the default arena give the same bytes, and the pass
+// Deterministic (docs/architecture.md §7): 1 thread and the default arena give the same bytes, and the pass
 // agrees with fxaaPixel pixel for pixel, on a busy image.
 TEST(Fxaa, OneThreadEqualsManyAndThePassEqualsThePixel) {
     const int w = 37, h = 45;

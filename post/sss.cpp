@@ -18,7 +18,7 @@ using raster::Rgb16f;
 using raster::Rgba16f;
 
 // SeparableSSS::gaussian: per channel, rr = r/(0.001 + falloff), exp(−rr²/(2v))/(2·3.14·v), in
-// that float32 order; the literal 3.14 is the original's (ALGORITHMS.md §2.2 step 3).
+// that float32 order; the literal 3.14 is the original's (docs/algorithms.md §2.2 step 3).
 glm::vec3 gaussian(float variance, float r, glm::vec3 falloff) {
     glm::vec3 g;
     for (int c = 0; c < 3; ++c) {
@@ -29,7 +29,7 @@ glm::vec3 gaussian(float variance, float r, glm::vec3 falloff) {
 }
 
 // SeparableSSS::profile: d'Eon 2007's red profile without its 0.233·G(0.0064) term
-// (ALGORITHMS.md §2.2 step 4), summed left to right as the original's expression.
+// (docs/algorithms.md §2.2 step 4), summed left to right as the original's expression.
 glm::vec3 profile(float r, glm::vec3 falloff) {
     return (((0.100f * gaussian(0.0484f, r, falloff) + 0.118f * gaussian(0.187f, r, falloff)) +
              0.113f * gaussian(0.567f, r, falloff)) +
@@ -89,7 +89,7 @@ struct BlurConstants {
     bool vertical;
 };
 
-// ALGORITHMS.md §2.3 SSSSBlurPS for one skin pixel, in pixel space with the §9.7 step and the
+// docs/algorithms.md §2.3 SSSSBlurPS for one skin pixel, in pixel space with the §9.7 step and the
 // per-texel skin substitution described in post/sss.h. The direction and SSSS_FOLLOW_SURFACE are
 // template arguments (as the shader's are compile-time), so the tap loop has no branch on them;
 // the arithmetic is the same either way.
@@ -155,7 +155,7 @@ void ssssBlurPass(const BlurConstants& k, ImageView<const Rgb16f> colour, const 
 
 }  // namespace
 
-// ALGORITHMS.md §2.2: port exactly, including the constant 3.14 (SeparableSSS::calculateKernel).
+// docs/algorithms.md §2.2: port exactly, including the constant 3.14 (SeparableSSS::calculateKernel).
 //   offsets  o_i = −RANGE + i·step, step = 2·RANGE/(n − 1); off_i = RANGE·sign(o_i)·|o_i²|/RANGE²
 //   weights  w_i = area_i·P(off_i), area_i = (|off_i − off_{i−1}| + |off_i − off_{i+1}|)/2
 //   then the centre moves to index 0, each channel is divided by its sum, and strength s gives
@@ -197,13 +197,13 @@ std::vector<glm::vec4> sssKernel(int taps, glm::vec3 falloff, glm::vec3 strength
     return kernel;
 }
 
-// ALGORITHMS.md §2.3: 1.0/tan(0.5·radians(SSSS_FOVY)), radians as GLSL's π/180 in float32.
+// docs/algorithms.md §2.3: 1.0/tan(0.5·radians(SSSS_FOVY)), radians as GLSL's π/180 in float32.
 float sssDistanceToProjectionWindow(float fovYDegrees) {
     constexpr float kRadiansPerDegree = 0.017453292519943295f;
     return 1.0f / std::tan(0.5f * (fovYDegrees * kRadiansPerDegree));
 }
 
-// ALGORITHMS.md §2.3: finalStep = sssWidth·scale·dir, ·= strength source, ·= 1.0/3.0 (the shader's
+// docs/algorithms.md §2.3: finalStep = sssWidth·scale·dir, ·= strength source, ·= 1.0/3.0 (the shader's
 // folded constant, "as the kernels range from −3 to 3", applied for every tap count).
 float sssFinalStep(float sssWidth, float distanceToProjectionWindow, float depthM, float strengthSource) {
     const float scale = distanceToProjectionWindow / depthM;
@@ -213,13 +213,13 @@ float sssFinalStep(float sssWidth, float distanceToProjectionWindow, float depth
     return finalStep;
 }
 
-// ALGORITHMS.md §9.7: step_px = width·(d2pw/depthM)·H/3, the UV step scaled by the height for
+// docs/algorithms.md §9.7: step_px = width·(d2pw/depthM)·H/3, the UV step scaled by the height for
 // both directions (isotropic in pixels).
 float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, int height) {
     return sssFinalStep(sssWidth, distanceToProjectionWindow, depthM, 1.0f) * static_cast<float>(height);
 }
 
-// ALGORITHMS.md §2.3 SSSS_FOLLOW_SURFACE: saturate(300·d2pw·sssWidth·|depthM − depth|), left to right.
+// docs/algorithms.md §2.3 SSSS_FOLLOW_SURFACE: saturate(300·d2pw·sssWidth·|depthM − depth|), left to right.
 float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth) {
     return saturate(((kSssFollowSurfaceScale * distanceToProjectionWindow) * sssWidth) * std::fabs(depthM - depth));
 }
@@ -251,7 +251,7 @@ void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageVie
                 sssBlurred);
 }
 
-// PIPELINE.md step 5: HDR_COLOR += strength·(blurred − SSS_ACCUM) on skin pixels, per channel
+// docs/pipeline.md §5.5: HDR_COLOR += strength·(blurred − SSS_ACCUM) on skin pixels, per channel
 // hdr + (strength·(blurred − accum)) in float32, one RGBA16F store.
 void sssComposite(const SssParams& params, ImageView<const Rgba16f> hdrIn, ImageView<const Rgb16f> sssAccum,
                   ImageView<const Rgb16f> sssBlurred, ImageView<const std::uint8_t> skinMask,

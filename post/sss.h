@@ -1,7 +1,7 @@
 // post/sss.h: the separable subsurface-scattering blur of skin and its lighting composite.
 //
-// PIPELINE.md step 5, ALGORITHMS.md §2 (Jimenez et al., iryoku/separable-sss) with the decisions
-// of ALGORITHMS.md §9.7. SSS_ACCUM (RGB16F, the diffuse radiance of skin pixels) is blurred with
+// docs/pipeline.md §5.5, docs/algorithms.md §2 (Jimenez et al., iryoku/separable-sss) with the decisions
+// of docs/algorithms.md §9.7. SSS_ACCUM (RGB16F, the diffuse radiance of skin pixels) is blurred with
 // the sum-of-Gaussians skin kernel (sssKernel, a port of SeparableSSS::calculateKernel, §2.2):
 // horizontally into SssScratch::horizontal (RGB16F, a store rounds as the GPU's), then vertically
 // into SSS_BLURRED (RGB16F), each pass as SSSSBlurPS (§2.3) with follow-surface on. Then
@@ -46,13 +46,13 @@
 
 namespace ohref::post {
 
-// ALGORITHMS.md §2.1: the SeparableSSS constructor's defaults.
+// docs/algorithms.md §2.1: the SeparableSSS constructor's defaults.
 inline constexpr glm::vec3 kSssDefaultFalloff{1.0f, 0.37f, 0.3f};
 inline constexpr glm::vec3 kSssDefaultKernelStrength{0.48f, 0.41f, 0.28f};
-// ALGORITHMS.md §2.3: SSSS_FOLLOW_SURFACE's constant, 300·d2pw·width·|Δdepth|.
+// docs/algorithms.md §2.3: SSSS_FOLLOW_SURFACE's constant, 300·d2pw·width·|Δdepth|.
 inline constexpr float kSssFollowSurfaceScale = 300.0f;
 
-// ALGORITHMS.md §2.2, SeparableSSS::calculateKernel in float32: taps entries, each rgb = the
+// docs/algorithms.md §2.2, SeparableSSS::calculateKernel in float32: taps entries, each rgb = the
 // per-channel weight and a = the offset (in units of finalStep), in the original's order
 // [0, −RANGE, …, +RANGE]; each channel sums to 1. taps must be odd and ≥ 3 (abort otherwise).
 std::vector<glm::vec4> sssKernel(int taps, glm::vec3 falloff = kSssDefaultFalloff,
@@ -73,17 +73,17 @@ struct SssScratch {
     raster::Image<raster::Rgb32f> decoded;     // each pass's input decoded to float32 (exact)
 };
 
-// ALGORITHMS.md §2.3: distanceToProjectionWindow = 1/tan(0.5·radians(fovY)), float32.
+// docs/algorithms.md §2.3: distanceToProjectionWindow = 1/tan(0.5·radians(fovY)), float32.
 float sssDistanceToProjectionWindow(float fovYDegrees);
 
-// ALGORITHMS.md §2.3, in the shader's order: ((sssWidth·(d2pw/depthM))·strengthSource)·(1.0/3.0),
+// docs/algorithms.md §2.3, in the shader's order: ((sssWidth·(d2pw/depthM))·strengthSource)·(1.0/3.0),
 // the step in UV units.
 float sssFinalStep(float sssWidth, float distanceToProjectionWindow, float depthM, float strengthSource = 1.0f);
 
-// ALGORITHMS.md §9.7: the step in pixels, sssFinalStep(...)·H with H the image height.
+// docs/algorithms.md §9.7: the step in pixels, sssFinalStep(...)·H with H the image height.
 float sssStepPx(float sssWidth, float distanceToProjectionWindow, float depthM, int height);
 
-// ALGORITHMS.md §2.3 follow surface: saturate(300·d2pw·sssWidth·|depthM − depth|).
+// docs/algorithms.md §2.3 follow surface: saturate(300·d2pw·sssWidth·|depthM − depth|).
 float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float depthM, float depth);
 
 enum class SssDirection { Horizontal, Vertical };
@@ -102,7 +102,7 @@ void sssBlur(const SssParams& params, raster::ImageView<const raster::Rgb16f> ss
              raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
              SssScratch& scratch, raster::ImageView<raster::Rgb16f> sssBlurred);
 
-// PIPELINE.md step 5: on skin pixels rgb = hdr + strength·(blurred − accum), per channel in
+// docs/pipeline.md §5.5: on skin pixels rgb = hdr + strength·(blurred − accum), per channel in
 // float32, stored RGBA16F; alpha and every non-skin pixel are copied bit for bit. Same sizes
 // (checked). hdrOut may be hdrIn (each pixel reads only itself).
 void sssComposite(const SssParams& params, raster::ImageView<const raster::Rgba16f> hdrIn,

@@ -17,7 +17,7 @@ using raster::Rgb16f;
 using raster::Rgba16f;
 
 // A value printed with 6 significant digits: half a unit of its last place, plus float32
-// round-off of the kernel (ALGORITHMS.md: float32 agrees to about 1e-6).
+// round-off of the kernel (docs/algorithms.md: float32 agrees to about 1e-6).
 float printed6(float value) {
     const float magnitude = std::fabs(value);
     if (magnitude == 0.0f) return 5e-6f;
@@ -32,7 +32,7 @@ void expectKernel(const std::vector<glm::vec4>& kernel, const std::vector<glm::v
             EXPECT_NEAR(kernel[i][c], expected[i][c], printed6(expected[i][c])) << "tap " << i << ", channel " << c;
 }
 
-// ALGORITHMS.md §2.2 table: the 17-tap kernel for the defaults, every printed digit.
+// docs/algorithms.md §2.2 table: the 17-tap kernel for the defaults, every printed digit.
 TEST(SssKernel, SeventeenTapsMatchAlgorithms22Table) {
     const std::vector<glm::vec4> expected = {
         {0.536343f, 0.624624f, 0.748867f, 0.0f},         {0.00317394f, 0.000134823f, 3.77269e-05f, -2.0f},
@@ -47,7 +47,7 @@ TEST(SssKernel, SeventeenTapsMatchAlgorithms22Table) {
     expectKernel(sssKernel(17), expected);
 }
 
-// ALGORITHMS.md §2.2 quotes the 25- and 11-tap centres; the full tables are the shipped presets
+// docs/algorithms.md §2.2 quotes the 25- and 11-tap centres; the full tables are the shipped presets
 // SSSS_QUALITY 2 and 0 of SeparableSSS.h, which §2.2 says the port reproduces.
 TEST(SssKernel, TwentyFiveTapsMatchShippedPreset) {
     const std::vector<glm::vec4> half = {
@@ -81,7 +81,7 @@ TEST(SssKernel, ElevenTapsMatchShippedPreset) {
     expectKernel(sssKernel(11), expected);
 }
 
-// ALGORITHMS.md §2.2 step 8: "each column sums to 1.000000" for any tap count and strength.
+// docs/algorithms.md §2.2 step 8: "each column sums to 1.000000" for any tap count and strength.
 TEST(SssKernel, EachChannelSumsToOne) {
     for (int taps : {11, 17, 25}) {
         for (glm::vec3 strength : {kSssDefaultKernelStrength, glm::vec3(1.0f), glm::vec3(0.0f, 0.5f, 0.9f)}) {
@@ -93,7 +93,7 @@ TEST(SssKernel, EachChannelSumsToOne) {
     }
 }
 
-// ALGORITHMS.md §2.2: red gets the widest blur, blue the narrowest (smallest centre weight in red).
+// docs/algorithms.md §2.2: red gets the widest blur, blue the narrowest (smallest centre weight in red).
 TEST(SssKernel, RedIsWidestBlueNarrowest) {
     const std::vector<glm::vec4> k = sssKernel(25);
     EXPECT_LT(k[0].r, k[0].g);
@@ -102,7 +102,7 @@ TEST(SssKernel, RedIsWidestBlueNarrowest) {
     EXPECT_GT(k[1].g, k[1].b);
 }
 
-// ALGORITHMS.md §2.3 test values (FOVY 20°, sssWidth 0.012).
+// docs/algorithms.md §2.3 test values (FOVY 20°, sssWidth 0.012).
 TEST(SssStep, MatchesAlgorithms23Values) {
     const float d2pw = sssDistanceToProjectionWindow(20.0f);
     EXPECT_NEAR(d2pw, 5.671282f, 5e-7f + 1e-6f * 5.671282f);
@@ -112,7 +112,7 @@ TEST(SssStep, MatchesAlgorithms23Values) {
     EXPECT_NEAR(sssFinalStep(0.012f, d2pw, 1.0f, 0.5f), 0.0113426f, 5e-8f + 1e-6f * 0.0113426f);
 }
 
-// ALGORITHMS.md §9.7: step_px = width·(d2pw/depthM)·H/3, the UV step times the height.
+// docs/algorithms.md §9.7: step_px = width·(d2pw/depthM)·H/3, the UV step times the height.
 TEST(SssStep, PixelStepIsUvStepTimesHeight) {
     const float d2pw = sssDistanceToProjectionWindow(20.0f);
     EXPECT_EQ(sssStepPx(0.012f, d2pw, 1.0f, 1080), sssFinalStep(0.012f, d2pw, 1.0f) * 1080.0f);
@@ -124,7 +124,7 @@ TEST(SssStep, PixelStepIsUvStepTimesHeight) {
     EXPECT_NEAR(sssStepPx(0.012f, d2pw45, 0.5f, 720), 0.012 * (2.41421356 / 0.5) * 720.0 / 3.0, 1e-4);
 }
 
-// ALGORITHMS.md §2.3 follow-surface test values for |Δdepth| = 0.001 / 0.01 / 0.05.
+// docs/algorithms.md §2.3 follow-surface test values for |Δdepth| = 0.001 / 0.01 / 0.05.
 TEST(SssStep, FollowSurfaceMatchesAlgorithms23Values) {
     const float d2pw = sssDistanceToProjectionWindow(20.0f);
     EXPECT_NEAR(sssFollowSurface(d2pw, 0.012f, 1.0f, 1.001f), 0.020417f, 1e-6f);
@@ -163,7 +163,7 @@ float halfUlp(float v) {
     return std::ldexp(1.0f, exponent - 11);
 }
 
-// Property (ALGORITHMS.md §2.2 weights sum to 1, §9.7 only skin read): a constant skin disc inside
+// Property (docs/algorithms.md §2.2 weights sum to 1, §9.7 only skin read): a constant skin disc inside
 // a non-skin, black, nearer surround stays constant after both passes, to one fp16 ulp per pass.
 TEST(SssBlur, ConstantSkinStaysConstant) {
     constexpr int kSize = 24;
@@ -194,7 +194,7 @@ TEST(SssBlur, ConstantSkinStaysConstant) {
     }
 }
 
-// Skin profile (ALGORITHMS.md §2.2: red widest, blue narrowest): one bright skin pixel on
+// Skin profile (docs/algorithms.md §2.2: red widest, blue narrowest): one bright skin pixel on
 // black skin keeps less of itself and spreads further in red than in blue.
 TEST(SssBlur, BrightPixelSpreadsMoreInRedThanBlue) {
     constexpr int kSize = 33;
@@ -221,7 +221,7 @@ TEST(SssBlur, BrightPixelSpreadsMoreInRedThanBlue) {
     EXPECT_GT(out(16, 18).r.toFloat(), out(16, 18).b.toFloat());
 }
 
-// Isotropy (ALGORITHMS.md §9.7: one pixel step for both directions): on a square all-skin image
+// Isotropy (docs/algorithms.md §9.7: one pixel step for both directions): on a square all-skin image
 // the blur of a bright pixel is symmetric under transposition, to one fp16 ulp (the temp RT's
 // store rounds the horizontal sums, which the transposed pixel takes in the other order).
 TEST(SssBlur, IsotropicStepGivesTransposeSymmetry) {
@@ -244,7 +244,7 @@ TEST(SssBlur, IsotropicStepGivesTransposeSymmetry) {
             }
 }
 
-// Follow surface (ALGORITHMS.md §2.3): across a depth step of 1 m, skin far behind barely bleeds
+// Follow surface (docs/algorithms.md §2.3): across a depth step of 1 m, skin far behind barely bleeds
 // into the near skin, far less than with follow-surface off.
 TEST(SssBlur, FollowSurfaceStopsBleedAcrossDepthStep) {
     constexpr int kSize = 32;
@@ -266,7 +266,7 @@ TEST(SssBlur, FollowSurfaceStopsBleedAcrossDepthStep) {
     EXPECT_LT(bleedOn, 0.1f * bleedOff);
 }
 
-// ALGORITHMS.md §9.7 "only skin pixels are read" (post/sss.h: per texel of the bilinear
+// docs/algorithms.md §9.7 "only skin pixels are read" (post/sss.h: per texel of the bilinear
 // footprint): changing the colour and depth of non-skin pixels changes no skin pixel's result.
 TEST(SssBlur, NonSkinPixelsAreNeverRead) {
     constexpr int kSize = 20;
@@ -317,7 +317,7 @@ TEST(SssBlur, InPlaceEqualsSeparateOutput) {
         for (int x = 0; x < kSize; ++x) EXPECT_EQ(inPlace(x, y), separate(x, y)) << "pixel (" << x << ", " << y << ")";
 }
 
-// Determinism (STYLE.md §7): one thread and many give the same bits.
+// Determinism (docs/architecture.md §7): one thread and many give the same bits.
 TEST(SssBlur, ThreadCountDoesNotChangeBits) {
     constexpr int kW = 40, kH = 37;
     Scene s(kW, kH);
@@ -361,7 +361,7 @@ struct CompositeScene {
     }
 };
 
-// PIPELINE.md step 5: non-skin pixels leave the composite bit for bit; skin alpha is kept.
+// docs/pipeline.md §5.5: non-skin pixels leave the composite bit for bit; skin alpha is kept.
 TEST(SssComposite, NonSkinPixelsUntouched) {
     const CompositeScene s;
     const Image<Rgba16f> out = s.run(0.6f);
@@ -375,7 +375,7 @@ TEST(SssComposite, NonSkinPixelsUntouched) {
         }
 }
 
-// PIPELINE.md step 5: strength 0 gives HDR_COLOR back bit for bit.
+// docs/pipeline.md §5.5: strength 0 gives HDR_COLOR back bit for bit.
 TEST(SssComposite, StrengthZeroIsIdentity) {
     const CompositeScene s;
     const Image<Rgba16f> out = s.run(0.0f);
@@ -383,7 +383,7 @@ TEST(SssComposite, StrengthZeroIsIdentity) {
         for (int x = 0; x < 8; ++x) EXPECT_EQ(out(x, y), s.hdr(x, y)) << "pixel (" << x << ", " << y << ")";
 }
 
-// PIPELINE.md step 5: on skin, rgb = hdr + strength·(blurred − accum), one RGBA16F store.
+// docs/pipeline.md §5.5: on skin, rgb = hdr + strength·(blurred − accum), one RGBA16F store.
 TEST(SssComposite, SkinPixelsMixTowardsBlurred) {
     const CompositeScene s;
     const float strength = 0.6f;

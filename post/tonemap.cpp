@@ -24,12 +24,12 @@ float gammaChannel(float x) {
 
 }  // namespace
 
-// Narkowicz 2016, "ACES Filmic Tone Mapping Curve" (the seed's ACESFilm, ALGORITHMS.md §8.3).
+// Narkowicz 2016, "ACES Filmic Tone Mapping Curve" (the seed's ACESFilm, docs/algorithms.md §8.3).
 glm::vec3 ACESFilm(glm::vec3 x) {
     return {acesFilmChannel(x.r), acesFilmChannel(x.g), acesFilmChannel(x.b)};
 }
 
-// ALGORITHMS.md §8.3 then §9.1: ACES, pow(·, 1/2.2) in float (std::pow(float, float)), unorm8;
+// docs/algorithms.md §8.3 then §9.1: ACES, pow(·, 1/2.2) in float (std::pow(float, float)), unorm8;
 // the luma is the dot product of the float gamma colour, summed r, g, b in that order.
 raster::Rgba8 tonemapPixel(glm::vec3 hdr) {
     const glm::vec3 gamma(gammaChannel(hdr.r), gammaChannel(hdr.g), gammaChannel(hdr.b));

@@ -1,8 +1,8 @@
 // post/tonemap.h: HDR_COLOR (RGBA16F) to the LDR image (RGBA8), with the FXAA luma in alpha.
 //
-// PIPELINE.md step 6 and ALGORITHMS.md §8.3, §9.1: per pixel, rgb = ACESFilm(hdr.rgb) (Narkowicz
-// 2016, the seed's shader), then pow(rgb, 1/2.2) (not the sRGB curve, ALGORITHMS.md §7.6), stored
-// as unorm8 (raster::toUnorm8, ALGORITHMS.md §7.7), and alpha = unorm8 of
+// docs/pipeline.md §5.6 and docs/algorithms.md §8.3, §9.1: per pixel, rgb = ACESFilm(hdr.rgb) (Narkowicz
+// 2016, the seed's shader), then pow(rgb, 1/2.2) (not the sRGB curve, docs/algorithms.md §7.6), stored
+// as unorm8 (raster::toUnorm8, docs/algorithms.md §7.7), and alpha = unorm8 of
 // dot(rgbGamma, (0.299, 0.587, 0.114)).
 //
 // Decisions: the luma is taken from the float gamma-space colour, before quantization, and then

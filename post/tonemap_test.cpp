@@ -19,7 +19,7 @@ using raster::Image;
 using raster::Rgba16f;
 using raster::Rgba8;
 
-// ALGORITHMS.md §8.3 quotes 7 decimals: half a unit of the last place plus float32 round-off.
+// docs/algorithms.md §8.3 quotes 7 decimals: half a unit of the last place plus float32 round-off.
 float quoted(float value) {
     return 5e-8f + 1e-6f * std::fabs(value);
 }
@@ -39,7 +39,7 @@ Rgba16f hdr(float r, float g, float b) {
     return {Half::fromFloat(r), Half::fromFloat(g), Half::fromFloat(b), Half::fromFloat(1.0f)};
 }
 
-// ALGORITHMS.md §8.3 table: ACES(x), its ^(1/2.2), the 8-bit code, and ACES(0.6x).
+// docs/algorithms.md §8.3 table: ACES(x), its ^(1/2.2), the 8-bit code, and ACES(0.6x).
 TEST(Tonemap, MatchesAlgorithms83Table) {
     struct Row {
         float x, aces, gamma;

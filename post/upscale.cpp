@@ -17,7 +17,7 @@ float mix(float a, float b, float t) {
     return (a * (1.0f - t)) + (b * t);
 }
 
-// One axis of ALGORITHMS.md §7.5 with CLAMP_TO_EDGE: the two texels and α for destination
+// One axis of docs/algorithms.md §7.5 with CLAMP_TO_EDGE: the two texels and α for destination
 // index i of dstSize over srcSize texels, u = (i + 0.5)/dstSize, x = u·srcSize − 0.5.
 struct Axis {
     int i0, i1;
@@ -40,7 +40,7 @@ struct Unorm8Table {
     }
 };
 
-// ALGORITHMS.md §7.5: mix(mix(t00, t10, α), mix(t01, t11, α), β) of one channel's codes.
+// docs/algorithms.md §7.5: mix(mix(t00, t10, α), mix(t01, t11, α), β) of one channel's codes.
 std::uint8_t blend(const Unorm8Table& t, std::uint8_t c00, std::uint8_t c10, std::uint8_t c01, std::uint8_t c11,
                    float alpha, float beta) {
     const float top = mix(t.value[c00], t.value[c10], alpha);
@@ -50,7 +50,7 @@ std::uint8_t blend(const Unorm8Table& t, std::uint8_t c00, std::uint8_t c10, std
 
 }  // namespace
 
-// PIPELINE.md step 7 with ALGORITHMS.md §7.5.
+// docs/pipeline.md §5.7 with docs/algorithms.md §7.5.
 void upscaleBilinear(raster::ImageView<const Rgba8> src, raster::ImageView<Rgba8> dst, bool opaque) {
     OHREF_CHECK(src.width > 0 && src.height > 0 && dst.width > 0 && dst.height > 0,
                 "blit: a source and a canvas of at least 1x1");

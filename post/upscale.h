@@ -1,8 +1,8 @@
 // post/upscale.h: the blit of the LDR image (RGBA8) to the canvas size.
 //
-// PIPELINE.md step 7 ("bilinear when the internal resolution is lower"; quality low renders at
+// docs/pipeline.md §5.7 ("bilinear when the internal resolution is lower"; quality low renders at
 // 50 % and upscales to the canvas). Destination pixel (x, y) samples the source at its centre,
-// u = (x + 0.5)/dstW, v = (y + 0.5)/dstH, with ALGORITHMS.md §7.5's bilinear and CLAMP_TO_EDGE
+// u = (x + 0.5)/dstW, v = (y + 0.5)/dstH, with docs/algorithms.md §7.5's bilinear and CLAMP_TO_EDGE
 // (x_s = u·srcW − 0.5, i0 = floor(x_s), α = frac(x_s), texels clamp(i, 0, W − 1)), on the float
 // values code/255, blended as GLSL mix(mix(t00, t10, α), mix(t01, t11, α), β) with
 // mix(a, b, t) = a·(1 − t) + b·t, and stored with raster::toUnorm8 (§7.7). Weights are not

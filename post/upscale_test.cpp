@@ -11,7 +11,7 @@ namespace {
 using raster::Image;
 using raster::Rgba8;
 
-// PIPELINE.md step 7 with ALGORITHMS.md §7.5: a 2×2 image upscaled to 4×4. Destination centres
+// docs/pipeline.md §5.7 with docs/algorithms.md §7.5: a 2×2 image upscaled to 4×4. Destination centres
 // map to x_s = −0.25, 0.25, 0.75, 1.25, so the weights are (clamped) 0, ¼, ¾, 1 along each axis;
 // red t00 = 0, t10 = 255, t01 = 100, t11 = 200 gives, by hand, e.g. (1, 1): top 63.75, bottom
 // 125, 0.75·63.75 + 0.25·125 = 79.0625 → 79. No value is within 0.06 of a rounding boundary.

@@ -1,6 +1,6 @@
 // raster/clip.h: homogeneous clipping of triangles before the perspective divide.
 //
-// ALGORITHMS.md §7.1: GL clips to -w <= x, y, z <= w. ohref clips exactly against the near
+// docs/algorithms.md §7.1: GL clips to -w <= x, y, z <= w. ohref clips exactly against the near
 // (z >= -w) and far (z <= w) planes, and against a guard band |x|, |y| <= kGuardBand·w instead of
 // the side planes: inside the band the rasterizer's fixed-point edges are exact, and the pixels
 // a triangle covers are the same as with side-plane clipping (coverage is tested per pixel

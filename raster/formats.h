@@ -1,6 +1,6 @@
 // raster/formats.h: the GPU storage formats the engine renders into, and how a store rounds.
 //
-// ALGORITHMS.md §7.7, §7.8 and §9.5: a store into RGBA16F/RGB16F rounds float32 to binary16
+// docs/algorithms.md §7.7, §7.8 and §9.5: a store into RGBA16F/RGB16F rounds float32 to binary16
 // toward zero and saturates finite overflow to ±65504 (D3D's conversion rules, the measured
 // behaviour of render targets; INF and NaN are kept), unless the one switch kHalfRounding says
 // NearestEven; a store into RGBA8 rounds round(clamp(x, 0, 1)·255); DEPTH_COMPONENT24 stores
@@ -18,7 +18,7 @@ namespace ohref::raster {
 
 enum class HalfRounding { TowardZero, NearestEven };
 
-// ALGORITHMS.md §9.5: the one place the fp16 store rounding is chosen.
+// docs/algorithms.md §9.5: the one place the fp16 store rounding is chosen.
 inline constexpr HalfRounding kHalfRounding = HalfRounding::TowardZero;
 
 // float32 → binary16 bits with the given rounding (NearestEven also overflows to ±INF, as IEEE does).

@@ -11,7 +11,7 @@ namespace {
 float rtz(float v) { return halfBitsToFloat(floatToHalfBits(v, HalfRounding::TowardZero)); }
 float rtne(float v) { return halfBitsToFloat(floatToHalfBits(v, HalfRounding::NearestEven)); }
 
-// ALGORITHMS.md §7.7 test values for fp16 stores.
+// docs/algorithms.md §7.7 test values for fp16 stores.
 TEST(Formats, HalfStoreMatchesAlgorithmsTestValues) {
     EXPECT_EQ(floatToHalfBits(0.1f, HalfRounding::TowardZero), 0x2E66);
     EXPECT_EQ(floatToHalfBits(0.1f, HalfRounding::NearestEven), 0x2E66);
@@ -50,7 +50,7 @@ TEST(Formats, HalfStoreIsIdentityOnHalfValues) {
     }
 }
 
-// ALGORITHMS.md §7.7: UNORM8 stores round(clamp(x, 0, 1)·255).
+// docs/algorithms.md §7.7: UNORM8 stores round(clamp(x, 0, 1)·255).
 TEST(Formats, Unorm8RoundsToNearest) {
     EXPECT_EQ(toUnorm8(0.5f), 128);  // 127.5 rounds away from zero
     EXPECT_EQ(toUnorm8(0.2f), 51);
@@ -62,7 +62,7 @@ TEST(Formats, Unorm8RoundsToNearest) {
     for (int c = 0; c < 256; ++c) EXPECT_EQ(toUnorm8(fromUnorm8(static_cast<std::uint8_t>(c))), c);
 }
 
-// ALGORITHMS.md §7.8 test values for DEPTH_COMPONENT24.
+// docs/algorithms.md §7.8 test values for DEPTH_COMPONENT24.
 TEST(Formats, Depth24MatchesAlgorithmsTestValues) {
     EXPECT_EQ(toDepth24(0.5f), 8388608u);
     EXPECT_FLOAT_EQ(fromDepth24(8388608u), 0.5000000298f);

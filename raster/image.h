@@ -2,7 +2,7 @@
 //
 // Pixels are stored row by row, row 0 first. Which way row 0 faces is the user's convention:
 // textures and environments keep the image file's order (row 0 = top row, glTF UV (0,0));
-// framebuffers (issue 3) keep GL's window order and are flipped when written. The pixel types
+// framebuffers keep GL's window order and are flipped when written. The pixel types
 // here are plain float or byte tuples; the GPU storage formats that round on store (RGBA16F,
 // RGBA8 unorm, DEPTH24) are separate types in raster/formats.h.
 #pragma once

@@ -1,4 +1,4 @@
-// raster/quad.h: 2×2 pixel quads and fine derivatives, as a GPU computes them (ALGORITHMS.md §7.4).
+// raster/quad.h: 2×2 pixel quads and fine derivatives, as a GPU computes them (docs/algorithms.md §7.4).
 //
 // Fragments are shaded in 2×2 quads aligned to even (x, y) in GL window coordinates, and helper
 // invocations evaluate the same triangle's interpolation at quad pixels it does not cover.

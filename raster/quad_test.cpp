@@ -9,7 +9,7 @@
 namespace ohref::raster {
 namespace {
 
-// ALGORITHMS.md §7.4: on a linear UV ramp u = x/W, v = y_gl/H over the whole viewport, every
+// docs/algorithms.md §7.4: on a linear UV ramp u = x/W, v = y_gl/H over the whole viewport, every
 // pixel's fine derivatives are du/dx = 1/W and dv/dy = 1/H (GL y up), dv/dx = du/dy = 0, also
 // for pixels whose quad partner lies in the other triangle of the quad (helper pixels).
 TEST(Quad, FineDerivativesOfALinearUvRamp) {

@@ -22,7 +22,7 @@ std::vector<int> coverage(const std::vector<TriangleSetup>& tris, int w, int h) 
     return hits;
 }
 
-// ALGORITHMS.md §7.2: two triangles sharing an edge cover each pixel centre of their union
+// docs/algorithms.md §7.2: two triangles sharing an edge cover each pixel centre of their union
 // exactly once, even where the diagonal passes through pixel centres (here: every one on it).
 TEST(Rasterizer, SharedDiagonalCoversEachPixelOnce) {
     constexpr int kSize = 8;
@@ -97,7 +97,7 @@ TEST(Rasterizer, BackFacesAreCulled) {
     EXPECT_EQ(tris.size(), 2u);
 }
 
-// ALGORITHMS.md §7.3: attributes are perspective-correct. A quad in the plane y = 0 seen in
+// docs/algorithms.md §7.3: attributes are perspective-correct. A quad in the plane y = 0 seen in
 // perspective, with u = world x + 0.5 from 0 to 1: the pixel whose ray hits world x = x* must
 // read u = x* + 0.5, which screen-linear interpolation would miss by far.
 TEST(Rasterizer, PerspectiveCorrectInterpolationMatchesTheAnalyticValue) {
@@ -185,7 +185,7 @@ TEST(Rasterizer, DepthTestLessKeepsNearestAndFirstOnTies) {
     EXPECT_EQ(vis.depthAt(7, 7), kDepth24Max);
 }
 
-// STYLE.md §7: the same triangles give the same buffers for 1, 2, 7 and 16 threads.
+// docs/architecture.md §7: the same triangles give the same buffers for 1, 2, 7 and 16 threads.
 TEST(Rasterizer, ThreadCountDoesNotChangeTheResult) {
     constexpr int kW = 200, kH = 150;
     std::vector<TriangleSetup> tris;

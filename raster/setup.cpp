@@ -23,7 +23,7 @@ bool setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
         const glm::vec4 p = v[i]->posClip;
         const float invW = 1.0f / p.w;
         const float xNdc = p.x * invW, yNdc = p.y * invW, zNdc = p.z * invW;
-        // ALGORITHMS.md §7.1, then flipped to image rows: y_image = H − y_window.
+        // docs/algorithms.md §7.1, then flipped to image rows: y_image = H − y_window.
         const float xWin = (xNdc + 1.0f) * 0.5f * static_cast<float>(width);
         const float yWin = (yNdc + 1.0f) * 0.5f * static_cast<float>(height);
         t.x[i] = snap(xWin);
@@ -91,7 +91,7 @@ glm::dvec3 screenBarycentrics(const TriangleSetup& t, int px, int py) {
 
 glm::vec3 sourceBarycentrics(const TriangleSetup& t, int px, int py) {
     const glm::dvec3 l = screenBarycentrics(t, px, py);
-    // ALGORITHMS.md §7.3: weights λᵢ/wᵢ, normalised.
+    // docs/algorithms.md §7.3: weights λᵢ/wᵢ, normalised.
     const float w0 = static_cast<float>(l.x) * t.invW[0];
     const float w1 = static_cast<float>(l.y) * t.invW[1];
     const float w2 = static_cast<float>(l.z) * t.invW[2];

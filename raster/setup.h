@@ -1,9 +1,9 @@
-// raster/setup.h: triangle setup, from clip space to fixed-point edges (ALGORITHMS.md §7.1–7.3).
+// raster/setup.h: triangle setup, from clip space to fixed-point edges (docs/algorithms.md §7.1–7.3).
 //
 // Perspective divide and viewport transform, then window x and y snapped to 1/256 pixel
 // (8 sub-pixel bits, as D3D10+ hardware and ANGLE do), in IMAGE orientation: row 0 is the top
 // row, so a GL window y becomes height − y. Edge functions are exact int64 in 1/256 pixel units,
-// normalised so that the inside is E >= 0; the top-left fill rule of ALGORITHMS.md §9.9 (in image
+// normalised so that the inside is E >= 0; the top-left fill rule of docs/algorithms.md §9.9 (in image
 // orientation) is applied once as a bias of −1 on the edges that are neither top nor left.
 // Facing is decided in GL window orientation (counter-clockwise is front, glFrontFace(GL_CCW)).
 // Window depth is z_w = (z_ndc + 1)/2, interpolated linearly in screen space; 1/w is kept per
@@ -68,7 +68,7 @@ void assembleTriangle(const glm::vec4& a, const glm::vec4& b, const glm::vec4& c
 glm::dvec3 screenBarycentrics(const TriangleSetup& t, int px, int py);
 
 // Perspective-correct barycentrics of the SOURCE triangle at pixel centre (px, py)
-// (ALGORITHMS.md §7.3: a = Σ λᵢaᵢ/wᵢ / Σ λᵢ/wᵢ), then mapped through the clip barycentrics.
+// (docs/algorithms.md §7.3: a = Σ λᵢaᵢ/wᵢ / Σ λᵢ/wᵢ), then mapped through the clip barycentrics.
 glm::vec3 sourceBarycentrics(const TriangleSetup& t, int px, int py);
 
 // Window depth at pixel centre (px, py), linear in screen space.

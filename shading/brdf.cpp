@@ -45,7 +45,7 @@ glm::vec3 fresnelSchlick(float cosTheta, glm::vec3 F0) {
     return F0 + ((glm::vec3(1.0f) - F0) * schlickWeight(cosTheta));
 }
 
-// LearnOpenGL 2.2.1.pbr.fs fresnelSchlickRoughness (Lagarde 2011), ALGORITHMS.md §4.5.
+// LearnOpenGL 2.2.1.pbr.fs fresnelSchlickRoughness (Lagarde 2011), docs/algorithms.md §4.5.
 glm::vec3 fresnelSchlickRoughness(float cosTheta, glm::vec3 F0, float roughness) {
     return F0 + ((glm::max(glm::vec3(1.0f - roughness), F0) - F0) * schlickWeight(cosTheta));
 }
@@ -55,7 +55,7 @@ glm::vec3 baseReflectivity(glm::vec3 albedo, float metallic) {
     return (glm::vec3(0.04f) * (1.0f - metallic)) + (albedo * metallic);
 }
 
-// ALGORITHMS.md §5 "Recommended" (LearnOpenGL 2.2.1.pbr.fs main loop body), in its order:
+// docs/algorithms.md §5 "Recommended" (LearnOpenGL 2.2.1.pbr.fs main loop body), in its order:
 // H = normalize(V + L); D, G, F; spec = (D·G·F)/(4·n·v·n·l + 1e-4); kD = (1 − F)(1 − metallic).
 BrdfResult cookTorrance(const BrdfInputs& in) {
     const glm::vec3 H = glm::normalize(in.V + in.L);

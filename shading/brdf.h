@@ -1,14 +1,14 @@
 // shading/brdf.h: the Cook-Torrance microfacet BRDF of the forward pass, for one light.
 //
-// ALGORITHMS.md §5 "Recommended" (LearnOpenGL `2.2.1.pbr.fs`, i.e. Karis 2013 / UE4) and
-// PIPELINE.md step 4: GGX D with α = roughness², Smith-Schlick G with k = (roughness + 1)²/8,
+// docs/algorithms.md §5 "Recommended" (LearnOpenGL `2.2.1.pbr.fs`, i.e. Karis 2013 / UE4) and
+// docs/pipeline.md §5.4: GGX D with α = roughness², Smith-Schlick G with k = (roughness + 1)²/8,
 // Schlick F, spec = D·G·F/(4·max(n·v, 0)·max(n·l, 0) + 0.0001), Lambert diffuse kD·albedo/π with
-// kD = (1 − F)(1 − metallic). Also fresnelSchlickRoughness (ALGORITHMS.md §4.5) for the IBL.
+// kD = (1 − F)(1 − metallic). Also fresnelSchlickRoughness (docs/algorithms.md §4.5) for the IBL.
 //
 // The functions keep the GLSL names (lower camel case) so they read side by side with the
 // shader, and do their float32 arithmetic in the shader's order (see brdf.cpp). One departure:
 // geometrySchlickGGX takes k, not roughness, so the direct (k = (r + 1)²/8) and IBL (k = r²/2,
-// ALGORITHMS.md §4.2) remaps share it; geometrySmith does the direct remap exactly as the
+// docs/algorithms.md §4.2) remaps share it; geometrySmith does the direct remap exactly as the
 // shader's GeometrySchlickGGX does.
 //
 // Not here: light directions and colours (shading/lights), the shadow term (the caller scales
@@ -41,7 +41,7 @@ glm::vec3 fresnelSchlick(float cosTheta, glm::vec3 F0);
 // F0 + (max(vec3(1 − roughness), F0) − F0)·clamp(1 − cosTheta, 0, 1)^5.
 glm::vec3 fresnelSchlickRoughness(float cosTheta, glm::vec3 F0, float roughness);
 
-// F0 = mix(vec3(0.04), albedo, metallic) (PIPELINE.md step 4), as GLSL's mix: x·(1 − a) + y·a.
+// F0 = mix(vec3(0.04), albedo, metallic) (docs/pipeline.md §5.4), as GLSL's mix: x·(1 − a) + y·a.
 glm::vec3 baseReflectivity(glm::vec3 albedo, float metallic);
 
 // One light's inputs. `F0` is the caller's baseReflectivity(albedo, metallic), computed once per
@@ -69,7 +69,7 @@ struct BrdfResult {
     glm::vec3 specular{0.0f};
 };
 
-// ALGORITHMS.md §5 "Recommended", one light.
+// docs/algorithms.md §5 "Recommended", one light.
 BrdfResult cookTorrance(const BrdfInputs& in);
 
 }  // namespace ohref::shading

@@ -8,7 +8,7 @@
 namespace ohref::shading {
 namespace {
 
-// ALGORITHMS.md §5 quotes 7 decimals: allow half a unit of the last quoted place plus float32
+// docs/algorithms.md §5 quotes 7 decimals: allow half a unit of the last quoted place plus float32
 // round-off (~1e-6 relative, the spec's float32-vs-float64 agreement).
 float quoted(float value) {
     return 5e-8f + 1e-6f * std::fabs(value);
@@ -48,7 +48,7 @@ void expectRelative(float actual, double expected, double rel, const char* what)
     EXPECT_NEAR(actual, expected, rel * std::fabs(expected)) << what;
 }
 
-// ALGORITHMS.md §5 test configuration 1: n = +Z, v = (0, 0.6, 0.8), l = (0.6, 0, 0.8).
+// docs/algorithms.md §5 test configuration 1: n = +Z, v = (0, 0.6, 0.8), l = (0.6, 0, 0.8).
 BrdfInputs configuration1(float roughness, float metallic) {
     BrdfInputs in;
     in.N = {0.0f, 0.0f, 1.0f};
@@ -173,7 +173,7 @@ TEST(Brdf, MatchesFloat64Port) {
     }
 }
 
-// ALGORITHMS.md §4.5 tests of fresnelSchlickRoughness with F0 = 0.04.
+// docs/algorithms.md §4.5 tests of fresnelSchlickRoughness with F0 = 0.04.
 TEST(Brdf, FresnelSchlickRoughnessMatchesAlgorithms45) {
     const glm::vec3 F0(0.04f);
     EXPECT_NEAR(fresnelSchlickRoughness(0.5f, F0, 0.5f).r, 0.054375f, quoted(0.054375f));

@@ -7,7 +7,7 @@ namespace ohref::shading {
 
 namespace {
 
-// ALGORITHMS.md §7.6 decode, in double: the curve's constants are decimal, and a single rounding
+// docs/algorithms.md §7.6 decode, in double: the curve's constants are decimal, and a single rounding
 // at the end makes the float result independent of powf's accuracy on the host.
 double srgbToLinearD(double c) {
     return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
@@ -35,7 +35,7 @@ std::optional<std::array<std::uint8_t, 4>> parseHexBytes(std::string_view hex) {
     return bytes;
 }
 
-// The 256-entry decode table (ALGORITHMS.md §7.6: "GPUs effectively use an exact 256-entry
+// The 256-entry decode table (docs/algorithms.md §7.6: "GPUs effectively use an exact 256-entry
 // table"). A constant of the curve, built once; not state.
 const std::array<float, 256>& srgb8Table() {
     static const std::array<float, 256> table = [] {
@@ -56,7 +56,7 @@ glm::vec3 srgbToLinear(glm::vec3 c) {
     return {srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b)};
 }
 
-// ALGORITHMS.md §7.6 encode, in double for the same reason as the decode.
+// docs/algorithms.md §7.6 encode, in double for the same reason as the decode.
 float linearToSrgb(float linear) {
     const double l = linear;
     return static_cast<float>(l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055);

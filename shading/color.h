@@ -1,9 +1,9 @@
 // shading/color.h: colour encodings at the boundary between job/texture data and shading math.
 //
-// PIPELINE.md "Conventions": a hex colour ("#fff5e6") is sRGB-encoded and converted to linear
-// with the exact sRGB curve before use; ALGORITHMS.md §7.6 gives the curve and its test values
+// docs/pipeline.md §1: a hex colour ("#fff5e6") is sRGB-encoded and converted to linear
+// with the exact sRGB curve before use; docs/algorithms.md §7.6 gives the curve and its test values
 // (decode per texel before filtering, "an exact 256-entry table"). This unit also holds the
-// Rec.709 luminance used by the bloom bright pass (ALGORITHMS.md §9.2).
+// Rec.709 luminance used by the bloom bright pass (docs/algorithms.md §9.2).
 //
 // Not here: the display encode pow(c, 1/2.2) after ACES (post/tonemap), the FXAA luma
 // (post/fxaa), and unorm8/fp16 stores (raster/). Parsing reports failure as an empty optional;
@@ -18,12 +18,12 @@
 
 namespace ohref::shading {
 
-// sRGB-encoded [0, 1] to linear (ALGORITHMS.md §7.6). Exact curve, evaluated in double and
+// sRGB-encoded [0, 1] to linear (docs/algorithms.md §7.6). Exact curve, evaluated in double and
 // rounded once to float.
 float srgbToLinear(float c);
 glm::vec3 srgbToLinear(glm::vec3 c);
 
-// Linear to sRGB-encoded (ALGORITHMS.md §7.6 "Encode"), for sRGB render targets only; evaluated
+// Linear to sRGB-encoded (docs/algorithms.md §7.6 "Encode"), for sRGB render targets only; evaluated
 // in double and rounded once. Inputs outside [0, 1] follow the formula (no clamping).
 float linearToSrgb(float linear);
 
@@ -37,7 +37,7 @@ float srgb8ToLinear(std::uint8_t v);
 // (no '#', other lengths, non-hex digits, spaces) gives nullopt.
 std::optional<glm::vec4> parseHexColor(std::string_view hex);
 
-// A hex colour as linear RGB (PIPELINE.md "Conventions"): each byte through srgb8ToLinear.
+// A hex colour as linear RGB (docs/pipeline.md §1): each byte through srgb8ToLinear.
 // Accepts what parseHexColor accepts; any alpha is ignored.
 std::optional<glm::vec3> hexToLinear(std::string_view hex);
 
@@ -46,7 +46,7 @@ std::optional<glm::vec3> hexToLinear(std::string_view hex);
 std::optional<glm::vec4> hexToLinearRgba(std::string_view hex);
 
 // Rec.709 / sRGB-primaries luminance of linear RGB, summed in the order r, g, b in float
-// (ALGORITHMS.md §9.2 bright pass).
+// (docs/algorithms.md §9.2 bright pass).
 float luminanceRec709(glm::vec3 linear);
 
 }  // namespace ohref::shading

@@ -11,12 +11,12 @@ namespace {
 // Tolerance for values quoted to 7-8 significant digits: a few float ulps near 1.
 constexpr float kTol = 2e-7f;
 
-// ALGORITHMS.md §7.6 decode: c = 0.5 is ((0.5 + 0.055) / 1.055)^2.4 = 0.52607^2.4 = 0.21404114.
+// docs/algorithms.md §7.6 decode: c = 0.5 is ((0.5 + 0.055) / 1.055)^2.4 = 0.52607^2.4 = 0.21404114.
 TEST(Color, SrgbToLinearHalf) {
     EXPECT_NEAR(srgbToLinear(0.5f), 0.21404114f, kTol);
 }
 
-// ALGORITHMS.md §7.6: the linear segment below 0.04045 is c / 12.92, and the curve's ends are exact.
+// docs/algorithms.md §7.6: the linear segment below 0.04045 is c / 12.92, and the curve's ends are exact.
 TEST(Color, SrgbToLinearLinearSegmentAndEnds) {
     EXPECT_EQ(srgbToLinear(0.0f), 0.0f);
     EXPECT_EQ(srgbToLinear(1.0f), 1.0f);
@@ -25,7 +25,7 @@ TEST(Color, SrgbToLinearLinearSegmentAndEnds) {
     EXPECT_NEAR(srgbToLinear(0.04045f), 0.0031308050f, 1e-9f);
 }
 
-// ALGORITHMS.md §7.6 test values of the 8-bit table: 10, 64, 128, 188, 255.
+// docs/algorithms.md §7.6 test values of the 8-bit table: 10, 64, 128, 188, 255.
 TEST(Color, Srgb8ToLinearMatchesAlgorithmsTable) {
     EXPECT_NEAR(srgb8ToLinear(10), 0.0030353f, 1e-7f);
     EXPECT_NEAR(srgb8ToLinear(64), 0.0512695f, 1e-7f);
@@ -44,7 +44,7 @@ TEST(Color, Srgb8TableIsSingleRoundingOfCurve) {
     }
 }
 
-// ALGORITHMS.md §7.6 encode: 0.18 -> 0.4613561, 0.5 -> 0.7353570; 12.92·l below 0.0031308.
+// docs/algorithms.md §7.6 encode: 0.18 -> 0.4613561, 0.5 -> 0.7353570; 12.92·l below 0.0031308.
 TEST(Color, LinearToSrgbMatchesAlgorithmsValues) {
     EXPECT_NEAR(linearToSrgb(0.18f), 0.4613561f, kTol);
     EXPECT_NEAR(linearToSrgb(0.5f), 0.7353570f, kTol);
@@ -94,7 +94,7 @@ TEST(Color, ParseHexColorRejectsMalformed) {
     EXPECT_FALSE(hexToLinearRgba("fff5e6").has_value());
 }
 
-// PIPELINE.md "Conventions": "#fff5e6" in linear is (1, 0.91309865, 0.79129794):
+// docs/pipeline.md §1: "#fff5e6" in linear is (1, 0.91309865, 0.79129794):
 // ((245/255 + 0.055) / 1.055)^2.4 = 0.9628275^2.4 and ((230/255 + 0.055) / 1.055)^2.4 = 0.9070719^2.4.
 TEST(Color, HexToLinearKeyLightColour) {
     const auto c = hexToLinear("#fff5e6");

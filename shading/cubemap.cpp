@@ -35,7 +35,7 @@ glm::vec3 texelSeamless(const CubeMap& cube, int face, int level, int W, int i, 
     return toVec(cube.faces[f][level](i2, j2));
 }
 
-// ALGORITHMS.md §7.5 bilinear on one face: x = s·W − 0.5, i0 = floor(x), α = frac(x), same in t.
+// docs/algorithms.md §7.5 bilinear on one face: x = s·W − 0.5, i0 = floor(x), α = frac(x), same in t.
 glm::vec3 bilinearFace(const CubeMap& cube, int face, float s, float t, int level) {
     const int W = cube.levelSize(level);
     const float x = (s * static_cast<float>(W)) - 0.5f;
@@ -105,7 +105,7 @@ glm::vec3 sampleCubeLevel(const CubeMap& cube, glm::vec3 dir, int level) {
     return bilinearFace(cube, face, s, t, level);
 }
 
-// ALGORITHMS.md §7.5 trilinear. The face and (s, t) are the same in both levels (one direction),
+// docs/algorithms.md §7.5 trilinear. The face and (s, t) are the same in both levels (one direction),
 // so they are selected once. frac(λ) = 0 skips the upper level: mix(c0, c1, 0) = c0·1 + c1·0 = c0
 // exactly for finite c1, so the result is the same bits.
 glm::vec3 sampleCube(const CubeMap& cube, glm::vec3 dir, float lod) {
@@ -148,7 +148,7 @@ SeamlessCube::SeamlessCube(const CubeMap& cube) : size_(cube.size), levels_(cube
 }
 
 
-// ALGORITHMS.md §9.8: u = 0.5 + atan2(d.z, d.x)/(2π) (REPEAT), v = acos(d.y)/π from the top row
+// docs/algorithms.md §9.8: u = 0.5 + atan2(d.z, d.x)/(2π) (REPEAT), v = acos(d.y)/π from the top row
 // (CLAMP_TO_EDGE), bilinear per §7.5. atan2f/acosf come from the C library (glibc's are the same
 // bits for g++ and clang++ builds on one machine).
 raster::Rgb32f sampleEquirect(const raster::Image<raster::Rgb32f>& equirect, glm::vec3 d) {
@@ -175,7 +175,7 @@ raster::Rgb32f roundToRgb16f(glm::vec3 v) {
 
 CubeMap equirectToCube(const raster::Image<raster::Rgb32f>& equirect, int size) {
     CubeMap cube = makeCubeMap(size, fullMipLevels(size));
-    // One task per (face, row): each texel has one writer (STYLE.md §7).
+    // One task per (face, row): each texel has one writer (docs/architecture.md §7).
     ohref::parallelFor(
         tbb::blocked_range<int>(0, 6 * size, 4),
         [&](const tbb::blocked_range<int>& r) {

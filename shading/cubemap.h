@@ -1,7 +1,7 @@
 // shading/cubemap.h: GLES 3.0 cube maps on the CPU — face selection, seamless trilinear lookups,
 // and the conversion of an equirectangular environment into a mipmapped cube.
 //
-// ALGORITHMS.md §7.5 (face selection with ties x > y > z, bilinear, trilinear, level sizes),
+// docs/algorithms.md §7.5 (face selection with ties x > y > z, bilinear, trilinear, level sizes),
 // §9.8 (equirect mapping u = 0.5 + atan2(d.z, d.x)/(2π), v = acos(d.y)/π from the top row;
 // bilinear fetches with u REPEAT and v CLAMP; full box mip chain). GLES 3.0 always filters cube
 // maps seamlessly; how is up to the GPU. The reference's rule (the usual one): a bilinear
@@ -17,7 +17,7 @@
 // holds: the converters here round every stored texel through fp16 (raster::Half, RGB16F).
 //
 // Not here: implicit-derivative LOD (callers pass λ, as textureLod does), anisotropy, weight
-// quantization (ALGORITHMS.md §9.10: none in the reference).
+// quantization (docs/algorithms.md §9.10: none in the reference).
 #pragma once
 
 #include "raster/image.h"
@@ -40,7 +40,7 @@ struct CubeMap {
     int levels = 0;  // mip levels stored per face
     std::array<std::vector<raster::Image<raster::Rgb32f>>, 6> faces;  // faces[f][level]
 
-    // ALGORITHMS.md §7.5: W_l = max(1, floor(W/2^l)).
+    // docs/algorithms.md §7.5: W_l = max(1, floor(W/2^l)).
     int levelSize(int level) const { return (size >> level) > 0 ? (size >> level) : 1; }
 };
 
@@ -60,7 +60,7 @@ inline std::uint64_t cubeMapBytes(int size, int levels) {
     return 6 * texels * sizeof(raster::Rgb32f);
 }
 
-// ALGORITHMS.md §7.5: the face of direction d (major axis, ties x > y > z) and its s, t in [0, 1].
+// docs/algorithms.md §7.5: the face of direction d (major axis, ties x > y > z) and its s, t in [0, 1].
 // Inline (below): it is in the innermost loop of the IBL convolutions.
 int selectFace(glm::vec3 d, float& s, float& t);
 
@@ -99,10 +99,10 @@ class SeamlessCube {
     std::vector<std::size_t> offsets_;   // into texels_, index level·6 + face
 };
 
-// ALGORITHMS.md §9.8: bilinear lookup of an equirect (row 0 = top) in direction d (unit).
+// docs/algorithms.md §9.8: bilinear lookup of an equirect (row 0 = top) in direction d (unit).
 raster::Rgb32f sampleEquirect(const raster::Image<raster::Rgb32f>& equirect, glm::vec3 d);
 
-// ALGORITHMS.md §9.8: render the equirect into a size² RGB16F cube (one bilinear fetch at each
+// docs/algorithms.md §9.8: render the equirect into a size² RGB16F cube (one bilinear fetch at each
 // texel centre's direction) and build the full box mip chain (glGenerateMipmap).
 CubeMap equirectToCube(const raster::Image<raster::Rgb32f>& equirect, int size);
 
@@ -130,7 +130,7 @@ inline glm::vec3 mixVec(glm::vec3 x, glm::vec3 y, float a) { return (x * (1.0f -
 
 }  // namespace detail
 
-// ALGORITHMS.md §7.5: major axis ma = max |component| with ties x > y > z; s = ½(sc/|ma| + 1),
+// docs/algorithms.md §7.5: major axis ma = max |component| with ties x > y > z; s = ½(sc/|ma| + 1),
 // t = ½(tc/|ma| + 1) with the table's sc, tc per face.
 inline int selectFace(glm::vec3 d, float& s, float& t) {
     const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);

@@ -25,7 +25,7 @@ CubeMap cubeOf(int size, int levels, const F& f) {
     return cube;
 }
 
-// ALGORITHMS.md §7.5 face selection test values.
+// docs/algorithms.md §7.5 face selection test values.
 TEST(CubeMap, SelectFaceTestValues) {
     float s = 0.0f, t = 0.0f;
     EXPECT_EQ(selectFace({1.0f, 0.2f, -0.4f}, s, t), kPosX);
@@ -39,7 +39,7 @@ TEST(CubeMap, SelectFaceTestValues) {
     EXPECT_NEAR(t, 0.388889f, 1e-6f);
 }
 
-// ALGORITHMS.md §7.5: ties in the major axis go x > y > z.
+// docs/algorithms.md §7.5: ties in the major axis go x > y > z.
 TEST(CubeMap, SelectFaceTiesPreferXThenY) {
     float s = 0.0f, t = 0.0f;
     EXPECT_EQ(selectFace({1.0f, 1.0f, 1.0f}, s, t), kPosX);
@@ -98,7 +98,7 @@ TEST(CubeMap, ConstantCubeSamplesConstantIncludingCorners) {
         }
 }
 
-// ALGORITHMS.md §7.5 trilinear: levels floor(λ) and floor(λ) + 1 mixed by frac(λ), λ clamped.
+// docs/algorithms.md §7.5 trilinear: levels floor(λ) and floor(λ) + 1 mixed by frac(λ), λ clamped.
 TEST(CubeMap, TrilinearMixesLevelsAndClampsLod) {
     const CubeMap cube = cubeOf(8, 4, [](glm::vec3, int l) { return glm::vec3(static_cast<float>(l)); });
     const glm::vec3 d(0.3f, -0.2f, 1.0f);
@@ -108,7 +108,7 @@ TEST(CubeMap, TrilinearMixesLevelsAndClampsLod) {
     EXPECT_FLOAT_EQ(sampleCube(cube, d, 2.5f).y, 2.5f);
 }
 
-// ALGORITHMS.md §9.8 equirect mapping: u = 0.5 + atan2(z, x)/(2π) with REPEAT, v = acos(y)/π from
+// docs/algorithms.md §9.8 equirect mapping: u = 0.5 + atan2(z, x)/(2π) with REPEAT, v = acos(y)/π from
 // the top row with CLAMP. Column index in r, row index in g, so a lookup returns x and y.
 TEST(CubeMap, EquirectMappingAndWrap) {
     const int W = 16, H = 8;
@@ -136,7 +136,7 @@ TEST(CubeMap, ConstantEquirectGivesConstantCubeAtEveryLevel) {
     const CubeMap cube = equirectToCube(eq, 16);
     ASSERT_EQ(cube.levels, 5);
     const raster::Rgb32f expected = roundToRgb16f({0.1f, 2.0f, 7.3f});
-    EXPECT_EQ(expected.r, raster::halfBitsToFloat(0x2E66));  // ALGORITHMS.md §7.7: 0.1 → 0x2E66
+    EXPECT_EQ(expected.r, raster::halfBitsToFloat(0x2E66));  // docs/algorithms.md §7.7: 0.1 → 0x2E66
     for (int f = 0; f < 6; ++f)
         for (int l = 0; l < cube.levels; ++l)
             for (const raster::Rgb32f& p : cube.faces[f][l].pixels) ASSERT_EQ(p, expected) << f << " " << l;

@@ -66,7 +66,7 @@ glm::vec4 fetch(const TextureBinding& tb, const Surface& s) {
     return sampleGrad(*tb.texture, tb.sampler, uv, dx, dy);
 }
 
-// Tangent-space normal mapping (PIPELINE.md step 4): R and G give x and y, z = sqrt(max(0,
+// Tangent-space normal mapping (docs/pipeline.md §5.4): R and G give x and y, z = sqrt(max(0,
 // 1 − x² − y²)); x and y are then scaled by normalTexture.scale and the result normalised, as
 // engines that store RG normals (BC5) do. The tangent frame is Gram-Schmidt against the
 // interpolated normal, bitangent cross(N, T)·w (glTF).
@@ -130,7 +130,7 @@ Shaded shade(const ForwardParams& params, const SurfaceMaterial& m, const Surfac
     }
     const glm::vec3 directDiffuse = diffuse * ao;
 
-    // Image-based light (ALGORITHMS.md §4.5); occlusion on its diffuse part (PIPELINE.md step 4).
+    // Image-based light (docs/algorithms.md §4.5); occlusion on its diffuse part (docs/pipeline.md §5.4).
     glm::vec3 iblDiffuse(0.0f), iblSpecular(0.0f);
     if (params.ibl) {
         const AmbientIbl a = ambientIbl(*params.ibl, n, v, albedo, metallic, roughness);

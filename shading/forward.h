@@ -1,4 +1,4 @@
-// shading/forward.h: the forward PBR pass, PIPELINE.md step 4, shaded from the visibility buffer.
+// shading/forward.h: the forward PBR pass, docs/pipeline.md §5.4, shaded from the visibility buffer.
 //
 // The rasterizer (raster/rasterizer.h) leaves, per pixel, the nearest triangle under GL_LESS (after
 // the alpha test of MASK materials, alphaCovered() below); this pass shades each covered pixel

@@ -16,7 +16,7 @@ namespace {
 
 // Runs body(face, y) for every row of every face of a size² level: one task per (face, row) in
 // fixed blocks of 2 rows, so the partition does not depend on the thread count and every texel
-// has one writer (STYLE.md §7). No reduction crosses a task.
+// has one writer (docs/architecture.md §7). No reduction crosses a task.
 template <class Body>
 void forEachFaceRow(int size, const Body& body) {
     ohref::parallelFor(
@@ -41,7 +41,7 @@ std::vector<glm::vec3> brdfHalfVectors(float roughness, int sampleCount) {
 // 268M-iteration loop (brdf.cpp is another translation unit); same operations, same bits.
 inline float schlickG1(float NdotX, float k) { return NdotX / ((NdotX * (1.0f - k)) + k); }
 
-// ALGORITHMS.md §4.2 IntegrateBRDF given the half vectors (see integrateBrdf for the derivation).
+// docs/algorithms.md §4.2 IntegrateBRDF given the half vectors (see integrateBrdf for the derivation).
 glm::vec2 integrateBrdfWith(float NdotV, float roughness, const std::vector<glm::vec3>& halfVectors) {
     const glm::vec3 V(std::sqrt(1.0f - (NdotV * NdotV)), 0.0f, NdotV);
     const float k = (roughness * roughness) / 2.0f;  // the IBL k = α/2 (Karis 2013)
@@ -72,7 +72,7 @@ glm::vec2 toVec2(const Rg32f& c) { return {c.r, c.g}; }
 
 }  // namespace
 
-// ALGORITHMS.md §4.1 (LearnOpenGL RadicalInverse_VdC): reverse the 32 bits of i, times 2^−32.
+// docs/algorithms.md §4.1 (LearnOpenGL RadicalInverse_VdC): reverse the 32 bits of i, times 2^−32.
 glm::vec2 hammersley(std::uint32_t i, std::uint32_t N) {
     std::uint32_t bits = i;
     bits = (bits << 16u) | (bits >> 16u);
@@ -84,7 +84,7 @@ glm::vec2 hammersley(std::uint32_t i, std::uint32_t N) {
     return {static_cast<float>(i) / static_cast<float>(N), vdc};
 }
 
-// Karis 2013 / LearnOpenGL ImportanceSampleGGX, ALGORITHMS.md §4.1. The GGX pdf of the half
+// Karis 2013 / LearnOpenGL ImportanceSampleGGX, docs/algorithms.md §4.1. The GGX pdf of the half
 // vector is D(h)·cosθ_h; inverting its CDF in cos²θ gives
 //   cosθ = sqrt((1 − ξ₂)/(1 + (α² − 1)·ξ₂)),  φ = 2π·ξ₁,
 // and H is rotated from the tangent frame (up = Z unless |N.z| ≥ 0.999, T = up × N, B = N × T).
@@ -100,7 +100,7 @@ glm::vec3 importanceSampleGGX(glm::vec2 Xi, glm::vec3 N, float roughness) {
     return glm::normalize(((tangent * H.x) + (bitangent * H.y)) + (N * H.z));
 }
 
-// Karis 2013 split sum, LearnOpenGL 2.2.1.brdf.fs, ALGORITHMS.md §4.2. With f = D·G·F/(4·n·l·n·v)
+// Karis 2013 split sum, LearnOpenGL 2.2.1.brdf.fs, docs/algorithms.md §4.2. With f = D·G·F/(4·n·l·n·v)
 // and Schlick F = F0 + (1 − F0)·Fc, Fc = (1 − v·h)^5, the integral ∫ f·n·l dl splits into
 //   F0·∫ (f/F)(1 − Fc)·n·l + ∫ (f/F)·Fc·n·l = F0·A + B.
 // Sampling h with pdf_h = D·n·h, so pdf_l = D·n·h/(4·v·h), each sample weighs
@@ -111,7 +111,7 @@ glm::vec2 integrateBrdf(float NdotV, float roughness, int sampleCount) {
     return integrateBrdfWith(NdotV, roughness, brdfHalfVectors(roughness, sampleCount));
 }
 
-// LearnOpenGL 2.2.1.prefilter.fs, ALGORITHMS.md §4.3, in the tangent frame of N = V = R = +Z:
+// LearnOpenGL 2.2.1.prefilter.fs, docs/algorithms.md §4.3, in the tangent frame of N = V = R = +Z:
 // H from importanceSampleGGX's (φ, θ) without the frame, L = normalize(2(V·H)H − V), so
 // N·L = 2(N·H)² − 1. Filtered importance sampling (Křivánek & Colbert 2007): the sample's solid
 // angle saSample = 1/(N·pdf + 1e-4) with pdf = D·n·h/(4·h·v) + 1e-4 is compared with one texel
@@ -142,7 +142,7 @@ std::vector<PrefilterSample> prefilterSampleSet(float roughness, int sampleCount
     return samples;
 }
 
-// ALGORITHMS.md §4.4, the loops of irradiance_convolution.fs with their float loop variables:
+// docs/algorithms.md §4.4, the loops of irradiance_convolution.fs with their float loop variables:
 // φ += 0.025 while φ < 2π (252 steps), θ += 0.025 while θ < π/2 (63 steps).
 std::vector<IrradianceSample> irradianceSampleSet() {
     std::vector<IrradianceSample> samples;
@@ -161,7 +161,7 @@ std::vector<IrradianceSample> irradianceSampleSet() {
 //   E ≈ Δφ·Δθ·Σ L·cosθ·sinθ ≈ π²·Σ L·cosθ·sinθ / count   (Δφ·Δθ·count ≈ 2π·π/2 = π²),
 // and the shader stores E/π (Lambert's 1/π folded in), so
 //   irradiance = π·Σ L(dir)·cosθ·sinθ / count.
-// For L ≡ 1 this is 0.997211, not 1 (the Riemann bias; ALGORITHMS.md §4.4). Frame per §9.4:
+// For L ≡ 1 this is 0.997211, not 1 (the Riemann bias; docs/algorithms.md §4.4). Frame per §9.4:
 // right = normalize(up × N), up' = N × right, up = Z when |N.y| > 0.999, else Y. The sum runs in
 // double (15 876 terms of float products, each exact in double): a constant environment then gives
 // π·c·Σw/count with one final rounding, the same value for every texel and any summation length.
@@ -190,7 +190,7 @@ CubeMap convolveIrradiance(const CubeMap& environment, int size) {
     return out;
 }
 
-// Prefiltered radiance (Karis 2013 split sum, first factor), ALGORITHMS.md §4.3:
+// Prefiltered radiance (Karis 2013 split sum, first factor), docs/algorithms.md §4.3:
 //   P(R) = Σ env(L_k, mip_k)·(n·l_k) / Σ (n·l_k)   over the valid GGX samples, N = V = R.
 // The sample set (L in the tangent frame, n·l, mip) is built once per level and rotated into the
 // texel's frame (up = Z unless |R.z| ≥ 0.999, T = normalize(up × R), B = R × T, as
@@ -230,7 +230,7 @@ CubeMap prefilterSpecular(const CubeMap& environment, int size, int levels, int 
     return out;
 }
 
-// ALGORITHMS.md §4.2: texel (x, y) holds IntegrateBRDF(u = (x + 0.5)/W, v = (y + 0.5)/W), stored
+// docs/algorithms.md §4.2: texel (x, y) holds IntegrateBRDF(u = (x + 0.5)/W, v = (y + 0.5)/W), stored
 // RG16F. The half vectors depend only on the row's roughness: built once per row, then each
 // texel runs exactly integrateBrdf's loop (same bits as integrateBrdf).
 raster::Image<Rg32f> buildBrdfLut(int size, int sampleCount) {
@@ -273,7 +273,7 @@ IblMaps buildIbl(const raster::Image<raster::Rgb32f>& source, const IblSizes& si
     return maps;
 }
 
-// ALGORITHMS.md §7.5 bilinear with CLAMP_TO_EDGE: x = u·W − 0.5, i0 = floor(x), α = frac(x).
+// docs/algorithms.md §7.5 bilinear with CLAMP_TO_EDGE: x = u·W − 0.5, i0 = floor(x), α = frac(x).
 glm::vec2 sampleBrdfLut(const raster::Image<Rg32f>& lut, float NdotV, float roughness) {
     const int W = lut.width, H = lut.height;
     const float x = (NdotV * static_cast<float>(W)) - 0.5f;
@@ -288,10 +288,10 @@ glm::vec2 sampleBrdfLut(const raster::Image<Rg32f>& lut, float NdotV, float roug
     return (r0 * (1.0f - b)) + (r1 * b);
 }
 
-// LearnOpenGL 2.2.1.pbr.fs ambient, ALGORITHMS.md §4.5, in the shader's order:
+// LearnOpenGL 2.2.1.pbr.fs ambient, docs/algorithms.md §4.5, in the shader's order:
 //   F = fresnelSchlickRoughness(NdotV, F0, r), kD = (1 − F)(1 − metallic),
 //   diffuse = kD·(irradiance·albedo), specular = prefiltered·(F·A + B).
-// The shader multiplies (kD·diffuse + specular) by ao; ohref follows PIPELINE.md step 4 instead
+// The shader multiplies (kD·diffuse + specular) by ao; ohref follows docs/pipeline.md §5.4 instead
 // (baked occlusion multiplies diffuse terms only), so the caller applies it to `diffuse`.
 AmbientIbl ambientCombine(const AmbientInputs& in) {
     const glm::vec3 F0 = baseReflectivity(in.albedo, in.metallic);

@@ -1,7 +1,7 @@
 // shading/ibl.h: split-sum image-based lighting — the maps built from an environment and the
 // ambient term of the forward pass.
 //
-// ALGORITHMS.md §4 (Karis 2013; LearnOpenGL 2.2.1 brdf.fs, prefilter.fs,
+// docs/algorithms.md §4 (Karis 2013; LearnOpenGL 2.2.1 brdf.fs, prefilter.fs,
 // irradiance_convolution.fs, pbr.fs) with §9.4 (normalised irradiance frame) and §9.8 (sizes):
 //   environment  512² RGB16F cube, full box mip chain (shading/cubemap.h, from the equirect);
 //   irradiance   32² RGB16F cube, 1 level: the §4.4 Riemann sum, step 0.025, 252 × 63 samples;
@@ -18,7 +18,7 @@
 // environment texel (the derivative estimate at a face centre).
 //
 // Not here: caching (ref/frame/ibl_cache.h), the direct lights, occlusion and SSS (the forward pass;
-// PIPELINE.md step 4: baked occlusion multiplies the diffuse IBL term only).
+// docs/pipeline.md §5.4: baked occlusion multiplies the diffuse IBL term only).
 #pragma once
 
 #include "shading/cubemap.h"
@@ -39,7 +39,7 @@ struct Rg32f {
     friend bool operator==(const Rg32f&, const Rg32f&) = default;
 };
 
-// Sizes of the generated maps; the defaults are ALGORITHMS.md §9.8's (smaller ones are for tests).
+// Sizes of the generated maps; the defaults are docs/algorithms.md §9.8's (smaller ones are for tests).
 struct IblSizes {
     int environment = 512;
     int irradiance = 32;
@@ -56,13 +56,13 @@ struct IblMaps {
     raster::Image<Rg32f> brdfLut;  // row 0 = roughness 0 (GL v = 0), column 0 = NdotV 0
 };
 
-// ALGORITHMS.md §4.1: Xi_i = (i/N, VdC(i)), VdC = 32-bit bit reversal × 2^−32.
+// docs/algorithms.md §4.1: Xi_i = (i/N, VdC(i)), VdC = 32-bit bit reversal × 2^−32.
 glm::vec2 hammersley(std::uint32_t i, std::uint32_t N);
 
-// ALGORITHMS.md §4.1: GGX half vector around N in world space (α = roughness²), as the shader.
+// docs/algorithms.md §4.1: GGX half vector around N in world space (α = roughness²), as the shader.
 glm::vec3 importanceSampleGGX(glm::vec2 Xi, glm::vec3 N, float roughness);
 
-// ALGORITHMS.md §4.2 IntegrateBRDF with `sampleCount` samples: (A, B), in float as the shader.
+// docs/algorithms.md §4.2 IntegrateBRDF with `sampleCount` samples: (A, B), in float as the shader.
 glm::vec2 integrateBrdf(float NdotV, float roughness, int sampleCount = 1024);
 
 // One prefilter sample in the tangent frame of N = V = R: L (unit), NdotL > 0 and the source mip.
@@ -72,7 +72,7 @@ struct PrefilterSample {
     float mip;
 };
 
-// ALGORITHMS.md §4.3: the valid samples (NdotL > 0) of one roughness, in sample order. They do
+// docs/algorithms.md §4.3: the valid samples (NdotL > 0) of one roughness, in sample order. They do
 // not depend on the texel except through the frame rotation, so they are built once per level.
 std::vector<PrefilterSample> prefilterSampleSet(float roughness, int sampleCount, int environmentSize);
 
@@ -82,10 +82,10 @@ struct IrradianceSample {
     float weight;
 };
 
-// ALGORITHMS.md §4.4: the 252 × 63 samples of the Riemann sum (loop variables in float).
+// docs/algorithms.md §4.4: the 252 × 63 samples of the Riemann sum (loop variables in float).
 std::vector<IrradianceSample> irradianceSampleSet();
 
-// The maps of one equirect (row 0 = top, ALGORITHMS.md §9.8). Deterministic for any thread count.
+// The maps of one equirect (row 0 = top, docs/algorithms.md §9.8). Deterministic for any thread count.
 // Non-finite texels are read as an RGB16F store saturates them: ±INF as ±65504, NaN as 0.
 IblMaps buildIbl(const raster::Image<raster::Rgb32f>& equirect, const IblSizes& sizes = {});
 
@@ -102,7 +102,7 @@ CubeMap convolveIrradiance(const CubeMap& environment, int size);
 CubeMap prefilterSpecular(const CubeMap& environment, int size, int levels, int sampleCount);
 raster::Image<Rg32f> buildBrdfLut(int size, int sampleCount);
 
-// texture(brdfLUT, vec2(NdotV, roughness)).rg: bilinear, CLAMP_TO_EDGE (ALGORITHMS.md §7.5).
+// texture(brdfLUT, vec2(NdotV, roughness)).rg: bilinear, CLAMP_TO_EDGE (docs/algorithms.md §7.5).
 glm::vec2 sampleBrdfLut(const raster::Image<Rg32f>& lut, float NdotV, float roughness);
 
 // The ambient term split as the forward pass needs it (SSS_ACCUM takes the diffuse part, and
@@ -122,10 +122,10 @@ struct AmbientInputs {
     glm::vec2 brdf{0.0f};         // LUT at (NdotV, roughness)
 };
 
-// ALGORITHMS.md §4.5 (LearnOpenGL 2.2.1.pbr.fs) from looked-up values.
+// docs/algorithms.md §4.5 (LearnOpenGL 2.2.1.pbr.fs) from looked-up values.
 AmbientIbl ambientCombine(const AmbientInputs& in);
 
-// ALGORITHMS.md §4.5 with the lookups: irradiance at N, prefiltered at R = reflect(−V, N) with
+// docs/algorithms.md §4.5 with the lookups: irradiance at N, prefiltered at R = reflect(−V, N) with
 // LOD roughness·MAX_REFLECTION_LOD (4), LUT at (max(N·V, 0), roughness). N, V unit.
 AmbientIbl ambientIbl(const IblMaps& maps, glm::vec3 N, glm::vec3 V, glm::vec3 albedo, float metallic,
                       float roughness);

@@ -25,7 +25,7 @@ IblSizes smallSizes() {
 // One fp16 ulp at |v| (normal range): 2^(floor(log2|v|) − 10).
 float halfUlp(float v) { return std::ldexp(1.0f, static_cast<int>(std::floor(std::log2(std::fabs(v)))) - 10); }
 
-// ALGORITHMS.md §4.1: Hammersley, N = 1024, i = 0…4.
+// docs/algorithms.md §4.1: Hammersley, N = 1024, i = 0…4.
 TEST(Ibl, HammersleyTestValues) {
     const glm::vec2 expected[5] = {{0.0f, 0.0f}, {1.0f / 1024, 0.5f}, {2.0f / 1024, 0.25f}, {3.0f / 1024, 0.75f},
                                    {4.0f / 1024, 0.125f}};
@@ -34,7 +34,7 @@ TEST(Ibl, HammersleyTestValues) {
     EXPECT_EQ(hammersley(1023, 1024).y, 0.9990234375f);
 }
 
-// ALGORITHMS.md §4.2 IntegrateBRDF test values (float32 vs float64 ≤ 3e-7; allow 1e-6).
+// docs/algorithms.md §4.2 IntegrateBRDF test values (float32 vs float64 ≤ 3e-7; allow 1e-6).
 TEST(Ibl, IntegrateBrdfTestValues) {
     struct Case {
         float NdotV, roughness, A, B;
@@ -65,7 +65,7 @@ TEST(Ibl, BrdfLutOrientationAndLookup) {
     EXPECT_EQ(sampleBrdfLut(lut, 1.5f, -0.5f), glm::vec2(lut(511, 0).r, lut(511, 0).g));
 }
 
-// ALGORITHMS.md §4.3 sample-set test values: valid counts and Σ N·L; first mips for r = 0.25.
+// docs/algorithms.md §4.3 sample-set test values: valid counts and Σ N·L; first mips for r = 0.25.
 TEST(Ibl, PrefilterSampleSetTestValues) {
     struct Case {
         float roughness;
@@ -103,7 +103,7 @@ TEST(Ibl, PrefilterRoughnessZeroIsTheMirrorDirection) {
     }
 }
 
-// ALGORITHMS.md §4.4: 252 × 63 samples with float loop variables; π·Σ cosθ·sinθ / count = 0.997211.
+// docs/algorithms.md §4.4: 252 × 63 samples with float loop variables; π·Σ cosθ·sinθ / count = 0.997211.
 TEST(Ibl, IrradianceSampleSetCountAndRiemannBias) {
     const std::vector<IrradianceSample> set = irradianceSampleSet();
     EXPECT_EQ(set.size(), 15876u);
@@ -112,7 +112,7 @@ TEST(Ibl, IrradianceSampleSetCountAndRiemannBias) {
     EXPECT_NEAR(3.14159265359 * sum / set.size(), 0.997211, 1e-6);
 }
 
-// ALGORITHMS.md §4.3/§4.4: a constant environment c gives exactly c (as fp16) at every prefilter
+// docs/algorithms.md §4.3/§4.4: a constant environment c gives exactly c (as fp16) at every prefilter
 // level and 0.997211·c in the irradiance (within one fp16 ulp, the store's rounding).
 TEST(Ibl, ConstantEnvironmentFurnace) {
     const raster::Rgb32f c{0.75f, 2.5f, 0.125f};
@@ -156,7 +156,7 @@ TEST(Ibl, LinearEnvironmentGivesAnalyticIrradiance) {
     }
 }
 
-// STYLE.md §7: 1 thread and the default thread count give the same bits.
+// docs/architecture.md §7: 1 thread and the default thread count give the same bits.
 TEST(Ibl, OneThreadAndManyThreadsGiveTheSameBits) {
     raster::Image<raster::Rgb32f> eq(64, 32);
     for (int y = 0; y < 32; ++y)
@@ -172,14 +172,14 @@ TEST(Ibl, OneThreadAndManyThreadsGiveTheSameBits) {
     EXPECT_EQ(one.brdfLut.pixels, many.brdfLut.pixels);
 }
 
-// ALGORITHMS.md §4.5 fresnelSchlickRoughness test values with F0 = 0.04.
+// docs/algorithms.md §4.5 fresnelSchlickRoughness test values with F0 = 0.04.
 TEST(Ibl, FresnelSchlickRoughnessTestValues) {
     EXPECT_NEAR(fresnelSchlickRoughness(0.5f, glm::vec3(0.04f), 0.5f).x, 0.054375f, 1e-7f);
     EXPECT_NEAR(fresnelSchlickRoughness(0.1f, glm::vec3(0.04f), 0.9f).x, 0.0754294f, 1e-7f);
     EXPECT_NEAR(fresnelSchlickRoughness(0.9f, glm::vec3(0.04f), 0.1f).x, 0.0400086f, 1e-7f);
 }
 
-// ALGORITHMS.md §4.5 ambient test: albedo (0.8, 0.6, 0.4), N·V 0.5, r 0.5, irradiance =
+// docs/algorithms.md §4.5 ambient test: albedo (0.8, 0.6, 0.4), N·V 0.5, r 0.5, irradiance =
 // prefiltered = 1, ao = 1, LUT (0.7269474, 0.0185315); ambient = diffuse + specular.
 TEST(Ibl, AmbientCombinationTestValues) {
     AmbientInputs in;

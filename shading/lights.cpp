@@ -22,7 +22,7 @@ std::string describe(glm::vec3 v) {
 
 }  // namespace
 
-// PIPELINE.md "Conventions": L = −normalize(direction); radiance = sRGB-decoded colour × intensity.
+// docs/pipeline.md §1: L = −normalize(direction); radiance = sRGB-decoded colour × intensity.
 DirectionalLight makeDirectionalLight(glm::vec3 direction, std::string_view hexColor, float intensity) {
     const std::optional<glm::vec3> linear = hexToLinear(hexColor);
     if (!linear)

@@ -1,11 +1,11 @@
 // shading/lights.h: the engine's three-point directional lighting (key, fill, rim) as shading
 // values.
 //
-// PIPELINE.md "Conventions" and "Defaults": a light's `direction` is the direction the light
+// docs/pipeline.md §1 and "Defaults": a light's `direction` is the direction the light
 // travels, so the unit vector towards the light is L = −normalize(direction); its hex colour is
 // sRGB-encoded and decoded with the exact sRGB curve (shading/color.h hexToLinear); radiance =
 // linear colour × intensity, the irradiance on a surface facing the light. The key light is the
-// one the shadow map is rendered from (PIPELINE.md step 3) and the one its PCF term attenuates.
+// one the shadow map is rendered from (docs/pipeline.md §5.3) and the one its PCF term attenuates.
 //
 // Plain values in, plain values out: this unit knows nothing of the job (ref/scene/job.cpp parses and
 // validates the JSON and reports errors with their place). What cannot be turned into a light
@@ -37,7 +37,7 @@ struct LightRig {
 // squared length is not a finite normal float, or the intensity is not finite.
 DirectionalLight makeDirectionalLight(glm::vec3 direction, std::string_view hexColor, float intensity);
 
-// The rig from the job's three lights, each array in the order key, fill, rim (PIPELINE.md
+// The rig from the job's three lights, each array in the order key, fill, rim (docs/pipeline.md
 // "Defaults"). Throws as makeDirectionalLight does.
 LightRig makeLightRig(const std::array<glm::vec3, 3>& directions, const std::array<std::string_view, 3>& hexColors,
                       const std::array<float, 3>& intensities);

@@ -8,7 +8,7 @@
 namespace ohref::shading {
 namespace {
 
-// PIPELINE.md "Defaults", the engine's three lights, in the order key, fill, rim.
+// docs/pipeline.md §3, the engine's three lights, in the order key, fill, rim.
 const std::array<glm::vec3, 3> kDirections = {glm::vec3(-1.0f, -1.0f, -1.0f), glm::vec3(1.0f, -0.5f, -1.0f),
                                               glm::vec3(0.0f, 0.0f, 1.0f)};
 const std::array<std::string_view, 3> kColors = {"#fff5e6", "#e6f0ff", "#ffffff"};
@@ -19,7 +19,7 @@ constexpr float kUnitTol = 2e-7f;
 
 // The default key light: direction [-1,-1,-1] travels down, so L = (1,1,1)/√3; "#fff5e6" decodes
 // by the sRGB curve: 0xf5 = 245 → ((245/255 + 0.055)/1.055)^2.4 = 0.91309865,
-// 0xe6 = 230 → 0.79129794, 0xff → 1 (computed in double from ALGORITHMS.md §7.6).
+// 0xe6 = 230 → 0.79129794, 0xff → 1 (computed in double from docs/algorithms.md §7.6).
 TEST(Lights, DefaultKeyLight) {
     const DirectionalLight key = makeDirectionalLight({-1.0f, -1.0f, -1.0f}, "#fff5e6", 1.0f);
     const float invSqrt3 = 0.57735026919f;
@@ -69,7 +69,7 @@ TEST(Lights, LengthIgnoredIntensityScales) {
     EXPECT_EQ(a.toLight, glm::vec3(0.0f, 1.0f, 0.0f));
     EXPECT_EQ(a.toLight, b.toLight);
     EXPECT_EQ(a.radiance, b.radiance * 2.0f);
-    // 0x80 = 128 → 0.2158605 (ALGORITHMS.md §7.6 test value).
+    // 0x80 = 128 → 0.2158605 (docs/algorithms.md §7.6 test value).
     EXPECT_NEAR(b.radiance.r, 0.2158605f, 1e-7f);
 }
 

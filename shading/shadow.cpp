@@ -22,7 +22,7 @@ std::string describe(glm::vec3 v) {
     return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
 }
 
-// ALGORITHMS.md §6.1, as the tutorial's fragment shader writes it:
+// docs/algorithms.md §6.1, as the tutorial's fragment shader writes it:
 //   projCoords = fragPosLightSpace.xyz / fragPosLightSpace.w; projCoords = projCoords * 0.5 + 0.5;
 // in float32, each operation rounded (no FMA). The position goes to clip space exactly as the
 // rasterizer transforms the map's vertices, so a point on an occluder meets its own depth.
@@ -32,7 +32,7 @@ glm::vec3 lightTexCoords(const glm::mat4& lightViewProjection, glm::vec3 posWorl
     return ndc * 0.5f + 0.5f;
 }
 
-// NEAREST with CLAMP_TO_EDGE (ALGORITHMS.md §7.5): texel floor(u·W), then clamp(i, 0, W − 1).
+// NEAREST with CLAMP_TO_EDGE (docs/algorithms.md §7.5): texel floor(u·W), then clamp(i, 0, W − 1).
 int nearestTexel(float u, int size) {
     const int i = static_cast<int>(std::floor(u * static_cast<float>(size)));
     return std::clamp(i, 0, size - 1);
@@ -82,7 +82,7 @@ ShadowFit fitShadow(glm::vec3 boundsMin, glm::vec3 boundsMax, glm::vec3 keyDirec
     if (!finite(keyDirection) || !(dirLength2 > 0.0f) || !std::isfinite(dirLength2))
         throw std::invalid_argument("shadow fit: key direction " + describe(keyDirection) + ": expected a finite, non-zero vector");
 
-    // PIPELINE.md step 3: the AABB's bounding sphere, the eye on it against the light.
+    // docs/pipeline.md §5.3: the AABB's bounding sphere, the eye on it against the light.
     ShadowFit fit;
     fit.centre = (boundsMin + boundsMax) * 0.5f;
     fit.radius = glm::length(boundsMax - boundsMin) * 0.5f;
@@ -99,7 +99,7 @@ ShadowFit fitShadow(glm::vec3 boundsMin, glm::vec3 boundsMax, glm::vec3 keyDirec
 
 ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowFit& fit, int size) {
     if (size <= 0) throw std::invalid_argument("shadow map: size " + std::to_string(size) + ": expected a positive size");
-    // PIPELINE.md step 3: no back-face culling in the shadow pass, whatever the material says.
+    // docs/pipeline.md §5.3: no back-face culling in the shadow pass, whatever the material says.
     std::vector<raster::DrawCall> unculled(draws.begin(), draws.end());
     for (raster::DrawCall& d : unculled) d.cull = raster::CullMode::None;
     const raster::AssembledDraws assembled = raster::assembleDraws(unculled, fit.viewProjection(), size, size);
@@ -109,11 +109,11 @@ ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowF
 }
 
 float shadowBias(float NdotL) {
-    // ALGORITHMS.md §6.1: dynamic bias from N·L, no slope bias at render time.
+    // docs/algorithms.md §6.1: dynamic bias from N·L, no slope bias at render time.
     return std::max(0.05f * (1.0f - NdotL), 0.005f);
 }
 
-// ALGORITHMS.md §6.1 and §9.3: shadow = (1/n)·Σ [currentDepth − bias > depthFetch], n taps.
+// docs/algorithms.md §6.1 and §9.3: shadow = (1/n)·Σ [currentDepth − bias > depthFetch], n taps.
 template <PcfKernel K>
 float pcfShadow(const ShadowMap& map, const glm::mat4& lightViewProjection, glm::vec3 posWorld, float NdotL) {
     const glm::vec3 p = lightTexCoords(lightViewProjection, posWorld);
@@ -149,7 +149,7 @@ float shadowAmount(const ShadowParams& params, const ShadowMap& map, glm::vec3 p
 }
 
 int shadowMapSize(int qualityIndex) {
-    // PIPELINE.md "Quality presets": shadow map 2048² / 1024² / 512².
+    // docs/pipeline.md §4: shadow map 2048² / 1024² / 512².
     switch (qualityIndex) {
         case 0: return 2048;
         case 1: return 1024;
@@ -159,7 +159,7 @@ int shadowMapSize(int qualityIndex) {
 }
 
 PcfKernel pcfKernel(int qualityIndex) {
-    // PIPELINE.md "Quality presets": PCF 3×3 / 2×2 / 1×1.
+    // docs/pipeline.md §4: PCF 3×3 / 2×2 / 1×1.
     switch (qualityIndex) {
         case 0: return PcfKernel::Pcf3x3;
         case 1: return PcfKernel::Pcf2x2;

@@ -1,5 +1,5 @@
-// shading/shadow.h: the key light's shadow map and its PCF lookup (PIPELINE.md step 3,
-// ALGORITHMS.md §6 and §9.3).
+// shading/shadow.h: the key light's shadow map and its PCF lookup (docs/pipeline.md §5.3,
+// docs/algorithms.md §6 and §9.3).
 //
 // Fitting: with c and r the centre and radius of the bounding sphere of a world AABB (the union
 // of the non-culled meshes' boxes; the caller forms it), the light eye is c − r·dir looking at c,
@@ -44,7 +44,7 @@ struct ShadowFit {
     glm::mat4 viewProjection() const { return projection * view; }
 };
 
-// PIPELINE.md step 3. The sphere is the AABB's circumsphere: c = (min + max)/2,
+// docs/pipeline.md §5.3. The sphere is the AABB's circumsphere: c = (min + max)/2,
 // r = |max − min|/2, in float. Throws std::invalid_argument when the box is empty or a point
 // (r not > 0) or not finite, or when the direction is zero or not finite.
 ShadowFit fitShadow(glm::vec3 boundsMin, glm::vec3 boundsMax, glm::vec3 keyDirection);
@@ -70,7 +70,7 @@ struct ShadowParams {
     glm::mat4 lightViewProjection{1.0f};  // ShadowFit::viewProjection()
 };
 
-// ALGORITHMS.md §6.1 bias: max(0.05·(1 − N·L), 0.005), N and L unit world vectors.
+// docs/algorithms.md §6.1 bias: max(0.05·(1 − N·L), 0.005), N and L unit world vectors.
 float shadowBias(float NdotL);
 
 // The shadow fraction in [0, 1] of the key light at posWorld (the light is then scaled by
@@ -82,7 +82,7 @@ float pcfShadow(const ShadowMap& map, const glm::mat4& lightViewProjection, glm:
 
 float shadowAmount(const ShadowParams& params, const ShadowMap& map, glm::vec3 posWorld, float NdotL);
 
-// The quality presets of PIPELINE.md, indexed as ref::Quality is (0 high, 1 medium, 2 low):
+// The quality presets of docs/pipeline.md, indexed as ref::Quality is (0 high, 1 medium, 2 low):
 // 2048² 3×3, 1024² 2×2, 512² 1×1. Throw std::invalid_argument for any other index.
 int shadowMapSize(int qualityIndex);
 PcfKernel pcfKernel(int qualityIndex);

@@ -25,7 +25,7 @@ glm::mat4 identityLike() {
     return m;
 }
 
-// ALGORITHMS.md §6.5's map: texels with x < 1024 hold depth 0.3, the rest 1.0.
+// docs/algorithms.md §6.5's map: texels with x < 1024 hold depth 0.3, the rest 1.0.
 ShadowMap tableMap() {
     ShadowMap map;
     map.size = kTableSize;
@@ -45,7 +45,7 @@ struct TableRow {
     float uTimesW, currentDepth, NdotL, bias, pcf3x3, pcf2x2;
 };
 
-// ALGORITHMS.md §6.5, columns 3×3 and 2×2 (b) (the spec's choice, §9.3; the tie row is 0).
+// docs/algorithms.md §6.5, columns 3×3 and 2×2 (b) (the spec's choice, §9.3; the tie row is 0).
 constexpr TableRow kTable[] = {
     {1024.50f, 0.50f, 1.0f, 0.0050f, 1.0f / 3.0f, 0.0f},
     {1024.25f, 0.50f, 1.0f, 0.0050f, 1.0f / 3.0f, 0.5f},
@@ -65,7 +65,7 @@ TEST(Shadow, IdentityLikeMatrixMapsWorldToTexCoordsExactly) {
     EXPECT_EQ(p.x * kTableSize, 1024.25f);
 }
 
-// ALGORITHMS.md §6.5: every row, 3×3 and 2×2 (b); each is a multiple of 1/9 or 1/4, so exact.
+// docs/algorithms.md §6.5: every row, 3×3 and 2×2 (b); each is a multiple of 1/9 or 1/4, so exact.
 TEST(Shadow, AlgorithmsTableValues) {
     const ShadowMap map = tableMap();
     for (const TableRow& r : kTable) {
@@ -79,7 +79,7 @@ TEST(Shadow, AlgorithmsTableValues) {
     }
 }
 
-// ALGORITHMS.md §6.1 bias: max(0.05·(1 − N·L), 0.005), the floor reached at N·L = 0.9.
+// docs/algorithms.md §6.1 bias: max(0.05·(1 − N·L), 0.005), the floor reached at N·L = 0.9.
 TEST(Shadow, BiasValues) {
     EXPECT_EQ(shadowBias(1.0f), 0.005f);
     EXPECT_EQ(shadowBias(0.95f), 0.005f);
@@ -171,7 +171,7 @@ TEST(Shadow, LookupReadsGlTexelRowsFromTheBottom) {
         }
 }
 
-// PIPELINE.md step 3: the AABB's bounding sphere, the eye at c − r·dir, looking at c.
+// docs/pipeline.md §5.3: the AABB's bounding sphere, the eye at c − r·dir, looking at c.
 TEST(Shadow, FitForAKnownBox) {
     const ShadowFit fit = fitShadow({-1.0f, 0.0f, -2.0f}, {1.0f, 2.0f, 0.0f}, {0.0f, 0.0f, -2.0f});
     EXPECT_EQ(fit.centre, glm::vec3(0.0f, 1.0f, -1.0f));
@@ -201,7 +201,7 @@ TEST(Shadow, FitForAKnownBox) {
     EXPECT_NEAR(py.y, 1.0f / std::sqrt(3.0f), 1e-6f);
 }
 
-// PIPELINE.md step 3: up is +Z when |dir·Y| > 0.99, else +Y.
+// docs/pipeline.md §5.3: up is +Z when |dir·Y| > 0.99, else +Y.
 TEST(Shadow, UpSwitchesToZNearVertical) {
     const glm::vec3 lo(-1.0f), hi(1.0f);
     EXPECT_EQ(fitShadow(lo, hi, {-1.0f, -1.0f, -1.0f}).up, glm::vec3(0.0f, 1.0f, 0.0f));
@@ -291,7 +291,7 @@ TEST(Shadow, RenderedQuadShadowsWhatIsBehindIt) {
     }
 }
 
-// STYLE.md §7: the map is bit-identical for one and three threads.
+// docs/architecture.md §7: the map is bit-identical for one and three threads.
 TEST(Shadow, SameMapForOneAndThreeThreads) {
     const QuadScene q;
     const raster::DrawCall draws[] = {q.draw()};

@@ -22,7 +22,7 @@ using raster::Rgba32f;
 using raster::Rgba8;
 
 // Rows per task when decoding and reducing levels: a constant, so the partition never depends
-// on the thread count (STYLE.md §7). Each texel has one writer, so any partition gives the same
+// on the thread count (docs/architecture.md §7). Each texel has one writer, so any partition gives the same
 // bits; the constant only keeps the task count sensible for 4K textures.
 constexpr int kRowGrain = 16;
 
@@ -115,7 +115,7 @@ Texture2D makeTexture(const Image<Rgba8>& image, bool srgb) {
     if (image.width <= 0 || image.height <= 0 || image.empty())
         throw std::invalid_argument("makeTexture: empty image (" + std::to_string(image.width) + "×" +
                                     std::to_string(image.height) + ")");
-    // ALGORITHMS.md §7.6: decode per texel before filtering; sRGB rgb by the exact table, alpha
+    // docs/algorithms.md §7.6: decode per texel before filtering; sRGB rgb by the exact table, alpha
     // (and linear data) as byte / 255, one correctly rounded float division.
     Image<Rgba32f> level0(image.width, image.height, Rgba32f{});
     forEachRow(image.height, [&](int y) {
@@ -137,7 +137,7 @@ Texture2D makeTexture(Image<Rgba32f> level0) {
     return buildChain(std::move(level0));
 }
 
-// PIPELINE.md step 4: "mips built by a 2×2 box filter in linear space". Odd sizes: see
+// docs/pipeline.md §5.4: "mips built by a 2×2 box filter in linear space". Odd sizes: see
 // texture.h (block at (2x, 2y), coordinates clamped to the source level).
 Image<Rgba32f> downsampleBox(const Image<Rgba32f>& src) {
     const int w = std::max(1, src.width / 2);
@@ -182,7 +182,7 @@ int wrapTexel(int i, int size, WrapMode mode) {
     return 0;
 }
 
-// ALGORITHMS.md §7.5 NEAREST: i = floor(u·W_l), then wrap (same in v; row 0 is v = 0).
+// docs/algorithms.md §7.5 NEAREST: i = floor(u·W_l), then wrap (same in v; row 0 is v = 0).
 glm::vec4 sampleNearest(const Texture2D& tex, int level, WrapMode wrapS, WrapMode wrapT, glm::vec2 uv) {
     assert(level >= 0 && level <= tex.maxLevel());
     const Image<Rgba32f>& img = tex.levels[level];
@@ -192,7 +192,7 @@ glm::vec4 sampleNearest(const Texture2D& tex, int level, WrapMode wrapS, WrapMod
     return toVec4(img(i, j));
 }
 
-// ALGORITHMS.md §7.5 bilinear: x = u·W_l − 0.5, i0 = floor(x), α = frac(x) (same in y), texels
+// docs/algorithms.md §7.5 bilinear: x = u·W_l − 0.5, i0 = floor(x), α = frac(x) (same in y), texels
 // i0 and i0 + 1 after wrap, weighted as GL ES 3.0 eq. 3.23 and summed in its order:
 // (1−α)(1−β)·τ00 + α(1−β)·τ10 + (1−α)β·τ01 + αβ·τ11. No weight quantization (§9.10).
 glm::vec4 sampleBilinear(const Texture2D& tex, int level, WrapMode wrapS, WrapMode wrapT, glm::vec2 uv) {
@@ -219,7 +219,7 @@ glm::vec4 sampleBilinear(const Texture2D& tex, int level, WrapMode wrapS, WrapMo
            toVec4(img(ib, jb)) * w11;
 }
 
-// ALGORITHMS.md §7.4: ρ = max(sqrt(dudx² + dvdx²), sqrt(dudy² + dvdy²)), u and v in texels of
+// docs/algorithms.md §7.4: ρ = max(sqrt(dudx² + dvdx²), sqrt(dudy² + dvdy²)), u and v in texels of
 // level 0; λ = log2(ρ) with no bias (§9.10).
 float textureLod(const Texture2D& tex, glm::vec2 dUVdx, glm::vec2 dUVdy) {
     assert(!tex.sizes.empty());

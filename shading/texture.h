@@ -1,5 +1,5 @@
 // shading/texture.h: 2D textures as GL / GLES 3.0 samples them: decode, mip chain, wrap,
-// filtering and LOD (PIPELINE.md step 4 "textures"; ALGORITHMS.md §7.4, §7.5, §7.6, §9.10).
+// filtering and LOD (docs/pipeline.md §5.4 "textures"; docs/algorithms.md §7.4, §7.5, §7.6, §9.10).
 //
 // makeTexture decodes every texel to linear float RGBA before anything is filtered (sRGB
 // through shading/color.h's exact 256-entry table, alpha and linear data as byte / 255), then
@@ -66,7 +66,7 @@ Texture2D makeTexture(raster::Image<raster::Rgba32f> level0);
 // The 2×2 box reduction of one level into the next (sizes and odd-size rule above).
 raster::Image<raster::Rgba32f> downsampleBox(const raster::Image<raster::Rgba32f>& level);
 
-// ALGORITHMS.md §7.4: λ = log2(ρ), ρ = max(|∂uv/∂x|, |∂uv/∂y|) in texels of level 0, no bias.
+// docs/algorithms.md §7.4: λ = log2(ρ), ρ = max(|∂uv/∂x|, |∂uv/∂y|) in texels of level 0, no bias.
 // -inf when both derivatives are zero (magnification).
 float textureLod(const Texture2D& tex, glm::vec2 dUVdx, glm::vec2 dUVdy);
 
@@ -76,7 +76,7 @@ glm::vec4 sampleGrad(const Texture2D& tex, const SamplerState& sampler, glm::vec
 // textureLod(): as sampleGrad with λ given (no derivatives).
 glm::vec4 sampleLod(const Texture2D& tex, const SamplerState& sampler, glm::vec2 uv, float lod);
 
-// One level, one filter (ALGORITHMS.md §7.5); the building blocks of the two above.
+// One level, one filter (docs/algorithms.md §7.5); the building blocks of the two above.
 glm::vec4 sampleNearest(const Texture2D& tex, int level, WrapMode wrapS, WrapMode wrapT, glm::vec2 uv);
 glm::vec4 sampleBilinear(const Texture2D& tex, int level, WrapMode wrapS, WrapMode wrapT, glm::vec2 uv);
 

@@ -49,7 +49,7 @@ SamplerState sampler(WrapMode wrap, bool magLinear, MinFilter minFilter) {
     return SamplerState{wrap, wrap, magLinear, minFilter};
 }
 
-// ALGORITHMS.md §7.6 test values, decoded per texel by makeTexture with the exact table; alpha
+// docs/algorithms.md §7.6 test values, decoded per texel by makeTexture with the exact table; alpha
 // and linear textures are byte / 255.
 TEST(Texture, SrgbDecodeMatchesAlgorithmsValues) {
     const std::array<std::uint8_t, 5> bytes = {10, 64, 128, 188, 255};
@@ -71,7 +71,7 @@ TEST(Texture, SrgbDecodeMatchesAlgorithmsValues) {
     }
 }
 
-// ALGORITHMS.md §7.5: W_l = max(1, floor(W / 2^l)), down to 1×1: 5×3, 2×1, 1×1.
+// docs/algorithms.md §7.5: W_l = max(1, floor(W / 2^l)), down to 1×1: 5×3, 2×1, 1×1.
 TEST(Texture, MipSizesOfFiveByThree) {
     const Texture2D tex = makeTexture(Image<Rgba8>(5, 3, Rgba8{}), false);
     ASSERT_EQ(tex.levels.size(), 3u);
@@ -84,7 +84,7 @@ TEST(Texture, MipSizesOfFiveByThree) {
     EXPECT_EQ(tex.maxLevel(), 2);
 }
 
-// PIPELINE.md step 4, 2×2 box in linear space: a 2×2 checker of 0 and 1 reduces to its mean.
+// docs/pipeline.md §5.4, §5.2×2 box in linear space: a 2×2 checker of 0 and 1 reduces to its mean.
 TEST(Texture, BoxFilterOfCheckerIsMean) {
     Image<Rgba8> img(2, 2, Rgba8{});
     img(0, 0) = img(1, 1) = Rgba8{255, 255, 255, 255};
@@ -131,7 +131,7 @@ TEST(Texture, ConstantTextureSamplesToConstant) {
                     }
 }
 
-// ALGORITHMS.md §7.5 bilinear at the borders of a 4×1 texture [0, 0.25, 0.5, 1]: x = 4u − 0.5,
+// docs/algorithms.md §7.5 bilinear at the borders of a 4×1 texture [0, 0.25, 0.5, 1]: x = 4u − 0.5,
 // blending texels i0 and i0 + 1 after wrap. All values are exact in binary.
 TEST(Texture, BilinearAtBordersPerWrapMode) {
     const Texture2D tex = rowTexture({0.0f, 0.25f, 0.5f, 1.0f});
@@ -170,7 +170,7 @@ TEST(Texture, RowZeroIsVZero) {
     EXPECT_EQ(sampleBilinear(tex, 0, WrapMode::ClampToEdge, WrapMode::ClampToEdge, {0.5f, 0.5f}).r, 0.5f);
 }
 
-// ALGORITHMS.md §7.5 NEAREST: i = floor(4u), then wrap.
+// docs/algorithms.md §7.5 NEAREST: i = floor(4u), then wrap.
 TEST(Texture, NearestPerWrapMode) {
     const Texture2D tex = rowTexture({0.0f, 0.25f, 0.5f, 1.0f});
     struct Case {
@@ -213,7 +213,7 @@ TEST(Texture, WrapTexelTable) {
     EXPECT_EQ(wrapTexel(3, 1, WrapMode::MirroredRepeat), 0);
 }
 
-// ALGORITHMS.md §7.5 trilinear: at λ = 1.5 the result is the mean of the bilinear samples of
+// docs/algorithms.md §7.5 trilinear: at λ = 1.5 the result is the mean of the bilinear samples of
 // levels 1 and 2 (0.5·a + 0.5·b rounds like (a + b)/2: exact comparison).
 TEST(Texture, TrilinearAtOneAndAHalfIsMeanOfLevels) {
     Image<Rgba8> img(8, 8, Rgba8{});
@@ -231,7 +231,7 @@ TEST(Texture, TrilinearAtOneAndAHalfIsMeanOfLevels) {
     }
 }
 
-// ALGORITHMS.md §7.4: a plane seen at an angle, 4 texels per pixel across and 1 down:
+// docs/algorithms.md §7.4: a plane seen at an angle, 4 texels per pixel across and 1 down:
 // ρ = max(4, 1) = 4, λ = 2, and trilinear reads level 2 only.
 TEST(Texture, LodFromDerivativesOfPlaneAtAnAngle) {
     const Texture2D tex = levelIndexTexture(16);
@@ -249,7 +249,7 @@ TEST(Texture, LodFromDerivativesOfPlaneAtAnAngle) {
                 2.3219281f, 1e-6f);
 }
 
-// ALGORITHMS.md §7.4: λ ≤ 0 is magnification and reads level 0 only, with the mag filter.
+// docs/algorithms.md §7.4: λ ≤ 0 is magnification and reads level 0 only, with the mag filter.
 TEST(Texture, MagnificationUsesLevelZero) {
     const Texture2D tex = levelIndexTexture(16);
     for (MinFilter minFilter : kMinFilters)
@@ -298,7 +298,7 @@ TEST(Texture, MipmapNearestRoundsToNearestLevel) {
               4.0f);
 }
 
-// Metamorphic (STYLE.md §7): building the chain on 1 thread and on all threads gives the same bits.
+// Metamorphic (docs/architecture.md §7): building the chain on 1 thread and on all threads gives the same bits.
 TEST(Texture, MipChainIndependentOfThreadCount) {
     Image<Rgba8> img(157, 93, Rgba8{});
     for (int y = 0; y < img.height; ++y)

@@ -83,7 +83,7 @@ TEST(Cli, PoseOfTheDefaultJobReadsBackAsTheSamePose) {
     EXPECT_EQ(sa.str(), sb.str());
 }
 
-// STYLE.md §5: bad input ends with "ohref: <file>: <place>: <problem>", exit code 2, and no
+// docs/architecture.md §5: bad input ends with "ohref: <file>: <place>: <problem>", exit code 2, and no
 // output file.
 TEST(Cli, BadJobIsExitTwoWithNoOutput) {
     const fs::path dir = freshDir("badjob");
@@ -124,7 +124,7 @@ TEST(Cli, UnsupportedRequiredExtensionsAreNamed) {
     EXPECT_NE(r.output.find("KHR_texture_basisu"), std::string::npos) << r.output;
 }
 
-// Issue 3: `ohref render` writes the EXR (every buffer a layer, the job in the header) and the
+// `ohref render` writes the EXR (every buffer a layer, the job in the header) and the
 // PNG; an unwritable output is exit 2 before any rendering, and leaves nothing.
 TEST(Cli, RenderWritesExrAndPngAndRefusesUnwritablePaths) {
     const fs::path dir = freshDir("render");
@@ -146,7 +146,7 @@ TEST(Cli, RenderWritesExrAndPngAndRefusesUnwritablePaths) {
 namespace ohref {
 namespace {
 
-// Issue 3: `ohref check-visibility` compares the rasterizer's triangle IDs with Embree's camera
+// `ohref check-visibility` compares the rasterizer's triangle IDs with Embree's camera
 // rays and exits 0 when they agree on at least 99.9 % of covered pixels, all others on edges.
 TEST(Cli, CheckVisibilityAgreesOnTheDefaultFrame) {
     const RunResult r = runOhref("check-visibility --width 320 --height 180");
@@ -172,7 +172,7 @@ TEST(Cli, HelpAndVersionExitZero) {
 namespace ohref {
 namespace {
 
-// Issue 4: `ohref check-shadows` compares the shadow map's hard term with Embree shadow rays and
+// `ohref check-shadows` compares the shadow map's hard term with Embree shadow rays and
 // exits 0 when they agree on at least 99 % of the lit pixels away from shadow edges.
 TEST(Cli, CheckShadowsAgreesOnTheDefaultFrame) {
     const RunResult r = runOhref("check-shadows --width 320 --height 180");
@@ -180,7 +180,7 @@ TEST(Cli, CheckShadowsAgreesOnTheDefaultFrame) {
     EXPECT_NE(r.output.find("edges"), std::string::npos) << r.output;
 }
 
-// The EXR of `ohref render` holds every buffer of PIPELINE.md step 4 as a layer, the job in its
+// The EXR of `ohref render` holds every buffer of docs/pipeline.md §5.4 as a layer, the job in its
 // header, and the shadow map in a second part.
 TEST(Cli, RenderExrHasTheForwardPassLayers) {
     const fs::path dir = freshDir("layers");
@@ -204,7 +204,7 @@ TEST(Cli, RenderExrHasTheForwardPassLayers) {
 namespace ohref {
 namespace {
 
-// Issue 5: `--aov` writes only the named buffers (an unknown one is exit 2 naming the available
+// `--aov` writes only the named buffers (an unknown one is exit 2 naming the available
 // ones, and no file); `--passes-sheet` writes a PNG of every pass's buffer; bloom levels and the
 // shadow map are parts of their own.
 TEST(Cli, AovSelectionAndPassesSheet) {
@@ -233,7 +233,7 @@ TEST(Cli, AovSelectionAndPassesSheet) {
 namespace ohref {
 namespace {
 
-// Issue 6: `ohref diff` exits like diff(1): 0 within tolerance, 1 out of it or sizes differ, 2 trouble.
+// `ohref diff` exits like diff(1): 0 within tolerance, 1 out of it or sizes differ, 2 trouble.
 TEST(Cli, DiffExitCodes) {
     const fs::path dir = freshDir("diff");
     ASSERT_EQ(runOhref("render --width 48 --height 27 --quiet -o " + (dir / "a.exr").string()).exitCode, 0);

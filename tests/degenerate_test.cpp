@@ -1,5 +1,5 @@
 // tests/degenerate_test.cpp: degenerate but legal input renders without a NaN or an infinity in
-// any buffer of the frame (issue 10): zero-area and needle triangles, vertices behind the camera,
+// any buffer of the frame: zero-area and needle triangles, vertices behind the camera,
 // all-zero normals, zero-length tangents under a normal map, roughness 0 and 1 (metallic 0 and 1),
 // a black and an all-infinite environment, skin weights that sum to 0. Every case renders at high
 // with DoF on, so every pass runs.

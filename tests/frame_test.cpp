@@ -1,4 +1,4 @@
-// tests/frame_test.cpp: whole frames of the built-in human (PIPELINE.md "Passes, in order").
+// tests/frame_test.cpp: whole frames of the built-in human (docs/pipeline.md §5).
 #include "ref/scene/builtin/builtin_human.h"
 #include "ref/frame/frame.h"
 #include "ref/scene/job.h"
@@ -30,7 +30,7 @@ bool sameBytes(const raster::Image<T>& a, const raster::Image<T>& b) {
            std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(T)) == 0;
 }
 
-// STYLE.md §7: the same frame for 1, 2 and 7 threads, bit for bit, in every buffer.
+// docs/architecture.md §7: the same frame for 1, 2 and 7 threads, bit for bit, in every buffer.
 TEST(Frame, SameBitsForOneTwoAndSevenThreads) {
     const Scene scene = builtinHuman();
     const Job job = smallJob();
@@ -80,7 +80,7 @@ TEST(Frame, DefaultFrameHasBustBackdropAndLamp) {
     for (std::size_t i = 0; i < ran.size(); ++i) EXPECT_EQ(frame.timings[i].pass, ran[i]);
 }
 
-// PIPELINE.md step 1: looking up above the bust culls it, and culled meshes make no draw calls.
+// docs/pipeline.md §5.1: looking up above the bust culls it, and culled meshes make no draw calls.
 TEST(Frame, CulledMeshesAreNotDrawn) {
     const Scene scene = builtinHuman();
     Job job = smallJob();
@@ -97,7 +97,7 @@ TEST(Frame, CulledMeshesAreNotDrawn) {
 namespace ohref::ref {
 namespace {
 
-// PIPELINE.md "Quality presets": low renders at 50 % and upscales, with no SSS, bloom or FXAA;
+// docs/pipeline.md §4: low renders at 50 % and upscales, with no SSS, bloom or FXAA;
 // medium runs no DoF and FXAA preset 15; high with dof.enabled runs DoF. Skipped passes do not
 // run at all (their buffers stay empty).
 TEST(Frame, PresetsRunTheirPasses) {
@@ -142,7 +142,7 @@ TEST(Frame, PresetsRunTheirPasses) {
     EXPECT_GT(changed, 100);
 }
 
-// STYLE.md §7: the whole frame, every preset, 1, 2 and 7 threads: the same bytes.
+// docs/architecture.md §7: the whole frame, every preset, 1, 2 and 7 threads: the same bytes.
 TEST(Frame, EveryPresetGivesTheSameBytesForOneTwoAndSevenThreads) {
     const Scene scene = builtinHuman();
     for (Quality q : {Quality::High, Quality::Medium, Quality::Low}) {

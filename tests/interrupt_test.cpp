@@ -1,4 +1,4 @@
-// tests/interrupt_test.cpp: nothing lost (issue 10): a render killed with SIGKILL at several
+// tests/interrupt_test.cpp: nothing lost: a render killed with SIGKILL at several
 // moments, the last ones while it writes its EXR, leaves the previous file or a complete new
 // one, never a partial one, and at most the one temporary it was writing, which the next run
 // removes; SIGINT and SIGTERM stop a render promptly with 130 and 143 and leave no output.

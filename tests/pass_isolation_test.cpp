@@ -1,11 +1,11 @@
-// tests/pass_isolation_test.cpp: `ohref passes`, `ohref pass` and `render --from` (issue 8,
-// docs/passes.md), end to end through the binary and files.
+// tests/pass_isolation_test.cpp: `ohref passes`, `ohref pass` and `render --from`
+// (docs/passes.md), end to end through the binary and files.
 //
 //  * Chaining: every pass of `ohref passes --json`, run one after the other with `ohref pass`, each
 //    fed every input from the file the pass before wrote, reproduces `ohref render`'s buffers bit
 //    for bit, at each preset (high with DoF on, so its passes are in the chain).
 //  * `render --from bloom --inputs ref.exr` reproduces the reference.
-//  * Inputs are used: FXAA of ALGORITHMS.md §1.5's images A and B, the SSS blur of one bright skin
+//  * Inputs are used: FXAA of docs/algorithms.md §1.5's images A and B, the SSS blur of one bright skin
 //    pixel (the §2.2 kernel spread by the step), the bloom chain of the §3.2 impulse.
 //  * Bad input: exit 2, the message names the problem, nothing written.
 #include "post/sss.h"
@@ -120,7 +120,7 @@ TEST(PassIsolation, RenderFromBloomOnTheReferenceReproducesIt) {
         EXPECT_EQ(bufferBytes(dir.file("from.exr"), layer, job), bufferBytes(dir.file("ref.exr"), layer, job)) << layer;
 }
 
-// ALGORITHMS.md §1.5: FXAA of images A (32×16) and B (9×9) through `ohref pass fxaa`, at both presets.
+// docs/algorithms.md §1.5: FXAA of images A (32×16) and B (9×9) through `ohref pass fxaa`, at both presets.
 TEST(PassIsolation, FxaaOfHandMadeImagesGivesTheAlgorithmsValues) {
     TempDir dir("ohref_fxaa");
     struct Probe {
@@ -183,7 +183,7 @@ TEST(PassIsolation, SssBlurOfOneSkinPixelIsTheKernelScaledByTheStep) {
 
         const std::vector<glm::vec4> kernel = post::sssKernel(25);
         const float step = post::sssStepPx(job.sss.widthMetres, d2pw, depth, h);
-        EXPECT_NEAR(blurred(x0, y0).r.toFloat(), 0.530605f, 1e-3f);  // ALGORITHMS.md §2.2's 25-tap centre
+        EXPECT_NEAR(blurred(x0, y0).r.toFloat(), 0.530605f, 1e-3f);  // docs/algorithms.md §2.2's 25-tap centre
         EXPECT_NEAR(blurred(x0, y0).g.toFloat(), 0.613514f, 1e-3f);
         EXPECT_NEAR(blurred(x0, y0).b.toFloat(), 0.739601f, 1e-3f);
         glm::dvec3 sum(0.0);
@@ -206,7 +206,7 @@ TEST(PassIsolation, SssBlurOfOneSkinPixelIsTheKernelScaledByTheStep) {
     }
 }
 
-// ALGORITHMS.md §3.2: a 64×64 source with one texel of 1 at (31, 31), offset 1 (radius 0), the
+// docs/algorithms.md §3.2: a 64×64 source with one texel of 1 at (31, 31), offset 1 (radius 0), the
 // additive chain: L4 holds 0.00390625 at (1, 1); Σ bloom = 3.976471304; bloom(31, 31) = 6.352087e-2.
 TEST(PassIsolation, BloomChainOfTheImpulseGivesTheListedSums) {
     TempDir dir("ohref_bloom");

@@ -1,4 +1,4 @@
-// tests/sequence_test.cpp: `ohref render --frames` (issue 9, docs/batches.md): every frame is the
+// tests/sequence_test.cpp: `ohref render --frames` (docs/batches.md): every frame is the
 // single render of the same job at t = frame/fps bit for bit, --resume renders only what is
 // missing, --shard splits the frames disjointly; and the progress line appears on a terminal
 // only, never with --quiet or when stderr is a file.

@@ -1,4 +1,4 @@
-// tests/shading_frame_test.cpp: whole frames with every input of the forward pass (PIPELINE.md
+// tests/shading_frame_test.cpp: whole frames with every input of the forward pass (docs/pipeline.md
 // steps 3 and 4): a white furnace, a real textured head, and thread-count invariance with
 // shadows and image-based light.
 #include "raster/quad.h"
@@ -67,9 +67,9 @@ Primitive sphere(glm::vec3 c, float r, int rings, int segments) {
     return p;
 }
 
-// White furnace (STYLE.md §6): a white, rough (1), dielectric sphere in a uniform white
+// White furnace (docs/architecture.md §6): a white, rough (1), dielectric sphere in a uniform white
 // environment with the direct lights off. The split sum predicts, with irradiance 0.997211 (the
-// Riemann bias of ALGORITHMS.md §4.4), F = fresnelSchlickRoughness(n·v, 0.04, 1) = 0.04 and the
+// Riemann bias of docs/algorithms.md §4.4), F = fresnelSchlickRoughness(n·v, 0.04, 1) = 0.04 and the
 // LUT's (A, B) at (n·v, 1): L = 0.96·0.997211 + (0.04·A + B). Tolerance 4e-3: fp16 storage of the
 // maps (RTZ, ≤ 1e-3 near 1) and the LUT's bilinear lookup against the integrator.
 TEST(ShadingFrame, WhiteFurnaceMatchesTheSplitSum) {
@@ -108,7 +108,7 @@ TEST(ShadingFrame, WhiteFurnaceMatchesTheSplitSum) {
     EXPECT_GT(checked, 200);
 }
 
-// STYLE.md §7 with every pass of the forward pass on: shadow map, textures, IBL.
+// docs/architecture.md §7 with every pass of the forward pass on: shadow map, textures, IBL.
 TEST(ShadingFrame, ShadowsTexturesAndIblGiveTheSameBitsForAnyThreadCount) {
     const Scene scene = builtinHuman();
     Job job = defaultJob();

@@ -1,4 +1,4 @@
-// tests/supersample_test.cpp: output.supersample (issue 9, docs/post.md "Supersampling"): K = 1 is
+// tests/supersample_test.cpp: output.supersample (docs/post.md "Supersampling"): K = 1 is
 // the plain pass list (and the golden set, whose hashes predate supersampling, checks that it is
 // the plain frame bit for bit), the pass list changes as documented, the resolve is a box filter,
 // and the built-in frame converges: its error against a K = 8 render falls as K goes 1, 2, 4.

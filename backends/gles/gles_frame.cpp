@@ -232,7 +232,7 @@ void dofPass(const GlesRenderer::Programs& P, const Job& job, const RenderTarget
 }
 
 void fxaaPass(const Program& p, bool high, const RenderTarget& in, const RenderTarget& out) {
-    // ALGORITHMS.md §1.2: preset 29 (12 steps) at high, 15 (8 steps) at medium.
+    // docs/algorithms.md §1.2: preset 29 (12 steps) at high, 15 (8 steps) at medium.
     static const float kP29[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 8.0f};
     static const float kP15[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 12.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     bindTarget(out);
@@ -387,7 +387,7 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     });
     for (int unit = 4; unit < 4 + kSlotCount; ++unit) glBindSampler(static_cast<GLuint>(unit), 0);
 
-    // PIPELINE.md steps 5–7; a pass the preset disables does not run.
+    // docs/pipeline.md §5.5–5.7; a pass the preset disables does not run.
     const RenderTarget* hdr = &t.hdrColor;
     if (runs(GroupId::Sss)) timed(frame, GroupId::Sss, [&] {
         sssPasses(P, job, t, w, h);

@@ -1,10 +1,10 @@
 // backends/gles/gles_frame.h: the OpenHuman frame through GLES 3.0, pass by pass, read back
 // into ohref's Frame so that ref::writeFrameExr writes the same layers and parts as `ohref render`.
 //
-// PIPELINE.md's passes as GL work (docs/gles.md has the list and what each decides):
+// docs/pipeline.md's passes as GL work (docs/gles.md has the list and what each decides):
 //   cpu      ohref's CPU phase (ref::runCpuPhase): pose, culling, camera — the same code path;
 //   upload   the draws' bind-pose vertices, palette, morph deltas and material textures;
-//   skin     PIPELINE.md step 2 by transform feedback (gpu_scene.h);
+//   skin     docs/pipeline.md §5.2 by transform feedback (gpu_scene.h);
 //   shadow   DEPTH_COMPONENT24 from the key light, no culling, then a shader copy into R32F;
 //   forward  raster + PBR into RGBA16F hdr_color, sss_accum (RGBA16F: RGB16F is not
 //            colour-renderable under EXT_color_buffer_float), and an RGBA32F surface target

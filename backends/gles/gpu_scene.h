@@ -68,7 +68,7 @@ class GpuScene {
     GpuScene(const GpuScene&) = delete;
     GpuScene& operator=(const GpuScene&) = delete;
 
-    // PIPELINE.md step 2 on the GPU: every draw's posed buffer, by transform feedback.
+    // docs/pipeline.md §5.2 on the GPU: every draw's posed buffer, by transform feedback.
     void skin();
 
     std::vector<GpuDraw>& draws() { return draws_; }

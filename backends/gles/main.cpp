@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     app.add_flag("--snap-vertices", o.diagnostics.snapVertices,
                  "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
     app.add_flag("--explicit-lod", o.diagnostics.explicitLod,
-                 "diagnostic: sample material textures at ALGORITHMS.md 7.4's LOD from dFdx/dFdy (textureLod)");
+                 "diagnostic: sample material textures at docs/algorithms.md 7.4's LOD from dFdx/dFdy (textureLod)");
     app.add_flag("--engine-textures", o.diagnostics.engineTextures,
                  "diagnostic: material textures as SRGB8/RGBA8 with glGenerateMipmap instead of ohref's float mips");
     try {

@@ -9,7 +9,7 @@
 
 namespace ohref::gles::shaders {
 
-// shaders_skin.cpp: PIPELINE.md step 2 through transform feedback (ref/pose/skinning.h).
+// shaders_skin.cpp: docs/pipeline.md §5.2 through transform feedback (ref/pose/skinning.h).
 extern const char* const kSkinVertex;
 extern const char* const kSkinFragment;  // never runs (RASTERIZER_DISCARD)
 
@@ -20,7 +20,7 @@ extern const char* const kGeometryVertex;   // posed world position → clip (ca
 extern const char* const kMaterialPrologue;
 extern const char* const kIdsFragment;      // flat triangle IDs (--mode ids), alpha test
 extern const char* const kDepthOnlyFragment;  // the shadow pass (no colour)
-extern const char* const kForwardFragment;  // PIPELINE.md step 4 (shading/forward.h)
+extern const char* const kForwardFragment;  // docs/pipeline.md §5.4 (shading/forward.h)
 
 // shaders_post.cpp: full-screen passes (post/*.h).
 extern const char* const kFullscreenVertex;

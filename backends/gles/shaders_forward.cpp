@@ -1,5 +1,5 @@
 // backends/gles/shaders_forward.cpp: the geometry passes — triangle IDs, the shadow map and the
-// forward PBR pass (PIPELINE.md steps 3–4).
+// forward PBR pass (docs/pipeline.md §5.3–5.4).
 //
 // The vertex shader transforms the posed world position as raster::transformToClip sums it,
 // ((m0·x + m1·y) + m2·z) + m3. The forward fragment shader is shading/forward.cpp's shade() line
@@ -7,7 +7,7 @@
 // operation order, same constants (π = 3.14159265, Schlick's x⁵ as (x²·x²)·x, mix written out as
 // x·(1 − a) + y·a). What GLSL may still do differently: contract a·b + c into an FMA, and evaluate
 // sqrt, division and normalize to its own accuracy; texture() picks its LOD from the GPU's
-// derivatives (ALGORITHMS.md §7.4).
+// derivatives (docs/algorithms.md §7.4).
 //
 // Every sampler is declared highp: GLSL ES gives fragment-shader samplers lowp by default, and the
 // lookup then has the sampler's precision; Mesa lowers such lookups to fp16 (measured: albedo
@@ -87,7 +87,7 @@ vec2 slotUv(int slot) {
     vec2 s = uv * u_texScale[slot];
     return vec2(t.z * s.x + t.w * s.y, -t.w * s.x + t.z * s.y) + t.xy;
 }
-// texture(), or with --explicit-lod (a diagnostic) textureLod at ALGORITHMS.md §7.4's
+// texture(), or with --explicit-lod (a diagnostic) textureLod at docs/algorithms.md §7.4's
 // λ = log2(max(|∂uv/∂x|, |∂uv/∂y|)) in level-0 texels from the GPU's dFdx/dFdy, instead of the
 // GPU's own LOD approximation.
 uniform int u_explicitLod;
@@ -190,7 +190,7 @@ float shadowAmount(vec3 posWorld, float NdotL) {
                 shadowed += currentDepth - bias > texture(u_shadowMap, p.xy + vec2(x, y) * texelSize).r ? 1.0 : 0.0;
         return shadowed / 9.0;
     }
-    if (u_pcfKernel == 1) {  // ALGORITHMS.md §9.3: texels floor(u·W − 0.5) + {0, 1}, clamped
+    if (u_pcfKernel == 1) {  // docs/algorithms.md §9.3: texels floor(u·W − 0.5) + {0, 1}, clamped
         ivec2 i0 = ivec2(floor(p.xy * float(size) - 0.5));
         for (int x = 0; x <= 1; ++x)
             for (int y = 0; y <= 1; ++y) {

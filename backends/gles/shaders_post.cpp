@@ -1,4 +1,4 @@
-// backends/gles/shaders_post.cpp: the full-screen passes, PIPELINE.md steps 5–7 (post/*.h).
+// backends/gles/shaders_post.cpp: the full-screen passes, docs/pipeline.md §5.5–5.7 (post/*.h).
 //
 // Every pass draws one full-screen triangle into its own target; gl_FragCoord.xy is the pixel
 // centre in GL's window orientation (row 0 at the bottom). ohref's passes run in image rows (row 0
@@ -229,7 +229,7 @@ void main() {
 }
 )";
 
-// post/fxaa.cpp: FXAA 3.11's quality path (ALGORITHMS.md §1.3), luma from alpha, in GL's own
+// post/fxaa.cpp: FXAA 3.11's quality path (docs/algorithms.md §1.3), luma from alpha, in GL's own
 // orientation (N = offset y −1), so no mirroring is needed.
 const char* const kFxaaFragment = R"(#version 300 es
 precision highp float;

@@ -1,6 +1,6 @@
 // backends/gles/shaders_skin.cpp: GPU skinning and morphs by transform feedback.
 //
-// The seed's vertex shader (PIPELINE.md step 2, ref/pose/skinning.h): p' = Σᵢ wᵢ·(J[jᵢ]·(p, 1)) in the
+// The seed's vertex shader (docs/pipeline.md §5.2, ref/pose/skinning.h): p' = Σᵢ wᵢ·(J[jᵢ]·(p, 1)) in the
 // order x, y, z, w of the weights; normals by each joint's normal matrix (the inverse-transpose of
 // its upper 3×3, computed on the CPU with ref::normalMatrices, uploaded beside the palette) and
 // tangents by the upper 3×3, weighted and summed the same way; then renormalised (a zero vector

@@ -30,7 +30,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) { return 
     everything.dof.enabled = true;
     if (findPass(framePasses(everything), name) >= 0)
         throw InputError("pass " + name + " does not run for this job (quality " + qualityName(job.quality) +
-                         (job.dof.enabled ? "" : ", dof disabled") + "; PIPELINE.md \"Quality presets\")");
+                         (job.dof.enabled ? "" : ", dof disabled") + "; docs/pipeline.md §4)");
     std::vector<std::string> names;
     for (const PassDesc& p : framePasses(everything)) names.push_back(p.name);
     for (const PassInfo& g : kPasses)

@@ -27,7 +27,7 @@ int commandPass(const std::string& name, RenderOptions o) {
     const Job job = jobWithSize(o);
     const PassRun run = planPassRun(job, {name, false, o.inputSpecs, ""});
     const std::vector<std::string> outputs = run.outputs();
-    const bool vertices = contains(outputs, "posed_vertices");
+    const bool vertices = contains(outputs, std::string(bufferName(BufferId::PosedVertices)));
     if (o.exrOut.empty()) o.exrOut = vertices ? "posed_vertices.ohpv" : name + ".exr";
     std::vector<FileOption> inputs;
     for (const std::string& spec : o.inputSpecs) inputs.push_back({"--input", parseInputSpec(spec).file});

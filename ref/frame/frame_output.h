@@ -1,6 +1,6 @@
 // ref/frame/frame_output.h: a rendered frame's buffers as files (docs/cli.md "The EXR's layers").
 //
-// Every buffer of PIPELINE.md's last table that the frame produced is an AOV with a snake_case
+// Every buffer of docs/pipeline.md's last table that the frame produced is an AOV with a snake_case
 // name. Buffers of the internal size are layers of part 0 ("frame"); the canvas image is a layer
 // of part 0 when the canvas is the internal size and of part "canvas" otherwise; the shadow map
 // and each bloom level are parts of their own (OpenEXR 2 multi-part); supersampled, the shading

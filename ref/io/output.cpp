@@ -75,7 +75,7 @@ class ExrStream final : public Imf::OStream {
 
 std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
-// PIPELINE.md's buffer names in snake_case: a lower-case letter, then lower-case letters, digits, '_'.
+// docs/pipeline.md's buffer names in snake_case: a lower-case letter, then lower-case letters, digits, '_'.
 bool isSnakeCase(const std::string& name) {
     if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
     return std::all_of(name.begin(), name.end(),

@@ -1,6 +1,6 @@
 // ref/io/output.h: the image files `ohref render` writes, and reading them back (tests, diff tool).
 //
-// One multi-layer EXR holds the buffers PIPELINE.md ("Buffers the reference keeps and can write
+// One multi-layer EXR holds the buffers docs/pipeline.md ("Buffers the reference keeps and can write
 // out") lists, one layer per buffer, named in snake_case after the buffer (hdr_color, sss_accum,
 // ldr_tonemap, final). Channels are "<layer>.<C>":
 //   Image<Rgba16f>   → <layer>.R .G .B .A   HALF, the stored bits as they are (bit-exact)
@@ -14,7 +14,7 @@
 // the header holds only the attributes EXR requires (channels, compression, dataWindow,
 // displayWindow, lineOrder, pixelAspectRatio, screenWindowCenter, screenWindowWidth) plus the
 // caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
-// the same inputs give the same bytes (STYLE.md §7). The file is written with OpenEXR itself,
+// the same inputs give the same bytes (docs/architecture.md §7). The file is written with OpenEXR itself,
 // because OpenImageIO 2.4's EXR writer always adds the current time as capDate. Writes are
 // atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched.
 // OpenEXR writes through a stream over the temporary's descriptor (writeExrAtomically) whose

@@ -187,7 +187,7 @@ TEST(Output, ExrReadsInOpenImageIO) {
 }
 
 // output.h: string metadata comes back as header attributes, and nothing time- or host-dependent
-// (DateTime, Software, HostComputer) is in the header (STYLE.md §7).
+// (DateTime, Software, HostComputer) is in the header (docs/architecture.md §7).
 TEST(Output, ExrMetadataRoundTripsWithoutTimeOrHost) {
     TempDir dir;
     const Image<Rgba16f> hdr = testHdr();
@@ -214,7 +214,7 @@ TEST(Output, ExrMetadataRoundTripsWithoutTimeOrHost) {
         EXPECT_EQ(bytes.find(forbidden), std::string::npos) << forbidden;
 }
 
-// STYLE.md §7: writing the same layers and metadata twice gives byte-identical files.
+// docs/architecture.md §7: writing the same layers and metadata twice gives byte-identical files.
 TEST(Output, ExrAndPngAreByteStable) {
     TempDir dir;
     const Image<Rgba16f> hdr = testHdr();
@@ -236,7 +236,7 @@ TEST(Output, ExrAndPngAreByteStable) {
     EXPECT_EQ(png.find("tIME"), std::string::npos) << "PNG has a time chunk";
 }
 
-// STYLE.md §5: a missing folder throws InputError naming the path and leaves no file behind.
+// docs/architecture.md §5: a missing folder throws InputError naming the path and leaves no file behind.
 TEST(Output, MissingFolderThrowsAndLeavesNoFile) {
     TempDir dir;
     const Image<Rgba16f> hdr = testHdr();
@@ -257,7 +257,7 @@ TEST(Output, MissingFolderThrowsAndLeavesNoFile) {
     EXPECT_TRUE(dir.entries().empty());
 }
 
-// STYLE.md §5: a failed write (layers of different sizes, bad metadata) keeps the old file as it was.
+// docs/architecture.md §5: a failed write (layers of different sizes, bad metadata) keeps the old file as it was.
 TEST(Output, FailedWriteKeepsTheOldFile) {
     TempDir dir;
     const std::string path = dir.file("frame.exr");

@@ -1,4 +1,4 @@
-// ref/pose/cpu_phase.h: loading a job's scene and PIPELINE.md steps 1–2 as one call.
+// ref/pose/cpu_phase.h: loading a job's scene and docs/pipeline.md §5.1–5.2 as one call.
 //
 // `loadScene` turns a job's `scene` (a glTF path or builtin:human) into a Scene and its loader
 // warnings. `runCpuPhase` evaluates the pose (or reads it from the job's PoseFrame file), skins

@@ -7,7 +7,7 @@ namespace ohref::ref {
 Camera makeCamera(const CameraDesc& desc, int width, int height) {
     Camera cam;
     cam.view = glm::lookAt(desc.position, desc.target, desc.up);
-    // glm's default: right-handed, clip z in [-1, 1] as OpenGL (PIPELINE.md "Conventions").
+    // glm's default: right-handed, clip z in [-1, 1] as OpenGL (docs/pipeline.md §1).
     cam.projection = glm::perspective(glm::radians(desc.fovYDegrees),
                                       static_cast<float>(width) / static_cast<float>(height), desc.near, desc.far);
     return cam;

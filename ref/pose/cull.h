@@ -1,4 +1,4 @@
-// ref/pose/cull.h: frustum culling, the second half of PIPELINE.md step 1, and the job's camera.
+// ref/pose/cull.h: frustum culling, the second half of docs/pipeline.md §5.1, and the job's camera.
 //
 // Each mesh's world AABB of its skinned, morphed vertices is tested against the 6 planes of the
 // camera frustum (OpenGL clip space, z in [-1, 1]); a box entirely outside one plane is culled

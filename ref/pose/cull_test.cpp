@@ -28,7 +28,7 @@ TEST(Cull, BoxesAgainstTheDefaultFrustum) {
     EXPECT_TRUE(outsideFrustum(Aabb{}, planes));  // empty
 }
 
-// PIPELINE.md step 1: a mesh moved outside the frustum is culled, the other is kept.
+// docs/pipeline.md §5.1: a mesh moved outside the frustum is culled, the other is kept.
 TEST(Cull, MeshMovedOutsideTheFrustumIsCulled) {
     Scene scene;
     testing::addMeshNode(scene, "inside", testing::triangle({0, 1.55f, 0}));
@@ -53,7 +53,7 @@ TEST(Cull, ProjectionIsGlClipSpace) {
     const glm::vec4 f = vp * glm::vec4(0, 0, -100.0f, 1);
     EXPECT_NEAR(n.z / n.w, -1.0f, 1e-5f);
     EXPECT_NEAR(f.z / f.w, 1.0f, 1e-5f);
-    // ALGORITHMS.md §7.8: eye z = -1 gives z_ndc = 0.801801802.
+    // docs/algorithms.md §7.8: eye z = -1 gives z_ndc = 0.801801802.
     const glm::vec4 m = vp * glm::vec4(0, 0, -1.0f, 1);
     EXPECT_NEAR(m.z / m.w, 0.801801802f, 1e-5f);
 }

@@ -255,7 +255,7 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
 
     // Explicit FACS weights win over the clips.
     for (const auto& [index, weight] : pose.morphWeights) facs[index] = weight;
-    // PoseFrame weights are in [0, 1] (PIPELINE.md "Inputs"); a cubic clip may overshoot its keys.
+    // PoseFrame weights are in [0, 1] (docs/pipeline.md §2); a cubic clip may overshoot its keys.
     for (float& w : facs) w = std::clamp(w, 0.0f, 1.0f);
     return poseFromLocals(scene, locals, facs, pose.time);
 }

@@ -1,4 +1,4 @@
-// ref/pose/pose.h: pose evaluation, the first half of PIPELINE.md step 1.
+// ref/pose/pose.h: pose evaluation, the first half of docs/pipeline.md §5.1.
 //
 // Samples the scene's animations at the job's time (glTF LINEAR, STEP and CUBICSPLINE;
 // rotations by slerp, cubic rotations normalised), blends several clips by weight, applies the
@@ -18,7 +18,7 @@
 
 namespace ohref::ref {
 
-// PIPELINE.md "Inputs": a pose the reference and a GPU backend can share.
+// docs/pipeline.md §2: a pose the reference and a GPU backend can share.
 struct PoseFrame {
     // The joint palette, world(joint) × inverseBind(joint), for every skin in order: skin 0's
     // joints first, then skin 1's, ... (`paletteOffset` gives where each skin starts).

@@ -115,7 +115,7 @@ ClipScene clipScene() {
     return cs;
 }
 
-// PIPELINE.md step 1: with no clips given, the first animation plays at weight 1; node worlds
+// docs/pipeline.md §5.1: with no clips given, the first animation plays at weight 1; node worlds
 // compose parent × child.
 TEST(Pose, DefaultClipIsTheFirstAnimation) {
     const ClipScene cs = clipScene();
@@ -171,7 +171,7 @@ TEST(Pose, UnknownClipIsAnErrorNamingIt) {
     }
 }
 
-// PIPELINE.md "Inputs": the palette entry of joint j is world(j) × inverseBind(j).
+// docs/pipeline.md §2: the palette entry of joint j is world(j) × inverseBind(j).
 TEST(Pose, PaletteIsWorldTimesInverseBind) {
     Scene scene;
     const int j = addNode(scene, "j");

@@ -1,7 +1,7 @@
 // ref/pose/posed_vertices.h: the posed vertex buffer as a file, the skinning pass's output
 // (docs/passes.md "The posed vertex buffer").
 //
-// What the skinning pass (PIPELINE.md step 2) gives every later pass: the skinned and morphed
+// What the skinning pass (docs/pipeline.md §5.2) gives every later pass: the skinned and morphed
 // world-space position, normal and tangent of every vertex of every primitive, in the engine's
 // order (mesh nodes in node order, culled ones included, primitives in mesh order, vertices in
 // accessor order). The layout is what a backend's transform-feedback buffer holds with

@@ -76,7 +76,7 @@ bool isBackground(const Scene& scene, int node) {
     return false;
 }
 
-// PIPELINE.md step 2 for one primitive. `palette` has the joint matrices the primitive's
+// docs/pipeline.md §5.2 for one primitive. `palette` has the joint matrices the primitive's
 // JOINTS_0 index (an unskinned primitive: one matrix, its node's world, with weight 1).
 void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::mat3* normalMats,
                    const glm::mat3* tangentMats, bool skinned, const std::vector<ActiveMorph>& morphs,

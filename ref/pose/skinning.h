@@ -1,4 +1,4 @@
-// ref/pose/skinning.h: skinning and morphs, PIPELINE.md step 2 (ALGORITHMS.md §8.1).
+// ref/pose/skinning.h: skinning and morphs, docs/pipeline.md §5.2 (docs/algorithms.md §8.1).
 //
 // For each vertex, as the engine's vertex shader does: p' = Σᵢ wᵢ·(J[jᵢ]·(p,1)), summed in the
 // order x, y, z, w of the weights; normals by the inverse-transpose of each joint's upper 3×3 and
@@ -61,7 +61,7 @@ glm::vec3 skinPosition(const glm::mat4* palette, const glm::uvec4& joints, const
 std::vector<glm::mat3> normalMatrices(const std::vector<glm::mat4>& palette);
 
 // The union of the world AABBs of the meshes the CPU phase did not cull: what the shadow map is
-// fitted to (PIPELINE.md step 3). Empty when every mesh is culled.
+// fitted to (docs/pipeline.md §5.3). Empty when every mesh is culled.
 Aabb shadowCasterBounds(const PosedScene& posed);
 
 // Skins and morphs every mesh node of `scene` with `pose`, in world space.

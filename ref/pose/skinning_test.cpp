@@ -47,7 +47,7 @@ PoseFrame paletteOf(const Scene& scene, const glm::mat4& m0, const glm::mat4& m1
 const glm::mat4 kRotZ90ThenX1 =
     glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)) * glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(0, 0, 1));
 
-// ALGORITHMS.md §8.1 test: p = (1,0,0), Δ = (0,0.1,0) at 0.5, M0 = I, M1 = RotZ(90°) then
+// docs/algorithms.md §8.1 test: p = (1,0,0), Δ = (0,0.1,0) at 0.5, M0 = I, M1 = RotZ(90°) then
 // translate (1,0,0), weights (0.25, 0.75): glTF's order gives p' = (0.9625, 0.7625, 0) and the
 // normal (1,0,0) becomes (0.3162278, 0.9486833, 0). Tolerance: float32 rounding of cos(90°).
 TEST(Skinning, TwoJointBlendMatchesHandComputedValue) {
@@ -69,7 +69,7 @@ TEST(Skinning, TwoJointBlendMatchesHandComputedValue) {
     EXPECT_EQ(out.tangents[0].w, 1.0f);
 }
 
-// PIPELINE.md step 2: normals go through the inverse-transpose, tangents through the matrix.
+// docs/pipeline.md §5.2: normals go through the inverse-transpose, tangents through the matrix.
 // Scaling x by 2 turns the plane x + y = 0 (normal (1,1,0)/√2) into x/2 + y = 0, whose normal is
 // (1, 2, 0)/√5; its tangent (1,-1,0)/√2 becomes (2,-1,0)/√5. Both stay perpendicular.
 TEST(Skinning, NormalUnderNonUniformScaleUsesInverseTranspose) {
@@ -86,7 +86,7 @@ TEST(Skinning, NormalUnderNonUniformScaleUsesInverseTranspose) {
     EXPECT_NEAR(glm::dot(glm::vec3(out.tangents[0]), out.normals[0]), 0.0f, 1e-6f);
 }
 
-// PIPELINE.md step 2: under a head joint rotated 90° about Y, the engine's order adds the delta
+// docs/pipeline.md §5.2: under a head joint rotated 90° about Y, the engine's order adds the delta
 // (0,0,0.1) unrotated, glTF's order rotates it with the head: (0.1,0,0) instead of (0,0,0.1).
 TEST(Skinning, MorphOrdersDifferUnderARotatedJoint) {
     TwoJointRig rig = twoJointRig({0, 1, 0}, {0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 0});

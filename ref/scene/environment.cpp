@@ -51,7 +51,7 @@ EnvironmentImage loadEnvironment(const std::string& path) {
 void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path) {
     OHREF_CHECK(!image.empty(), "an environment to write");
     // OpenEXR directly, as ref/io/output.cpp does: OpenImageIO 2.4's EXR writer always adds the
-    // current time (capDate), and the file must be the same bytes every time (STYLE.md §7).
+    // current time (capDate), and the file must be the same bytes every time (docs/architecture.md §7).
     // Through ref/io/output.h's checked stream, atomically: a full disk is an error, never a
     // short file.
     writeExrAtomically(path, [&](Imf::OStream& stream) {

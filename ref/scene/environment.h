@@ -1,7 +1,7 @@
 // ref/scene/environment.h: the job's environment, an equirectangular HDR image in linear RGB.
 //
 // `builtin:studio` is procedural (ref/scene/builtin/builtin_studio.h); anything else is a file OpenImageIO
-// reads (.hdr, .exr, ...). Row 0 is the top row (v = 0 looks up, ALGORITHMS.md §9.8). Writing an
+// reads (.hdr, .exr, ...). Row 0 is the top row (v = 0 looks up, docs/algorithms.md §9.8). Writing an
 // environment (export-scene's studio.exr) is atomic and byte-stable (no timestamps).
 #pragma once
 

@@ -36,7 +36,7 @@ TEST(Environment, ExrRoundTripIsExact) {
     for (std::size_t i = 0; i < img.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], img.pixels[i]) << "pixel " << i;
 }
 
-// STYLE.md §7: output files are byte-stable (no timestamps in the header).
+// docs/architecture.md §7: output files are byte-stable (no timestamps in the header).
 TEST(Environment, ExrBytesAreStable) {
     const std::string a = tempPath("a.exr"), b = tempPath("b.exr");
     writeEnvironmentExr(gradient(), a);

@@ -1,6 +1,6 @@
 // ref/scene/facs.h: the 52 FACS (ARKit) blendshape names and how morph target names map onto them.
 //
-// PIPELINE.md "Inputs": morph targets are matched to the 52 FACS weights by name, in the ARKit
+// docs/pipeline.md §2: morph targets are matched to the 52 FACS weights by name, in the ARKit
 // alphabetical order listed there. Matching (docs/scene.md) ignores case and the separators
 // '_', '-', '.', ' '; drops a namespace prefix up to the last '.' ("blendShape1.jawOpen"); then
 // tries the name as it is, then with a short side suffix spelled out (a trailing l/r, as in

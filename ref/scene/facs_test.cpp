@@ -5,7 +5,7 @@
 namespace ohref::ref {
 namespace {
 
-// PIPELINE.md "Inputs": the 52 ARKit names in alphabetical order map to their own index.
+// docs/pipeline.md §2: the 52 ARKit names in alphabetical order map to their own index.
 TEST(Facs, CanonicalNamesMapToTheirIndex) {
     for (int i = 0; i < kFacsCount; ++i) EXPECT_EQ(facsIndex(kFacsNames[i]), i) << kFacsNames[i];
     EXPECT_EQ(kFacsNames[8], "eyeBlinkLeft");

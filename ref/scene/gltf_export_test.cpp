@@ -179,7 +179,7 @@ TEST(GltfExport, SameGeometryReportsTheFirstDifference) {
     EXPECT_EQ(diff, "animation 0: sampler 2: output: element 4 differs");
 }
 
-// STYLE.md §5: a failed export is an InputError and leaves no file behind.
+// docs/architecture.md §5: a failed export is an InputError and leaves no file behind.
 TEST(GltfExport, MissingFolderIsAnInputErrorAndLeavesNoFile) {
     TempDir dir;
     const std::string path = (dir.path() / "no" / "such" / "scene.glb").string();

@@ -1,4 +1,4 @@
-// ref/scene/gltf_hostile_test.cpp: hostile and absurd glTF input (issue 10, docs/scene.md "Limits"):
+// ref/scene/gltf_hostile_test.cpp: hostile and absurd glTF input (docs/scene.md "Limits"):
 // URIs that leave the asset's folder or name a URL are refused unless allowed, and sizes beyond
 // ref/scene/limits.h are refused before anything is allocated or decoded.
 #include "ref/io/error.h"

@@ -54,7 +54,7 @@ TEST(GltfLoader, TinyTriangleLoads) {
     EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
 }
 
-// STYLE.md §5: every bad input names its file.
+// docs/architecture.md §5: every bad input names its file.
 TEST(GltfLoader, MissingFileIsAnInputError) {
     const std::string msg = errorOf([] { loadGltf("/nonexistent/ohref/missing.glb"); });
     EXPECT_TRUE(contains(msg, "/nonexistent/ohref/missing.glb: cannot read")) << msg;
@@ -133,7 +133,7 @@ TEST(GltfLoader, JointIndexBeyondTheSkinIsAnInputError) {
         << msg;
 }
 
-// PIPELINE.md step 2: weights are not repaired, the loader reports count and first offender.
+// docs/pipeline.md §5.2: weights are not repaired, the loader reports count and first offender.
 TEST(GltfLoader, WeightsNotSummingToOneAreAWarning) {
     TempDir dir;
     const std::string path =
@@ -296,7 +296,7 @@ TEST(GltfLoader, ImplausibleAccessorCountIsAnInputError) {
     EXPECT_TRUE(contains(msg, path + ": accessor 0 (POSITION)")) << msg;
 }
 
-// PIPELINE.md "Inputs" and docs/scene.md: FACS names with _L/_R map; other names are ignored with a warning.
+// docs/pipeline.md §2 and docs/scene.md: FACS names with _L/_R map; other names are ignored with a warning.
 TEST(GltfLoader, FacsVariantNamesAreMapped) {
     TempDir dir;
     GltfBuilder b = triangle();

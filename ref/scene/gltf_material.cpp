@@ -207,7 +207,7 @@ Material convertMaterial(const tinygltf::Model& model, int index, const std::str
         m.alphaMode = AlphaMode::Mask;
     else if (src.alphaMode == "BLEND") {
         m.alphaMode = AlphaMode::Blend;
-        // The OpenHuman frame is opaque (PIPELINE.md step 4): the forward pass draws BLEND as MASK.
+        // The OpenHuman frame is opaque (docs/pipeline.md §5.4): the forward pass draws BLEND as MASK.
         warnings.push_back(place + ": alphaMode BLEND is drawn as MASK with alphaCutoff 0.5 (ohref does not blend)");
     }
     else if (!src.alphaMode.empty() && src.alphaMode != "OPAQUE")

@@ -92,7 +92,7 @@ void makeFlatNormals(Primitive& p) {
     for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = static_cast<std::uint32_t>(i);
 }
 
-// PIPELINE.md step 2: weights are used as given; the loader only reports sums off 1 ± 1e-3.
+// docs/pipeline.md §5.2: weights are used as given; the loader only reports sums off 1 ± 1e-3.
 void checkWeights(const Primitive& p, const std::string& place, std::vector<std::string>& warnings) {
     int bad = 0, first = -1;
     float firstSum = 0.0f;
@@ -220,7 +220,7 @@ std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, const std::st
     return out;
 }
 
-// PIPELINE.md "Inputs": by name; unnamed targets by index only when there are exactly 52.
+// docs/pipeline.md §2: by name; unnamed targets by index only when there are exactly 52.
 void mapFacs(Mesh& mesh, std::size_t targetCount, const std::string& place, std::vector<std::string>& warnings) {
     mesh.targetFacs.assign(targetCount, -1);
     if (targetCount == 0) return;

@@ -4,7 +4,7 @@
 // lists, skips points and lines (with a warning), checks indices against the vertex count and
 // positions for finiteness, gives primitives without NORMAL flat normals (un-indexed: three
 // vertices per triangle, each with the face normal) and those without TANGENT generated
-// tangents (ref/scene/tangents.h), and maps morph target names to FACS (PIPELINE.md "Inputs").
+// tangents (ref/scene/tangents.h), and maps morph target names to FACS (docs/pipeline.md §2).
 // Weights not summing to 1 ± 1e-3 are reported as warnings. Joint indices are checked against
 // the skin by the loader, which knows which nodes use the mesh: `jointsAccessors` tells it
 // which accessor held each primitive's JOINTS_0 (-1 when none).

@@ -1,6 +1,6 @@
 // ref/scene/job.h: the render job, a JSON file whose keys mirror the engine SDK (docs/job.md).
 //
-// Every key is optional and defaults to the engine's value (PIPELINE.md "Defaults"). Parsing is
+// Every key is optional and defaults to the engine's value (docs/pipeline.md §3). Parsing is
 // strict: an unknown key is an error naming it, a wrong type or an out-of-range value is an error
 // with its JSON path ("job.json: /lighting/key/intensity: expected a number, got \"bright\"").
 // Paths inside the job (scene, environment, pose file) are resolved relative to the job file.

@@ -116,7 +116,7 @@ const char* const kFullExample = R"({
 }
 )";
 
-// PIPELINE.md "Defaults": lights, SSS, bloom, DoF and quality are the engine's values.
+// docs/pipeline.md §3: lights, SSS, bloom, DoF and quality are the engine's values.
 TEST(JobDefaults, MatchPipelineTable) {
     const Job job = defaultJob();
     EXPECT_EQ(job.path, "builtin:default");
@@ -132,7 +132,7 @@ TEST(JobDefaults, MatchPipelineTable) {
     EXPECT_EQ(job.lighting.rim.color, "#ffffff");
     EXPECT_EQ(job.lighting.rim.intensity, 0.6f);
     EXPECT_EQ(job.sss.strength, 0.6f);
-    EXPECT_EQ(job.sss.widthMetres, 0.012f);  // PIPELINE.md step 5
+    EXPECT_EQ(job.sss.widthMetres, 0.012f);  // docs/pipeline.md §5.5
     EXPECT_EQ(job.bloom.threshold, 0.9f);
     EXPECT_EQ(job.bloom.intensity, 0.15f);
     EXPECT_EQ(job.bloom.radius, 0.4f);
@@ -141,8 +141,8 @@ TEST(JobDefaults, MatchPipelineTable) {
     EXPECT_EQ(job.dof.focalRange, 0.3f);
     EXPECT_EQ(job.dof.maxBlur, 8.0f);
     EXPECT_EQ(job.quality, Quality::High);
-    EXPECT_EQ(job.morphOrder, MorphOrder::AfterSkinning);  // PIPELINE.md step 2
-    EXPECT_EQ(job.background, glm::vec4(0.0f));             // PIPELINE.md: black, alpha 0
+    EXPECT_EQ(job.morphOrder, MorphOrder::AfterSkinning);  // docs/pipeline.md §5.2
+    EXPECT_EQ(job.background, glm::vec4(0.0f));             // docs/pipeline.md: black, alpha 0
     EXPECT_FALSE(job.pose.clipsGiven);
     EXPECT_TRUE(job.pose.morphWeights.empty());
 }
@@ -238,7 +238,7 @@ TEST(JobParse, IntegralFloatIsAnInteger) {
     expectError(R"({"output": {"width": 1920.5}})", "job.json: /output/width: expected an integer, got 1920.5");
 }
 
-// STYLE.md §5: an unknown key names itself and the keys expected there, at any level.
+// docs/architecture.md §5: an unknown key names itself and the keys expected there, at any level.
 TEST(JobErrors, UnknownKeyIsNamed) {
     expectError(R"({"colour": 1})", "job.json: /colour: unknown key (expected one of: scene, environment,");
     expectError(R"({"bloom": {"treshold": 1}})",
@@ -251,7 +251,7 @@ TEST(JobErrors, UnknownKeyIsNamed) {
     expectError(R"({"a/b~": 1})", "job.json: /a~1b~0: unknown key");
 }
 
-// STYLE.md §5's own example, and a wrong type in each kind of reader, with its JSON path.
+// docs/architecture.md §5's own example, and a wrong type in each kind of reader, with its JSON path.
 TEST(JobErrors, WrongTypeNamesPath) {
     EXPECT_EQ(parseError(R"({"lighting": {"key": {"intensity": "bright"}}})"),
               "job.json: /lighting/key/intensity: expected a number, got \"bright\"");

@@ -1,6 +1,6 @@
 // ref/scene/scene.h: the character ohref renders, as plain data, whatever it was loaded from.
 //
-// A Scene is glTF 2.0's model reduced to what the OpenHuman frame uses (PIPELINE.md "Inputs"):
+// A Scene is glTF 2.0's model reduced to what the OpenHuman frame uses (docs/pipeline.md §2):
 // a node hierarchy, meshes of triangle primitives with morph targets, skins, metallic-roughness
 // materials with decoded RGBA8 textures and their samplers, and animations. Both the glTF loader
 // (ref/scene/gltf_loader.h) and the built-in human (ref/scene/builtin/builtin_human.h) produce it, and
@@ -88,7 +88,7 @@ struct Material {
     AlphaMode alphaMode = AlphaMode::Opaque;
     float alphaCutoff = 0.5f;
     bool doubleSided = false;
-    bool sss = false;  // extras.sss: a skin material (PIPELINE.md "Inputs")
+    bool sss = false;  // extras.sss: a skin material (docs/pipeline.md §2)
 };
 
 // Deltas of one morph target; a channel the target does not have is empty.
@@ -135,7 +135,7 @@ struct Node {
     std::optional<glm::mat4> matrix;
     int mesh = -1;
     int skin = -1;
-    bool background = false;  // extras.background (PIPELINE.md step 6, DoF)
+    bool background = false;  // extras.background (docs/pipeline.md §5.6, DoF)
 };
 
 struct Skin {

@@ -1,4 +1,4 @@
-// ref/verify/diff.h: `ohref diff TEST REF`, the oracle a GPU backend's CI runs (issue 6, docs/diff.md).
+// ref/verify/diff.h: `ohref diff TEST REF`, the oracle a GPU backend's CI runs (docs/diff.md).
 //
 // Loads layers from two images (EXR: every part, a layer = the channels "<layer>.<C>"; PNG, JPEG
 // and whatever else OpenImageIO reads: one layer "image", values code/max), compares each chosen

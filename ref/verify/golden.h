@@ -18,7 +18,7 @@
 // is an InputError, and a check (or the merge of a sharded check's reports) in which no scene
 // was rendered fails; only one shard of a sharded check may render nothing on its own.
 //
-// Sharding (issue 9, docs/batches.md): a check can take one shard (ref/verify/shard.h) of the selected
+// Sharding (docs/batches.md): a check can take one shard (ref/verify/shard.h) of the selected
 // scenes, by position in manifest order, and writes a JSON report (GoldenReport) that holds no
 // times, so a report is a function of the manifest, the code and the options. goldenMerge checks
 // that a set of shard reports is complete (one per index, the same manifest, no scene twice) and

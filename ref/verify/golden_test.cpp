@@ -155,7 +155,7 @@ TEST(GoldenCheck, UpdateThenCheckMatches) {
     EXPECT_FALSE(fs::exists(g.dir / "report"));
 }
 
-// Issue 6: a one-ulp change in sss_blurred alone is found, and the first divergent pass is sss.
+// a one-ulp change in sss_blurred alone is found, and the first divergent pass is sss.
 TEST(GoldenCheck, OneUlpInSssBlurredNamesSss) {
     const TempGolden g;
     Frame changed = smallFrame();
@@ -173,7 +173,7 @@ TEST(GoldenCheck, OneUlpInSssBlurredNamesSss) {
     EXPECT_TRUE(fs::exists(g.dir / "report" / "small.json"));
 }
 
-// Issue 6: when hdr_color and later layers differ, the earliest pass (forward) is named.
+// when hdr_color and later layers differ, the earliest pass (forward) is named.
 TEST(GoldenCheck, OneUlpInHdrColorNamesForwardBeforeLaterPasses) {
     const TempGolden g;
     Frame changed = smallFrame();
@@ -291,7 +291,7 @@ TEST(GoldenSet, CommittedManifestAndJobsLoad) {
     }
 }
 
-// Issue 9: six scenes whose statuses interleave (so each shard of 2 sees another mix): a, c
+// six scenes whose statuses interleave (so each shard of 2 sees another mix): a, c
 // and e match or skip, b, d and f differ in sss, forward and blit.
 struct ShardedGolden {
     TempGolden g;
@@ -337,7 +337,7 @@ std::string mergeError(const std::vector<std::string>& files) {
     return "";
 }
 
-// Issue 9: for N = 2, 4 and 7 (7 > 6 scenes: one shard is empty), the shard reports are disjoint,
+// for N = 2, 4 and 7 (7 > 6 scenes: one shard is empty), the shard reports are disjoint,
 // and merging them gives byte for byte the unsharded check's report, and the same lines and
 // verdict from `golden merge`.
 TEST(GoldenShard, MergeOfShardReportsIsTheUnshardedReport) {

@@ -1,4 +1,4 @@
-// ref/verify/shard.h: a deterministic, disjoint share of a batch (issue 9, docs/batches.md).
+// ref/verify/shard.h: a deterministic, disjoint share of a batch (docs/batches.md).
 //
 // A batch (the scenes of `ohref golden check`, the frames of `ohref render --frames`) is a list
 // of items in a fixed order. `--shard I/N` takes item positions p with p mod N == I: round robin,

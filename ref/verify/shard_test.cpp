@@ -35,7 +35,7 @@ std::string errorOf(const std::function<void()>& f) {
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-// issue 9: for every count N and batch size k, each item is in exactly one shard (disjoint and
+// for every count N and batch size k, each item is in exactly one shard (disjoint and
 // covering), and round robin keeps the shards within one item of each other.
 TEST(Shard, ShardsAreDisjointCoverAndBalanced) {
     for (int count : {1, 2, 3, 5, 14, 20}) {

@@ -1,5 +1,5 @@
 // tests/support/test_temp_dir.h: a fresh folder under the system temporary directory for one test,
-// removed when it goes out of scope (test-only, header-only; STYLE.md §6: tests write nowhere else).
+// removed when it goes out of scope (test-only, header-only; docs/architecture.md §6: tests write nowhere else).
 #pragma once
 
 #include <gtest/gtest.h>

@@ -188,7 +188,7 @@ void buildMeshes(Scene& scene) {
     Mesh eyeL{"eye_L", {eyeball({kEyeX, kEyeY, ez}, kEyeL)}, {}, {}, {}};
     Mesh eyeR{"eye_R", {eyeball({-kEyeX, kEyeY, ez}, kEyeR)}, {}, {}, {}};
     // Wide enough for a 16:9 frame from the default camera (±0.64 m at the wall) with margin, and
-    // no larger: the shadow map is fitted to the bounding sphere of everything (PIPELINE.md step 3).
+    // no larger: the shadow map is fitted to the bounding sphere of everything (docs/pipeline.md §5.3).
     Mesh backdrop{"backdrop", {panel({-1.2f, 2.3f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, -1.05f, 0.0f}, {0.0f, 0.0f, 1.0f}, 8, 2)}, {}, {}, {}};
     Mesh floor{"floor", {panel({-1.2f, 1.25f, -0.6f}, {2.4f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.5f}, {0.0f, 1.0f, 0.0f}, 8, 2)}, {}, {}, {}};
     Mesh lamp{"lamp", {panel({-0.025f, 0.025f, 0.0f}, {0.05f, 0.0f, 0.0f}, {0.0f, -0.05f, 0.0f}, {0.0f, 0.0f, 1.0f}, 1, 3)}, {}, {}, {}};

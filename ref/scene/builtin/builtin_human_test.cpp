@@ -183,7 +183,7 @@ TEST(BuiltinHuman, SkeletonNamesParentsAndInverseBind) {
     EXPECT_NEAR(eyeL.y, 1.60f, 0.02f);
 }
 
-// PIPELINE.md "Inputs": ≤ 4 joints per vertex, weights ≥ 0 summing to 1 ± 1e-3 (we promise 1e-6).
+// docs/pipeline.md §2: ≤ 4 joints per vertex, weights ≥ 0 summing to 1 ± 1e-3 (we promise 1e-6).
 TEST(BuiltinHuman, SkinWeightsSumToOne) {
     const Scene& s = human();
     for (const Mesh& m : s.meshes) {
@@ -329,7 +329,7 @@ TEST(BuiltinHuman, EyesAreGlossyAndInTheSockets) {
 }
 
 // Materials: skin is sss with albedo, normal and ORM; backdrop and floor are background and
-// matte; the lamp's radiance is above the bloom threshold 0.9 (PIPELINE.md defaults).
+// matte; the lamp's radiance is above the bloom threshold 0.9 (docs/pipeline.md defaults).
 TEST(BuiltinHuman, MaterialsAndBackground) {
     const Scene& s = human();
     const Material& skin = s.materials[static_cast<std::size_t>(bust().material)];

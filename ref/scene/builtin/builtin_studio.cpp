@@ -1,7 +1,7 @@
 // ref/scene/builtin/builtin_studio.cpp: builtin:studio, a procedural equirectangular HDR studio.
 //
 // Pixel (x, y) of a W × W/2 image looks along the direction of its centre, inverting the
-// mapping of ALGORITHMS.md §9.8 (u = 0.5 + atan2(d.z, d.x)/2π, v = acos(d.y)/π from the top):
+// mapping of docs/algorithms.md §9.8 (u = 0.5 + atan2(d.z, d.x)/2π, v = acos(d.y)/π from the top):
 //     θ = v·π, φ = (u - 0.5)·2π, d = (sin θ cos φ, cos θ, sin θ sin φ).
 // The radiance there is a grey room (0.015 at the floor, 0.04 at the horizon, 0.08 overhead) plus
 // three soft-edged rectangular light boxes, each given by the direction it lies in and its

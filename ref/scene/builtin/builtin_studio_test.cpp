@@ -9,7 +9,7 @@
 namespace ohref::ref {
 namespace {
 
-// The pixel a direction maps to by ALGORITHMS.md §9.8 (libm is fine in a test).
+// The pixel a direction maps to by docs/algorithms.md §9.8 (libm is fine in a test).
 raster::Rgb32f lookup(const EnvironmentImage& env, double dx, double dy, double dz) {
     const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
     dx /= len, dy /= len, dz /= len;

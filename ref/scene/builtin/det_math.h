@@ -6,7 +6,7 @@
 // between glibc, musl, libc++ builds and compiler constant folding. So the built-ins use only
 // the basic operations and the polynomials below (evaluated in double, in a fixed order; the
 // project builds with -ffp-contract=off so no FMA changes a rounding). Integer hashes replace
-// random generators (STYLE.md §7). Not for hot render loops: these are for scene generation.
+// random generators (docs/architecture.md §7). Not for hot render loops: these are for scene generation.
 #pragma once
 
 #include <cmath>

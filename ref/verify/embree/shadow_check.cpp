@@ -33,7 +33,7 @@ struct Oracle {
 };
 
 // The visible surface point of pixel (x, y) and its shading normal, as shading/forward.cpp
-// reconstructs them (ALGORITHMS.md §7.3 barycentrics of the source triangle).
+// reconstructs them (docs/algorithms.md §7.3 barycentrics of the source triangle).
 struct Surface {
     glm::vec3 posWorld;
     glm::vec3 normal;

@@ -1,5 +1,5 @@
-// ref/verify/embree/shadow_check.h: an independent oracle for the key light's shadow map (PIPELINE.md step 3,
-// ALGORITHMS.md §6): shadow rays cast with Embree 3 against the frame's triangles.
+// ref/verify/embree/shadow_check.h: an independent oracle for the key light's shadow map (docs/pipeline.md §5.3,
+// docs/algorithms.md §6): shadow rays cast with Embree 3 against the frame's triangles.
 //
 // The check works from the frame's visibility buffer and the frame's own shadow pass
 // (FrameBuffers::shadowFit, shadowMap). For every pixel covered by a mesh it reconstructs the visible surface point
@@ -7,7 +7,7 @@
 // raster::sourceBarycentrics, applied to the posed positions and normals; the normal reversed on
 // the back face of a doubleSided material) and skips it when N·L <= 0 (the surface faces away from
 // the key light: both methods say unlit). Otherwise it compares two answers:
-//  - the map's: the 1×1 (hard) term of the shadow map fitted and rendered as PIPELINE.md step 3
+//  - the map's: the 1×1 (hard) term of the shadow map fitted and rendered as docs/pipeline.md §5.3
 //    says, from the frame's non-culled meshes, at the job's preset size (2048² at high), with the
 //    dynamic bias of §6.1; shadowed when the term is 1;
 //  - Embree's: rtcOccluded1 from the point moved kShadowRayOffset × r along the normal (r the
@@ -70,7 +70,7 @@ struct ShadowCheckReport {
     std::uint64_t mapOnlyOffEdge = 0;  // off edges: the map shadows, the ray is free
     std::uint64_t rayOnlyOffEdge = 0;  // off edges: the ray is blocked, the map says lit
     // Of those, the occluder is nearer than the bias in world units (bias·2r + the ray offset):
-    // the light leak ("peter-panning") that the dynamic bias accepts by design (ALGORITHMS.md §6.5).
+    // the light leak ("peter-panning") that the dynamic bias accepts by design (docs/algorithms.md §6.5).
     std::uint64_t rayOnlyWithinBiasOffEdge = 0;
     std::vector<ShadowMismatch> firstOffEdge;  // up to kShadowMaxReported, in row order
 

@@ -130,7 +130,7 @@ TEST(ShadowCheck, EverythingCulledHasNoMap) {
     EXPECT_TRUE(r.passes());
 }
 
-// The frame's own shadow pass (ref/frame/frame.cpp) is the one PIPELINE.md step 3 describes: redone here
+// The frame's own shadow pass (ref/frame/frame.cpp) is the one docs/pipeline.md §5.3 describes: redone here
 // from the frame's posed meshes, the fit and the map are the same, bit for bit.
 TEST(ShadowCheck, FrameShadowPassMatchesAnIndependentRender) {
     const Scene scene = builtinHuman();
@@ -171,7 +171,7 @@ TEST(ShadowCheck, DefaultFrameAt640x360) {
                 describe(r).c_str());
 }
 
-// STYLE.md §7: the report does not depend on the thread count.
+// docs/architecture.md §7: the report does not depend on the thread count.
 TEST(ShadowCheck, SameReportForOneAndThreeThreads) {
     const Scene scene = builtinHuman();
     Job job = defaultJob();

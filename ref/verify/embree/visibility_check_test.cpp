@@ -171,7 +171,7 @@ TEST(VisibilityCheck, IdleClipAtOneAndAHalfSeconds) {
     expectFrameAgrees(job);
 }
 
-// STYLE.md §7: the report does not depend on the thread count.
+// docs/architecture.md §7: the report does not depend on the thread count.
 TEST(VisibilityCheck, SameReportForOneAndThreeThreads) {
     const Scene scene = builtinHuman();
     Job job = defaultJob();
