@@ -4,6 +4,7 @@
 #include "ref/scene/gltf_loader.h"
 
 #include "ref/io/error.h"
+#include "tests/support/input_error.h"
 #include "ref/scene/facs.h"
 #include "tests/support/gltf_test_util.h"
 
@@ -25,20 +26,10 @@ using testutil::kUShort;
 using testutil::TempDir;
 using testutil::triangle;
 
-// The message of the InputError `f` throws, or "" (and a test failure) when it throws none.
+using testutil::contains;
 template <class F>
 std::string errorOf(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an InputError";
-    return "";
-}
-
-bool contains(const std::string& s, const std::string& part) {
-    return s.find(part) != std::string::npos;
+    return testutil::inputErrorOf(f);
 }
 
 // The builder's base file loads: the fixture itself is valid.

@@ -1,0 +1,26 @@
+// tests/support/input_error.h: the message of the InputError a call throws, for tests of messages.
+#pragma once
+
+#include "ref/io/error.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ohref::testutil {
+
+// The message of the InputError `f` throws, or "" (and a test failure) when it throws none.
+template <class F>
+std::string inputErrorOf(F&& f) {
+    try {
+        f();
+    } catch (const ref::InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "expected an InputError";
+    return "";
+}
+
+inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace ohref::testutil
