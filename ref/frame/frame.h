@@ -137,7 +137,7 @@ struct PassDesc {
 std::vector<PassDesc> framePasses(const Job& job);
 
 // The index of the pass called `name`, or of the first pass of the kPasses group `name`
-// ("bloom" → "bloom_bright", "cpu" → "skinning"); −1 when neither.
+// (`bloom` → `bloom_bright`, `cpu` → `skinning`); −1 when neither.
 int findPass(const std::vector<PassDesc>& passes, std::string_view name);
 // The index one past the last pass of `name`'s group, or index + 1 for a single pass.
 int passRangeEnd(const std::vector<PassDesc>& passes, std::string_view name);

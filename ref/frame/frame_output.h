@@ -1,10 +1,10 @@
 // ref/frame/frame_output.h: a rendered frame's buffers as files (docs/cli.md "The EXR's layers").
 //
 // Every buffer of docs/pipeline.md's last table that the frame produced is an AOV with a snake_case
-// name. Buffers of the internal size are layers of part 0 ("frame"); the canvas image is a layer
-// of part 0 when the canvas is the internal size and of part "canvas" otherwise; the shadow map
+// name. Buffers of the internal size are layers of part 0 (`frame`); the canvas image is a layer
+// of part 0 when the canvas is the internal size and of part `canvas` otherwise; the shadow map
 // and each bloom level are parts of their own (OpenEXR 2 multi-part); supersampled, the shading
-// buffers are part "supersampled". The layers, their order and their parts are the table's
+// buffers are part `supersampled`. The layers, their order and their parts are the table's
 // (ref/frame/pass_table.h: exrLayerOrder, bufferPart). Buffers of passes the preset did not run
 // are absent. The passes sheet is one PNG of every internal-size buffer side
 // by side, tonemapped for display and labelled, for a person to look at.

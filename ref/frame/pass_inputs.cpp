@@ -40,7 +40,7 @@ struct RawLayer {
     std::vector<std::vector<std::uint32_t>> planes;  // one slot a pixel; HALF planes packed 2 bytes a pixel
 };
 
-// The channel suffix and layer of a channel name: "hdr_color.R" → ("hdr_color", "R"), "R" → ("", "R").
+// The channel suffix and layer of a channel name: `hdr_color.R` → (`hdr_color`, `R`), `R` → (empty, `R`).
 std::pair<std::string, std::string> splitChannel(const std::string& full) {
     const std::size_t dot = full.rfind('.');
     if (dot == std::string::npos) return {"", full};

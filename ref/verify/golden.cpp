@@ -149,8 +149,8 @@ std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const 
     return exr;
 }
 
-// The layers of a committed reference EXR: every buffer of the frame's own size (part "frame",
-// and "canvas" at low), not the shadow map and the bloom levels, whose parts would make the
+// The layers of a committed reference EXR: every buffer of the frame's own size (part `frame`,
+// and `canvas` at low), not the shadow map and the bloom levels, whose parts would make the
 // committed files several times larger (docs/golden.md); their hashes are in the manifest.
 std::vector<std::string> committedAovs(const Frame& frame) {
     std::vector<std::string> aovs;

@@ -67,7 +67,7 @@ GoldenManifest parseGoldenManifest(const std::string& jsonText, const std::strin
 // Deterministic: keys in a fixed order, 2-space indent, trailing newline.
 std::string goldenManifestToJson(const GoldenManifest& manifest);
 
-// The pass of kPasses that writes `layer` ("hdr_color" → "forward", "bloom_up_2" → "bloom"),
+// The pass of kPasses that writes `layer` (`hdr_color` → `forward`, `bloom_up_2` → `bloom`),
 // or "" for a name that is no layer.
 std::string_view goldenLayerPass(std::string_view layer);
 
