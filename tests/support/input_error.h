@@ -7,14 +7,14 @@
 
 #include <string>
 
-namespace ohref::testutil {
+namespace ohref::ref::testutil {
 
 // The message of the InputError `f` throws, or "" (and a test failure) when it throws none.
 template <class F>
 std::string inputErrorOf(F&& f) {
     try {
         f();
-    } catch (const ref::InputError& e) {
+    } catch (const InputError& e) {
         return e.what();
     }
     ADD_FAILURE() << "expected an InputError";
@@ -23,4 +23,4 @@ std::string inputErrorOf(F&& f) {
 
 inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-}  // namespace ohref::testutil
+}  // namespace ohref::ref::testutil
