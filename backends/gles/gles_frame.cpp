@@ -272,6 +272,7 @@ void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
         fb.skinMask.pixels[i] = surface.pixels[i].g != 0.0f ? 1 : 0;
     }
     if (frame.ran(GroupId::Sss)) {
+        fb.sssHorizontal = readRgb16f(t.sssHorizontal);
         fb.sssBlurred = readRgb16f(t.sssBlurred);
         fb.hdrSss = readRgba16f(t.hdrSss);
     }
