@@ -1,6 +1,7 @@
 #include "ref/io/atomic_file.h"
 
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 
 #include <cerrno>
 #include <climits>
@@ -446,14 +447,8 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
 }
 
 std::string readFile(const std::string& path) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) throw InputError(path + ": cannot read: is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(path + ": cannot read: I/O error");
-    return ss.str();
+    // Regular files only, at most kMaxInputFileBytes (ref/io/input_file.h).
+    return readInputFile(path, kMaxInputFileBytes, "a file read whole");
 }
 
 }  // namespace ohref::ref

@@ -105,7 +105,8 @@ std::string pngDefect(const std::string& path);
 // with exit 2 instead of killing the process.
 void installInterruptHandlers();
 
-// Reads a whole file; throws InputError "<path>: cannot read: <reason>".
+// Reads a whole regular file of at most kMaxInputFileBytes (ref/io/input_file.h); throws
+// InputError "<path>: cannot read: <reason>".
 std::string readFile(const std::string& path);
 
 }  // namespace ohref::ref

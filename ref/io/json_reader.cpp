@@ -1,12 +1,13 @@
 #include "ref/io/json_reader.h"
 
-#include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/text.h"
 
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 #include <vector>
 
 namespace ohref::ref {
@@ -15,18 +16,101 @@ namespace {
 
 using Json = JsonReader::Json;
 
-// One open object or array while parsing, for duplicate-key detection and its pointer.
-struct ParseFrame {
-    bool isObject = false;
-    std::vector<std::string> keys;  // keys seen so far (objects)
-    std::string key;                // the current key (objects)
-    long index = -1;                // the current element (arrays)
+// The SAX handler that builds the ordered tree (nlohmann::json::sax_parse), in place of nlohmann's
+// own DOM builder: that one inserts each key through ordered_map::emplace, a linear search of the
+// object's keys so far, which makes a hostile object of 90 000 keys (a 1 MiB job) take 20 s. Here
+// a hash set per open object finds a key given twice, and the value is appended to the object's
+// vector directly. The values and number types are the ones nlohmann's builder makes.
+class TreeBuilder {
+  public:
+    using number_integer_t = Json::number_integer_t;
+    using number_unsigned_t = Json::number_unsigned_t;
+    using number_float_t = Json::number_float_t;
+    using string_t = Json::string_t;
+    using binary_t = Json::binary_t;
+
+    TreeBuilder(const JsonReader& reader, Json& root) : reader_(reader), root_(root) {}
+
+    bool null() { return put(Json(nullptr)), true; }
+    bool boolean(bool b) { return put(Json(b)), true; }
+    bool number_integer(number_integer_t v) { return put(Json(v)), true; }
+    bool number_unsigned(number_unsigned_t v) { return put(Json(v)), true; }
+    bool number_float(number_float_t v, const string_t&) { return put(Json(v)), true; }
+    bool string(string_t& v) { return put(Json(std::move(v))), true; }
+    bool binary(binary_t& v) { return put(Json::binary(std::move(v))), true; }
+    bool start_object(std::size_t) {
+        frames_.push_back({put(Json::object()), true, {}, {}, -1});
+        return true;
+    }
+    bool key(string_t& k) {
+        Frame& top = frames_.back();
+        top.key = k;
+        if (!top.keys.insert(k).second) reader_.fail(pointer(), "duplicate key");
+        return true;
+    }
+    bool end_object() { return frames_.pop_back(), true; }
+    bool start_array(std::size_t) {
+        frames_.push_back({put(Json::array()), false, {}, {}, -1});
+        return true;
+    }
+    bool end_array() { return frames_.pop_back(), true; }
+    template <class Exception>
+    bool parse_error(std::size_t, const std::string&, const Exception& e) {
+        throw e;
+    }
+
+  private:
+    // One open object or array: where it is, and for its pointer the current key or index.
+    struct Frame {
+        Json* value;
+        bool isObject;
+        std::unordered_set<std::string> keys;  // keys seen so far (objects)
+        std::string key;                       // the current key (objects)
+        long index;                            // the current element (arrays)
+    };
+
+    // Places `v` as the root, the current key's value or the next element; returns where it went.
+    // A pointer into a parent stays valid: only the innermost open container grows.
+    Json* put(Json&& v) {
+        if (frames_.empty()) {
+            root_ = std::move(v);
+            return &root_;
+        }
+        Frame& top = frames_.back();
+        if (top.isObject) {
+            auto& object = top.value->get_ref<Json::object_t&>();
+            object.emplace_back(top.key, std::move(v));  // ordered_map is a vector of (key, value)
+            return &object.back().second;
+        }
+        auto& array = top.value->get_ref<Json::array_t&>();
+        ++top.index;
+        array.push_back(std::move(v));
+        return &array.back();
+    }
+
+    std::string pointer() const {
+        std::string out;
+        for (const Frame& f : frames_) out = f.isObject ? jsonChild(out, f.key) : jsonChild(out, static_cast<std::size_t>(f.index));
+        return out;
+    }
+
+    const JsonReader& reader_;
+    Json& root_;
+    std::vector<Frame> frames_;
 };
+
+// nlohmann quotes the offending token in its message ("number overflow parsing '1e400'", "last
+// read: '...'"), whole: a 2 MB number would make a 2 MB message. The quoted text is cut at 60.
+std::string cutQuotedToken(std::string what) {
+    const std::size_t open = what.find('\''), close = what.rfind('\'');
+    if (open == std::string::npos || close <= open + 61) return what;
+    return what.substr(0, open + 1 + 57) + "..." + what.substr(close);
+}
 
 // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: why";
 // the message keeps "at line L, column C", adds the byte and drops the exception's name.
 std::string parseErrorText(const Json::parse_error& e) {
-    std::string what = e.what();
+    std::string what = cutQuotedToken(e.what());
     if (const size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     if (what.starts_with("parse error")) what = what.substr(std::string_view("parse error").size());
     const std::string byte = " (byte " + std::to_string(e.byte) + ")";
@@ -35,6 +119,80 @@ std::string parseErrorText(const Json::parse_error& e) {
     else
         what += byte;
     return "malformed JSON" + what;
+}
+
+// "at line L, column C (byte B)" of the byte at `offset`, counted as nlohmann counts them (from 1).
+std::string position(std::string_view text, std::size_t offset) {
+    std::size_t line = 1, lineStart = 0;
+    for (std::size_t i = 0; i < offset; ++i)
+        if (text[i] == '\n') ++line, lineStart = i + 1;
+    return "at line " + std::to_string(line) + ", column " + std::to_string(offset - lineStart + 1) + " (byte " +
+           std::to_string(offset + 1) + ")";
+}
+
+// What the text holds that nlohmann would mishandle, found in one pass before it parses: a NUL
+// byte (nlohmann reads one as the end of the input, so "{}\0garbage" would pass; JSON text holds
+// none, not even inside a string, where control characters must be escaped) and an array or
+// object opened deeper than kMaxJsonDepth (nlohmann parses any depth, but serialising such a value,
+// as a message quoting it would, recurses once per level and overflows the stack).
+void checkBytesAndDepth(const JsonReader& r, std::string_view text) {
+    int depth = 0;
+    bool inString = false, escaped = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\0') r.fail("", "malformed JSON " + position(text, i) + ": a NUL byte (JSON text holds none)");
+        if (inString) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth)
+                r.fail("", "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels " + position(text, i));
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+}
+
+// The compact JSON of `v` into `out`, as nlohmann's dump(-1) writes it, stopping once `out` is
+// longer than `budget`: a message quotes 60 characters, so a huge or deep value is never
+// serialised whole (and never recursed into beyond kMaxJsonDepth).
+void compactInto(const Json& v, std::string& out, std::size_t budget, int depth) {
+    const auto scalar = [&](const Json& x) { out += x.dump(-1, ' ', false, Json::error_handler_t::replace); };
+    const auto string = [&](const std::string& s) {
+        // A long string is cut before it is escaped: what follows the cut is beyond the budget.
+        scalar(Json(s.size() > budget ? s.substr(0, budget + 4) : s));
+    };
+    if (out.size() > budget) return;
+    if (depth > kMaxJsonDepth) {
+        out += "...";
+        return;
+    }
+    if (v.is_object()) {
+        out += '{';
+        bool first = true;
+        for (auto it = v.begin(); it != v.end() && out.size() <= budget; ++it) {
+            if (!first) out += ',';
+            first = false;
+            string(it.key());
+            out += ':';
+            compactInto(it.value(), out, budget, depth + 1);
+        }
+        out += '}';
+    } else if (v.is_array()) {
+        out += '[';
+        for (std::size_t i = 0; i < v.size() && out.size() <= budget; ++i) {
+            if (i) out += ',';
+            compactInto(v[i], out, budget, depth + 1);
+        }
+        out += ']';
+    } else if (v.is_string()) {
+        string(v.get_ref<const std::string&>());
+    } else {
+        scalar(v);
+    }
 }
 
 // Below the bound: value < lo, or value <= lo for an open bound.
@@ -58,47 +216,22 @@ std::string formatFloat(float f) {
 }
 
 JsonReader::JsonReader(std::string file, std::string_view text) : file_(std::move(file)) {
-    std::vector<ParseFrame> stack;
-    const auto elementStarts = [&] {
-        if (!stack.empty() && !stack.back().isObject) ++stack.back().index;
-    };
-    const Json::parser_callback_t callback = [&](int, Json::parse_event_t event, Json& parsed) {
-        switch (event) {
-        case Json::parse_event_t::object_start: elementStarts(); stack.push_back({true, {}, {}, -1}); break;
-        case Json::parse_event_t::array_start: elementStarts(); stack.push_back({false, {}, {}, -1}); break;
-        case Json::parse_event_t::object_end:
-        case Json::parse_event_t::array_end: stack.pop_back(); break;
-        case Json::parse_event_t::value: elementStarts(); break;
-        case Json::parse_event_t::key: {
-            ParseFrame& top = stack.back();
-            top.key = parsed.get<std::string>();
-            for (const std::string& k : top.keys) {
-                if (k != top.key) continue;
-                std::string pointer;
-                for (const ParseFrame& f : stack)
-                    pointer = f.isObject ? jsonChild(pointer, f.key) : jsonChild(pointer, static_cast<size_t>(f.index));
-                fail(pointer, "duplicate key");
-            }
-            top.keys.push_back(top.key);
-            break;
-        }
-        }
-        return true;
-    };
+    checkBytesAndDepth(*this, text);
     try {
-        root_ = Json::parse(text, callback);
+        TreeBuilder builder(*this, root_);
+        Json::sax_parse(text, &builder);
     } catch (const Json::parse_error& e) {
         fail("", parseErrorText(e));
     } catch (const Json::exception& e) {
         // Number overflow ("1e400") and the like: no position from nlohmann, so the text it quotes.
         std::string what = e.what();
         if (const size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-        fail("", "malformed JSON: " + what);
+        fail("", "malformed JSON: " + cutQuotedToken(what));
     }
 }
 
-JsonReader JsonReader::fromFile(const std::string& path) {
-    return JsonReader(path, readFile(path));
+JsonReader JsonReader::fromFile(const std::string& path, std::uint64_t maxBytes) {
+    return JsonReader(path, readInputFile(path, maxBytes, "a JSON file"));
 }
 
 void JsonReader::fail(const std::string& pointer, const std::string& what) const {
@@ -245,7 +378,8 @@ std::string jsonChild(const std::string& pointer, std::size_t index) {
 }
 
 std::string jsonCompact(const Json& v) {
-    std::string s = v.dump(-1, ' ', false, Json::error_handler_t::replace);
+    std::string s;
+    compactInto(v, s, 60, 1);
     if (s.size() > 60) s = s.substr(0, 57) + "...";
     return s;
 }

@@ -9,7 +9,15 @@
 // pointer and quote the value (compact, cut after 60 characters) when it is not what was expected;
 // object() rejects keys it was not told about, naming the keys expected there. Cross-field rules
 // are the caller's: it calls fail() with the pointer of the key the user gave.
+//
+// Hostile text (docs/robustness.md "Inputs"): arrays and objects nest at most kMaxJsonDepth levels
+// ("<file>: JSON nested deeper than 64 levels at line L, column C (byte B)"), a NUL byte anywhere
+// is malformed (nlohmann would stop at it and accept "{}\0garbage"), duplicate keys are found with
+// a hash set (no quadratic time on huge objects), and a quoted value is serialised only as far as
+// the 60 characters a message shows.
 #pragma once
+
+#include "ref/io/input_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -20,16 +28,22 @@
 
 namespace ohref::ref {
 
+// The deepest nesting of arrays and objects the reader accepts (the top-level value is level 1);
+// ohref's own files nest at most 4 levels.
+inline constexpr int kMaxJsonDepth = 64;
+
 class JsonReader {
   public:
     using Json = nlohmann::ordered_json;
 
     // Parses `text`, naming `file` in every message. Throws InputError "<file>: malformed JSON at
-    // line L, column C (byte B): <why>" for text that is not JSON, and "<file>: <pointer>: duplicate
-    // key" for a key given twice in one object.
+    // line L, column C (byte B): <why>" for text that is not JSON (a NUL byte included), "<file>:
+    // JSON nested deeper than 64 levels at ...", and "<file>: <pointer>: duplicate key" for a key
+    // given twice in one object.
     JsonReader(std::string file, std::string_view text);
-    // Reads the file at `path` (InputError "<path>: cannot read: ...") and parses it.
-    static JsonReader fromFile(const std::string& path);
+    // Reads the regular file at `path`, at most `maxBytes` (ref/io/input_file.h: InputError
+    // "<path>: cannot read: ..."), and parses it.
+    static JsonReader fromFile(const std::string& path, std::uint64_t maxBytes = kMaxJsonFileBytes);
 
     const std::string& file() const { return file_; }
     const Json& root() const { return root_; }
@@ -85,7 +99,8 @@ const JsonReader::Json* jsonFind(const JsonReader::Json& obj, std::string_view k
 std::string jsonChild(const std::string& pointer, std::string_view key);
 std::string jsonChild(const std::string& pointer, std::size_t index);
 
-// A value as messages quote it: compact JSON, cut to 57 characters and "..." beyond 60.
+// A value as messages quote it: compact JSON, cut to 57 characters and "..." beyond 60 (only
+// the first 61 or so characters are ever serialised).
 std::string jsonCompact(const JsonReader::Json& v);
 
 // The shortest decimal that reads back as `f` (std::to_chars' round-trip guarantee).

@@ -77,6 +77,51 @@ TEST(JsonReader, RangesAndIntegers) {
               "f.json: /half: expected one of \"high\", \"low\", got 0.5");
 }
 
+// Hostile text (docs/robustness.md "Inputs"): 80 000 levels of nesting overflowed the stack when a
+// message quoted the value; now anything deeper than 64 levels is refused at the parse, naming the
+// place, and 64 levels still parse (and quote).
+TEST(JsonReader, NestingDeeperThan64LevelsIsRefusedWithItsPlace) {
+    const auto nested = [](int levels) { return std::string(levels, '[') + std::string(levels, ']'); };
+    EXPECT_EQ(errorOf([&] { JsonReader("f.json", nested(80000)); }), "f.json: JSON nested deeper than 64 levels at line 1, column 65 (byte 65)");
+    EXPECT_EQ(errorOf([&] { JsonReader("f.json", "{\n\"camera\": {\"fovY\": " + nested(80000) + "}}"); }),
+              "f.json: JSON nested deeper than 64 levels at line 2, column 82 (byte 84)");
+    // Brackets inside strings (escaped quotes included) do not count.
+    EXPECT_NO_THROW(JsonReader("f.json", "{\"a\": \"\\\"" + std::string(100, '[') + "\"}"));
+    const JsonReader deep("f.json", "{\"a\": " + nested(63) + "}");
+    EXPECT_EQ(errorOf([&] { deep.number(deep.root()["a"], "/a"); }), "f.json: /a: expected a number, got " + nested(57).substr(0, 57) + "...");
+}
+
+// nlohmann reads a NUL byte as the end of the input, so "{}\0garbage" was accepted: a NUL byte is
+// malformed wherever it is.
+TEST(JsonReader, ANulByteIsMalformedWhereverItIs) {
+    EXPECT_EQ(errorOf([] { JsonReader("f.json", std::string("{\"a\": 1}\0garbage", 17)); }),
+              "f.json: malformed JSON at line 1, column 9 (byte 9): a NUL byte (JSON text holds none)");
+    EXPECT_EQ(errorOf([] { JsonReader("f.json", std::string("{\"a\": \"x\0y\"}", 12)); }),
+              "f.json: malformed JSON at line 1, column 9 (byte 9): a NUL byte (JSON text holds none)");
+    EXPECT_NE(errorOf([] { JsonReader("f.json", "{\"a\": 1} garbage"); }).find("f.json: malformed JSON at line 1"), std::string::npos);
+}
+
+// Huge values: 90 000 keys in one object parse (a hash set per object, not a linear search per
+// key, which took 20 s), a key given twice among them is still found, and a message quotes a huge array or
+// string without serialising it whole.
+TEST(JsonReader, HugeObjectsParseQuicklyAndHugeValuesAreQuotedCut) {
+    std::string text = "{";
+    for (int i = 0; i < 90000; ++i) text += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
+    const JsonReader r("f.json", text + "}");
+    EXPECT_EQ(r.root().size(), 90000u);
+    EXPECT_EQ(r.root().begin().key(), "k0");
+    EXPECT_EQ(errorOf([&] { JsonReader("f.json", text + ",\"k89999\":1}"); }), "f.json: /k89999: duplicate key");
+    std::string ones;
+    for (int i = 0; i < 1000000; ++i) ones += "1,";
+    const JsonReader big("f.json", "{\"a\": [" + ones + "1], \"s\": \"" + std::string(1000, 'y') + "\"}");
+    EXPECT_EQ(errorOf([&] { big.string(big.root()["a"], "/a"); }).size(), std::string("f.json: /a: expected a string, got ").size() + 60);
+    EXPECT_EQ(jsonCompact(big.root()["s"]), "\"" + std::string(56, 'y') + "...");
+    // nlohmann's own messages quote the token: cut too.
+    EXPECT_EQ(errorOf([] { JsonReader("f.json", "[" + std::string(100000, '9') + "]"); }),
+              "f.json: malformed JSON: number overflow parsing '" + std::string(57, '9') + "...'");
+    EXPECT_EQ(jsonCompact(JsonReader::Json::parse(R"({"a":[1,2.5,"x",null,true],"b":{}})")), R"({"a":[1,2.5,"x",null,true],"b":{}})");
+}
+
 TEST(JsonReader, ReadsFilesAndNamesAMissingOne) {
     EXPECT_NE(errorOf([] { JsonReader::fromFile("/nonexistent/ohref/f.json"); }).find("/nonexistent/ohref/f.json: cannot read"),
               std::string::npos);
