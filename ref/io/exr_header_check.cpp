@@ -1,6 +1,7 @@
 #include "ref/io/exr_header_check.h"
 
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -101,6 +102,8 @@ bool isExrFile(const std::string& path) {
 }
 
 void checkExrHeaders(const std::string& path) {
+    // A regular file within the limit, before anything opens it (a FIFO would block the open).
+    checkInputFile(path, kMaxExrInputBytes, "an EXR input");
     HeaderReader reader(path);
     if (reader.u32("the magic number") != kMagic) reader.fail("no EXR magic number");
     const std::uint32_t version = reader.u32("the version field");

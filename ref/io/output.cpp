@@ -186,9 +186,7 @@ ExrChannels gatherChannels(std::span<const ExrLayer> layers) {
 
 // Opens an EXR for reading; throws InputError naming the file when it is missing or not an EXR.
 std::unique_ptr<Imf::InputFile> openExr(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
-    checkExrHeaders(path);
+    checkExrHeaders(path);  // a regular file within its limit (ref/io/input_file.h), then its headers
     try {
         return std::make_unique<Imf::InputFile>(path.c_str());
     } catch (const std::exception& e) {
