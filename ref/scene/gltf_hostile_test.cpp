@@ -55,7 +55,7 @@ TEST(GltfHostile, BufferUrisOutsideTheFolderOrUrlsAreRefused) {
         writeBytes(path, g.json.dump());
         const std::string e = loadError(path);
         EXPECT_NE(e.find(says), std::string::npos) << uri << ": " << e;
-        EXPECT_NE(e.find("buffer 0"), std::string::npos) << e;
+        EXPECT_NE(e.find("/buffers/0/uri"), std::string::npos) << e;
     }
     // A symbolic link inside the folder that leads out is outside too.
     std::filesystem::create_symlink(dir.file("outside.bin"), dir.path() / "asset" / "link.bin");
@@ -86,7 +86,7 @@ TEST(GltfHostile, ImageUrisAreCheckedToo) {
     GltfBuilder g = triangle();
     g.json["images"] = {{{"uri", "../../secret.png"}}};
     const std::string e = loadError(g.writeGltf(dir));
-    EXPECT_NE(e.find("image 0: uri \"../../secret.png\" leads outside the asset's folder"), std::string::npos) << e;
+    EXPECT_NE(e.find("/images/0/uri: uri \"../../secret.png\" leads outside the asset's folder"), std::string::npos) << e;
 }
 
 TEST(GltfHostile, AbsurdCountsAndSizesAreRefusedBeforeAllocating) {
@@ -127,7 +127,7 @@ TEST(GltfHostile, AbsurdCountsAndSizesAreRefusedBeforeAllocating) {
         GltfBuilder g = triangle();
         g.json["buffers"] = {{{"byteLength", 3}, {"uri", "data:application/octet-stream;base64," + std::string(kMaxDataUriBytes / 3 * 4 + 8, 'A')}}};
         const std::string e = loadError(g.writeGltf(dir));
-        EXPECT_NE(e.find("buffer 0: a data: URI of"), std::string::npos) << e.substr(0, 200);
+        EXPECT_NE(e.find("/buffers/0/uri: a data: URI of"), std::string::npos) << e.substr(0, 200);
     }
 }
 

@@ -1,8 +1,9 @@
 #include "ref/scene/gltf_loader.h"
 
-#include "ref/io/atomic_file.h"
+#include "ref/io/input_file.h"
 #include "ref/io/error.h"
 #include "ref/scene/gltf_accessor.h"
+#include "ref/scene/gltf_files.h"
 #include "ref/scene/gltf_material.h"
 #include "ref/scene/gltf_mesh.h"
 #include "ref/scene/limits.h"
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 namespace ohref::ref {
 
@@ -79,58 +81,10 @@ struct BufferInfo {
     bool hasUri = false;
 };
 
-// glTF URIs are URI references with percent-encoding (glTF §3.3): "my%20file.png".
-std::string percentDecoded(const std::string& uri) {
-    std::string out;
-    for (std::size_t i = 0; i < uri.size(); ++i) {
-        const auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
-        if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) && hex(uri[i + 2])) {
-            out.push_back(static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
-            i += 2;
-        } else {
-            out.push_back(uri[i]);
-        }
-    }
-    return out;
-}
-
-// A buffer's or image's uri: a data: URI no larger than the limit, or a file inside the asset's
-// own folder (after percent-decoding, "..", and symbolic links), unless --allow-outside-uris;
-// never a URL of another scheme. Checked on the raw JSON, before anything is read or decoded.
-void checkUri(const std::string& file, const std::string& uri, const std::string& place) {
-    if (uri.rfind("data:", 0) == 0) {
-        const std::size_t comma = uri.find(',');
-        const std::uint64_t decoded = comma == std::string::npos ? 0 : (uri.size() - comma - 1) / 4 * 3;
-        if (decoded > kMaxDataUriBytes)
-            throw InputError(place + ": a data: URI of " + std::to_string(decoded) + " bytes, above the limit of " +
-                             std::to_string(kMaxDataUriBytes) + " (docs/scene.md \"Limits\")");
-        return;
-    }
-    const std::size_t colon = uri.find(':'), slash = uri.find('/');
-    const bool scheme = colon != std::string::npos && colon > 0 && (slash == std::string::npos || colon < slash) &&
-                        std::isalpha(static_cast<unsigned char>(uri[0])) &&
-                        std::all_of(uri.begin(), uri.begin() + static_cast<std::ptrdiff_t>(colon), [](char c) {
-                            return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
-                        });
-    if (scheme)
-        throw InputError(place + ": uri \"" + uri + "\" is a URL (" + uri.substr(0, colon) +
-                         ":); ohref reads only files beside the asset and data: URIs");
-    if (allowUrisOutsideAssetFolder()) return;
-    const std::filesystem::path path(percentDecoded(uri));
-    if (path.is_absolute() || uri.rfind('\\', 0) == 0)
-        throw InputError(place + ": uri \"" + uri + "\" is an absolute path, outside the asset's folder (ohref --allow-outside-uris permits it)");
-    std::error_code ec;
-    const std::filesystem::path base = std::filesystem::weakly_canonical(std::filesystem::absolute(std::filesystem::path(file)).parent_path(), ec);
-    const std::filesystem::path target = std::filesystem::weakly_canonical(base / path, ec);
-    const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
-    if (b != base.end())
-        throw InputError(place + ": uri \"" + uri + "\" leads outside the asset's folder (to " + target.string() +
-                         "; ohref --allow-outside-uris permits it)");
-}
-
 // Returns each buffer's declared byteLength.
+// Checks every uri (ref/scene/gltf_files.h) and records the files they name in `files`.
 std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText,
-                                  std::vector<std::string>& warnings) {
+                                  std::vector<std::string>& warnings, gltf::ExternalFiles& files) {
     nlohmann::json json;
     try {
         json = nlohmann::json::parse(jsonText);
@@ -166,7 +120,8 @@ std::vector<BufferInfo> preflight(const std::string& file, const std::string& js
                 if (len != b.end() && len->is_number_unsigned()) info.byteLength = len->get<std::uint64_t>();
                 info.hasUri = b.contains("uri");
                 if (const auto uri = b.find("uri"); uri != b.end() && uri->is_string())
-                    checkUri(file, uri->get<std::string>(), file + ": buffer " + std::to_string(buffers.size()));
+                    gltf::checkUri(file, uri->get<std::string>(), file + ": /buffers/" + std::to_string(buffers.size()) + "/uri",
+                                   info.byteLength, files);
             }
             buffers.push_back(info);
         }
@@ -178,7 +133,8 @@ std::vector<BufferInfo> preflight(const std::string& file, const std::string& js
     };
     each("images", [&](std::size_t i, const nlohmann::json& image) {
         if (const auto uri = image.find("uri"); uri != image.end() && uri->is_string())
-            checkUri(file, uri->get<std::string>(), file + ": image " + std::to_string(i));
+            gltf::checkUri(file, uri->get<std::string>(), file + ": /images/" + std::to_string(i) + "/uri",
+                           std::numeric_limits<std::uint64_t>::max(), files);
     });
     each("skins", [&](std::size_t i, const nlohmann::json& skin) {
         if (const auto joints = skin.find("joints"); joints != skin.end() && joints->is_array() && joints->size() > kMaxSkinJoints)
@@ -207,19 +163,21 @@ bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
 }
 
 tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& warnings) {
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw InputError(file + ": cannot read: no such file");
-    const std::string bytes = readFile(file);
+    // A regular file within the limit (ref/io/input_file.h): a FIFO or a device is refused at once.
+    const std::string bytes = readInputFile(file, kMaxInputFileBytes, "a glTF file");
     const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
     std::uint64_t binLength = 0;
     const std::string jsonText = binary ? glbJson(file, bytes, &binLength) : bytes;
-    const std::vector<BufferInfo> buffers = preflight(file, jsonText, warnings);
+    gltf::ExternalFiles files;
+    files.file = file;
+    const std::vector<BufferInfo> buffers = preflight(file, jsonText, warnings, files);
     if (binary && !buffers.empty() && !buffers[0].hasUri && buffers[0].byteLength > binLength)
         throw InputError(file + ": truncated: buffer 0 has byteLength " + std::to_string(buffers[0].byteLength) +
                          ", the BIN chunk holds " + std::to_string(binLength) + " bytes");
 
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepImageBytes, nullptr);
+    loader.SetFsCallbacks(gltf::fileCallbacks(&files));
     tinygltf::Model model;
     std::string err, warn;
     const std::string baseDir = std::filesystem::path(file).parent_path().string();
@@ -228,6 +186,8 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
         binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()), baseDir)
                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()),
                                             baseDir);
+    // A file refused while tinygltf read it (an image's is only a warning to tinygltf).
+    if (!files.error.empty()) throw InputError(files.error);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         // tinygltf's own size check on external files: say what it means.
