@@ -3,6 +3,8 @@
 #include "ref/io/output.h"
 #include "ref/scene/builtin/builtin_studio.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
+#include "ref/scene/limits.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -10,7 +12,9 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <utility>
 
@@ -19,16 +23,22 @@ namespace ohref::ref {
 EnvironmentImage loadEnvironment(const std::string& path) {
     if (path == "builtin:studio") return builtinStudio();
     if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
-
+    // A regular file within its limit (a FIFO or device is refused before OpenImageIO opens it).
+    checkInputFile(path, kMaxImageInputBytes, "an environment image");
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw InputError(path + ": cannot read as an image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw InputError(path + ": empty image");
-    const int channels = spec.nchannels;
-    std::vector<float> data(static_cast<std::size_t>(spec.width) * spec.height * channels);
+    // The size the header claims, refused before a pixel is allocated (the textures' limits).
+    const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
+    if (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels)
+        throw InputError(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
+                         std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
+                         " in all (docs/scene.md \"Limits\")");
+    // At most the first three channels are used (more are not read, whatever the header claims).
+    const int channels = std::min(spec.nchannels, 3);
+    std::vector<float> data(static_cast<std::size_t>(w * h) * static_cast<std::size_t>(channels));
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
         throw InputError(path + ": cannot decode: " + in->geterror());
     in->close();

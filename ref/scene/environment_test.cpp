@@ -6,6 +6,7 @@
 #include "tests/support/test_temp_dir.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -73,6 +74,27 @@ TEST(Environment, LoadsRealHdr) {
     float maxV = 0.0f;
     for (const raster::Rgb32f& p : env.pixels) maxV = std::max({maxV, p.r, p.g, p.b});
     EXPECT_GT(maxV, 1.0f);
+}
+
+// A header claiming more texels than the limits is refused from the header, before a pixel is
+// allocated; a FIFO or a folder is refused before OpenImageIO opens it.
+TEST(Environment, AbsurdSizesAndSpecialFilesAreInputErrors) {
+    const std::string hdr = tempPath("huge.hdr");
+    writeFileAtomic(hdr, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n" + std::string(64, '\x80'));
+    const auto errorOf = [](const std::string& path) {
+        try {
+            loadEnvironment(path);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(errorOf(hdr), hdr + ": 100000x100000 texels, above the limit of 16384 a side and 67108864 in all (docs/scene.md \"Limits\")");
+    const std::string fifo = tempPath("fifo.hdr");
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(errorOf(fifo), fifo + ": cannot read: not a regular file (a FIFO)");
+    EXPECT_EQ(errorOf("/dev/zero"), "/dev/zero: cannot read: not a regular file (a character device)");
 }
 
 }  // namespace
