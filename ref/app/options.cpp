@@ -60,6 +60,11 @@ LoadResult loadSceneReporting(const std::string& spec) {
     return loaded;
 }
 
+LoadResult loadJobScene(const Job& job, bool quiet) {
+    checkJobFiles(job);
+    return quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+}
+
 void withThreads(int threads, const std::function<void()>& f) {
     const int n = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
     Imf::setGlobalThreadCount(n > 1 ? n : 0);
@@ -98,6 +103,7 @@ void checkDistinctOutputs(const std::vector<FileOption>& outputs, const std::vec
 }
 
 std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {
+    checkJobFiles(job);
     const EnvironmentImage env = loadEnvironment(job.environment);
     return iblForEnvironment(job.environment, env).maps;
 }

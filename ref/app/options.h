@@ -52,6 +52,10 @@ Job jobWithSize(const RenderOptions& o);
 
 // loadScene, printing each warning as "ohref: warning: ..." on stderr.
 LoadResult loadSceneReporting(const std::string& spec);
+// The job's scene, after checkJobFiles (ref/scene/job.h): a scene, environment or pose file
+// that is not a regular file within its limit is refused naming the job and the field.
+// Warnings are printed unless `quiet`.
+LoadResult loadJobScene(const Job& job, bool quiet);
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
 // Also sizes OpenEXR's compression threads: EXR line blocks are compressed independently, so

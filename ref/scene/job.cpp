@@ -10,6 +10,7 @@
 
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/json_reader.h"
 #include "ref/io/text.h"
 #include "ref/scene/facs.h"
@@ -96,6 +97,15 @@ void readCamera(const JsonReader& r, const Json& v, const std::string& ptr, Came
             r.fail(jsonChild(ptr, "far"), formatFloat(cam.far) + " must be greater than near (" + formatFloat(cam.near) + ")");
         r.fail(jsonChild(ptr, "near"), formatFloat(cam.near) + " must be less than far (" + formatFloat(cam.far) + ")");
     }
+    // Depth must stay resolvable: a near plane not below the minimum, and finite projection
+    // terms (far + near) / (far - near) and 2 far near / (far - near), in float as the shader has them.
+    if (cam.near < kMinCameraNear)
+        r.fail(jsonChild(ptr, "near"), formatFloat(cam.near) + " is below the smallest near plane, " + formatFloat(kMinCameraNear) +
+                                           " (the depth buffer could not resolve depth)");
+    const float range = cam.far - cam.near;
+    if (!std::isfinite(range) || !std::isfinite((cam.far + cam.near) / range) || !std::isfinite(2.0f * cam.far * cam.near / range))
+        r.fail(jsonChild(ptr, jsonFind(v, "far") ? "far" : "near"),
+               "near " + formatFloat(cam.near) + " and far " + formatFloat(cam.far) + " give a projection that is not finite");
 }
 
 void readOutput(const JsonReader& r, const Json& v, const std::string& ptr, Job& job) {
@@ -182,6 +192,21 @@ void readPose(const JsonReader& r, const Json& v, const std::string& ptr, PoseDe
         pose.clipsGiven = true;
     }
     if (const Json* x = jsonFind(v, "morphWeights")) readMorphWeights(r, *x, jsonChild(ptr, "morphWeights"), pose.morphWeights);
+    // Derived values must be finite: the weights' sum (the blend divides by it) and each clip's time.
+    float total = 0.0f;
+    for (std::size_t i = 0; i < pose.clips.size(); ++i) {
+        if (!(pose.clips[i].weight > 0.0f)) continue;
+        total += pose.clips[i].weight;
+        if (!std::isfinite(total))
+            r.fail(jsonChild(jsonChild(jsonChild(ptr, "clips"), i), "weight"),
+                   "the clip weights sum to " + formatFloat(total) + " (they must sum to a finite number)");
+    }
+    if (const int c = clipWithNonFiniteTime(pose, pose.time); c >= 0) {
+        const ClipDesc& clip = pose.clips[static_cast<std::size_t>(c)];
+        r.fail(jsonChild(jsonChild(jsonChild(ptr, "clips"), static_cast<std::size_t>(c)), "speed"),
+               "time " + formatFloat(pose.time) + " x speed " + formatFloat(clip.speed) + " + offset " + formatFloat(clip.offset) +
+                   " is " + formatFloat(pose.time * clip.speed + clip.offset) + "; a clip's time must be finite");
+    }
     if (const Json* x = jsonFind(v, "file")) {
         pose.file = readPath(r, *x, jsonChild(ptr, "file"), {});
         for (std::string_view replaced : {"clips", "time"})
@@ -311,8 +336,29 @@ Job parseJob(const std::string& jsonText, const std::string& path) {
     return job;
 }
 
+int clipWithNonFiniteTime(const PoseDesc& pose, float time) {
+    for (std::size_t i = 0; i < pose.clips.size(); ++i)
+        if (pose.clips[i].weight > 0.0f && !std::isfinite(time * pose.clips[i].speed + pose.clips[i].offset))
+            return static_cast<int>(i);
+    return -1;
+}
+
 Job loadJob(const std::string& path) {
-    return parseJob(readFile(path), path);
+    return parseJob(readInputFile(path, kMaxJobFileBytes, "a job file"), path);
+}
+
+void checkJobFiles(const Job& job) {
+    const auto check = [&](const std::string& field, const std::string& file, std::uint64_t maxBytes, std::string_view what) {
+        if (file.empty() || file.rfind("builtin:", 0) == 0) return;
+        try {
+            checkInputFile(file, maxBytes, what);
+        } catch (const InputError& e) {
+            throw InputError(job.path + ": " + field + ": " + e.what());
+        }
+    };
+    check("/scene", job.scene, kMaxInputFileBytes, "a glTF file");
+    check("/environment", job.environment, kMaxImageInputBytes, "an environment image");
+    check("/pose/file", job.pose.file, kMaxJsonFileBytes, "a JSON file");
 }
 
 std::string jobToJson(const Job& job) {

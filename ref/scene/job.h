@@ -96,6 +96,13 @@ struct Job {
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
 };
 
+// The smallest camera near plane: below it the depth buffer cannot resolve depth (docs/job.md).
+inline constexpr float kMinCameraNear = 1e-6f;
+
+// The first clip with a positive weight whose time (pose time × speed + offset, in float, as
+// the pose is evaluated) is not finite at `time`; -1 when every one is.
+int clipWithNonFiniteTime(const PoseDesc& pose, float time);
+
 // The built-in default job: builtin:human in builtin:studio with the engine's defaults.
 Job defaultJob();
 
@@ -105,6 +112,12 @@ Job loadJob(const std::string& path);
 
 // Parses job JSON text; `path` is used for messages and to resolve relative paths.
 Job parseJob(const std::string& jsonText, const std::string& path);
+
+// Checks that the files the job names (scene, environment, pose.file; not the built-ins) are
+// regular files within their size limits (ref/io/input_file.h), before anything opens them.
+// Throws InputError naming the job and the field, e.g.
+//   "job.json: /environment: env.hdr: cannot read: not a regular file (a FIFO)".
+void checkJobFiles(const Job& job);
 
 // The job as JSON, every key written out (what `export-scene` puts in job.json).
 std::string jobToJson(const Job& job);

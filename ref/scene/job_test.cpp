@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace ohref::ref {
@@ -312,6 +313,28 @@ TEST(JobErrors, CameraConsistency) {
     expectError(R"({"camera": {"near": 30}})", "job.json: /camera/near: 30 must be less than far (20)");
 }
 
+// A near plane the depth buffer can resolve: at least kMinCameraNear, with finite projection terms.
+TEST(JobErrors, CameraNearMustLeaveDepthResolvable) {
+    expectError(R"({"camera": {"near": 1e-30}})", "job.json: /camera/near: 1e-30 is below the smallest near plane, 1e-06");
+    expectError(R"({"camera": {"near": 1e-7, "far": 10}})", "job.json: /camera/near: 1e-07 is below the smallest near plane");
+    EXPECT_EQ(parseError(R"({"camera": {"near": 1e-6, "far": 1000}})"), "");
+    expectError(R"({"camera": {"near": 1e-3, "far": 3e38}})", "job.json: /camera/far: near 0.001 and far 3e+38 give a projection that is not finite");
+}
+
+// Values derived from finite fields must be finite too: the clip weights' sum, each clip's time.
+TEST(JobErrors, DerivedPoseValuesMustBeFinite) {
+    expectError(R"({"pose": {"clips": [{"name": "a", "weight": 3e38}, {"name": "b", "weight": 3e38}]}})",
+                "job.json: /pose/clips/1/weight: the clip weights sum to inf");
+    expectError(R"({"pose": {"time": 1e30, "clips": [{"name": "a", "speed": 3e38}]}})",
+                "job.json: /pose/clips/0/speed: time 1e+30 x speed 3e+38 + offset 0 is inf; a clip's time must be finite");
+    // A clip of weight 0 is not sampled, so its time does not matter.
+    EXPECT_EQ(parseError(R"({"pose": {"time": 1e30, "clips": [{"name": "a", "speed": 3e38, "weight": 0}]}})"), "");
+    PoseDesc pose;
+    pose.clips = {ClipDesc{"a", 1.0f, 2.0f, 0.0f, true}};
+    EXPECT_EQ(clipWithNonFiniteTime(pose, 3e38f), 0);
+    EXPECT_EQ(clipWithNonFiniteTime(pose, 1e37f), -1);
+}
+
 // Malformed JSON reports line, column and byte offset; the top level must be an object.
 TEST(JobErrors, MalformedJson) {
     expectError("{\n  \"scene\": \"a.gltf\",\n  }\n", "job.json: malformed JSON at line 3, column 3 (byte 26): syntax error");
@@ -395,6 +418,35 @@ TEST(JobPaths, LoadJobFromFile) {
         ADD_FAILURE() << "no error for a missing job file";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find(missing + ": cannot read"), std::string::npos) << e.what();
+    }
+}
+
+// The files a job names are regular files: a FIFO, a device or a folder is refused naming the
+// job and the field, before anything opens them; the job file itself too.
+TEST(JobPaths, JobFilesThatAreNotRegularFilesAreRefusedNamingTheField) {
+    const TempDir dir;
+    const std::string fifo = (dir.path() / "env.hdr").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string path = (dir.path() / "job.json").string();
+    const auto check = [&](const std::string& text) {
+        writeFileAtomic(path, text);
+        try {
+            checkJobFiles(loadJob(path));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(check(R"({"environment": "env.hdr"})"), path + ": /environment: " + fifo + ": cannot read: not a regular file (a FIFO)");
+    EXPECT_EQ(check(R"({"scene": "/dev/zero"})"), path + ": /scene: /dev/zero: cannot read: not a regular file (a character device)");
+    EXPECT_EQ(check(R"({"pose": {"file": "/dev/zero"}})"), path + ": /pose/file: /dev/zero: cannot read: not a regular file (a character device)");
+    EXPECT_EQ(check(R"({"scene": "."})"), path + ": /scene: " + dir.path().string() + "/: cannot read: not a regular file (a directory)");
+    EXPECT_EQ(check(R"({"scene": "builtin:human", "environment": "builtin:studio"})"), "");
+    try {
+        loadJob(fifo);
+        ADD_FAILURE() << "a FIFO read as a job";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), fifo + ": cannot read: not a regular file (a FIFO)");
     }
 }
 
