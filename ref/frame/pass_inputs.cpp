@@ -2,6 +2,7 @@
 
 #include "raster/formats.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/exr_header_check.h"
 #include "ref/pose/posed_vertices.h"
 
@@ -252,8 +253,13 @@ std::vector<std::string> exrLayerNames(const std::string& path) {
 }
 
 GivenBuffer loadGivenBuffer(const InputSpec& spec, const BufferDesc& d) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(spec.file, ec)) throw InputError(spec.file + ": cannot read: no such file (--input " + d.name + ")");
+    // A regular file within its limit (not a FIFO, device or folder), before it is opened.
+    try {
+        checkInputFile(spec.file, d.format == BufferFormat::Vertices ? kMaxInputFileBytes : kMaxExrInputBytes, "an --input file");
+        if (d.format != BufferFormat::Vertices && !isExrFile(spec.file)) checkInputFile(spec.file, kMaxImageInputBytes, "an image input");
+    } catch (const InputError& e) {
+        throw InputError(std::string(e.what()) + " (--input " + d.name + ")");
+    }
     if (d.format == BufferFormat::Vertices) return {spec.file, readPosedVertices(spec.file)};
     if (!isExrFile(spec.file)) return loadPng(spec, d);
 

@@ -4,6 +4,7 @@
 #include "raster/formats.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/exr_header_check.h"
 #include "ref/io/json_reader.h"
 #include "ref/io/text.h"
@@ -156,9 +157,11 @@ LoadedImage loadOther(const std::string& path) {
 }
 
 LoadedImage loadImage(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": cannot read: no such file");
-    return isExrFile(path) ? loadExr(path) : loadOther(path);
+    // A regular file (not a FIFO, device or folder) within its limit, before it is opened.
+    checkInputFile(path, kMaxExrInputBytes, "an EXR input");
+    if (isExrFile(path)) return loadExr(path);
+    checkInputFile(path, kMaxImageInputBytes, "an image input");
+    return loadOther(path);
 }
 
 // What one layer is compared with; the tolerance file's keys override the options' values.
