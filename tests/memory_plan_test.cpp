@@ -151,6 +151,16 @@ TEST(MemoryPlan, SizesParse) {
     EXPECT_EQ(parseByteSize("512mb"), 512ull << 20);
     EXPECT_EQ(parseByteSize("800000000"), 800000000ull);
     for (const char* bad : {"", "G", "-1G", "12Q", "1e400", "nan"}) EXPECT_THROW(parseByteSize(bad), InputError) << bad;
+    // Out of range is an error naming the option and the value, never a wrapped or zero limit.
+    for (const char* big : {"18446744073709551615", "17179869184G", "99999999999999999999G", "16777216T"}) {
+        try {
+            parseByteSize(big);
+            ADD_FAILURE() << big << " was accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(std::string("--max-memory ") + big + ": out of range"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(parseByteSize("16777215T"), 16777215ull << 40);
     EXPECT_EQ(formatBytes(3ull << 29), "1.50 GiB");
     EXPECT_GT(defaultMemoryLimit(), 0u);
     EXPECT_EQ(defaultMemoryLimit(), physicalMemoryBytes() / 4 * 3);

@@ -11,6 +11,7 @@
 #include "ref/frame/memory_plan.h"
 #include "ref/frame/pass_inputs.h"
 #include "ref/io/error.h"
+#include "ref/io/json_reader.h"
 #include "ref/io/output.h"
 #include "ref/io/stopwatch.h"
 #include "ref/scene/environment.h"
@@ -41,16 +42,19 @@ std::uint64_t checkMemory(const Job& job, const MemoryPlan& memory, const std::s
     return limit;
 }
 
-// The frame numbers of --frames A:B[:STEP] (inclusive).
-std::vector<int> parseFrames(const std::string& text) {
+// The frame numbers of --frames A:B[:STEP] (inclusive) that belong to `shard`: positions p of the
+// whole list (frame A + p × STEP) with p mod N == I, computed from the position, so a shard of a
+// huge range costs only its own frames.
+std::vector<int> shardFrames(const std::string& text, const Shard& shard) {
     int a = 0, b = 0, step = 1;
     char extra = 0;
     const int n = std::sscanf(text.c_str(), "%d:%d:%d%c", &a, &b, &step, &extra);
     const bool twoParts = n == 2 && text.find(':', text.find(':') + 1) == std::string::npos;
     if (!((n == 3) || twoParts) || a < 0 || b < a || step < 1)
         throw InputError("--frames " + text + ": expected A:B or A:B:STEP with 0 <= A <= B and STEP >= 1");
+    const long long count = (static_cast<long long>(b) - a) / step + 1;
     std::vector<int> frames;
-    for (long long f = a; f <= b; f += step) frames.push_back(static_cast<int>(f));
+    for (long long p = shard.index; p < count; p += shard.count) frames.push_back(static_cast<int>(a + p * step));
     return frames;
 }
 
@@ -119,9 +123,20 @@ int commandSequence(RenderOptions o) {
         throw InputError("--frames: " + base.path + " takes its pose from " + base.pose.file + ", which has no time to animate");
     if (!o.from.empty() || !o.inputSpecs.empty()) throw InputError("--frames: cannot be combined with --from or --input");
     if (!(o.fps > 0.0) || !std::isfinite(o.fps)) throw InputError("--fps: must be a positive number of frames per second");
-    const std::vector<int> all = parseFrames(o.frames);
     const Shard shard = o.shard.empty() ? Shard{} : parseShard(o.shard, o.shardCount);
-    const std::vector<int> frames = takeShard(all, shard);
+    const std::vector<int> frames = shardFrames(o.frames, shard);
+    // Every frame's time, and every clip's time at it, must be finite (a tiny --fps overflows).
+    for (int f : frames) {
+        char fps[32];
+        std::snprintf(fps, sizeof fps, "%g", o.fps);
+        const float t = static_cast<float>(static_cast<double>(f) / o.fps);
+        if (!std::isfinite(t))
+            throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " is at t = frame / fps = " +
+                             formatFloat(t) + " s; the time must be finite (raise --fps)");
+        if (const int c = clipWithNonFiniteTime(base.pose, t); c >= 0)
+            throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " (t = " + formatFloat(t) + " s): " +
+                             base.path + ": /pose/clips/" + std::to_string(c) + "/speed: the clip's time is not finite");
+    }
     if (o.exrOut.empty()) o.exrOut = "ohref.%04d.exr";
     checkFramePattern("-o", o.exrOut);
     if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
@@ -130,7 +145,7 @@ int commandSequence(RenderOptions o) {
 
     const PassRun run = planPassRun(base, {});
     const Stopwatch watch;
-    const LoadResult loaded = o.quiet ? loadScene(base.scene) : loadSceneReporting(base.scene);
+    const LoadResult loaded = loadJobScene(base, o.quiet);
     const EnvironmentImage environment = loadEnvironment(base.environment);
     checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
@@ -146,6 +161,7 @@ int commandSequence(RenderOptions o) {
     std::optional<ProgressLine> progress;
     progress.emplace(!o.quiet && ::isatty(STDERR_FILENO), stages, static_cast<int>(todo.size()));
     std::shared_ptr<const shading::IblMaps> ibl;
+    std::vector<int> empty;  // frames that drew no triangle
     withThreads(o.threads, [&] {
         ibl = iblForEnvironment(base.environment, environment).maps;  // once for the whole run
         for (std::size_t i = 0; i < todo.size(); ++i) {
@@ -153,12 +169,20 @@ int commandSequence(RenderOptions o) {
             job.pose.time = static_cast<float>(static_cast<double>(todo[i]) / o.fps);
             FrameRequest request{0, -1, nullptr, [&](int ordinal) { progress->begin(static_cast<int>(i), ordinal); }};
             const Frame frame = runFrame(loaded.scene, job, ibl.get(), request);
+            if (drewNoTriangle(frame)) empty.push_back(todo[i]);
             progress->begin(static_cast<int>(i), static_cast<int>(stages.size()) - 1);
             writeFrameExr(frame, job, framePath(o.exrOut, todo[i]), o.aovs, {{"ohref:frame", std::to_string(todo[i])}});
             writePng(framePath(o.pngOut, todo[i]), frame.buffers.finalImage);
         }
     });
     progress.reset();
+    if (!o.quiet && !empty.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < empty.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(empty[i]);
+        if (empty.size() > 10) list += " and " + std::to_string(empty.size() - 10) + " more";
+        std::fprintf(stderr, "ohref: warning: %s: %zu frame%s drew no triangle (nothing of the scene is in view): %s\n", base.path.c_str(),
+                     empty.size(), empty.size() == 1 ? "" : "s", list.c_str());
+    }
     if (!o.quiet)
         std::printf("ohref: rendered %zu frames of %s%s at %g fps (%d skipped: their files exist and are complete) in %.1f s: %s\n", todo.size(),
                     o.frames.c_str(), shard.count > 1 ? (" shard " + shardLabel(shard)).c_str() : "", o.fps, skipped,
@@ -167,6 +191,7 @@ int commandSequence(RenderOptions o) {
 }
 
 int commandRender(RenderOptions o) {
+    if (!o.maxMemory.empty()) parseByteSize(o.maxMemory);  // a bad size is a usage error before anything runs
     if (!o.frames.empty()) return commandSequence(o);
     if (o.resume || !o.shard.empty()) throw InputError(o.resume ? "--resume: needs --frames" : "--shard: needs --frames");
     const Job job = jobWithSize(o);
@@ -181,7 +206,7 @@ int commandRender(RenderOptions o) {
     // Everything about the inputs is checked before the scene is loaded.
     const PassRun run = planPassRun(job, {o.from, !o.from.empty(), o.inputSpecs, o.inputsFile});
     Stopwatch watch;
-    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    const LoadResult loaded = loadJobScene(job, o.quiet);
     // The environment is an input like the scene: loaded before the memory is planned.
     std::optional<EnvironmentImage> environment;
     if (run.runs(passName(PassId::Forward))) environment = loadEnvironment(job.environment);
@@ -211,6 +236,9 @@ int commandRender(RenderOptions o) {
     if (!o.passesSheet.empty()) writePassesSheet(frame, o.passesSheet);
     const double writeMs = watch.ms();
     progress.reset();
+    if (!o.quiet && drewNoTriangle(frame))
+        std::fprintf(stderr, "ohref: warning: %s: the frame drew no triangle (nothing of the scene is in view: check the camera, near and far)\n",
+                     job.path.c_str());
     if (o.stats) {
         std::fprintf(stderr, "  %-10s %8.2f ms (not part of the frame)\n", "load", loadMs);
         printStats(frame);

@@ -123,6 +123,12 @@ bool Frame::ran(std::string_view pass) const {
 
 bool Frame::ran(GroupId group) const { return ran(groupName(group)); }
 
+bool drewNoTriangle(const Frame& frame) {
+    if (!frame.ran(passName(PassId::Raster))) return false;
+    const auto& triangles = frame.buffers.visibility.triangle;
+    return std::all_of(triangles.begin(), triangles.end(), [](std::uint32_t t) { return t == raster::kNoTriangle; });
+}
+
 void internalSize(Quality q, int canvasWidth, int canvasHeight, int& width, int& height) {
     const bool half = q == Quality::Low;
     width = half ? std::max(1, canvasWidth / 2) : canvasWidth;

@@ -91,6 +91,10 @@ struct Frame {
     bool ran(GroupId group) const;
 };
 
+// Whether the frame's raster pass ran and covered no pixel: nothing of the scene is in view (a
+// camera looking away, a near/far range that clips it all). Not an error; `render` warns.
+bool drewNoTriangle(const Frame& frame);
+
 // Where the frame keeps each buffer (the table's BufferId): an image of FrameBuffers, or for
 // depth, triangle_id and shadow_depth the DEPTH_COMPONENT24 / R32UI codes of the visibility buffer
 // and the shadow map. posed_vertices is the CPU phase's posed meshes (neither).

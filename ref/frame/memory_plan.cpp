@@ -177,7 +177,11 @@ std::uint64_t parseByteSize(const std::string& text) {
     const std::size_t power = unit.empty() ? 0 : units.find(unit[0]);
     if (used == 0 || !(value > 0.0) || !std::isfinite(value) || (!unit.empty() && (unit.size() != 1 || power == std::string::npos)))
         throw InputError("--max-memory " + text + ": expected a size such as 16G, 1.5GiB, 512M or a number of bytes");
-    return static_cast<std::uint64_t>(value * std::pow(1024.0, unit.empty() ? 0.0 : static_cast<double>(power + 1)));
+    const double bytes = value * std::pow(1024.0, unit.empty() ? 0.0 : static_cast<double>(power + 1));
+    // Below 2^64 (16777216T): a size beyond it cannot be a memory limit, and would not convert.
+    if (!(bytes < 18446744073709551616.0))
+        throw InputError("--max-memory " + text + ": out of range: a size must be below 2^64 bytes (16777216T)");
+    return static_cast<std::uint64_t>(bytes);
 }
 
 std::string formatBytes(std::uint64_t bytes) {
