@@ -113,6 +113,17 @@ TEST(InputSafety, NonFiniteDerivedValuesAreExit2NamingTheField) {
     EXPECT_FALSE(fs::exists(dir / "f0.exr"));
 }
 
+// An environment whose header claims an absurd size is refused from the header, naming the field.
+TEST(InputSafety, AnEnvironmentOfAbsurdSizeIsExit2NamingTheField) {
+    const fs::path dir = freshDir("environment");
+    writeText(dir / "huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n" + std::string(64, '\x80'));
+    const RunResult r = renderJob(dir, R"({"environment": "huge.hdr"})");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(has(r, (dir / "job.json").string() + ": /environment: " + (dir / "huge.hdr").string() +
+                           ": 100000x100000 texels, above the limit of 16384 a side")) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+}
+
 TEST(InputSafety, MaxMemoryOutOfRangeIsAUsageError) {
     const fs::path dir = freshDir("memory");
     for (const std::string size : {"18446744073709551615", "17179869184G", "99999999999999999999G"}) {

@@ -36,7 +36,7 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
     if (!sceneArg.empty()) job.scene = sceneArg;
     probeOutputFolder(dir);
     const LoadResult loaded = loadJobScene(job, false);
-    const EnvironmentImage env = loadEnvironment(job.environment);
+    const EnvironmentImage env = loadJobEnvironment(job);
 
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

@@ -65,6 +65,15 @@ LoadResult loadJobScene(const Job& job, bool quiet) {
     return quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
 }
 
+EnvironmentImage loadJobEnvironment(const Job& job) {
+    try {
+        return loadEnvironment(job.environment);
+    } catch (const InputError& e) {
+        if (job.path.empty() || job.environment.rfind("builtin:", 0) == 0) throw;
+        throw InputError(job.path + ": /environment: " + e.what());
+    }
+}
+
 void withThreads(int threads, const std::function<void()>& f) {
     const int n = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
     Imf::setGlobalThreadCount(n > 1 ? n : 0);
@@ -104,7 +113,7 @@ void checkDistinctOutputs(const std::vector<FileOption>& outputs, const std::vec
 
 std::shared_ptr<const shading::IblMaps> loadIbl(const Job& job) {
     checkJobFiles(job);
-    const EnvironmentImage env = loadEnvironment(job.environment);
+    const EnvironmentImage env = loadJobEnvironment(job);
     return iblForEnvironment(job.environment, env).maps;
 }
 

@@ -5,6 +5,7 @@
 
 #include "ref/frame/frame.h"
 #include "ref/pose/cpu_phase.h"
+#include "ref/scene/environment.h"
 #include "ref/scene/job.h"
 
 #include <functional>
@@ -56,6 +57,9 @@ LoadResult loadSceneReporting(const std::string& spec);
 // that is not a regular file within its limit is refused naming the job and the field.
 // Warnings are printed unless `quiet`.
 LoadResult loadJobScene(const Job& job, bool quiet);
+// The job's environment; a refusal names the job and /environment
+// ("job.json: /environment: env.hdr: 100000x100000 texels, above the limit ...").
+EnvironmentImage loadJobEnvironment(const Job& job);
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
 // Also sizes OpenEXR's compression threads: EXR line blocks are compressed independently, so

@@ -146,7 +146,7 @@ int commandSequence(RenderOptions o) {
     const PassRun run = planPassRun(base, {});
     const Stopwatch watch;
     const LoadResult loaded = loadJobScene(base, o.quiet);
-    const EnvironmentImage environment = loadEnvironment(base.environment);
+    const EnvironmentImage environment = loadJobEnvironment(base);
     checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
     int skipped = 0;
@@ -209,7 +209,7 @@ int commandRender(RenderOptions o) {
     const LoadResult loaded = loadJobScene(job, o.quiet);
     // The environment is an input like the scene: loaded before the memory is planned.
     std::optional<EnvironmentImage> environment;
-    if (run.runs(passName(PassId::Forward))) environment = loadEnvironment(job.environment);
+    if (run.runs(passName(PassId::Forward))) environment = loadJobEnvironment(job);
     const double loadMs = watch.ms();
     const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
     const std::uint64_t limit = checkMemory(job, memory, o.maxMemory);

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -94,6 +95,9 @@ void checkWindow(HeaderReader& reader, const std::string& attribute, int part) {
 }  // namespace
 
 bool isExrFile(const std::string& path) {
+    // Only a regular file is looked into: opening a FIFO would wait for a writer.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
     std::ifstream in(path, std::ios::binary);
     unsigned char magic[4] = {};
     in.read(reinterpret_cast<char*>(magic), 4);

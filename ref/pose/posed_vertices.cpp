@@ -4,6 +4,7 @@
 #include "ref/io/error.h"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace ohref::ref {
@@ -79,6 +80,10 @@ void writePosedVertices(const std::string& path, const PosedVertexFile& file) {
 }
 
 bool isPosedVertexFile(const std::string& path) {
+    // Only a regular file is looked into: opening a FIFO would wait for a writer. What is not
+    // one is refused by the reader that follows (ref/io/input_file.h).
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
     std::ifstream in(path, std::ios::binary);
     char magic[sizeof kPosedVerticesMagic] = {};
     in.read(magic, sizeof magic);
