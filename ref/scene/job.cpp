@@ -4,8 +4,10 @@
 // (file order is kept, since morphWeights are kept in file order; duplicate keys are rejected).
 // Then one function per section reads its object: unknown keys are rejected first, then each
 // known key, if present, is read by a typed reader that names its JSON pointer on failure. Cross-field rules
-// (far > near, up not parallel to the view direction, pose.file excludes clips and time) are
-// checked once the section is read, naming the key the user gave.
+// (far > near, up not parallel to the view direction, pose.file excludes clips and time) and
+// derived values that must stay finite (the clip weights' sum, each clip's time, the projection
+// terms; near at least kMinCameraNear) are checked once the section is read, naming the key the
+// user gave.
 #include "ref/scene/job.h"
 
 #include "ref/io/atomic_file.h"
