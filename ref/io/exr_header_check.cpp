@@ -1,9 +1,11 @@
 #include "ref/io/exr_header_check.h"
 
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -93,6 +95,9 @@ void checkWindow(HeaderReader& reader, const std::string& attribute, int part) {
 }  // namespace
 
 bool isExrFile(const std::string& path) {
+    // Only a regular file is looked into: opening a FIFO would wait for a writer.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
     std::ifstream in(path, std::ios::binary);
     unsigned char magic[4] = {};
     in.read(reinterpret_cast<char*>(magic), 4);
@@ -101,6 +106,8 @@ bool isExrFile(const std::string& path) {
 }
 
 void checkExrHeaders(const std::string& path) {
+    // A regular file within the limit, before anything opens it (a FIFO would block the open).
+    checkInputFile(path, kMaxExrInputBytes, "an EXR input");
     HeaderReader reader(path);
     if (reader.u32("the magic number") != kMagic) reader.fail("no EXR magic number");
     const std::uint32_t version = reader.u32("the version field");
