@@ -120,7 +120,8 @@ TEST(AtomicFile, EveryWriterFailsPastAFileSizeLimitAndKeepsTheOldFile) {
          }},
     };
     for (std::size_t i = 0; i < writers.size(); ++i) {
-        const auto& [name, write] = writers[i];
+        const std::string& name = writers[i].first;
+        const auto& write = writers[i].second;  // clang 14 lambdas capture no structured bindings
         const std::string path = dir.file(name);
         writeText(path, "old");
         std::string error;
@@ -156,7 +157,9 @@ TEST(AtomicFile, OnlyRegularFilesAreReplaced) {
         {dir.file("dangling"), "is a symbolic link to " + dir.file("nowhere") + ", which does not exist"},
         {dir.file("loop_a"), "is a loop of symbolic links"},
     };
-    for (const auto& [path, why] : cases) {
+    for (const auto& c : cases) {
+        const std::string& path = c.first;  // clang 14 lambdas capture no structured bindings
+        const std::string& why = c.second;
         for (const std::string& error : {errorOf([&] { writeFileAtomic(path, "x"); }), errorOf([&] { probeOutput(path); }),
                                          errorOf([&] { writePng(path, noiseLdr(2, 2)); })})
             EXPECT_EQ(error, path + ": cannot write: " + why);
