@@ -55,6 +55,26 @@ TEST(InputSafety, InputsThatAreNotRegularFilesAreExit2NamingTheJobAndTheField) {
     EXPECT_FALSE(fs::exists(dir / "out.exr"));
 }
 
+// 80 000 levels of nesting overflowed the stack (exit 139) while the message quoted the value: a
+// job, a value inside a job and a pose file are refused at 64 levels, naming the place.
+TEST(InputSafety, DeeplyNestedJsonIsExit2NamingThePlace) {
+    const fs::path dir = freshDir("deep");
+    const std::string deep = std::string(80000, '[') + std::string(80000, ']');
+    writeText(dir / "j.json", deep);
+    RunResult r = runOhref("passes " + (dir / "j.json").string());
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(has(r, (dir / "j.json").string() + ": JSON nested deeper than 64 levels at line 1, column 65 (byte 65)")) << r.output;
+    r = renderJob(dir, "{\"camera\": {\"fovY\": " + deep + "}}");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(has(r, "JSON nested deeper than 64 levels")) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+    writeText(dir / "pose.json", "{\"weights\": " + deep + "}");
+    r = renderJob(dir, R"({"pose": {"file": "pose.json"}})");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(has(r, (dir / "pose.json").string() + ": JSON nested deeper than 64 levels")) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+}
+
 TEST(InputSafety, AGltfWhoseBufferUriIsAFifoOrAFolderIsExit2NamingTheUri) {
     const fs::path dir = freshDir("gltf");
     ASSERT_EQ(::mkfifo((dir / "fifo.bin").c_str(), 0600), 0);
