@@ -82,7 +82,7 @@ int run(const Options& o) {
     if (o.mode != "frame" && o.mode != "ids") throw InputError("--mode: " + o.mode + ": expected frame or ids");
     if (o.check && o.mode != "ids") throw InputError("--check: compares triangle IDs, so it needs --mode ids");
     const ref::Job job = loadJobOption(o);
-    const ref::LoadResult loaded = ref::loadScene(job.scene);
+    const ref::LoadResult loaded = ref::loadScene(job);
     if (!o.quiet)
         for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
     gles::EglContext context;

@@ -19,7 +19,7 @@ namespace {
 // median wall time of each pass and of the whole frame.
 int commandBench(const RenderOptions& o, int frames) {
     const Job job = jobWithSize(o);
-    const LoadResult loaded = loadScene(job.scene);
+    const LoadResult loaded = loadScene(job);
     const std::shared_ptr<const shading::IblMaps> ibl = loadIbl(job);
     std::map<std::string, std::vector<double>> perPass;
     std::vector<std::string> order;

@@ -33,7 +33,7 @@ auto renderAndCheck(const RenderOptions& o, const Job& job, const Scene& scene, 
 // Embree's camera rays (ref/verify/embree/visibility_check.h). Exit 0 when it passes, 1 when it does not.
 int commandCheckVisibility(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    const LoadResult loaded = loadSceneReporting(job.scene);
+    const LoadResult loaded = loadSceneReporting(job);
     Frame frame;
     double checkMs = 0.0;
     const VisibilityReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs,
@@ -64,7 +64,7 @@ int commandCheckVisibility(const RenderOptions& o) {
 // it is not.
 int commandCheckShadows(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    const LoadResult loaded = loadSceneReporting(job.scene);
+    const LoadResult loaded = loadSceneReporting(job);
     Frame frame;
     double checkMs = 0.0;
     const ShadowCheckReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs, [&](const Frame& f) {

@@ -24,7 +24,7 @@ namespace {
 int commandPose(const std::string& jobArg, const std::string& out) {
     const Job job = jobFromArgument(jobArg, false);
     checkOutputs({{"-o", out}});
-    const LoadResult loaded = loadSceneReporting(job.scene);
+    const LoadResult loaded = loadSceneReporting(job);
     const PoseFrame pose = poseForJob(loaded.scene, job);
     writeFileAtomic(out, poseToJson(pose));
     std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
@@ -35,7 +35,7 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
     Job job = jobFromArgument(jobArg, false);
     if (!sceneArg.empty()) job.scene = sceneArg;
     probeOutputFolder(dir);
-    const LoadResult loaded = loadSceneReporting(job.scene);
+    const LoadResult loaded = loadSceneReporting(job);
     const EnvironmentImage env = loadEnvironment(job.environment);
 
     std::error_code ec;
@@ -67,7 +67,7 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
 int commandInfo(const std::string& arg) {
     const Job job = jobFromArgument(arg, true);
     Stopwatch watch;
-    const LoadResult loaded = loadSceneReporting(job.scene);
+    const LoadResult loaded = loadSceneReporting(job);
     const double loadMs = watch.ms();
     const Scene& scene = loaded.scene;
 

@@ -54,8 +54,8 @@ Job jobWithSize(const RenderOptions& o) {
     return job;
 }
 
-LoadResult loadSceneReporting(const std::string& spec) {
-    LoadResult loaded = loadScene(spec);
+LoadResult loadSceneReporting(const Job& job) {
+    LoadResult loaded = loadScene(job);
     for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
     return loaded;
 }

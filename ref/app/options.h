@@ -51,7 +51,7 @@ Job jobFromArgument(const std::string& arg, bool sceneAllowed);
 Job jobWithSize(const RenderOptions& o);
 
 // loadScene, printing each warning as "ohref: warning: ..." on stderr.
-LoadResult loadSceneReporting(const std::string& spec);
+LoadResult loadSceneReporting(const Job& job);
 
 // Runs `f` with at most `threads` worker threads (0: as many as the machine has).
 // Also sizes OpenEXR's compression threads: EXR line blocks are compressed independently, so

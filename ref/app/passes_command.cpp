@@ -32,7 +32,7 @@ int commandPass(const std::string& name, RenderOptions o) {
     std::vector<FileOption> inputs;
     for (const std::string& spec : o.inputSpecs) inputs.push_back({"--input", parseInputSpec(spec).file});
     checkOutputs({{"-o", o.exrOut}}, inputs);
-    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    const LoadResult loaded = o.quiet ? loadScene(job) : loadSceneReporting(job);
     if (!o.quiet) std::fprintf(stderr, "ohref: pass %s: %s\n", name.c_str(), run.describe().c_str());
     Frame frame;
     std::shared_ptr<const shading::IblMaps> ibl;

@@ -130,7 +130,7 @@ int commandSequence(RenderOptions o) {
 
     const PassRun run = planPassRun(base, {});
     const Stopwatch watch;
-    const LoadResult loaded = o.quiet ? loadScene(base.scene) : loadSceneReporting(base.scene);
+    const LoadResult loaded = o.quiet ? loadScene(base) : loadSceneReporting(base);
     const EnvironmentImage environment = loadEnvironment(base.environment);
     checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
@@ -181,7 +181,7 @@ int commandRender(RenderOptions o) {
     // Everything about the inputs is checked before the scene is loaded.
     const PassRun run = planPassRun(job, {o.from, !o.from.empty(), o.inputSpecs, o.inputsFile});
     Stopwatch watch;
-    const LoadResult loaded = o.quiet ? loadScene(job.scene) : loadSceneReporting(job.scene);
+    const LoadResult loaded = o.quiet ? loadScene(job) : loadSceneReporting(job);
     // The environment is an input like the scene: loaded before the memory is planned.
     std::optional<EnvironmentImage> environment;
     if (run.runs(passName(PassId::Forward))) environment = loadEnvironment(job.environment);

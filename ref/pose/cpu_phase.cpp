@@ -6,11 +6,15 @@
 
 namespace ohref::ref {
 
-LoadResult loadScene(const std::string& sceneSpec) {
+LoadResult loadScene(const std::string& sceneSpec, const GltfLoadOptions& options) {
     if (sceneSpec == "builtin:human") return LoadResult{builtinHuman(), {}};
     if (sceneSpec.rfind("builtin:", 0) == 0) throw InputError(sceneSpec + ": unknown built-in scene (expected builtin:human)");
-    return loadGltf(sceneSpec);
+    return loadGltf(sceneSpec, options);
 }
+
+GltfLoadOptions loadOptionsFor(const Job& job) { return GltfLoadOptions{job.skinning.normalizeWeights}; }
+
+LoadResult loadScene(const Job& job) { return loadScene(job.scene, loadOptionsFor(job)); }
 
 CpuPhase runCpuPhase(const Scene& scene, const Job& job) {
     CpuPhase cpu;

@@ -18,7 +18,10 @@
 namespace ohref::ref {
 
 // builtin:human or a .gltf/.glb file (ref/scene/gltf_loader.h). Throws InputError.
-LoadResult loadScene(const std::string& sceneSpec);
+LoadResult loadScene(const std::string& sceneSpec, const GltfLoadOptions& options = {});
+// The job's scene, loaded as the job says (`skinning.normalizeWeights`, docs/job.md).
+LoadResult loadScene(const Job& job);
+GltfLoadOptions loadOptionsFor(const Job& job);
 
 struct CpuPhase {
     PoseFrame pose;

@@ -422,7 +422,7 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
 
 }  // namespace
 
-LoadResult loadGltf(const std::string& path) {
+LoadResult loadGltf(const std::string& path, const GltfLoadOptions& options) {
     LoadResult result;
     Scene& scene = result.scene;
     scene.source = path;
@@ -432,7 +432,7 @@ LoadResult loadGltf(const std::string& path) {
         scene.materials.push_back(gltf::convertMaterial(model, static_cast<int>(i), path, result.warnings));
     std::vector<gltf::ConvertedMesh> meshes;
     for (std::size_t i = 0; i < model.meshes.size(); ++i) {
-        meshes.push_back(gltf::convertMesh(model, static_cast<int>(i), path, result.warnings));
+        meshes.push_back(gltf::convertMesh(model, static_cast<int>(i), path, options, result.warnings));
         scene.meshes.push_back(meshes.back().mesh);
     }
     convertNodes(model, path, scene);

@@ -17,7 +17,9 @@
 // range (vertex, mesh, material, texture, node, skin, ...), joint indices beyond the skin,
 // non-finite positions, a texture that does not decode, a node hierarchy cycle. Non-fatal
 // findings (weights that do not sum to 1 ± 1e-3, with count and first vertex; morph targets
-// without a FACS name; unsupported optional extensions) are returned as warnings, never repaired.
+// without a FACS name; unsupported optional extensions) are returned as warnings. The one repair
+// glTF asks of a client is made: such weights are normalised (w / sum), unless
+// GltfLoadOptions::normalizeWeights is false (the job's `skinning.normalizeWeights`).
 #pragma once
 
 #include "ref/scene/scene.h"
@@ -36,6 +38,15 @@ struct LoadResult {
 // KHR_materials_emissive_strength, KHR_mesh_quantization, KHR_texture_transform.
 const std::vector<std::string>& supportedGltfExtensions();
 
-LoadResult loadGltf(const std::string& path);
+// A vertex whose WEIGHTS_0 sum is further than this from 1 is "not normalised" (docs/scene.md).
+inline constexpr float kWeightSumTolerance = 1e-3f;
+
+struct GltfLoadOptions {
+    // glTF 2.0 §3.7.3.3: weights must sum to one. true: vertices off by more than
+    // kWeightSumTolerance are divided by their sum; false: kept as given (both warn).
+    bool normalizeWeights = true;
+};
+
+LoadResult loadGltf(const std::string& path, const GltfLoadOptions& options = {});
 
 }  // namespace ohref::ref

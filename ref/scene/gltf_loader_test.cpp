@@ -124,21 +124,47 @@ TEST(GltfLoader, JointIndexBeyondTheSkinIsAnInputError) {
         << msg;
 }
 
-// docs/pipeline.md §5.2: weights are not repaired, the loader reports count and first offender.
-TEST(GltfLoader, WeightsNotSummingToOneAreAWarning) {
+// glTF 2.0 §3.7.3.3: weights must sum to one. The loader divides the vertices off by more than
+// 1e-3 by their sum (docs/scene.md) and says so once per primitive, with count and first offender.
+TEST(GltfLoader, WeightsNotSummingToOneAreNormalisedWithOneWarning) {
     TempDir dir;
     const std::string path =
-        skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 0.9f, 0, 0, 0})
+        skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 1.5f, 0, 0, 0})
             .writeGltf(dir);
     const LoadResult r = loadGltf(path);
     ASSERT_EQ(r.warnings.size(), 1u);
     EXPECT_EQ(r.warnings[0], path +
-                                 ": mesh 0 (\"Tri\") primitive 0: 2 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 "
-                                 "(first: vertex 1, sum 0.9000)");
-    EXPECT_EQ(r.scene.meshes[0].primitives[0].weights[1].y, 0.4f);  // kept as stored
+                                 ": mesh 0 (\"Tri\") primitive 0: 2 of 3 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 "
+                                 "(first: vertex 1, sum 0.9000; furthest: sum 1.5000): normalised to w / sum");
+    const std::vector<glm::vec4>& w = r.scene.meshes[0].primitives[0].weights;
+    EXPECT_EQ(w[0], glm::vec4(0.5f, 0.5f, 0.0f, 0.0f));  // within the tolerance: untouched
+    EXPECT_NEAR(w[1].x, 5.0f / 9.0f, 1e-6f);
+    EXPECT_NEAR(w[1].y, 4.0f / 9.0f, 1e-6f);
+    EXPECT_EQ(w[2], glm::vec4(1.0f, 0.0f, 0.0f, 0.0f));  // 1.5 / 1.5
     EXPECT_EQ(r.scene.skins[0].joints, (std::vector<int>{1, 2}));
     EXPECT_EQ(r.scene.nodes[2].parent, 1);
     EXPECT_EQ(r.scene.skins[0].inverseBind[1], glm::mat4(1.0f));  // identity without inverseBindMatrices
+}
+
+// `skinning.normalizeWeights: false` (GltfLoadOptions) keeps the weights as stored, still warning;
+// a vertex whose weights sum to zero is never divided.
+TEST(GltfLoader, WeightsAreKeptAsGivenWhenNormalisingIsOff) {
+    TempDir dir;
+    const std::string path =
+        skinnedTriangle({0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, {0.5f, 0.5f, 0, 0, 0.5f, 0.4f, 0, 0, 0, 0, 0, 0})
+            .writeGltf(dir);
+    const LoadResult kept = loadGltf(path, GltfLoadOptions{false});
+    ASSERT_EQ(kept.warnings.size(), 1u);
+    EXPECT_TRUE(contains(kept.warnings[0], "2 of 3 vertices have WEIGHTS_0 not summing to 1 ± 1e-3 (first: vertex 1, "
+                                           "sum 0.9000; furthest: sum 0.0000): used as given "
+                                           "(skinning.normalizeWeights is false)"))
+        << kept.warnings[0];
+    EXPECT_EQ(kept.scene.meshes[0].primitives[0].weights[1], glm::vec4(0.5f, 0.4f, 0.0f, 0.0f));
+    const LoadResult normalised = loadGltf(path);
+    ASSERT_EQ(normalised.warnings.size(), 1u);
+    EXPECT_TRUE(contains(normalised.warnings[0], "normalised to w / sum; 1 with a sum that is not positive kept as given"))
+        << normalised.warnings[0];
+    EXPECT_EQ(normalised.scene.meshes[0].primitives[0].weights[2], glm::vec4(0.0f));
 }
 
 TEST(GltfLoader, NonFinitePositionIsAnInputError) {

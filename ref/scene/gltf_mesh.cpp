@@ -92,21 +92,36 @@ void makeFlatNormals(Primitive& p) {
     for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = static_cast<std::uint32_t>(i);
 }
 
-// docs/pipeline.md §5.2: weights are used as given; the loader only reports sums off 1 ± 1e-3.
-void checkWeights(const Primitive& p, const std::string& place, std::vector<std::string>& warnings) {
-    int bad = 0, first = -1;
-    float firstSum = 0.0f;
+// glTF 2.0 §3.7.3.3 (skinned mesh attributes): a vertex's weights must sum to one. A vertex whose
+// WEIGHTS_0 sum is off 1 by more than kWeightSumTolerance is normalised, w / sum (each component
+// divided by the sum ((x + y) + z) + w), unless `normalize` is false; vertices within the
+// tolerance are kept bit for bit, and a vertex whose sum is not positive is kept (it has no
+// direction to scale). One warning per primitive says how many were off (docs/scene.md).
+void normaliseWeights(Primitive& p, bool normalize, const std::string& place, std::vector<std::string>& warnings) {
+    int bad = 0, first = -1, zero = 0;
+    float firstSum = 0.0f, worstSum = 1.0f;
     for (std::size_t v = 0; v < p.weights.size(); ++v) {
-        const glm::vec4& w = p.weights[v];
+        glm::vec4& w = p.weights[v];
         const float sum = ((w.x + w.y) + w.z) + w.w;
-        if (!(std::fabs(sum - 1.0f) <= 1e-3f)) {
-            if (bad++ == 0) first = static_cast<int>(v), firstSum = sum;
+        if (std::fabs(sum - 1.0f) <= kWeightSumTolerance) continue;
+        if (bad++ == 0) first = static_cast<int>(v), firstSum = sum;
+        if (std::fabs(sum - 1.0f) > std::fabs(worstSum - 1.0f)) worstSum = sum;
+        if (!(sum > 0.0f) || !std::isfinite(sum)) {
+            ++zero;
+            continue;
         }
+        if (normalize) w = glm::vec4(w.x / sum, w.y / sum, w.z / sum, w.w / sum);
     }
-    if (bad > 0)
-        warnings.push_back(place + ": " + std::to_string(bad) +
-                           " vertices have WEIGHTS_0 not summing to 1 ± 1e-3 (first: vertex " + std::to_string(first) +
-                           ", sum " + fmt(firstSum) + ")");
+    if (bad == 0) return;
+    std::string what = place + ": " + std::to_string(bad) + " of " + std::to_string(p.weights.size()) +
+                       " vertices have WEIGHTS_0 not summing to 1 ± 1e-3 (first: vertex " + std::to_string(first) +
+                       ", sum " + fmt(firstSum) + "; furthest: sum " + fmt(worstSum) + "): ";
+    if (normalize)
+        what += "normalised to w / sum";
+    else
+        what += "used as given (skinning.normalizeWeights is false)";
+    if (zero > 0) what += "; " + std::to_string(zero) + " with a sum that is not positive kept as given";
+    warnings.push_back(what);
 }
 
 void readTargets(const tinygltf::Model& model, const tinygltf::Primitive& src, int n, const std::string& file,
@@ -145,7 +160,8 @@ std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, const tinyg
 }
 
 Primitive convertPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& src, const std::string& file,
-                           const std::string& place, std::vector<std::string>& warnings, int* jointsAccessor) {
+                           const std::string& place, const GltfLoadOptions& options, std::vector<std::string>& warnings,
+                           int* jointsAccessor) {
     Primitive p;
     const auto pos = src.attributes.find("POSITION");
     if (pos == src.attributes.end()) throw InputError(place + ": has no POSITION attribute");
@@ -192,7 +208,7 @@ Primitive convertPrimitive(const tinygltf::Model& model, const tinygltf::Primiti
         *jointsAccessor = j->second;
     }
     readAttribute<glm::vec4, 4>(model, src.attributes, "WEIGHTS_0", n, file, place, &p.weights);
-    checkWeights(p, place, warnings);
+    normaliseWeights(p, options.normalizeWeights, place, warnings);
     p.indices = toTriangleList(src.mode, readIndices(model, src, n, file), place);
     readTargets(model, src, n, file, place, p);
     p.material = src.material;
@@ -252,7 +268,7 @@ void mapFacs(Mesh& mesh, std::size_t targetCount, const std::string& place, std:
 }  // namespace
 
 ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std::string& file,
-                          std::vector<std::string>& warnings) {
+                          const GltfLoadOptions& options, std::vector<std::string>& warnings) {
     const tinygltf::Mesh& src = model.meshes[meshIndex];
     const std::string place = file + ": mesh " + std::to_string(meshIndex) + " (\"" + src.name + "\")";
     ConvertedMesh out;
@@ -276,7 +292,7 @@ ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std
             throw InputError(pplace + ": has " + std::to_string(prim.targets.size()) +
                              " morph targets, the first primitive has " + std::to_string(targetCount));
         int jointsAccessor = -1;
-        out.mesh.primitives.push_back(convertPrimitive(model, prim, file, pplace, warnings, &jointsAccessor));
+        out.mesh.primitives.push_back(convertPrimitive(model, prim, file, pplace, options, warnings, &jointsAccessor));
         out.jointsAccessors.push_back(jointsAccessor);
     }
     out.mesh.targetNames = targetNamesOf(src, place);

@@ -5,11 +5,13 @@
 // positions for finiteness, gives primitives without NORMAL flat normals (un-indexed: three
 // vertices per triangle, each with the face normal) and those without TANGENT generated
 // tangents (ref/scene/tangents.h), and maps morph target names to FACS (docs/pipeline.md §2).
-// Weights not summing to 1 ± 1e-3 are reported as warnings. Joint indices are checked against
+// Weights not summing to 1 ± 1e-3 are normalised (unless options say not to), with one warning
+// per primitive. Joint indices are checked against
 // the skin by the loader, which knows which nodes use the mesh: `jointsAccessors` tells it
 // which accessor held each primitive's JOINTS_0 (-1 when none).
 #pragma once
 
+#include "ref/scene/gltf_loader.h"
 #include "ref/scene/scene.h"
 
 #include <tiny_gltf.h>
@@ -25,6 +27,6 @@ struct ConvertedMesh {
 };
 
 ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std::string& file,
-                          std::vector<std::string>& warnings);
+                          const GltfLoadOptions& options, std::vector<std::string>& warnings);
 
 }  // namespace ohref::ref::gltf

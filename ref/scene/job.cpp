@@ -191,6 +191,12 @@ void readPose(const JsonReader& r, const Json& v, const std::string& ptr, PoseDe
     }
 }
 
+void readSkinning(const JsonReader& r, const Json& v, const std::string& ptr, SkinningDesc& skinning) {
+    r.object(v, ptr, {"normalizeWeights"});
+    if (const Json* x = jsonFind(v, "normalizeWeights"))
+        skinning.normalizeWeights = r.boolean(*x, jsonChild(ptr, "normalizeWeights"));
+}
+
 glm::vec4 readBackground(const JsonReader& r, const Json& v, const std::string& ptr) {
     if (v.is_string()) {
         const auto c = shading::hexToLinearRgba(v.get<std::string>());
@@ -290,7 +296,7 @@ Job defaultJob() {
 Job parseJob(const std::string& jsonText, const std::string& path) {
     const JsonReader r(path, jsonText);
     const Json& root = r.topObject({"scene", "environment", "camera", "output", "quality", "lighting", "sss", "bloom",
-                                    "dof", "pose", "morphOrder", "background"});
+                                    "dof", "pose", "morphOrder", "skinning", "background"});
 
     Job job;
     job.path = path;
@@ -307,6 +313,7 @@ Job parseJob(const std::string& jsonText, const std::string& path) {
     if (const Json* x = jsonFind(root, "pose")) readPose(r, *x, "/pose", job.pose);
     if (const Json* x = jsonFind(root, "morphOrder"))
         job.morphOrder = static_cast<MorphOrder>(r.choice(*x, "/morphOrder", {"afterSkinning", "beforeSkinning"}));
+    if (const Json* x = jsonFind(root, "skinning")) readSkinning(r, *x, "/skinning", job.skinning);
     if (const Json* x = jsonFind(root, "background")) job.background = readBackground(r, *x, "/background");
     return job;
 }
@@ -339,6 +346,7 @@ std::string jobToJson(const Job& job) {
                 {"maxBlur", floatValue(job.dof.maxBlur)}};
     j["pose"] = poseValue(job.pose);
     j["morphOrder"] = kMorphOrder[static_cast<int>(job.morphOrder)];
+    j["skinning"] = {{"normalizeWeights", job.skinning.normalizeWeights}};
     j["background"] = Json::array({floatValue(job.background.r), floatValue(job.background.g),
                                    floatValue(job.background.b), floatValue(job.background.a)});
     std::string out;

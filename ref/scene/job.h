@@ -78,6 +78,13 @@ struct PoseDesc {
     std::string file;  // a PoseFrame JSON (ref/pose/pose_file.h); replaces clips and time when set
 };
 
+// How skinned vertices are read (docs/job.md `skinning`).
+struct SkinningDesc {
+    // glTF 2.0 §3.7.3.3: WEIGHTS_0 must sum to one. true: the loader divides those that do not
+    // (by more than 1e-3) by their sum; false: they are used as stored (docs/scene.md).
+    bool normalizeWeights = true;
+};
+
 struct Job {
     std::string path;         // the job file, or "builtin:default", for messages
     std::string scene = "builtin:human";
@@ -93,6 +100,7 @@ struct Job {
     DofDesc dof;
     PoseDesc pose;
     MorphOrder morphOrder = MorphOrder::AfterSkinning;
+    SkinningDesc skinning;
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
 };
 

@@ -78,6 +78,7 @@ void expectJobsEqual(const Job& a, const Job& b) {
     EXPECT_EQ(a.pose.morphWeights, b.pose.morphWeights);
     EXPECT_EQ(a.pose.file, b.pose.file);
     EXPECT_EQ(a.morphOrder, b.morphOrder);
+    EXPECT_EQ(a.skinning.normalizeWeights, b.skinning.normalizeWeights);
     EXPECT_EQ(a.background, b.background);
 }
 
@@ -112,6 +113,7 @@ const char* const kFullExample = R"({
     "morphWeights": { "jawOpen": 0.4, "eyeBlinkLeft": 1, "mouthSmile_R": 0.25 }
   },
   "morphOrder": "beforeSkinning",
+  "skinning": { "normalizeWeights": false },
   "background": [0.1, 0.2, 0.3, 1]
 }
 )";
@@ -203,6 +205,7 @@ TEST(JobParse, FullExample) {
     EXPECT_EQ(job.pose.morphWeights, weights);
     EXPECT_TRUE(job.pose.file.empty());
     EXPECT_EQ(job.morphOrder, MorphOrder::BeforeSkinning);
+    EXPECT_FALSE(job.skinning.normalizeWeights);
     EXPECT_EQ(job.background, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
 }
 
@@ -247,6 +250,10 @@ TEST(JobErrors, UnknownKeyIsNamed) {
                 "job.json: /lighting/key/colour: unknown key (expected one of: direction, color, intensity)");
     expectError(R"({"pose": {"clips": [{"name": "a"}, {"name": "b", "wieght": 1}]}})",
                 "job.json: /pose/clips/1/wieght: unknown key");
+    expectError(R"({"skinning": {"normalise": false}})",
+                "job.json: /skinning/normalise: unknown key (expected one of: normalizeWeights)");
+    expectError(R"({"skinning": {"normalizeWeights": 0}})",
+                "job.json: /skinning/normalizeWeights: expected true or false, got 0");
     // JSON pointer escaping (RFC 6901) for keys with '/' or '~'.
     expectError(R"({"a/b~": 1})", "job.json: /a~1b~0: unknown key");
 }

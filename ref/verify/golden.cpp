@@ -118,15 +118,16 @@ std::string missingShared(const GoldenOptions& o, const Job& job) {
 class GoldenRenderer {
   public:
     Frame render(const Job& job) {
-        auto& scene = scenes_[job.scene];
-        if (!scene) scene = std::make_unique<LoadResult>(loadScene(job.scene));
+        // One loaded scene per file and load setting (docs/job.md `skinning`).
+        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights}];
+        if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
         auto& ibl = ibls_[job.environment];
         if (!ibl) ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
         return renderFrame(scene->scene, job, ibl.get());
     }
 
   private:
-    std::map<std::string, std::unique_ptr<LoadResult>> scenes_;
+    std::map<std::pair<std::string, bool>, std::unique_ptr<LoadResult>> scenes_;
     std::map<std::string, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
 
