@@ -42,14 +42,18 @@ std::vector<glm::mat4> worldMatrices(const Scene& scene, const std::vector<glm::
 namespace {
 
 // glTF 2.0 Appendix: spherical linear interpolation along the shorter arc, in float as a
-// shader would; falls back to a normalised lerp when the quaternions are nearly equal.
+// shader would; a plain lerp when the quaternions are nearly equal. The keys are normalised
+// first, so that `d` is the cosine of their angle even for keys that are not quite unit; the
+// result is normalised by the caller (sampleAnimation), whichever branch ran.
 glm::quat slerpShortest(glm::quat a, glm::quat b, float s) {
+    a = glm::normalize(a);
+    b = glm::normalize(b);
     float d = glm::dot(a, b);
     if (d < 0.0f) {
         b = -b;
         d = -d;
     }
-    if (d > 0.9995f) return glm::normalize(a * (1.0f - s) + b * s);
+    if (d > 0.9995f) return a * (1.0f - s) + b * s;
     const float theta = std::acos(d);
     const float sinTheta = std::sin(theta);
     const float wa = std::sin((1.0f - s) * theta) / sinTheta;
@@ -68,7 +72,10 @@ void writeQuat(const glm::quat& q, float* xyzw) {
 
 }  // namespace
 
-void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, float* out) {
+namespace {
+
+// One sampler at time t, before rotations are normalised (sampleAnimation).
+void sampleRaw(const AnimationSampler& sampler, float t, bool isRotation, float* out) {
     const int c = sampler.components;
     const std::vector<float>& in = sampler.input;
     OHREF_CHECK(!in.empty() && c > 0, "an animation sampler with keys");
@@ -105,10 +112,19 @@ void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, 
             const float* bk = value(k) + c;       // out-tangent of k
             const float* ak1 = value(k + 1) - c;  // in-tangent of k + 1
             for (int i = 0; i < c; ++i) out[i] = h00 * value(k)[i] + h10 * bk[i] + h01 * value(k + 1)[i] + h11 * ak1[i];
-            if (isRotation) writeQuat(glm::normalize(readQuat(out)), out);
             return;
         }
     }
+}
+
+}  // namespace
+
+// A rotation is normalised after every sample, whatever produced it (a held key, slerp, the
+// nlerp of close keys, the cubic spline): glTF 2.0 §3.11 wants unit rotations, and files carry
+// keys rounded to a few decimals. Other outputs (weights included) are returned as sampled.
+void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, float* out) {
+    sampleRaw(sampler, t, isRotation, out);
+    if (isRotation) writeQuat(glm::normalize(readQuat(out)), out);
 }
 
 namespace {
@@ -253,10 +269,10 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
         }
     }
 
-    // Explicit FACS weights win over the clips.
-    for (const auto& [index, weight] : pose.morphWeights) facs[index] = weight;
-    // PoseFrame weights are in [0, 1] (docs/pipeline.md §2); a cubic clip may overshoot its keys.
-    for (float& w : facs) w = std::clamp(w, 0.0f, 1.0f);
+    // Explicit FACS weights win over the clips. A job's weight is a setting in [0, 1] (the job
+    // reader refuses others; the clamp holds for a PoseDesc made in code). Weights sampled from
+    // a clip are not clamped: glTF allows any value, and a CUBICSPLINE clip may overshoot its keys.
+    for (const auto& [index, weight] : pose.morphWeights) facs[index] = std::clamp(weight, 0.0f, 1.0f);
     return poseFromLocals(scene, locals, facs, pose.time);
 }
 

@@ -23,7 +23,9 @@ struct PoseFrame {
     // The joint palette, world(joint) × inverseBind(joint), for every skin in order: skin 0's
     // joints first, then skin 1's, ... (`paletteOffset` gives where each skin starts).
     std::vector<glm::mat4> joints;
-    std::array<float, kFacsCount> morphWeights{};  // [0, 1], the FACS order of ref/scene/facs.h
+    // The FACS order of ref/scene/facs.h. A job's weights are in [0, 1]; weights sampled from a
+    // clip are as sampled (a CUBICSPLINE clip may overshoot), never clamped (docs/pose.md).
+    std::array<float, kFacsCount> morphWeights{};
     double timestamp = 0.0;                         // seconds
     // ohref's addition: the world matrix of every node, so that unskinned meshes (and the
     // backdrop) are placed the same way by every consumer of the pose. May be empty in a pose
@@ -46,7 +48,8 @@ struct NodeTrs {
 };
 
 // Samples one glTF sampler at time t (clamped to its key range), writing `components` floats.
-// Rotations (components == 4 and `isRotation`) are slerped (LINEAR) or normalised (CUBICSPLINE).
+// Rotations (`isRotation`) are slerped (LINEAR, from normalised keys) and every rotation sample is
+// normalised, whichever interpolation or branch produced it; other outputs are not clamped.
 void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, float* out);
 
 // Evaluates the job's pose on the scene: clips at pose.time blended by weight, then the explicit

@@ -116,5 +116,41 @@ TEST(PoseAssets, RobotExpressiveWeightsAreNormalisedAtLoad) {
     EXPECT_GT(outside.maxOutside, 0.5f);
 }
 
+// SimpleSkin's rotation keys are written to three decimals (0.707, 0.707): not unit. glTF 2.0
+// §3.11 (animations) asks for unit rotations; sampling normalises every rotation it returns, so
+// the pose equals that of the same file with its keys normalised up front (in double here).
+TEST(PoseAssets, SimpleSkinRotationKeysAreNormalisedWhenSampled) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult r = loadGltf(kAssets + "/SimpleSkin/SimpleSkin.gltf");
+    Scene unit = r.scene;
+    for (Animation& a : unit.animations)
+        for (std::size_t s = 0; s < a.samplers.size(); ++s) {
+            bool rotation = false;
+            for (const AnimationChannel& ch : a.channels) rotation |= ch.sampler == static_cast<int>(s) && ch.path == AnimPath::Rotation;
+            if (!rotation) continue;
+            std::vector<float>& out = a.samplers[s].output;
+            for (std::size_t k = 0; k + 3 < out.size(); k += 4) {
+                const double len = std::sqrt(double(out[k]) * out[k] + double(out[k + 1]) * out[k + 1] +
+                                             double(out[k + 2]) * out[k + 2] + double(out[k + 3]) * out[k + 3]);
+                for (int c = 0; c < 4; ++c) out[k + c] = static_cast<float>(out[k + c] / len);
+            }
+        }
+    float worst = 0.0f, worstLen = 0.0f;
+    for (float t : {0.25f, 0.75f, 1.25f, 1.75f, 2.1f, 2.6f, 3.3f, 4.6f, 5.5f}) {
+        const PoseDesc pose = clipAt("#0", t);
+        const PosedScene a = skinScene(r.scene, evaluatePose(r.scene, pose, "test"), MorphOrder::AfterSkinning);
+        const PosedScene b = skinScene(unit, evaluatePose(unit, pose, "test"), MorphOrder::AfterSkinning);
+        const float d = maxDistance(a, b);
+        std::printf("  SimpleSkin t = %.2f: %.3g m from the pose of the normalised keys\n", t, d);
+        worst = std::max(worst, d);
+        const AnimationSampler& sampler = r.scene.animations[0].samplers[0];
+        float q[4];
+        sampleAnimation(sampler, t, true, q);
+        worstLen = std::max(worstLen, std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0f));
+    }
+    EXPECT_LT(worst, 1e-6f);     // the model is 1 unit tall: float rounding of the two normalisations
+    EXPECT_LT(worstLen, 1e-6f);  // every sample unit
+}
+
 }  // namespace
 }  // namespace ohref::ref

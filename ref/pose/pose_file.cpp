@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 namespace ohref::ref {
 
 namespace {
@@ -68,12 +70,9 @@ PoseFrame parsePoseFile(const std::string& text, const std::string& path, const 
     if (const JsonReader::Json* t = jsonFind(j, "timestamp")) pose.timestamp = r.number(*t, "/timestamp");
     const std::vector<float> w =
         readFloats(r, r.required(j, "", "morphWeights", "52 FACS weights"), "/morphWeights", kFacsCount, "the 52 FACS weights");
-    for (int i = 0; i < kFacsCount; ++i) {
-        if (w[i] < 0.0f || w[i] > 1.0f)
-            r.fail("/morphWeights/" + std::to_string(i),
-                   std::to_string(w[i]) + " (" + std::string(kFacsNames[i]) + ") is out of range [0, 1]");
-        pose.morphWeights[i] = w[i];
-    }
+    // Any finite weight: a weight sampled from a clip is not clamped (docs/pose.md), and what
+    // `ohref pose` writes must read back.
+    for (int i = 0; i < kFacsCount; ++i) pose.morphWeights[i] = w[i];
     const std::size_t joints = static_cast<std::size_t>(paletteSize(scene));
     pose.joints = toMatrices(readFloats(r, r.required(j, "", "joints", "the joint palette"), "/joints", 16 * joints,
                                         "16 per joint of " + scene.source + "'s " + std::to_string(joints) + " joints"));
@@ -96,7 +95,7 @@ PoseFrame loadPoseFile(const std::string& path, const Scene& scene) {
 PoseFrame poseForJob(const Scene& scene, const Job& job) {
     if (job.pose.file.empty()) return evaluatePose(scene, job.pose, job.path);
     PoseFrame pose = loadPoseFile(job.pose.file, scene);
-    for (const auto& [index, weight] : job.pose.morphWeights) pose.morphWeights[index] = weight;
+    for (const auto& [index, weight] : job.pose.morphWeights) pose.morphWeights[index] = std::clamp(weight, 0.0f, 1.0f);
     return pose;
 }
 

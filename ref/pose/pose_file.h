@@ -2,7 +2,7 @@
 //
 // A pose file is JSON (docs/pose.md):
 //   { "timestamp": 1.25,
-//     "morphWeights": [52 numbers in [0, 1], the FACS order of ref/scene/facs.h],
+//     "morphWeights": [52 finite numbers, the FACS order of ref/scene/facs.h],
 //     "joints": [16 numbers per palette joint, column-major, skins in order],
 //     "nodeWorld": [16 numbers per node, column-major] }   // optional: rest pose when absent
 // Numbers are written with the shortest text that reads back to the same float32, so a pose

@@ -47,7 +47,7 @@ TEST(PoseFile, RoundTripIsBitExact) {
     EXPECT_EQ(back.timestamp, 1.25);
 }
 
-// Sizes are checked against the scene, values against [0, 1], keys against the format.
+// Sizes are checked against the scene, keys against the format; weights may be any finite number.
 TEST(PoseFile, BadFilesNameThePathAndProblem) {
     const Scene scene = oneJointScene();
     std::string weights = "[0";
@@ -62,11 +62,13 @@ TEST(PoseFile, BadFilesNameThePathAndProblem) {
               std::string::npos);
     EXPECT_NE(expectError("{\"morphWeights\":" + weights + ",\"joints\":[1,2,3]}", scene).find("/joints: expected 16 numbers"),
               std::string::npos);
+    // A clip's overshoot (docs/pose.md: sampled weights are not clamped) reads back as written.
     std::string high = weights;
     high.replace(1, 1, "1.5");
-    EXPECT_NE(expectError("{\"morphWeights\":" + high + ",\"joints\":" + joint + "}", scene)
-                  .find("/morphWeights/0: 1.500000 (browDownLeft) is out of range [0, 1]"),
-              std::string::npos);
+    high.replace(high.size() - 2, 1, "-0.25");
+    const PoseFrame overshoot = parsePoseFile("{\"morphWeights\":" + high + ",\"joints\":" + joint + "}", "pose.json", scene);
+    EXPECT_EQ(overshoot.morphWeights[0], 1.5f);
+    EXPECT_EQ(overshoot.morphWeights[51], -0.25f);
     // Without nodeWorld the rest pose places the nodes.
     const PoseFrame ok = parsePoseFile("{\"morphWeights\":" + weights + ",\"joints\":" + joint + "}", "pose.json", scene);
     EXPECT_FLOAT_EQ(ok.nodeWorld[0][3].y, 1.7f);

@@ -90,6 +90,39 @@ TEST(PoseSampling, CubicRotationIsNormalised) {
     EXPECT_NEAR(q[2] / q[3], std::tan(glm::radians(22.5f)), 1e-6f);
 }
 
+// Every rotation sample is unit, whichever path produced it: keys of lengths 0.9 and 1.2 (files
+// round their keys) held by STEP and at the ends, slerped (90° apart), blended by the nlerp of
+// close keys (0.2° apart, dot > 0.9995) and splined. The directions are those of the unit keys:
+// halfway between identity and 90° about Z is (0, 0, sin 22.5°, cos 22.5°); halfway between
+// identity and 0.2° about Z is 0.1° about Z.
+TEST(PoseSampling, EveryRotationSampleIsUnit) {
+    const float h = std::sqrt(0.5f);
+    const float c = std::cos(glm::radians(0.1f)), sn = std::sin(glm::radians(0.1f));
+    const auto length = [](const float* q) { return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]); };
+    float q[4];
+    const AnimationSampler far = sampler(Interpolation::Linear, {0, 1}, {0, 0, 0, 0.9f, 0, 0, 1.2f * h, 1.2f * h}, 4);
+    for (float t : {-1.0f, 0.0f, 0.5f, 1.0f, 2.0f}) {
+        sampleAnimation(far, t, true, q);
+        EXPECT_NEAR(length(q), 1.0f, 1e-6f) << "slerp at " << t;
+    }
+    sampleAnimation(far, 0.5f, true, q);
+    EXPECT_NEAR(q[2], 0.3826834f, 1e-6f);
+    EXPECT_NEAR(q[3], 0.9238795f, 1e-6f);
+    const AnimationSampler near = sampler(Interpolation::Linear, {0, 1}, {0, 0, 0, 0.9f, 0, 0, 1.2f * sn * 2.0f * c, 1.2f * (c * c - sn * sn)}, 4);
+    sampleAnimation(near, 0.5f, true, q);
+    EXPECT_NEAR(length(q), 1.0f, 1e-6f) << "nlerp";
+    EXPECT_NEAR(q[2] / q[3], std::tan(glm::radians(0.1f)), 1e-5f);
+    const AnimationSampler step = sampler(Interpolation::Step, {0, 1}, {0, 0, 0, 0.9f, 0, 0, 1.2f * h, 1.2f * h}, 4);
+    sampleAnimation(step, 0.5f, true, q);
+    EXPECT_EQ(q[3], 1.0f);
+    sampleAnimation(step, 1.5f, true, q);
+    EXPECT_NEAR(length(q), 1.0f, 1e-6f) << "step";
+    const AnimationSampler cubic = sampler(Interpolation::CubicSpline, {0, 1},
+                                           {0, 0, 0, 0, 0, 0, 0, 0.9f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1.2f * h, 1.2f * h, 0, 0, 0, 0}, 4);
+    sampleAnimation(cubic, 0.25f, true, q);
+    EXPECT_NEAR(length(q), 1.0f, 1e-6f) << "cubic";
+}
+
 // A scene with a root and a child joint, one clip translating the child, one raising a FACS weight.
 struct ClipScene {
     Scene scene;
@@ -153,6 +186,26 @@ TEST(Pose, MorphOverridesAndLooping) {
     EXPECT_FLOAT_EQ(pose.morphWeights[facsIndex("eyeBlinkLeft")], 0.7f);
     desc.clips[0].loop = false;
     EXPECT_FLOAT_EQ(evaluatePose(cs.scene, desc, "job.json").morphWeights[facsIndex("jawOpen")], 1.0f);
+}
+
+// Weights sampled from a clip are not clamped (glTF allows any weight; a CUBICSPLINE clip may
+// overshoot): keys 0 and 1 with out-tangent 8 at key 0 give, at s = 0.5 (td = 1),
+// h10·8 + h01·1 = 0.125·8 + 0.5 = 1.5; keys 0 and 0 with out-tangent -8 give -1. A job's
+// weight is clamped to [0, 1].
+TEST(Pose, SampledWeightsAreNotClampedJobWeightsAre) {
+    ClipScene cs = clipScene();
+    cs.scene.animations[1].samplers[0] = sampler(Interpolation::CubicSpline, {0, 1}, {0, 0, 8, 0, 1, 0}, 1);
+    PoseDesc desc;
+    desc.time = 0.5f;
+    desc.clipsGiven = true;
+    desc.clips = {ClipDesc{"talk"}};
+    EXPECT_FLOAT_EQ(evaluatePose(cs.scene, desc, "job.json").morphWeights[facsIndex("jawOpen")], 1.5f);
+    cs.scene.animations[1].samplers[0] = sampler(Interpolation::CubicSpline, {0, 1}, {0, 0, -8, 0, 0, 0}, 1);
+    EXPECT_FLOAT_EQ(evaluatePose(cs.scene, desc, "job.json").morphWeights[facsIndex("jawOpen")], -1.0f);
+    desc.morphWeights = {{facsIndex("jawOpen"), 1.25f}, {facsIndex("eyeBlinkLeft"), -0.5f}};
+    const PoseFrame pose = evaluatePose(cs.scene, desc, "job.json");
+    EXPECT_EQ(pose.morphWeights[facsIndex("jawOpen")], 1.0f);
+    EXPECT_EQ(pose.morphWeights[facsIndex("eyeBlinkLeft")], 0.0f);
 }
 
 TEST(Pose, UnknownClipIsAnErrorNamingIt) {
