@@ -152,5 +152,40 @@ TEST(PoseAssets, SimpleSkinRotationKeysAreNormalisedWhenSampled) {
     EXPECT_LT(worstLen, 1e-6f);  // every sample unit
 }
 
+// The Fox has no NORMAL: glTF §3.7.2.1 asks for flat normals, so after posing every triangle's
+// three normals are its posed face normal, worked out here in double from the posed positions.
+TEST(PoseAssets, FoxNormalsAreThePosedFacesNormals) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult r = loadGltf(kAssets + "/Fox/Fox.glb");
+    ASSERT_TRUE(r.scene.meshes[0].primitives[0].flatNormals);
+    for (float t : {0.4f, 1.0f, 2.3f}) {
+        const PosedScene posed = skinScene(r.scene, evaluatePose(r.scene, clipAt("Survey", t), "test"), MorphOrder::AfterSkinning);
+        double worst = 0.0;
+        int triangles = 0, notFlat = 0;
+        for (const PosedMesh& pm : posed.meshes)
+            for (const PosedPrimitive& pp : pm.primitives)
+                for (std::size_t v = 0; v + 2 < pp.positions.size(); v += 3) {
+                    const glm::dvec3 p0(pp.positions[v]), p1(pp.positions[v + 1]), p2(pp.positions[v + 2]);
+                    const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
+                    if (glm::length(n) < 1e-6) continue;  // a sliver: its normal is not defined well
+                    const glm::dvec3 face = n / glm::length(n);
+                    ++triangles;
+                    notFlat += pp.normals[v] != pp.normals[v + 1] || pp.normals[v] != pp.normals[v + 2];
+                    for (int k = 0; k < 3; ++k) {
+                        const double c = std::clamp(glm::dot(face, glm::dvec3(pp.normals[v + k])), -1.0, 1.0);
+                        worst = std::max(worst, std::acos(c));
+                    }
+                }
+        std::printf("  Fox Survey %.1f s: %d triangles, largest angle between a vertex normal and its posed face: %.3g°\n",
+                    t, triangles, worst * 180.0 / 3.14159265358979);
+        EXPECT_GT(triangles, 500);
+        EXPECT_EQ(notFlat, 0);  // one normal per triangle, bit for bit
+        // Radians. The float cross product of a thin triangle's edges loses relative precision
+        // (about 1e-7·|e1||e2| / |e1 × e2|): the Fox's thinnest give 5e-4 (0.03°); the bind-pose
+        // normals skinned per vertex, as before, were up to 74° off.
+        EXPECT_LT(worst, 1e-3);
+    }
+}
+
 }  // namespace
 }  // namespace ohref::ref

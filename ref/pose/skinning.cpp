@@ -70,6 +70,27 @@ std::vector<ActiveMorph> activeMorphs(const Mesh& mesh, const Primitive& prim, c
     return active;
 }
 
+// glTF §3.7.2.1: a primitive without NORMAL is drawn with flat normals, those of the triangles as
+// they are drawn. The loader un-indexed it (triangle t is vertices 3t, 3t+1, 3t+2), so each posed
+// triangle gets normalize((p1 − p0) × (p2 − p0)) of its skinned, morphed positions on its three
+// vertices, the loader's formula (+Z for a zero-area triangle). One writer per vertex.
+void flatFaceNormals(PosedPrimitive& out) {
+    OHREF_CHECK(out.positions.size() % 3 == 0, "a flat-normal primitive is un-indexed triangles");
+    const std::size_t triangles = out.positions.size() / 3;
+    ohref::parallelFor(
+        tbb::blocked_range<std::size_t>(0, triangles, kVertexGrain / 3),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                const glm::vec3* p = out.positions.data() + 3 * t;
+                const glm::vec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+                const float len = glm::length(n);
+                const glm::vec3 unit = len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0, 0, 1);
+                out.normals[3 * t] = out.normals[3 * t + 1] = out.normals[3 * t + 2] = unit;
+            }
+        },
+        tbb::simple_partitioner());
+}
+
 bool isBackground(const Scene& scene, int node) {
     for (int n = node; n >= 0; n = scene.nodes[n].parent)
         if (scene.nodes[n].background) return true;
@@ -128,6 +149,7 @@ void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::m
             }
         },
         tbb::simple_partitioner());
+    if (prim.flatNormals) flatFaceNormals(out);
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 // tangents by the upper 3×3, weighted and summed the same way, then renormalised (tangent w
 // kept). Morph deltas are added in the posed space after skinning (the engine's order, the
 // default) or to the bind pose before it (glTF's order, MorphOrder::BeforeSkinning). Weights are
-// used as given. An unskinned mesh is skinned by one joint, its node's world matrix, with weight 1,
-// and always morphed in its own space first (there is no skinned space to add deltas in).
+// as the loader gives them (normalised unless the job says not to). A primitive with flat normals
+// (no NORMAL in the file) gets each posed triangle's face normal on its three vertices. An
+// unskinned mesh is skinned by one joint, its node's world matrix, with weight 1, and always
+// morphed in its own space first (there is no skinned space to add deltas in).
 // Does not cull (ref/pose/cull.h) and does not project.
 #pragma once
 

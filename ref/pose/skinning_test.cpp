@@ -69,6 +69,30 @@ TEST(Skinning, TwoJointBlendMatchesHandComputedValue) {
     EXPECT_EQ(out.tangents[0].w, 1.0f);
 }
 
+// glTF §3.7.2.1: a primitive without NORMAL has flat normals, those of the posed triangle. The
+// triangle (0,0,0), (1,0,0), (0,1,0) (bind normal +Z) with its third vertex on joint 1, which
+// moves up by 1: posed (0,1,1), face normal (1,0,0) × (0,1,1) = (0,-1,1), /√2 on all three
+// vertices. Skinning the bind normal would have left +Z (a translation turns no normal).
+TEST(Skinning, FlatNormalsAreThePosedTrianglesNormal) {
+    TwoJointRig rig = twoJointRig({0, 0, 0}, {0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 0});
+    Primitive& prim = rig.scene.meshes[rig.mesh].primitives[0];
+    prim.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    prim.weights = {{1, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}};
+    prim.flatNormals = true;
+    const PoseFrame pose = paletteOf(rig.scene, glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 1)));
+    const PosedScene posed = skinScene(rig.scene, pose, MorphOrder::AfterSkinning);
+    const PosedPrimitive& out = posed.meshes[0].primitives[0];
+    EXPECT_EQ(out.positions[2], glm::vec3(0, 1, 1));
+    for (int v = 0; v < 3; ++v) {
+        EXPECT_NEAR(out.normals[v].x, 0.0f, 1e-7f) << v;
+        EXPECT_NEAR(out.normals[v].y, -0.70710678f, 1e-6f) << v;
+        EXPECT_NEAR(out.normals[v].z, 0.70710678f, 1e-6f) << v;
+    }
+    prim.flatNormals = false;  // a file's own normals are skinned per vertex
+    const PosedScene smooth = skinScene(rig.scene, pose, MorphOrder::AfterSkinning);
+    EXPECT_EQ(smooth.meshes[0].primitives[0].normals[2], glm::vec3(0, 0, 1));
+}
+
 // docs/pipeline.md §5.2: normals go through the inverse-transpose, tangents through the matrix.
 // Scaling x by 2 turns the plane x + y = 0 (normal (1,1,0)/√2) into x/2 + y = 0, whose normal is
 // (1, 2, 0)/√5; its tangent (1,-1,0)/√2 becomes (2,-1,0)/√5. Both stay perpendicular.

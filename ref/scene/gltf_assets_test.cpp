@@ -139,6 +139,7 @@ TEST(GltfLoaderAssets, FoxGetsFlatNormals) {
     SKIP_WITHOUT_ASSETS();
     const LoadResult r = loadGltf(kAssets + "/Fox/Fox.glb");
     const Primitive& p = r.scene.meshes[0].primitives[0];
+    EXPECT_TRUE(p.flatNormals);
     EXPECT_EQ(p.indices.size(), 1728u);
     EXPECT_EQ(p.positions.size(), 1728u);
     const glm::vec3 cross = glm::cross(p.positions[1] - p.positions[0], p.positions[2] - p.positions[0]);

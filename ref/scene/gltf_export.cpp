@@ -74,7 +74,9 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
     out.material = p.material;
     addPositions(b, p, out);
     const int kArray = TINYGLTF_TARGET_ARRAY_BUFFER;
-    if (!p.normals.empty()) out.attributes["NORMAL"] = b.addFloats(p.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
+    // A primitive with flat normals is written without NORMAL, as it came: the reader (and
+    // ohref reading it back) makes them again, and the posed ones are the posed faces'.
+    if (!p.normals.empty() && !p.flatNormals) out.attributes["NORMAL"] = b.addFloats(p.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
     if (!p.tangents.empty()) out.attributes["TANGENT"] = b.addFloats(p.tangents, TINYGLTF_TYPE_VEC4, 4, kArray);
     if (!p.uv0.empty()) out.attributes["TEXCOORD_0"] = b.addFloats(p.uv0, TINYGLTF_TYPE_VEC2, 2, kArray);
     if (!p.uv1.empty()) out.attributes["TEXCOORD_1"] = b.addFloats(p.uv1, TINYGLTF_TYPE_VEC2, 2, kArray);
@@ -366,6 +368,7 @@ void comparePrimitive(Compare& c, const std::string& p, const Primitive& a, cons
     c.arrays(p + "weights", a.weights, b.weights);
     c.arrays(p + "indices", a.indices, b.indices);
     c.equal(p + "material", a.material == b.material);
+    c.equal(p + "flat normals", a.flatNormals == b.flatNormals);
     c.equal(p + "number of morph targets", a.targets.size() == b.targets.size());
     for (std::size_t t = 0; c.ok && t < a.targets.size(); ++t) {
         const std::string tp = p + "target " + std::to_string(t) + ": ";

@@ -90,6 +90,7 @@ void makeFlatNormals(Primitive& p) {
         p.normals[i] = p.normals[i + 1] = p.normals[i + 2] = unit;
     }
     for (std::size_t i = 0; i < p.indices.size(); ++i) p.indices[i] = static_cast<std::uint32_t>(i);
+    p.flatNormals = true;  // the posed normals are the posed faces' (ref/pose/skinning.h)
 }
 
 // glTF 2.0 §3.7.3.3 (skinned mesh attributes): a vertex's weights must sum to one. A vertex whose

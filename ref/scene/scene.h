@@ -113,6 +113,10 @@ struct Primitive {
     std::vector<std::uint32_t> indices;
     int material = -1;                // -1: glTF's default material
     std::vector<MorphTarget> targets;
+    // The file had no NORMAL (glTF §3.7.2.1: flat normals). The loader has un-indexed the
+    // primitive (triangle i is vertices 3i, 3i+1, 3i+2) and given `normals` the bind pose's face
+    // normals; skinning gives each posed triangle its own face normal (ref/pose/skinning.h).
+    bool flatNormals = false;
 };
 
 struct Mesh {
