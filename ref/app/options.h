@@ -52,7 +52,7 @@ Job jobFromArgument(const std::string& arg, bool sceneAllowed);
 Job jobWithSize(const RenderOptions& o);
 
 // loadScene, printing each warning as "ohref: warning: ..." on stderr.
-LoadResult loadSceneReporting(const std::string& spec);
+LoadResult loadSceneReporting(const Job& job);
 // The job's scene, after checkJobFiles (ref/scene/job.h): a scene, environment or pose file
 // that is not a regular file within its limit is refused naming the job and the field.
 // Warnings are printed unless `quiet`.
