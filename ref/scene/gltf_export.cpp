@@ -55,24 +55,26 @@ class ModelBuilder {
     }
 };
 
-void addPositions(ModelBuilder& b, const Primitive& p, tinygltf::Primitive& out) {
-    const int acc = b.addFloats(p.positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
-    // glTF §3.7.2.1: POSITION accessors must have min and max.
+// A float32 VEC3 POSITION accessor with min and max: glTF 2.0 §3.7.2.1 (and the validator) wants
+// them on every POSITION accessor, morph targets' included. They are the componentwise extremes
+// of the floats written, exactly (a float is exact as a double and in the JSON).
+int addPositions(ModelBuilder& b, const std::vector<glm::vec3>& positions) {
+    const int acc = b.addFloats(positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
     glm::vec3 lo(0.0f), hi(0.0f);
-    for (std::size_t i = 0; i < p.positions.size(); ++i) {
-        lo = i == 0 ? p.positions[i] : glm::min(lo, p.positions[i]);
-        hi = i == 0 ? p.positions[i] : glm::max(hi, p.positions[i]);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        lo = i == 0 ? positions[i] : glm::min(lo, positions[i]);
+        hi = i == 0 ? positions[i] : glm::max(hi, positions[i]);
     }
     b.model.accessors[acc].minValues = {lo.x, lo.y, lo.z};
     b.model.accessors[acc].maxValues = {hi.x, hi.y, hi.z};
-    out.attributes["POSITION"] = acc;
+    return acc;
 }
 
 tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const std::string& path) {
     tinygltf::Primitive out;
     out.mode = TINYGLTF_MODE_TRIANGLES;
     out.material = p.material;
-    addPositions(b, p, out);
+    out.attributes["POSITION"] = addPositions(b, p.positions);
     const int kArray = TINYGLTF_TARGET_ARRAY_BUFFER;
     if (!p.normals.empty()) out.attributes["NORMAL"] = b.addFloats(p.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
     if (!p.tangents.empty()) out.attributes["TANGENT"] = b.addFloats(p.tangents, TINYGLTF_TYPE_VEC4, 4, kArray);
@@ -96,7 +98,7 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
                       TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     for (const MorphTarget& t : p.targets) {
         std::map<std::string, int> target;
-        if (!t.positions.empty()) target["POSITION"] = b.addFloats(t.positions, TINYGLTF_TYPE_VEC3, 3, kArray);
+        if (!t.positions.empty()) target["POSITION"] = addPositions(b, t.positions);
         if (!t.normals.empty()) target["NORMAL"] = b.addFloats(t.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
         if (!t.tangents.empty()) target["TANGENT"] = b.addFloats(t.tangents, TINYGLTF_TYPE_VEC3, 3, kArray);
         out.targets.push_back(std::move(target));

@@ -1,13 +1,17 @@
 #include "ref/scene/gltf_export.h"
 
 #include "ref/io/error.h"
+#include "ref/scene/builtin/builtin_human.h"
 #include "ref/scene/facs.h"
 #include "ref/scene/gltf_loader.h"
 #include "tests/support/gltf_test_util.h"
 
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 namespace ohref::ref {
@@ -125,6 +129,60 @@ Scene handMadeScene() {
     return s;
 }
 
+// The written file as tinygltf parses it, to check the JSON the validator reads.
+tinygltf::Model parseGlb(const std::string& path) {
+    tinygltf::TinyGLTF reader;
+    tinygltf::Model model;
+    std::string err, warn;
+    EXPECT_TRUE(reader.LoadBinaryFromFile(&model, &err, &warn, path)) << err;
+    return model;
+}
+
+// An accessor's elements as stored (tightly packed, no sparse storage: what exportGlb writes).
+template <class T>
+std::vector<T> accessorData(const tinygltf::Model& m, int accessor) {
+    const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
+    const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    std::vector<T> out(a.count);
+    std::memcpy(out.data(), m.buffers[0].data.data() + v.byteOffset + a.byteOffset, a.count * sizeof(T));
+    return out;
+}
+
+// glTF 2.0 §3.7.2.1: every POSITION accessor, morph targets' included, has min and max, and
+// they are the exact componentwise extremes of the floats written.
+void expectExactPositionBounds(const tinygltf::Model& m, int accessor, const std::string& what) {
+    SCOPED_TRACE(what);
+    const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(accessor)];
+    ASSERT_EQ(a.minValues.size(), 3u);
+    ASSERT_EQ(a.maxValues.size(), 3u);
+    const std::vector<glm::vec3> v = accessorData<glm::vec3>(m, accessor);
+    ASSERT_FALSE(v.empty());
+    for (int k = 0; k < 3; ++k) {
+        float lo = v[0][k], hi = v[0][k];
+        for (const glm::vec3& p : v) {
+            lo = std::min(lo, p[k]);
+            hi = std::max(hi, p[k]);
+        }
+        EXPECT_EQ(a.minValues[static_cast<std::size_t>(k)], static_cast<double>(lo)) << "component " << k;
+        EXPECT_EQ(a.maxValues[static_cast<std::size_t>(k)], static_cast<double>(hi)) << "component " << k;
+    }
+}
+
+// Returns the number of morph targets with POSITION deltas.
+int expectEveryPositionBounded(const tinygltf::Model& m) {
+    int targets = 0;
+    for (std::size_t i = 0; i < m.meshes.size(); ++i)
+        for (std::size_t j = 0; j < m.meshes[i].primitives.size(); ++j) {
+            const tinygltf::Primitive& p = m.meshes[i].primitives[j];
+            const std::string where = "mesh " + std::to_string(i) + " primitive " + std::to_string(j);
+            expectExactPositionBounds(m, p.attributes.at("POSITION"), where);
+            for (std::size_t t = 0; t < p.targets.size(); ++t, ++targets)
+                if (p.targets[t].count("POSITION"))
+                    expectExactPositionBounds(m, p.targets[t].at("POSITION"), where + " target " + std::to_string(t));
+        }
+    return targets;
+}
+
 // ref/scene/gltf_export.h: loading the exported file gives the same scene bit for bit.
 TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
     TempDir dir;
@@ -149,6 +207,18 @@ TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
     EXPECT_EQ(base.texCoord, 1);
     EXPECT_EQ(base.texCoordFallback, 0);
     EXPECT_TRUE(back.scene.materials[0].normalTexture.hasTransform);
+}
+
+// The morph target's POSITION deltas get min/max too: (0, -0.02, 0) and (0, 0, 0.003).
+TEST(GltfExport, EveryPositionAccessorHasItsExactBounds) {
+    TempDir dir;
+    const std::string path = dir.file("scene.glb");
+    exportGlb(handMadeScene(), path);
+    const tinygltf::Model m = parseGlb(path);
+    EXPECT_EQ(expectEveryPositionBounded(m), 1);
+    const tinygltf::Accessor& delta = m.accessors[static_cast<std::size_t>(m.meshes[0].primitives[0].targets[0].at("POSITION"))];
+    EXPECT_EQ(delta.minValues, (std::vector<double>{0.0, static_cast<double>(-0.02f), 0.0}));
+    EXPECT_EQ(delta.maxValues, (std::vector<double>{0.0, 0.0, static_cast<double>(0.003f)}));
 }
 
 // sameGeometry counts KHR_texture_transform: a rotation one float ulp away differs.
@@ -177,6 +247,14 @@ TEST(GltfExport, SameGeometryReportsTheFirstDifference) {
     b.animations[0].samplers[2].output[4] = 0.0f;
     EXPECT_FALSE(sameGeometry(a, b, &diff));
     EXPECT_EQ(diff, "animation 0: sampler 2: output: element 4 differs");
+}
+
+// The built-in human's 52 FACS targets each get bounds on their POSITION deltas.
+TEST(GltfExport, BuiltinHumanPositionAccessorsHaveBounds) {
+    TempDir dir;
+    const std::string path = dir.file("human.glb");
+    exportGlb(builtinHuman(), path);
+    EXPECT_EQ(expectEveryPositionBounded(parseGlb(path)), 52);
 }
 
 // docs/architecture.md §5: a failed export is an InputError and leaves no file behind.
@@ -210,6 +288,7 @@ TEST(GltfExportAssets, RealAssetsRoundTripBitForBit) {
         const LoadResult second = loadGltf(path);
         std::string diff;
         EXPECT_TRUE(sameGeometry(first.scene, second.scene, &diff)) << diff;
+        expectEveryPositionBounded(parseGlb(path));
     }
 }
 
