@@ -1,10 +1,12 @@
 // tests/cli_test.cpp: the `ohref` command line end to end (docs/cli.md): the default job,
 // export-scene's round trip, pose files, and bad input ending in exit code 2 with no output.
 #include "ref/scene/builtin/builtin_human.h"
+#include "ref/scene/facs.h"
 #include "ref/scene/gltf_export.h"
 #include "ref/scene/gltf_loader.h"
 #include "ref/scene/job.h"
 #include "ref/io/output.h"
+#include "ref/pose/cpu_phase.h"
 #include "ref/pose/pose.h"
 #include "ref/pose/pose_file.h"
 #include "tests/support/run_ohref.h"
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -57,6 +60,40 @@ TEST(Cli, ExportSceneRoundTripsTheBuiltinHuman) {
     const ref::Job job = ref::loadJob((dir / "job.json").string());
     EXPECT_EQ(fs::path(job.scene), dir / "human.glb");
     EXPECT_EQ(fs::path(job.environment), dir / "studio.exr");
+}
+
+// The exported human skins to the same bits as the built-in one, though JOINTS_0 now has joint 0
+// in every zero-weight slot (ref/scene/gltf_export.h): every posed position, normal and tangent of
+// the CPU phase, mid-animation and with a jaw and a smile weight set.
+TEST(Cli, ExportedHumanSkinsToTheSameBits) {
+    const fs::path dir = freshDir("export_skin");
+    const RunResult r = runOhref("export-scene builtin:human -o " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    ref::Job job = ref::defaultJob();
+    job.pose.time = 0.7f;
+    job.pose.morphWeights = {{ref::facsIndex("jawOpen"), 0.6f}, {ref::facsIndex("mouthSmileLeft"), 0.8f}};
+    const ref::Scene human = ref::builtinHuman();
+    const ref::Scene exported = ref::loadGltf((dir / "human.glb").string()).scene;
+    const ref::PosedScene a = ref::runCpuPhase(human, job).posed, b = ref::runCpuPhase(exported, job).posed;
+    ASSERT_EQ(a.meshes.size(), b.meshes.size());
+    int zeroWeightSlots = 0;
+    for (std::size_t m = 0; m < a.meshes.size(); ++m) {
+        ASSERT_EQ(a.meshes[m].primitives.size(), b.meshes[m].primitives.size());
+        for (std::size_t p = 0; p < a.meshes[m].primitives.size(); ++p) {
+            const ref::PosedPrimitive &x = a.meshes[m].primitives[p], &y = b.meshes[m].primitives[p];
+            SCOPED_TRACE("mesh " + std::to_string(m) + " primitive " + std::to_string(p));
+            ASSERT_EQ(x.positions.size(), y.positions.size());
+            EXPECT_EQ(std::memcmp(x.positions.data(), y.positions.data(), x.positions.size() * sizeof(glm::vec3)), 0);
+            EXPECT_EQ(std::memcmp(x.normals.data(), y.normals.data(), x.normals.size() * sizeof(glm::vec3)), 0);
+            EXPECT_EQ(std::memcmp(x.tangents.data(), y.tangents.data(), x.tangents.size() * sizeof(glm::vec4)), 0);
+            const ref::Primitive& source = human.meshes[m].primitives[p];
+            for (std::size_t v = 0; v < source.joints.size(); ++v)
+                for (int k = 0; k < 4; ++k)
+                    if (source.weights[v][k] == 0.0f && source.joints[v][k] != 0) ++zeroWeightSlots;
+        }
+    }
+    // The built-in human has such slots to rewrite (the validator counted 46 234).
+    EXPECT_GT(zeroWeightSlots, 0);
 }
 
 // `ohref pose` with no job writes the default job's PoseFrame; a job that reads that file gives

@@ -70,6 +70,19 @@ int addPositions(ModelBuilder& b, const std::vector<glm::vec3>& positions) {
     return acc;
 }
 
+// JOINTS_0 as written: a slot whose weight is zero gets joint 0, glTF 2.0 §3.7.3.3's "unused
+// joint values should be set to zero" (the validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT), so no
+// joint index is repeated with a zero weight either. Skinning reads the same: a zero weight adds
+// w·(J·p) = ±0 to a sum that starts at +0, which changes no bit of it, whichever joint J is.
+std::vector<glm::uvec4> jointsAsSkinned(const Primitive& p) {
+    std::vector<glm::uvec4> joints = p.joints;
+    if (p.weights.size() != joints.size()) return joints;
+    for (std::size_t v = 0; v < joints.size(); ++v)
+        for (int k = 0; k < 4; ++k)
+            if (p.weights[v][k] == 0.0f) joints[v][k] = 0u;
+    return joints;
+}
+
 tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const std::string& path) {
     tinygltf::Primitive out;
     out.mode = TINYGLTF_MODE_TRIANGLES;
@@ -83,7 +96,7 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
     if (!p.colors.empty()) out.attributes["COLOR_0"] = b.addFloats(p.colors, TINYGLTF_TYPE_VEC4, 4, kArray);
     if (!p.joints.empty()) {
         std::vector<std::uint16_t> joints;
-        for (const glm::uvec4& j : p.joints)
+        for (const glm::uvec4& j : jointsAsSkinned(p))
             for (int k = 0; k < 4; ++k) {
                 if (j[k] > 65535)
                     throw InputError(path + ": cannot write: joint index " + std::to_string(j[k]) + " exceeds 65535");
@@ -364,8 +377,8 @@ void comparePrimitive(Compare& c, const std::string& p, const Primitive& a, cons
     c.arrays(p + "uv0", a.uv0, b.uv0);
     c.arrays(p + "uv1", a.uv1, b.uv1);
     c.arrays(p + "colors", a.colors, b.colors);
-    c.arrays(p + "joints", a.joints, b.joints);
     c.arrays(p + "weights", a.weights, b.weights);
+    c.arrays(p + "joints", jointsAsSkinned(a), jointsAsSkinned(b));
     c.arrays(p + "indices", a.indices, b.indices);
     c.equal(p + "material", a.material == b.material);
     c.equal(p + "number of morph targets", a.targets.size() == b.targets.size());

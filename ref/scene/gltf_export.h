@@ -3,7 +3,8 @@
 // `export-scene` uses it so a GPU backend can load the very scene ohref renders. Everything the
 // loader reads is written: nodes (TRS, or the matrix when the node has one), meshes with float32
 // POSITION (with min/max)/NORMAL/TANGENT/TEXCOORD_0, TEXCOORD_1 and COLOR_0 when present,
-// JOINTS_0 (unsigned short)/WEIGHTS_0 (float32), UNSIGNED_INT indices, morph targets (float32
+// JOINTS_0 (unsigned short; joint 0 in every slot whose weight is 0)/WEIGHTS_0 (float32),
+// UNSIGNED_INT indices, morph targets (float32
 // POSITION/NORMAL/TANGENT deltas), `mesh.weights`, `mesh.extras.targetNames`, materials with
 // their factors and `extras.sss`, KHR_materials_emissive_strength when the strength is not 1,
 // node `extras.background`, skins with inverseBindMatrices, textures as PNG data URIs (RGBA8,
@@ -25,7 +26,8 @@ void exportGlb(const Scene& scene, const std::string& path);
 
 // True when `a` and `b` agree bit for bit on: the node tree (parents, children, TRS or matrix,
 // mesh, skin, background) and roots; every mesh's primitives (positions, normals, tangents,
-// uv0, uv1, colors, joints, weights, indices, material, morph deltas), target names, default
+// uv0, uv1, colors, weights, joints where the weight is not 0 (skinning reads no other),
+// indices, material, morph deltas), target names, default
 // weights and FACS map; skins (joints, inverse binds, skeleton); materials (all factors, texture
 // slots with samplers, alpha, flags); texture pixels and sizes; animations (keys, values,
 // components, interpolation, channels). Names of nodes, meshes and animations are compared too.

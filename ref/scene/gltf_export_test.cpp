@@ -10,6 +10,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -67,7 +68,8 @@ Scene handMadeScene() {
     p.uv0 = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
     p.uv1 = {{0.1f, 0.2f}, {0.3f, 0.4f}, {0.5f, 0.6f}, {0.7f, 0.8f}};
     p.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0.5f}, {1, 1, 1, 1}};
-    p.joints = {{0, 1, 0, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+    // Zero-weight slots with joints other than 0 (vertex 2 repeats joint 1): written as joint 0.
+    p.joints = {{0, 1, 1, 0}, {0, 1, 0, 0}, {1, 1, 0, 0}, {1, 0, 0, 0}};
     p.weights = {{0.75f, 0.25f, 0, 0}, {0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
     p.indices = {0, 1, 2, 0, 2, 3};
     p.material = 0;
@@ -207,6 +209,26 @@ TEST(GltfExport, HandMadeSceneRoundTripsBitForBit) {
     EXPECT_EQ(base.texCoord, 1);
     EXPECT_EQ(base.texCoordFallback, 0);
     EXPECT_TRUE(back.scene.materials[0].normalTexture.hasTransform);
+}
+
+// glTF 2.0 §3.7.3.3: unused joint slots (weight 0) are joint 0; the used ones are kept, and
+// sameGeometry (which compares joints where the weight is not 0) still finds them equal.
+TEST(GltfExport, ZeroWeightSlotsAreWrittenAsJointZero) {
+    TempDir dir;
+    const Scene scene = handMadeScene();
+    const std::string path = dir.file("scene.glb");
+    exportGlb(scene, path);
+    const tinygltf::Model m = parseGlb(path);
+    using Joints = std::array<std::uint16_t, 4>;
+    const std::vector<Joints> written = accessorData<Joints>(m, m.meshes[0].primitives[0].attributes.at("JOINTS_0"));
+    EXPECT_EQ(written, (std::vector<Joints>{{0, 1, 0, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}}));
+    std::string diff;
+    EXPECT_TRUE(sameGeometry(scene, loadGltf(path).scene, &diff)) << diff;
+    // A joint with a weight is compared: vertex 0's second joint (weight 0.25) moved to 0.
+    Scene moved = scene;
+    moved.meshes[0].primitives[0].joints[0][1] = 0;
+    EXPECT_FALSE(sameGeometry(scene, moved, &diff));
+    EXPECT_EQ(diff, "mesh 0 primitive 0: joints: element 0 differs");
 }
 
 // The morph target's POSITION deltas get min/max too: (0, -0.02, 0) and (0, 0, 0.003).
