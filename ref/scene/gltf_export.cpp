@@ -1,5 +1,6 @@
 #include "ref/scene/gltf_export.h"
 
+#include "raster/check.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 
@@ -45,6 +46,19 @@ class ModelBuilder {
         acc.type = type;
         model.accessors.push_back(acc);
         return static_cast<int>(model.accessors.size()) - 1;
+    }
+
+    // Raw bytes in a bufferView of their own (no accessor, no target): an image's file.
+    int addBytes(const std::string& bytes) {
+        std::vector<unsigned char>& buf = model.buffers[0].data;
+        while (buf.size() % 4 != 0) buf.push_back(0);
+        tinygltf::BufferView view;
+        view.buffer = 0;
+        view.byteOffset = buf.size();
+        view.byteLength = bytes.size();
+        buf.insert(buf.end(), bytes.begin(), bytes.end());
+        model.bufferViews.push_back(view);
+        return static_cast<int>(model.bufferViews.size()) - 1;
     }
 
     // float32 vectors of N components (glm vecN or float).
@@ -227,19 +241,57 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
     if (table.usedTransform) b.model.extensionsUsed.push_back("KHR_texture_transform");
 }
 
-void exportTextures(ModelBuilder& b, const Scene& scene) {
-    for (const Texture& t : scene.textures) {
+// The bytes of the base64 text from `from` on (RFC 4648 alphabet, '=' padding): what tinygltf's
+// encoder writes, nothing else (its decoder is not in the public header).
+std::string decodeBase64(const std::string& text, std::size_t from) {
+    std::string out;
+    std::uint32_t bits = 0;
+    int count = 0;
+    for (std::size_t i = from; i < text.size() && text[i] != '='; ++i) {
+        const char c = text[i];
+        const int v = c >= 'A' && c <= 'Z'   ? c - 'A'
+                      : c >= 'a' && c <= 'z' ? c - 'a' + 26
+                      : c >= '0' && c <= '9' ? c - '0' + 52
+                      : c == '+'             ? 62
+                      : c == '/'             ? 63
+                                             : -1;
+        OHREF_CHECK(v >= 0, "tinygltf writes base64 only");
+        bits = (bits << 6) | static_cast<std::uint32_t>(v);
+        count += 6;
+        if (count >= 8) {
+            count -= 8;
+            out.push_back(static_cast<char>((bits >> count) & 0xffu));
+        }
+    }
+    return out;
+}
+
+// Every image as a PNG in a bufferView of the BIN chunk (glTF 2.0 §3.8.3 image.bufferView with
+// mimeType; a data URI inside a GLB is the validator's DATA_URI_GLB). tinygltf encodes the PNG
+// (stb_image_write, RGBA8, lossless) into a data URI; its base64 payload is the file.
+void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+    static const std::string kPngUri = "data:image/png;base64,";
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
         tinygltf::Image img;
-        img.name = t.name;
         img.width = t.image.width;
         img.height = t.image.height;
         img.component = 4;
         img.bits = 8;
         img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-        img.mimeType = "image/png";
         const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
         img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
-        b.model.images.push_back(std::move(img));
+        const std::string file = "image.png";
+        std::string uri;
+        if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
+            uri.rfind(kPngUri, 0) != 0)
+            throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
+                             ") could not be encoded as PNG");
+        tinygltf::Image out;
+        out.name = t.name;
+        out.mimeType = "image/png";
+        out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
+        b.model.images.push_back(std::move(out));
     }
 }
 
@@ -481,7 +533,7 @@ void exportGlb(const Scene& scene, const std::string& path) {
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path + ": cannot write: folder " + parent.string() + " does not exist");
     ModelBuilder b;
-    exportTextures(b, scene);
+    exportTextures(b, scene, path);
     exportMaterials(b, scene);
     exportMeshes(b, scene, path);
     exportNodes(b, scene);

@@ -231,6 +231,31 @@ TEST(GltfExport, ZeroWeightSlotsAreWrittenAsJointZero) {
     EXPECT_EQ(diff, "mesh 0 primitive 0: joints: element 0 differs");
 }
 
+// Images are PNG files in bufferViews of the BIN chunk, not data URIs (the validator's
+// DATA_URI_GLB): image.bufferView and mimeType, no uri; the bytes are a PNG of the texture's size.
+TEST(GltfExport, ImagesAreBufferViewsOfTheBinChunk) {
+    TempDir dir;
+    const std::string path = dir.file("scene.glb");
+    exportGlb(handMadeScene(), path);
+    const tinygltf::Model m = parseGlb(path);
+    ASSERT_EQ(m.images.size(), 1u);
+    const tinygltf::Image& img = m.images[0];
+    EXPECT_TRUE(img.uri.empty()) << img.uri.substr(0, 40);
+    EXPECT_EQ(img.mimeType, "image/png");
+    EXPECT_EQ(img.name, "checker");
+    ASSERT_GE(img.bufferView, 0);
+    const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(img.bufferView)];
+    EXPECT_EQ(v.target, 0);
+    ASSERT_GE(v.byteLength, 24u);
+    const unsigned char* png = m.buffers[0].data.data() + v.byteOffset;
+    EXPECT_EQ(std::memcmp(png, "\x89PNG\r\n\x1a\n", 8), 0);
+    EXPECT_EQ(std::memcmp(png + 12, "IHDR", 4), 0);
+    EXPECT_EQ(png[19], 4);  // width, big-endian
+    EXPECT_EQ(png[23], 4);  // height
+    EXPECT_EQ(img.width, 4);
+    EXPECT_EQ(img.height, 4);
+}
+
 // The morph target's POSITION deltas get min/max too: (0, -0.02, 0) and (0, 0, 0.003).
 TEST(GltfExport, EveryPositionAccessorHasItsExactBounds) {
     TempDir dir;
