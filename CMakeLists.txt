@@ -153,6 +153,13 @@ if(integration_tests)
   gtest_discover_tests(integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OHREF_CACHE_DIR=${OHREF_TEST_CACHE}")
 endif()
 
+# The GLBs `ohref export-scene` writes through the Khronos glTF-Validator (tools/gltf-validate:
+# builtin:human and a plain triangle; .ci/run adds the shared assets). Skipped, saying why, when
+# node or the validator's node_modules (`npm ci` in tools/gltf-validate) is missing.
+add_test(NAME GltfValidator.ExportedGlbsAreValid
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf-validate/check-exports.sh --no-assets $<TARGET_FILE:ohref>)
+set_tests_properties(GltfValidator.ExportedGlbsAreValid PROPERTIES SKIP_RETURN_CODE 77)
+
 # The ThreadSanitizer canary (tests/tsan_canary.cpp, docs/robustness.md): a deliberate race
 # between two chunks of ohref::parallelFor that TSan must report through the annotations, the
 # ignorelist and scripts/tsan.supp; the test passes only on that report (its exit status, 66

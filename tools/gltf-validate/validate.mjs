@@ -6,8 +6,14 @@
 import { readFile } from 'node:fs/promises';
 import validator from 'gltf-validator';
 
-// Warnings accepted in what ohref writes, each with its reason. Empty: every warning fails.
-const ALLOWED_WARNINGS = new Map([]);
+// Warnings accepted in what ohref writes, each with its reason; any other warning fails.
+const ALLOWED_WARNINGS = new Map([
+  // The export keeps the scene's node tree (docs/scene.md "What the exporter writes"); a source
+  // asset whose skinned mesh hangs under a transformed node keeps it there. glTF 2.0 §3.7.3:
+  // those transforms are ignored, by ohref's skinning too.
+  ['NODE_SKINNED_MESH_NON_ROOT', 'a skinned mesh node below the root, as in the source asset'],
+  ['NODE_SKINNED_MESH_LOCAL_TRANSFORMS', 'a skinned mesh node with its own TRS, as in the source asset'],
+]);
 
 const files = process.argv.slice(2);
 if (files.length === 0) {
