@@ -7,8 +7,10 @@
 // UNSIGNED_INT indices, morph targets (float32
 // POSITION/NORMAL/TANGENT deltas), `mesh.weights`, `mesh.extras.targetNames`, materials with
 // their factors and `extras.sss`, KHR_materials_emissive_strength when the strength is not 1,
-// node `extras.background`, skins with inverseBindMatrices, textures as PNG data URIs (RGBA8,
-// lossless) with explicit samplers, and animations (float32 input/output). Only the default
+// node `extras.background`, skins with inverseBindMatrices, textures as PNG files (RGBA8,
+// lossless) in bufferViews of the BIN chunk with explicit samplers, and animations (float32
+// input/output). Every POSITION accessor, morph targets' included, has min/max; the file is
+// clean under the Khronos glTF-Validator (tools/gltf-validate, run by CI). Only the default
 // scene (`Scene::roots`) is written. Loading the written file back with loadGltf gives the same
 // Scene bit for bit as sameGeometry() counts it (tested). Written atomically: a failed export
 // leaves no partial file. Names of textures are kept where tinygltf lets them be.
