@@ -85,8 +85,9 @@ int addPositions(ModelBuilder& b, const std::vector<glm::vec3>& positions) {
 }
 
 // JOINTS_0 as written: a slot whose weight is zero gets joint 0, glTF 2.0 §3.7.3.3's "unused
-// joint values should be set to zero" (the validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT), so no
-// joint index is repeated with a zero weight either. Skinning reads the same: a zero weight adds
+// joint values should be set to zero" (the validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT), so a
+// zero-weight slot repeats no joint but 0 (the validator's duplicate check counts only weighted
+// slots, and §3.7.3.3 asks for zeros there). Skinning reads the same: a zero weight adds
 // w·(J·p) = ±0 to a sum that starts at +0, which changes no bit of it, whichever joint J is.
 std::vector<glm::uvec4> jointsAsSkinned(const Primitive& p) {
     std::vector<glm::uvec4> joints = p.joints;
