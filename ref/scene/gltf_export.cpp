@@ -1,5 +1,6 @@
 #include "ref/scene/gltf_export.h"
 
+#include "raster/check.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 
@@ -47,6 +48,19 @@ class ModelBuilder {
         return static_cast<int>(model.accessors.size()) - 1;
     }
 
+    // Raw bytes in a bufferView of their own (no accessor, no target): an image's file.
+    int addBytes(const std::string& bytes) {
+        std::vector<unsigned char>& buf = model.buffers[0].data;
+        while (buf.size() % 4 != 0) buf.push_back(0);
+        tinygltf::BufferView view;
+        view.buffer = 0;
+        view.byteOffset = buf.size();
+        view.byteLength = bytes.size();
+        buf.insert(buf.end(), bytes.begin(), bytes.end());
+        model.bufferViews.push_back(view);
+        return static_cast<int>(model.bufferViews.size()) - 1;
+    }
+
     // float32 vectors of N components (glm vecN or float).
     template <class T>
     int addFloats(const std::vector<T>& v, int type, int components, int target = 0) {
@@ -55,24 +69,40 @@ class ModelBuilder {
     }
 };
 
-void addPositions(ModelBuilder& b, const Primitive& p, tinygltf::Primitive& out) {
-    const int acc = b.addFloats(p.positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
-    // glTF §3.7.2.1: POSITION accessors must have min and max.
+// A float32 VEC3 POSITION accessor with min and max: glTF 2.0 §3.7.2.1 (and the validator) wants
+// them on every POSITION accessor, morph targets' included. They are the componentwise extremes
+// of the floats written, exactly (a float is exact as a double and in the JSON).
+int addPositions(ModelBuilder& b, const std::vector<glm::vec3>& positions) {
+    const int acc = b.addFloats(positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER);
     glm::vec3 lo(0.0f), hi(0.0f);
-    for (std::size_t i = 0; i < p.positions.size(); ++i) {
-        lo = i == 0 ? p.positions[i] : glm::min(lo, p.positions[i]);
-        hi = i == 0 ? p.positions[i] : glm::max(hi, p.positions[i]);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        lo = i == 0 ? positions[i] : glm::min(lo, positions[i]);
+        hi = i == 0 ? positions[i] : glm::max(hi, positions[i]);
     }
     b.model.accessors[acc].minValues = {lo.x, lo.y, lo.z};
     b.model.accessors[acc].maxValues = {hi.x, hi.y, hi.z};
-    out.attributes["POSITION"] = acc;
+    return acc;
+}
+
+// JOINTS_0 as written: a slot whose weight is zero gets joint 0, glTF 2.0 §3.7.3.3's "unused
+// joint values should be set to zero" (the validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT), so a
+// zero-weight slot repeats no joint but 0 (the validator's duplicate check counts only weighted
+// slots, and §3.7.3.3 asks for zeros there). Skinning reads the same: a zero weight adds
+// w·(J·p) = ±0 to a sum that starts at +0, which changes no bit of it, whichever joint J is.
+std::vector<glm::uvec4> jointsAsSkinned(const Primitive& p) {
+    std::vector<glm::uvec4> joints = p.joints;
+    if (p.weights.size() != joints.size()) return joints;
+    for (std::size_t v = 0; v < joints.size(); ++v)
+        for (int k = 0; k < 4; ++k)
+            if (p.weights[v][k] == 0.0f) joints[v][k] = 0u;
+    return joints;
 }
 
 tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const std::string& path) {
     tinygltf::Primitive out;
     out.mode = TINYGLTF_MODE_TRIANGLES;
     out.material = p.material;
-    addPositions(b, p, out);
+    out.attributes["POSITION"] = addPositions(b, p.positions);
     const int kArray = TINYGLTF_TARGET_ARRAY_BUFFER;
     // A primitive with flat normals is written without NORMAL, as it came: the reader (and
     // ohref reading it back) makes them again, and the posed ones are the posed faces'.
@@ -83,7 +113,7 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
     if (!p.colors.empty()) out.attributes["COLOR_0"] = b.addFloats(p.colors, TINYGLTF_TYPE_VEC4, 4, kArray);
     if (!p.joints.empty()) {
         std::vector<std::uint16_t> joints;
-        for (const glm::uvec4& j : p.joints)
+        for (const glm::uvec4& j : jointsAsSkinned(p))
             for (int k = 0; k < 4; ++k) {
                 if (j[k] > 65535)
                     throw InputError(path + ": cannot write: joint index " + std::to_string(j[k]) + " exceeds 65535");
@@ -98,7 +128,7 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
                       TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     for (const MorphTarget& t : p.targets) {
         std::map<std::string, int> target;
-        if (!t.positions.empty()) target["POSITION"] = b.addFloats(t.positions, TINYGLTF_TYPE_VEC3, 3, kArray);
+        if (!t.positions.empty()) target["POSITION"] = addPositions(b, t.positions);
         if (!t.normals.empty()) target["NORMAL"] = b.addFloats(t.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
         if (!t.tangents.empty()) target["TANGENT"] = b.addFloats(t.tangents, TINYGLTF_TYPE_VEC3, 3, kArray);
         out.targets.push_back(std::move(target));
@@ -214,19 +244,57 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
     if (table.usedTransform) b.model.extensionsUsed.push_back("KHR_texture_transform");
 }
 
-void exportTextures(ModelBuilder& b, const Scene& scene) {
-    for (const Texture& t : scene.textures) {
+// The bytes of the base64 text from `from` on (RFC 4648 alphabet, '=' padding): what tinygltf's
+// encoder writes, nothing else (its decoder is not in the public header).
+std::string decodeBase64(const std::string& text, std::size_t from) {
+    std::string out;
+    std::uint32_t bits = 0;
+    int count = 0;
+    for (std::size_t i = from; i < text.size() && text[i] != '='; ++i) {
+        const char c = text[i];
+        const int v = c >= 'A' && c <= 'Z'   ? c - 'A'
+                      : c >= 'a' && c <= 'z' ? c - 'a' + 26
+                      : c >= '0' && c <= '9' ? c - '0' + 52
+                      : c == '+'             ? 62
+                      : c == '/'             ? 63
+                                             : -1;
+        OHREF_CHECK(v >= 0, "tinygltf writes base64 only");
+        bits = (bits << 6) | static_cast<std::uint32_t>(v);
+        count += 6;
+        if (count >= 8) {
+            count -= 8;
+            out.push_back(static_cast<char>((bits >> count) & 0xffu));
+        }
+    }
+    return out;
+}
+
+// Every image as a PNG in a bufferView of the BIN chunk (glTF 2.0 §3.8.3 image.bufferView with
+// mimeType; a data URI inside a GLB is the validator's DATA_URI_GLB). tinygltf encodes the PNG
+// (stb_image_write, RGBA8, lossless) into a data URI; its base64 payload is the file.
+void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+    static const std::string kPngUri = "data:image/png;base64,";
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
         tinygltf::Image img;
-        img.name = t.name;
         img.width = t.image.width;
         img.height = t.image.height;
         img.component = 4;
         img.bits = 8;
         img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-        img.mimeType = "image/png";
         const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
         img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
-        b.model.images.push_back(std::move(img));
+        const std::string file = "image.png";
+        std::string uri;
+        if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
+            uri.rfind(kPngUri, 0) != 0)
+            throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
+                             ") could not be encoded as PNG");
+        tinygltf::Image out;
+        out.name = t.name;
+        out.mimeType = "image/png";
+        out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
+        b.model.images.push_back(std::move(out));
     }
 }
 
@@ -364,8 +432,8 @@ void comparePrimitive(Compare& c, const std::string& p, const Primitive& a, cons
     c.arrays(p + "uv0", a.uv0, b.uv0);
     c.arrays(p + "uv1", a.uv1, b.uv1);
     c.arrays(p + "colors", a.colors, b.colors);
-    c.arrays(p + "joints", a.joints, b.joints);
     c.arrays(p + "weights", a.weights, b.weights);
+    c.arrays(p + "joints", jointsAsSkinned(a), jointsAsSkinned(b));
     c.arrays(p + "indices", a.indices, b.indices);
     c.equal(p + "material", a.material == b.material);
     c.equal(p + "flat normals", a.flatNormals == b.flatNormals);
@@ -469,7 +537,7 @@ void exportGlb(const Scene& scene, const std::string& path) {
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path + ": cannot write: folder " + parent.string() + " does not exist");
     ModelBuilder b;
-    exportTextures(b, scene);
+    exportTextures(b, scene, path);
     exportMaterials(b, scene);
     exportMeshes(b, scene, path);
     exportNodes(b, scene);
