@@ -107,7 +107,10 @@ tinygltf::Primitive exportPrimitive(ModelBuilder& b, const Primitive& p, const s
     // A primitive with flat normals is written without NORMAL, as it came: the reader (and
     // ohref reading it back) makes them again, and the posed ones are the posed faces'.
     if (!p.normals.empty() && !p.flatNormals) out.attributes["NORMAL"] = b.addFloats(p.normals, TINYGLTF_TYPE_VEC3, 3, kArray);
-    if (!p.tangents.empty()) out.attributes["TANGENT"] = b.addFloats(p.tangents, TINYGLTF_TYPE_VEC4, 4, kArray);
+    // A primitive with flat normals has no NORMAL, and glTF 2.0 §3.7.2.1 wants no TANGENT without
+    // one (MESH_PRIMITIVE_TANGENT_WITHOUT_NORMAL): a reader generates both again, as ohref did.
+    if (!p.tangents.empty() && !p.flatNormals)
+        out.attributes["TANGENT"] = b.addFloats(p.tangents, TINYGLTF_TYPE_VEC4, 4, kArray);
     if (!p.uv0.empty()) out.attributes["TEXCOORD_0"] = b.addFloats(p.uv0, TINYGLTF_TYPE_VEC2, 2, kArray);
     if (!p.uv1.empty()) out.attributes["TEXCOORD_1"] = b.addFloats(p.uv1, TINYGLTF_TYPE_VEC2, 2, kArray);
     if (!p.colors.empty()) out.attributes["COLOR_0"] = b.addFloats(p.colors, TINYGLTF_TYPE_VEC4, 4, kArray);

@@ -40,14 +40,15 @@ cat > "$out/triangle-src/triangle.gltf" <<JSON
 JSON
 "$ohref" export-scene "$out/triangle-src/triangle.gltf" -o "$out/triangle" > /dev/null
 
-# Re-exported shared assets. Not RobotExpressive: its own WEIGHTS_0 do not sum to 1 (752
-# ACCESSOR_WEIGHTS_NON_NORMALIZED errors in the original file too, and ohref's loader warns);
-# the export keeps the weights ohref renders, so the error stays.
+# Re-exported shared assets. RobotExpressive's own WEIGHTS_0 do not sum to 1 (752
+# ACCESSOR_WEIGHTS_NON_NORMALIZED errors in the asset); the loader normalises them, and the
+# export writes the weights ohref renders.
 assets="$repo/../shared/assets"
 if ((with_assets)) && [[ -d "$assets" ]]; then
   for a in facecap_arkit52/facecap_decoded.glb rpm_brunette_arkit52/brunette-t.glb \
            LeePerrySmith_head/LeePerrySmith.glb CesiumMan/CesiumMan.glb Fox/Fox.glb \
            DamagedHelmet/DamagedHelmet.glb NormalTangentTest/NormalTangentTest.glb \
+           RobotExpressive/RobotExpressive.glb \
            SimpleSkin/SimpleSkin.gltf TextureTransformTest/TextureTransformTest.gltf \
            morph_conformance/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf \
            morph_conformance/MorphStressTest/glTF/MorphStressTest.gltf; do
