@@ -4,7 +4,7 @@
 # repository: OUT_DIR is normally a temporary folder made by scripts/fuzz.sh.
 #   fuzz/make-corpus.sh OUT_DIR [OHREF_BINARY]     # binary default: build-fuzz/ohref
 # Makes OUT_DIR/{gltf,job,pose,image}:
-#   gltf   a one-triangle .gltf with a data: buffer (written here), it and the built-in human
+#   gltf   a one-triangle .gltf with a data: buffer (tests/data/triangle.gltf), it and the built-in human
 #          exported as .glb by `ohref export-scene` (each when not larger than
 #          OHREF_SEED_MAX_BYTES), and every .glb or
 #          .gltf of ../shared/assets up to that size (a .gltf whose buffers are separate files
@@ -28,17 +28,9 @@ trap 'rm -rf "$work"' EXIT
 small() { [[ $(stat -c %s "$1") -le $max_bytes ]]; }
 cd "$work"
 
-# glTF: a hand-made triangle (positions (0,0,0) (1,0,0) (0,1,0), u16 indices 0 1 2).
-triangle=$(printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\x01\0\x02\0\0\0' | base64 -w0)
-cat > "$out/gltf/triangle.gltf" <<JSON
-{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
- "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
- "materials":[{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":0.5}}],
- "buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,$triangle"}],
- "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
- "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
-              {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]}
-JSON
+# glTF: a hand-made triangle (tests/data/triangle.gltf: positions (0,0,0) (1,0,0) (0,1,0), u16
+# indices 0 1 2, one untextured material).
+cp "$repo/tests/data/triangle.gltf" "$out/gltf/triangle.gltf"
 "$ohref" export-scene builtin:human -o export > /dev/null
 if small export/human.glb; then cp export/human.glb "$out/gltf/builtin_human.glb"; fi
 "$ohref" export-scene "$out/gltf/triangle.gltf" -o export_triangle > /dev/null

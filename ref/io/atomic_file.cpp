@@ -399,17 +399,20 @@ std::string pngDefect(const std::string& path) {
     }
 }
 
-void writeAtomically(const std::string& path, const std::function<void(OutputFile&)>& write) {
+namespace {
+
+// The life of one output's temporary, shared by both writers: the target and its folder checked,
+// stale temporaries removed, `<target>.tmp-<pid>` registered for the interrupt handlers; then
+// `fill(target, tmp)` writes it and commits it, and on any failure the temporary is removed.
+template <class Fill>
+void withTemporary(const std::string& path, Fill&& fill) {
     const std::string target = outputTarget(path);
     checkFolder(path, target);
     removeStaleTemporaries(target);
     const std::string tmp = tempPathFor(target);
     setActiveTemp(tmp);
     try {
-        OutputFile file(createTemp(path, target, tmp), path);
-        write(file);
-        file.finish();
-        commit(path, target, tmp);
+        fill(target, tmp);
     } catch (...) {
         gHaveActiveTemp = 0;
         std::error_code ec;
@@ -418,13 +421,19 @@ void writeAtomically(const std::string& path, const std::function<void(OutputFil
     }
 }
 
+}  // namespace
+
+void writeAtomically(const std::string& path, const std::function<void(OutputFile&)>& write) {
+    withTemporary(path, [&](const std::string& target, const std::string& tmp) {
+        OutputFile file(createTemp(path, target, tmp), path);
+        write(file);
+        file.finish();
+        commit(path, target, tmp);
+    });
+}
+
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write) {
-    const std::string target = outputTarget(path);
-    checkFolder(path, target);
-    removeStaleTemporaries(target);
-    const std::string tmp = tempPathFor(target);
-    setActiveTemp(tmp);
-    try {
+    withTemporary(path, [&](const std::string& target, const std::string& tmp) {
         ::close(createTemp(path, target, tmp));  // the name is ours (and fits); the writer opens it again
         write(tmp);
         if (const std::string defect = writtenFileDefect(tmp); !defect.empty()) {
@@ -434,12 +443,7 @@ void writeAtomically(const std::string& path, const std::function<void(const std
         }
         if (const int error = syncToDisk(tmp, O_RDONLY)) cannotWrite(path, std::string("fsync: ") + std::strerror(error));
         commit(path, target, tmp);
-    } catch (...) {
-        gHaveActiveTemp = 0;
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw;
-    }
+    });
 }
 
 void writeFileAtomic(const std::string& path, const std::string& bytes) {

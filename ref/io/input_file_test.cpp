@@ -2,6 +2,7 @@
 // (ref/io/input_file.h): a FIFO is refused at once (never waited on), a device, a folder and a
 // file above the limit are refused naming the path and what it is.
 #include "ref/io/input_file.h"
+#include "tests/support/input_error.h"
 
 #include "ref/io/error.h"
 #include "tests/support/test_temp_dir.h"
@@ -16,16 +17,8 @@
 namespace ohref::ref {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using testutil::contains;
+const auto errorOf = [](const auto& f) { return testutil::inputErrorOrEmpty(f); };
 
 TEST(InputFile, AFifoIsRefusedWithoutWaitingForAWriter) {
     const std::filesystem::path dir = testing::processTestDir("ohref_input_file");

@@ -1,4 +1,5 @@
 #include "ref/io/json_reader.h"
+#include "tests/support/input_error.h"
 
 #include "ref/io/error.h"
 
@@ -11,15 +12,7 @@ namespace ohref::ref {
 namespace {
 
 // The message of the InputError that `f` throws ("" and a failure when it throws none).
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "expected an InputError";
-    return {};
-}
+const auto errorOf = [](const auto& f) { return testutil::inputErrorOf(f); };
 
 // Each read of the file's root value `text` with the reader.
 std::string readError(const std::string& text, const std::function<void(const JsonReader&, const JsonReader::Json&)>& read) {
@@ -104,7 +97,7 @@ TEST(JsonReader, ANulByteIsMalformedWhereverItIs) {
 // Huge values: 90 000 keys in one object parse (a hash set per object, not a linear search per
 // key, which took 20 s), a key given twice among them is still found, and a message quotes a huge array or
 // string without serialising it whole.
-TEST(JsonReader, HugeObjectsParseQuicklyAndHugeValuesAreQuotedCut) {
+TEST(JsonReader, HugeObjectsParseAndHugeValuesAreQuotedCut) {
     std::string text = "{";
     for (int i = 0; i < 90000; ++i) text += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
     const JsonReader r("f.json", text + "}");

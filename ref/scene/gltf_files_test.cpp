@@ -2,6 +2,7 @@
 // regular files within their limits, refused with the field's JSON pointer before tinygltf
 // opens them; a bad percent escape is refused; a .bin longer than its byteLength is read.
 #include "ref/io/error.h"
+#include "tests/support/input_error.h"
 #include "ref/scene/gltf_loader.h"
 #include "tests/support/gltf_test_util.h"
 
@@ -19,12 +20,7 @@ using testutil::triangle;
 using testutil::writeBytes;
 
 std::string loadError(const std::string& path) {
-    try {
-        loadGltf(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return testutil::inputErrorOrEmpty([&] { loadGltf(path); });
 }
 
 // A glTF in `dir` whose buffer 0 is the file `uri` (byteLength that of the triangle's data).

@@ -2,6 +2,7 @@
 // URIs that leave the asset's folder or name a URL are refused unless allowed, and sizes beyond
 // ref/scene/limits.h are refused before anything is allocated or decoded.
 #include "ref/io/error.h"
+#include "tests/support/input_error.h"
 #include "ref/scene/gltf_loader.h"
 #include "tests/support/gltf_test_util.h"
 #include "ref/scene/limits.h"
@@ -19,12 +20,7 @@ using testutil::triangle;
 using testutil::writeBytes;
 
 std::string loadError(const std::string& path) {
-    try {
-        loadGltf(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return testutil::inputErrorOrEmpty([&] { loadGltf(path); });
 }
 
 // A 2×2 PNG (what OpenImageIO writes), to refer to from a glTF.

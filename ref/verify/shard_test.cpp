@@ -1,4 +1,5 @@
 #include "ref/verify/shard.h"
+#include "tests/support/input_error.h"
 
 #include "ref/io/error.h"
 
@@ -23,17 +24,8 @@ GetEnv fakeEnv(const Env& env) {
     };
 }
 
-// The InputError's message, or "" when `f` does not throw one.
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using testutil::contains;
+const auto errorOf = [](const auto& f) { return testutil::inputErrorOrEmpty(f); };
 
 // for every count N and batch size k, each item is in exactly one shard (disjoint and
 // covering), and round robin keeps the shards within one item of each other.

@@ -21,6 +21,18 @@ std::string inputErrorOf(F&& f) {
     return "";
 }
 
+// The message of the InputError `f` throws, or "" when it throws none (for tests where no error
+// is also an answer).
+template <class F>
+std::string inputErrorOrEmpty(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
 inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 }  // namespace ohref::ref::testutil

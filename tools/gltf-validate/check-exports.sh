@@ -26,19 +26,8 @@ else
 fi
 
 "$ohref" export-scene builtin:human -o "$out/human" > /dev/null
-# positions (0,0,0) (1,0,0) (0,1,0), u16 indices 0 1 2, one untextured material.
-triangle=$(printf '\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\0\0\0\0\0\0\0\0\x80\x3f\0\0\0\0\0\0\x01\0\x02\0\0\0' | base64 -w0)
-mkdir -p "$out/triangle-src"
-cat > "$out/triangle-src/triangle.gltf" <<JSON
-{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
- "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
- "materials":[{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":0.5}}],
- "buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,$triangle"}],
- "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],
- "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
-              {"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]}
-JSON
-"$ohref" export-scene "$out/triangle-src/triangle.gltf" -o "$out/triangle" > /dev/null
+# tests/data/triangle.gltf: one triangle, no texture, skin or morph target.
+"$ohref" export-scene "$repo/tests/data/triangle.gltf" -o "$out/triangle" > /dev/null
 
 # Re-exported shared assets. RobotExpressive's own WEIGHTS_0 do not sum to 1 (752
 # ACCESSOR_WEIGHTS_NON_NORMALIZED errors in the asset); the loader normalises them, and the
