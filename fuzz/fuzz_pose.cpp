@@ -18,13 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string text(reinterpret_cast<const char*>(data), size);
     std::string first;
     try {
-        first = ref::poseToJson(ref::parsePoseFile(text, kPath, scene));
+        first = ref::poseToJson(ref::parsePoseFile(text, kPath, scene), scene);
     } catch (const InputError&) {
         return 0;
     }
     std::string second;
     try {
-        second = ref::poseToJson(ref::parsePoseFile(first, kPath, scene));
+        second = ref::poseToJson(ref::parsePoseFile(first, kPath, scene), scene);
     } catch (const InputError& e) {
         fuzz::fail(std::string("poseToJson wrote a pose that parsePoseFile refuses: ") + e.what());
     }

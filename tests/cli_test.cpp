@@ -146,7 +146,7 @@ TEST(Cli, InfoRunsTheCpuPhaseOfTheDefaultJob) {
     const RunResult r = runOhref("info");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_NE(r.output.find("builtin:human"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("52 mapped to FACS"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("52 carry FACS weights"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("\"bust\""), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("\"bust\"                   culled"), std::string::npos) << r.output;
 }

@@ -1,7 +1,7 @@
 #include "backends/gles/gpu_scene.h"
 
 #include "backends/gles/shaders.h"
-#include "ref/scene/facs.h"
+#include "ref/io/error.h"
 #include "ref/pose/pose.h"
 #include "ref/pose/skinning.h"
 #include "shading/texture.h"
@@ -35,25 +35,6 @@ bool hasExtension(const char* name) {
     for (GLint i = 0; i < n; ++i)
         if (std::strcmp(reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i))), name) == 0) return true;
     return false;
-}
-
-// ohref's order of morph targets: FACS k = 0…51, the first target mapped to k, non-zero weight
-// (ref/pose/skinning.cpp activeMorphs).
-std::vector<int> activeTargets(const ref::Mesh& mesh, const ref::Primitive& prim, const std::array<float, 52>& w,
-                               std::vector<float>& weights) {
-    std::array<int, ref::kFacsCount> table;
-    table.fill(-1);
-    for (std::size_t t = 0; t < mesh.targetFacs.size(); ++t) {
-        const int f = mesh.targetFacs[t];
-        if (f >= 0 && table[f] < 0) table[f] = static_cast<int>(t);
-    }
-    std::vector<int> active;
-    for (int k = 0; k < ref::kFacsCount; ++k) {
-        if (table[k] < 0 || w[k] == 0.0f || table[k] >= static_cast<int>(prim.targets.size())) continue;
-        active.push_back(table[k]);
-        weights.push_back(w[k]);
-    }
-    return active;
 }
 
 Texture uploadFloatTexture(int width, int height, const std::vector<float>& rgba) {
@@ -239,12 +220,19 @@ void GpuScene::setPose(GpuDraw& d, const ref::CpuPhase& cpu, const ref::Job& job
     }
     d.palette = paletteTexture(palette);
     d.morphFirst = !skinned || job.morphOrder == ref::MorphOrder::BeforeSkinning;
-    std::vector<float> weights;
-    const std::vector<int> targets = activeTargets(scene_.meshes[mesh.mesh], prim, cpu.pose.morphWeights, weights);
-    d.morphCount = static_cast<int>(targets.size());
-    for (std::size_t k = 0; k < targets.size(); ++k) {
+    // ohref's targets and order (ref/pose/skinning.h activeMorphs): the FACS weights, then the
+    // targets with weights of their own; the shader's arrays hold 52.
+    const std::vector<ref::ActiveMorph> active = ref::activeMorphs(scene_, cpu.pose, mesh.node, prim);
+    if (active.size() > d.morphWeights.size())
+        throw InputError(job.path + ": " + std::to_string(active.size()) + " morph targets of mesh " +
+                              std::to_string(mesh.mesh) + " have non-zero weights; ohref-gles adds at most " +
+                              std::to_string(d.morphWeights.size()) + " per primitive");
+    std::vector<int> targets;
+    d.morphCount = static_cast<int>(active.size());
+    for (std::size_t k = 0; k < active.size(); ++k) {
+        targets.push_back(active[k].target);
         d.morphTargets[k] = static_cast<int>(k);  // the texture holds the active targets in order
-        d.morphWeights[k] = weights[k];
+        d.morphWeights[k] = active[k].weight;
     }
     d.morphs = morphTexture(prim, targets, d.morphChannels);
 }

@@ -26,7 +26,7 @@ int commandPose(const std::string& jobArg, const std::string& out) {
     checkOutputs({{"-o", out}});
     const LoadResult loaded = loadJobScene(job, false);
     const PoseFrame pose = poseForJob(loaded.scene, job);
-    writeFileAtomic(out, poseToJson(pose));
+    writeFileAtomic(out, poseToJson(pose, loaded.scene));
     std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
     return 0;
 }
@@ -55,7 +55,7 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
     exported.scene = stem + ".glb";
     exported.environment = envStem + ".exr";
     if (!job.pose.file.empty()) {
-        writeFileAtomic((folder / "pose.json").string(), poseToJson(poseForJob(loaded.scene, job)));
+        writeFileAtomic((folder / "pose.json").string(), poseToJson(poseForJob(loaded.scene, job), loaded.scene));
         exported.pose.file = "pose.json";
         exported.pose.morphWeights.clear();
     }
@@ -87,7 +87,8 @@ int commandInfo(const std::string& arg) {
     std::printf("scene        %s (loaded in %.1f ms)\n", scene.source.c_str(), loadMs);
     std::printf("nodes        %zu\nmeshes       %zu (%zu primitives, %zu triangles, %zu vertices)\n", scene.nodes.size(),
                 scene.meshes.size(), prims, tris, verts);
-    std::printf("morphs       %zu targets, %zu mapped to FACS\n", targets, facsMapped);
+    std::printf("morphs       %zu targets, %zu carry FACS weights, %zu weights of their own\n", targets, facsMapped,
+                targets - facsMapped);
     std::printf("skins        %zu (%zu joints)\nmaterials    %zu (%zu skin)\ntextures     %zu\n", scene.skins.size(), joints,
                 scene.materials.size(), sss, scene.textures.size());
     for (const Animation& a : scene.animations)

@@ -1,6 +1,7 @@
 #include "ref/pose/pose.h"
 
 #include "ref/io/error.h"
+#include "ref/io/json_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -129,11 +130,12 @@ void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, 
 
 namespace {
 
-// What one clip contributes: per node which TRS parts it animates, and the FACS weights its
-// weight channels set.
+// What one clip contributes: per node which TRS parts it animates and the target weights its
+// weights channel sets, and the FACS weights those carry.
 struct ClipSample {
     std::vector<NodeTrs> trs;
-    std::vector<unsigned char> animated;  // bit 0 T, bit 1 R, bit 2 S
+    std::vector<unsigned char> animated;  // bit 0 T, bit 1 R, bit 2 S, bit 3 weights
+    std::vector<std::vector<float>> targets;  // per node, when bit 3 is set
     std::array<float, kFacsCount> facs{};
     std::array<bool, kFacsCount> facsSet{};
 };
@@ -142,6 +144,7 @@ ClipSample sampleClip(const Scene& scene, const Animation& anim, float t) {
     ClipSample cs;
     cs.trs.resize(scene.nodes.size());
     cs.animated.assign(scene.nodes.size(), 0);
+    cs.targets.resize(scene.nodes.size());
     std::vector<float> buf;
     for (const AnimationChannel& ch : anim.channels) {
         const AnimationSampler& sampler = anim.samplers[ch.sampler];
@@ -165,11 +168,15 @@ ClipSample sampleClip(const Scene& scene, const Animation& anim, float t) {
                 const int mesh = scene.nodes[ch.node].mesh;
                 if (mesh < 0) break;
                 const std::vector<int>& facs = scene.meshes[mesh].targetFacs;
-                for (std::size_t i = 0; i < facs.size() && i < buf.size(); ++i)
+                cs.targets[ch.node].assign(facs.size(), 0.0f);
+                for (std::size_t i = 0; i < facs.size() && i < buf.size(); ++i) {
+                    cs.targets[ch.node][i] = buf[i];
                     if (facs[i] >= 0) {
                         cs.facs[facs[i]] = buf[i];
                         cs.facsSet[facs[i]] = true;
                     }
+                }
+                cs.animated[ch.node] |= 8;
                 break;
             }
         }
@@ -208,12 +215,14 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
     std::vector<NodeTrs> rest(scene.nodes.size());
     for (std::size_t n = 0; n < scene.nodes.size(); ++n)
         rest[n] = {scene.nodes[n].translation, scene.nodes[n].rotation, scene.nodes[n].scale};
+    std::vector<std::vector<float>> restTargets(scene.nodes.size());
     std::array<float, kFacsCount> restFacs{};
-    for (const Node& node : scene.nodes) {
-        if (node.mesh < 0) continue;
-        const Mesh& mesh = scene.meshes[node.mesh];
-        for (std::size_t i = 0; i < mesh.targetFacs.size() && i < mesh.weights.size(); ++i)
-            if (mesh.targetFacs[i] >= 0) restFacs[mesh.targetFacs[i]] = mesh.weights[i];
+    for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+        restTargets[n] = restTargetWeights(scene, static_cast<int>(n));
+        if (restTargets[n].empty()) continue;
+        const std::vector<int>& facs = scene.meshes[scene.nodes[n].mesh].targetFacs;
+        for (std::size_t i = 0; i < facs.size(); ++i)
+            if (facs[i] >= 0) restFacs[facs[i]] = restTargets[n][i];
     }
 
     std::vector<ClipDesc> clips = pose.clips;
@@ -236,12 +245,14 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
     // sampled, so that a single clip gives exactly its keys.
     std::vector<NodeTrs> locals = rest;
     std::array<float, kFacsCount> facs = restFacs;
+    std::vector<std::vector<float>> targets = restTargets;
     if (samples.size() == 1) {
         for (std::size_t n = 0; n < locals.size(); ++n) {
             const unsigned char m = samples[0].animated[n];
             if (m & 1) locals[n].translation = samples[0].trs[n].translation;
             if (m & 2) locals[n].rotation = samples[0].trs[n].rotation;
             if (m & 4) locals[n].scale = samples[0].trs[n].scale;
+            if (m & 8) targets[n] = samples[0].targets[n];
         }
         for (int f = 0; f < kFacsCount; ++f)
             if (samples[0].facsSet[f]) facs[f] = samples[0].facs[f];
@@ -261,6 +272,12 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
                 r = r + q * weights[c];
             }
             locals[n] = {t / total, glm::normalize(r), s / total};
+            for (std::size_t i = 0; i < targets[n].size(); ++i) {
+                float sum = 0.0f;
+                for (std::size_t c = 0; c < samples.size(); ++c)
+                    sum += weights[c] * ((samples[c].animated[n] & 8) ? samples[c].targets[n][i] : restTargets[n][i]);
+                targets[n][i] = sum / total;
+            }
         }
         for (int f = 0; f < kFacsCount; ++f) {
             float sum = 0.0f;
@@ -269,15 +286,82 @@ PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::stri
         }
     }
 
-    // Explicit FACS weights win over the clips. A job's weight is a setting in [0, 1] (the job
-    // reader refuses others; the clamp holds for a PoseDesc made in code). Weights sampled from
-    // a clip are not clamped: glTF allows any value, and a CUBICSPLINE clip may overshoot its keys.
-    for (const auto& [index, weight] : pose.morphWeights) facs[index] = std::clamp(weight, 0.0f, 1.0f);
-    return poseFromLocals(scene, locals, facs, pose.time);
+    // Explicit weights win over the clips (applyJobMorphWeights).
+    PoseFrame out = poseFromLocals(scene, locals, facs, pose.time, std::move(targets));
+    applyJobMorphWeights(scene, pose.morphWeights, jobPath, out);
+    return out;
+}
+
+std::vector<float> restTargetWeights(const Scene& scene, int node) {
+    const Node& n = scene.nodes[node];
+    if (n.mesh < 0) return {};
+    const Mesh& mesh = scene.meshes[n.mesh];
+    const std::size_t count = mesh.targetFacs.size();
+    if (n.weights.size() == count) return n.weights;
+    if (mesh.weights.size() == count) return mesh.weights;
+    return std::vector<float>(count, 0.0f);
+}
+
+void syncTargetWeights(const Scene& scene, PoseFrame& pose) {
+    pose.targetWeights.resize(scene.nodes.size());
+    for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+        const int mesh = scene.nodes[n].mesh;
+        const std::size_t count = mesh >= 0 ? scene.meshes[mesh].targetFacs.size() : 0;
+        if (pose.targetWeights[n].size() != count) pose.targetWeights[n] = restTargetWeights(scene, static_cast<int>(n));
+        for (std::size_t t = 0; t < count; ++t)
+            if (const int f = scene.meshes[mesh].targetFacs[t]; f >= 0) pose.targetWeights[n][t] = pose.morphWeights[f];
+    }
+}
+
+namespace {
+
+// The target names a job may set by name: those of targets that carry no FACS weight, each once,
+// in mesh and target order, for the message of an unknown name.
+std::string ownTargetNames(const Scene& scene) {
+    std::vector<std::string> names;
+    for (const Mesh& mesh : scene.meshes)
+        for (std::size_t t = 0; t < mesh.targetFacs.size() && t < mesh.targetNames.size(); ++t)
+            if (mesh.targetFacs[t] < 0 && std::find(names.begin(), names.end(), mesh.targetNames[t]) == names.end())
+                names.push_back(mesh.targetNames[t]);
+    constexpr std::size_t kListed = 24;
+    std::string list;
+    for (std::size_t i = 0; i < names.size() && i < kListed; ++i) list += (i ? ", \"" : "\"") + names[i] + "\"";
+    if (names.size() > kListed) list += " and " + std::to_string(names.size() - kListed) + " more";
+    return names.empty() ? "and the scene has no other target names" : "the scene's other target names are " + list;
+}
+
+}  // namespace
+
+// A job's weight is a setting in [0, 1] (the job reader refuses others; the clamp holds for a
+// PoseDesc made in code). Weights sampled from a clip are not clamped: glTF allows any value, and
+// a CUBICSPLINE clip may overshoot its keys.
+void applyJobMorphWeights(const Scene& scene, const std::vector<MorphWeightDesc>& weights, const std::string& jobPath,
+                          PoseFrame& pose) {
+    for (const MorphWeightDesc& m : weights)
+        if (m.facs >= 0) pose.morphWeights[m.facs] = std::clamp(m.weight, 0.0f, 1.0f);
+    syncTargetWeights(scene, pose);
+    for (const MorphWeightDesc& m : weights) {
+        if (m.facs >= 0) continue;
+        bool found = false;
+        for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+            const int mesh = scene.nodes[n].mesh;
+            if (mesh < 0) continue;
+            const Mesh& me = scene.meshes[mesh];
+            for (std::size_t t = 0; t < me.targetFacs.size() && t < me.targetNames.size(); ++t)
+                if (me.targetFacs[t] < 0 && me.targetNames[t] == m.name) {
+                    pose.targetWeights[n][t] = std::clamp(m.weight, 0.0f, 1.0f);
+                    found = true;
+                }
+        }
+        if (!found)
+            throw InputError(jobPath + ": " + jsonChild("/pose/morphWeights", m.name) + ": no morph target \"" + m.name +
+                             "\" in " + scene.source + " (it is not a FACS name either; " + ownTargetNames(scene) + ")");
+    }
 }
 
 PoseFrame poseFromLocals(const Scene& scene, const std::vector<NodeTrs>& locals,
-                         const std::array<float, kFacsCount>& morphWeights, double timestamp) {
+                         const std::array<float, kFacsCount>& morphWeights, double timestamp,
+                         std::vector<std::vector<float>> targetWeights) {
     std::vector<glm::mat4> local(scene.nodes.size());
     for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
         // A node with a matrix keeps it: glTF does not animate those.
@@ -291,6 +375,8 @@ PoseFrame poseFromLocals(const Scene& scene, const std::vector<NodeTrs>& locals,
         for (std::size_t j = 0; j < skin.joints.size(); ++j)
             pose.joints.push_back(pose.nodeWorld[skin.joints[j]] * skin.inverseBind[j]);
     pose.morphWeights = morphWeights;
+    pose.targetWeights = std::move(targetWeights);
+    syncTargetWeights(scene, pose);
     pose.timestamp = timestamp;
     return pose;
 }

@@ -26,6 +26,11 @@ struct PoseFrame {
     // The FACS order of ref/scene/facs.h. A job's weights are in [0, 1]; weights sampled from a
     // clip are as sampled (a CUBICSPLINE clip may overshoot), never clamped (docs/pose.md).
     std::array<float, kFacsCount> morphWeights{};
+    // ohref's addition, glTF's weight of every morph target: per node, one weight per target of
+    // its mesh (empty for a node without morph targets). A target that carries a FACS weight
+    // (Mesh::targetFacs) holds that weight here too; the FACS weight is the one applied. The
+    // others (no FACS name, or a second target for one FACS weight) are applied with these.
+    std::vector<std::vector<float>> targetWeights;
     double timestamp = 0.0;                         // seconds
     // ohref's addition: the world matrix of every node, so that unskinned meshes (and the
     // backdrop) are placed the same way by every consumer of the pose. May be empty in a pose
@@ -40,7 +45,7 @@ int paletteSize(const Scene& scene);
 // World matrices of all nodes from their local matrices (rest pose or animated).
 std::vector<glm::mat4> worldMatrices(const Scene& scene, const std::vector<glm::mat4>& local);
 
-// One animated local transform state: TRS per node and the FACS weights.
+// One animated local transform state: TRS per node.
 struct NodeTrs {
     glm::vec3 translation{0.0f};
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
@@ -56,8 +61,25 @@ void sampleAnimation(const AnimationSampler& sampler, float t, bool isRotation, 
 // morph weights. Throws InputError for an unknown clip name (naming the job and the clip).
 PoseFrame evaluatePose(const Scene& scene, const PoseDesc& pose, const std::string& jobPath);
 
-// The pose of given node locals and FACS weights (what evaluatePose ends with).
+// The pose of given node locals, FACS weights and target weights (what evaluatePose ends with).
+// `targetWeights` may be empty (every node's rest weights); the FACS carriers' entries are set
+// from `morphWeights`.
 PoseFrame poseFromLocals(const Scene& scene, const std::vector<NodeTrs>& locals,
-                         const std::array<float, kFacsCount>& morphWeights, double timestamp);
+                         const std::array<float, kFacsCount>& morphWeights, double timestamp,
+                         std::vector<std::vector<float>> targetWeights = {});
+
+// A node's rest morph weights (glTF: node.weights, else mesh.weights, else zeros), one per target
+// of its mesh; empty for a node without morph targets.
+std::vector<float> restTargetWeights(const Scene& scene, int node);
+
+// Sets the entries of FACS carriers in pose.targetWeights from pose.morphWeights, giving nodes
+// without entries their rest weights first.
+void syncTargetWeights(const Scene& scene, PoseFrame& pose);
+
+// Applies a job's explicit morph weights (clamped to [0, 1]) to `pose`: FACS names to
+// morphWeights, other names to the targets of that name that carry no FACS weight. Throws
+// InputError for a name no such target has, listing the scene's own target names.
+void applyJobMorphWeights(const Scene& scene, const std::vector<MorphWeightDesc>& weights, const std::string& jobPath,
+                          PoseFrame& pose);
 
 }  // namespace ohref::ref

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 
 namespace ohref::ref {
 
@@ -53,10 +54,27 @@ std::vector<glm::mat4> toMatrices(const std::vector<float>& f) {
 
 }  // namespace
 
-std::string poseToJson(const PoseFrame& pose) {
+namespace {
+
+// A node whose mesh has a target that carries no FACS weight: only those are written.
+bool hasOwnWeightTargets(const Scene& scene, std::size_t node) {
+    const int mesh = scene.nodes[node].mesh;
+    if (mesh < 0) return false;
+    const std::vector<int>& facs = scene.meshes[mesh].targetFacs;
+    return std::find(facs.begin(), facs.end(), -1) != facs.end();
+}
+
+}  // namespace
+
+std::string poseToJson(const PoseFrame& pose, const Scene& scene) {
     json j = json::object();
     j["timestamp"] = pose.timestamp;
     j["morphWeights"] = floats(pose.morphWeights.data(), pose.morphWeights.size());
+    json targets = json::object();
+    for (std::size_t n = 0; n < pose.targetWeights.size() && n < scene.nodes.size(); ++n)
+        if (hasOwnWeightTargets(scene, n) && !pose.targetWeights[n].empty())
+            targets[std::to_string(n)] = floats(pose.targetWeights[n].data(), pose.targetWeights[n].size());
+    if (!targets.empty()) j["targetWeights"] = targets;
     j["joints"] = matrices(pose.joints);
     if (!pose.nodeWorld.empty()) j["nodeWorld"] = matrices(pose.nodeWorld);
     return j.dump(1) + "\n";
@@ -64,7 +82,7 @@ std::string poseToJson(const PoseFrame& pose) {
 
 PoseFrame parsePoseFile(const std::string& text, const std::string& path, const Scene& scene) {
     const JsonReader r(path, text);
-    const JsonReader::Json& j = r.topObject({"timestamp", "morphWeights", "joints", "nodeWorld"});
+    const JsonReader::Json& j = r.topObject({"timestamp", "morphWeights", "targetWeights", "joints", "nodeWorld"});
 
     PoseFrame pose;
     if (const JsonReader::Json* t = jsonFind(j, "timestamp")) pose.timestamp = r.number(*t, "/timestamp");
@@ -73,6 +91,25 @@ PoseFrame parsePoseFile(const std::string& text, const std::string& path, const 
     // Any finite weight: a weight sampled from a clip is not clamped (docs/pose.md), and what
     // `ohref pose` writes must read back.
     for (int i = 0; i < kFacsCount; ++i) pose.morphWeights[i] = w[i];
+    pose.targetWeights.resize(scene.nodes.size());
+    if (const JsonReader::Json* t = jsonFind(j, "targetWeights")) {
+        r.object(*t, "/targetWeights");
+        for (const auto& [key, weights] : t->items()) {
+            const std::string p = jsonChild("/targetWeights", key);
+            std::size_t node = 0;
+            const auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), node);
+            if (ec != std::errc() || end != key.data() + key.size() || key.empty() || (key.size() > 1 && key[0] == '0'))
+                r.fail(p, "expected a node index as the key");
+            if (node >= scene.nodes.size() || !hasOwnWeightTargets(scene, node))
+                r.fail(p, "node " + key + " of " + scene.source +
+                              (node >= scene.nodes.size() ? " does not exist"
+                                                          : " has no morph targets that carry no FACS weight"));
+            const std::size_t count = scene.meshes[scene.nodes[node].mesh].targetFacs.size();
+            pose.targetWeights[node] = readFloats(r, weights, p, count, "one per morph target of node " + key + "'s mesh");
+        }
+    }
+    // Nodes left out get their rest weights; FACS carriers their FACS weight.
+    syncTargetWeights(scene, pose);
     const std::size_t joints = static_cast<std::size_t>(paletteSize(scene));
     pose.joints = toMatrices(readFloats(r, r.required(j, "", "joints", "the joint palette"), "/joints", 16 * joints,
                                         "16 per joint of " + scene.source + "'s " + std::to_string(joints) + " joints"));
@@ -95,7 +132,7 @@ PoseFrame loadPoseFile(const std::string& path, const Scene& scene) {
 PoseFrame poseForJob(const Scene& scene, const Job& job) {
     if (job.pose.file.empty()) return evaluatePose(scene, job.pose, job.path);
     PoseFrame pose = loadPoseFile(job.pose.file, scene);
-    for (const auto& [index, weight] : job.pose.morphWeights) pose.morphWeights[index] = std::clamp(weight, 0.0f, 1.0f);
+    applyJobMorphWeights(scene, job.pose.morphWeights, job.path, pose);
     return pose;
 }
 

@@ -3,6 +3,7 @@
 // A pose file is JSON (docs/pose.md):
 //   { "timestamp": 1.25,
 //     "morphWeights": [52 finite numbers, the FACS order of ref/scene/facs.h],
+//     "targetWeights": {"<node>": [one number per morph target of the node's mesh]},  // optional
 //     "joints": [16 numbers per palette joint, column-major, skins in order],
 //     "nodeWorld": [16 numbers per node, column-major] }   // optional: rest pose when absent
 // Numbers are written with the shortest text that reads back to the same float32, so a pose
@@ -18,14 +19,15 @@
 
 namespace ohref::ref {
 
-std::string poseToJson(const PoseFrame& pose);
+// targetWeights is written for the nodes whose mesh has targets that carry no FACS weight.
+std::string poseToJson(const PoseFrame& pose, const Scene& scene);
 
 // Throws InputError "<path>: <json path>: <problem>".
 PoseFrame parsePoseFile(const std::string& jsonText, const std::string& path, const Scene& scene);
 PoseFrame loadPoseFile(const std::string& path, const Scene& scene);
 
 // The job's pose: its PoseFrame file when `pose.file` is set, else its clips at `pose.time`;
-// then the job's explicit FACS weights.
+// then the job's explicit morph weights (applyJobMorphWeights).
 PoseFrame poseForJob(const Scene& scene, const Job& job);
 
 }  // namespace ohref::ref

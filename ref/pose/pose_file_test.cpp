@@ -39,7 +39,7 @@ TEST(PoseFile, RoundTripIsBitExact) {
     pose.morphWeights[3] = 0.1f;
     pose.morphWeights[51] = 1.0f / 3.0f;
     pose.timestamp = 1.25;
-    const PoseFrame back = parsePoseFile(poseToJson(pose), "pose.json", scene);
+    const PoseFrame back = parsePoseFile(poseToJson(pose, scene), "pose.json", scene);
     ASSERT_EQ(back.joints.size(), 1u);
     EXPECT_EQ(std::memcmp(&back.joints[0], &pose.joints[0], sizeof(glm::mat4)), 0);
     EXPECT_EQ(std::memcmp(back.morphWeights.data(), pose.morphWeights.data(), sizeof(float) * kFacsCount), 0);
@@ -83,7 +83,7 @@ TEST(PoseFile, JobMorphWeightsOverrideTheFile) {
     pose.morphWeights[facsIndex("jawOpen")] = 0.5f;
     {
         std::FILE* f = std::fopen(path.c_str(), "wb");
-        const std::string text = poseToJson(pose);
+        const std::string text = poseToJson(pose, scene);
         std::fwrite(text.data(), 1, text.size(), f);
         std::fclose(f);
     }

@@ -6,6 +6,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/partitioner.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace ohref::ref {
@@ -41,35 +43,6 @@ glm::vec3 safeNormalize(const glm::vec3& v) {
     return len > 0.0f ? v / len : v;
 }
 
-// For mesh `mesh`, which of its morph targets carries each FACS weight (-1: none). The first
-// target mapped to a FACS index wins; the loader warns about duplicates.
-std::array<int, kFacsCount> facsTargets(const Mesh& mesh) {
-    std::array<int, kFacsCount> table;
-    table.fill(-1);
-    for (std::size_t t = 0; t < mesh.targetFacs.size(); ++t) {
-        const int f = mesh.targetFacs[t];
-        if (f >= 0 && table[f] < 0) table[f] = static_cast<int>(t);
-    }
-    return table;
-}
-
-// The morph targets that contribute to one primitive: (weight, target), in FACS order k = 0…51.
-struct ActiveMorph {
-    float weight;
-    const MorphTarget* target;
-};
-
-std::vector<ActiveMorph> activeMorphs(const Mesh& mesh, const Primitive& prim, const std::array<float, kFacsCount>& w) {
-    std::vector<ActiveMorph> active;
-    const std::array<int, kFacsCount> table = facsTargets(mesh);
-    for (int k = 0; k < kFacsCount; ++k) {
-        // A zero weight adds +0: skipping it changes at most the sign of a zero coordinate.
-        if (table[k] < 0 || w[k] == 0.0f || table[k] >= static_cast<int>(prim.targets.size())) continue;
-        active.push_back({w[k], &prim.targets[table[k]]});
-    }
-    return active;
-}
-
 // glTF §3.7.2.1: a primitive without NORMAL is drawn with flat normals, those of the triangles as
 // they are drawn. The loader un-indexed it (triangle t is vertices 3t, 3t+1, 3t+2), so each posed
 // triangle gets normalize((p1 − p0) × (p2 − p0)) of its skinned, morphed positions on its three
@@ -100,8 +73,14 @@ bool isBackground(const Scene& scene, int node) {
 // docs/pipeline.md §5.2 for one primitive. `palette` has the joint matrices the primitive's
 // JOINTS_0 index (an unskinned primitive: one matrix, its node's world, with weight 1).
 void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::mat3* normalMats,
-                   const glm::mat3* tangentMats, bool skinned, const std::vector<ActiveMorph>& morphs,
+                   const glm::mat3* tangentMats, bool skinned, const std::vector<ActiveMorph>& active,
                    MorphOrder order, PosedPrimitive& out) {
+    struct Morph {
+        float weight;
+        const MorphTarget* target;
+    };
+    std::vector<Morph> morphs;
+    for (const ActiveMorph& a : active) morphs.push_back({a.weight, &prim.targets[static_cast<std::size_t>(a.target)]});
     const std::size_t n = prim.positions.size();
     out.positions.resize(n);
     out.normals.resize(n);
@@ -118,7 +97,7 @@ void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::m
                 glm::vec3 tan3(tan);
                 // glTF's order: morph deltas on the bind pose, then skin.
                 if (order == MorphOrder::BeforeSkinning)
-                    for (const ActiveMorph& m : morphs) {
+                    for (const Morph& m : morphs) {
                         p += m.weight * m.target->positions[v];
                         if (!m.target->normals.empty()) nrm += m.weight * m.target->normals[v];
                         if (!m.target->tangents.empty()) tan3 += m.weight * m.target->tangents[v];
@@ -138,7 +117,7 @@ void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::m
                 }
                 // The engine's order: morph deltas added in the posed space.
                 if (order == MorphOrder::AfterSkinning)
-                    for (const ActiveMorph& m : morphs) {
+                    for (const Morph& m : morphs) {
                         ps += m.weight * m.target->positions[v];
                         if (!m.target->normals.empty()) ns += m.weight * m.target->normals[v];
                         if (!m.target->tangents.empty()) ts += m.weight * m.target->tangents[v];
@@ -153,6 +132,24 @@ void skinPrimitive(const Primitive& prim, const glm::mat4* palette, const glm::m
 }
 
 }  // namespace
+
+std::vector<ActiveMorph> activeMorphs(const Scene& scene, const PoseFrame& pose, int node, const Primitive& prim) {
+    const Mesh& mesh = scene.meshes[static_cast<std::size_t>(scene.nodes[static_cast<std::size_t>(node)].mesh)];
+    const int targets = static_cast<int>(std::min(mesh.targetFacs.size(), prim.targets.size()));
+    std::array<int, kFacsCount> carrier;
+    carrier.fill(-1);
+    for (int t = 0; t < targets; ++t)
+        if (const int f = mesh.targetFacs[t]; f >= 0 && carrier[f] < 0) carrier[f] = t;
+    std::vector<ActiveMorph> active;
+    for (int k = 0; k < kFacsCount; ++k)
+        if (carrier[k] >= 0 && pose.morphWeights[k] != 0.0f) active.push_back({carrier[k], pose.morphWeights[k]});
+    const std::vector<float>* own =
+        static_cast<std::size_t>(node) < pose.targetWeights.size() ? &pose.targetWeights[static_cast<std::size_t>(node)] : nullptr;
+    if (own && own->size() == mesh.targetFacs.size())
+        for (int t = 0; t < targets; ++t)
+            if (mesh.targetFacs[t] < 0 && (*own)[t] != 0.0f) active.push_back({t, (*own)[t]});
+    return active;
+}
 
 glm::vec3 skinPosition(const glm::mat4* palette, const glm::uvec4& joints, const glm::vec4& weights,
                        const glm::vec3& p) {
@@ -207,7 +204,7 @@ PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order
             skinPrimitive(prim, skinned ? pose.joints.data() + offset : &nodeWorld,
                           skinned ? jointNormal.data() + offset : &nodeNormal,
                           skinned ? jointTangent.data() + offset : &nodeTangent, skinned,
-                          activeMorphs(mesh, prim, pose.morphWeights),
+                          activeMorphs(scene, pose, pm.node, prim),
                           // Without a skin there is no skinned space to add deltas in: an unskinned
                           // mesh is morphed in its own space, then placed (docs/pose.md).
                           skinned ? order : MorphOrder::BeforeSkinning, out);

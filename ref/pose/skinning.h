@@ -66,6 +66,19 @@ std::vector<glm::mat3> normalMatrices(const std::vector<glm::mat4>& palette);
 // fitted to (docs/pipeline.md §5.3). Empty when every mesh is culled.
 Aabb shadowCasterBounds(const PosedScene& posed);
 
+// One morph target of a primitive with the weight it is added with.
+struct ActiveMorph {
+    int target = -1;
+    float weight = 0.0f;
+};
+
+// The morph targets that move primitive `prim` of node `node`, in the order their deltas are
+// added: the FACS weights k = 0…51, each on the target that carries it, then the targets that
+// carry no FACS weight in file order with their PoseFrame::targetWeights (none when the pose has
+// no entry for the node). Zero weights are skipped (they add +0). A GPU backend adds them in the
+// same order.
+std::vector<ActiveMorph> activeMorphs(const Scene& scene, const PoseFrame& pose, int node, const Primitive& prim);
+
 // Skins and morphs every mesh node of `scene` with `pose`, in world space.
 PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order);
 

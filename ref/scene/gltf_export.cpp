@@ -315,6 +315,7 @@ void exportNodes(ModelBuilder& b, const Scene& scene) {
         }
         out.mesh = n.mesh;
         out.skin = n.skin;
+        for (float w : n.weights) out.weights.push_back(w);
         if (n.background) out.extras = tinygltf::Value(tinygltf::Value::Object{{"background", tinygltf::Value(true)}});
         b.model.nodes.push_back(std::move(out));
     }
@@ -474,6 +475,7 @@ void compareNodes(Compare& c, const Scene& a, const Scene& b) {
         c.equal(p + "name", x.name == y.name);
         c.equal(p + "parent or children", x.parent == y.parent && x.children == y.children);
         c.equal(p + "mesh, skin or background", x.mesh == y.mesh && x.skin == y.skin && x.background == y.background);
+        c.arrays(p + "weights", x.weights, y.weights);
         c.equal(p + "matrix presence", x.matrix.has_value() == y.matrix.has_value());
         if (x.matrix && y.matrix) c.bits(p + "matrix", *x.matrix, *y.matrix);
         if (!x.matrix && !y.matrix) {

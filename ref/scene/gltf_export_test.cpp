@@ -91,6 +91,7 @@ Scene handMadeScene() {
     body.name = "body";
     body.mesh = 0;
     body.skin = 0;
+    body.weights = {0.625f};  // node.weights, replacing the mesh's on this node
     Node hips;
     hips.name = "hips";
     hips.translation = {0.0f, 1.0f, 0.0f};

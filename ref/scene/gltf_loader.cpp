@@ -226,6 +226,19 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
         if (src.skin >= 0) checkIndex(src.skin, model.skins, place, "skin");
         n.mesh = src.mesh;
         n.skin = src.skin;
+        if (!src.weights.empty()) {
+            // glTF 2.0 §5.25: node.weights needs a mesh, one weight per morph target.
+            const std::size_t targets =
+                src.mesh >= 0 ? scene.meshes[src.mesh].targetFacs.size() : 0;
+            if (src.weights.size() != targets)
+                throw InputError(place + ": weights: " + std::to_string(src.weights.size()) + " weights for " +
+                                 (src.mesh >= 0 ? std::to_string(targets) + " morph targets of mesh " + std::to_string(src.mesh)
+                                                : std::string("a node without a mesh")));
+            for (double w : src.weights) {
+                if (!std::isfinite(static_cast<float>(w))) throw InputError(place + ": weights: not a finite float: " + std::to_string(w));
+                n.weights.push_back(static_cast<float>(w));
+            }
+        }
         n.background = boolExtra(src.extras, "background", place);
         n.children = src.children;
         scene.nodes.push_back(std::move(n));

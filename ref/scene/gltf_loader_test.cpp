@@ -313,23 +313,27 @@ TEST(GltfLoader, ImplausibleAccessorCountIsAnInputError) {
     EXPECT_TRUE(contains(msg, path + ": accessor 0 (POSITION)")) << msg;
 }
 
-// docs/pipeline.md §2 and docs/scene.md: FACS names with _L/_R map; other names are ignored with a warning.
+// docs/pipeline.md §2 and docs/scene.md: FACS names with _L/_R map; a target with another name, or
+// a second target for one FACS weight, carries none (-1: it has a weight of its own), the second
+// with a warning naming both.
 TEST(GltfLoader, FacsVariantNamesAreMapped) {
     TempDir dir;
     GltfBuilder b = triangle();
     const std::vector<float> delta(9, 0.25f);
     const int t0 = b.accessor(delta, kFloat, "VEC3", 3), t1 = b.accessor(delta, kFloat, "VEC3", 3);
-    b.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", t0}}, {{"POSITION", t1}}};
-    b.json["meshes"][0]["extras"] = {{"targetNames", {"eyeBlink_L", "viseme_aa"}}};
-    b.json["meshes"][0]["weights"] = {0.5, 0.0};
+    const int t2 = b.accessor(delta, kFloat, "VEC3", 3);
+    b.json["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", t0}}, {{"POSITION", t1}}, {{"POSITION", t2}}};
+    b.json["meshes"][0]["extras"] = {{"targetNames", {"eyeBlink_L", "viseme_aa", "EyeBlinkLeft"}}};
+    b.json["meshes"][0]["weights"] = {0.5, 0.0, 0.25};
     const LoadResult r = loadGltf(b.writeGltf(dir));
     const Mesh& m = r.scene.meshes[0];
-    EXPECT_EQ(m.targetFacs, (std::vector<int>{facsIndex("eyeBlinkLeft"), -1}));
+    EXPECT_EQ(m.targetFacs, (std::vector<int>{facsIndex("eyeBlinkLeft"), -1, -1}));
     EXPECT_EQ(m.targetFacs[0], 8);
-    EXPECT_EQ(m.weights, (std::vector<float>{0.5f, 0.0f}));
+    EXPECT_EQ(m.weights, (std::vector<float>{0.5f, 0.0f, 0.25f}));
     EXPECT_EQ(m.primitives[0].targets[1].positions[2], glm::vec3(0.25f));
     ASSERT_EQ(r.warnings.size(), 1u);
-    EXPECT_TRUE(contains(r.warnings[0], "1 morph targets have no FACS name and are ignored: viseme_aa"))
+    EXPECT_TRUE(contains(r.warnings[0], "morph targets 0 (\"eyeBlink_L\") and 2 (\"EyeBlinkLeft\") both name the FACS "
+                                        "weight eyeBlinkLeft: the first carries it, the second keeps a weight of its own"))
         << r.warnings[0];
 }
 

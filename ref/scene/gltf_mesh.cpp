@@ -5,6 +5,7 @@
 #include "ref/scene/gltf_accessor.h"
 #include "ref/scene/tangents.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -237,7 +238,9 @@ std::vector<std::string> targetNamesOf(const tinygltf::Mesh& mesh, const std::st
     return out;
 }
 
-// docs/pipeline.md §2: by name; unnamed targets by index only when there are exactly 52.
+// docs/pipeline.md §2: by name; unnamed targets by index only when there are exactly 52. A
+// target that carries no FACS weight (no FACS name, or a FACS weight an earlier target already
+// carries) keeps a weight of its own, as glTF gives every target (docs/pose.md "Morph targets").
 void mapFacs(Mesh& mesh, std::size_t targetCount, const std::string& place, std::vector<std::string>& warnings) {
     mesh.targetFacs.assign(targetCount, -1);
     if (targetCount == 0) return;
@@ -245,25 +248,25 @@ void mapFacs(Mesh& mesh, std::size_t targetCount, const std::string& place, std:
         if (!mesh.targetNames.empty())
             warnings.push_back(place + ": extras.targetNames has " + std::to_string(mesh.targetNames.size()) +
                                " names for " + std::to_string(targetCount) + " morph targets: names not used");
-        if (targetCount == static_cast<std::size_t>(kFacsCount)) {
+        if (targetCount == static_cast<std::size_t>(kFacsCount))
             for (int k = 0; k < kFacsCount; ++k) mesh.targetFacs[k] = k;
-        } else {
-            warnings.push_back(place + ": " + std::to_string(targetCount) +
-                               " unnamed morph targets (not 52): ignored, no FACS name");
-        }
         return;
     }
-    std::string unmapped;
-    int unmappedCount = 0;
+    std::array<int, kFacsCount> carrier;
+    carrier.fill(-1);
     for (std::size_t k = 0; k < targetCount; ++k) {
-        mesh.targetFacs[k] = facsIndex(mesh.targetNames[k]);
-        if (mesh.targetFacs[k] < 0) {
-            unmapped += (unmappedCount++ ? ", " : "") + mesh.targetNames[k];
+        const int f = facsIndex(mesh.targetNames[k]);
+        if (f < 0) continue;
+        if (carrier[f] >= 0) {
+            warnings.push_back(place + ": morph targets " + std::to_string(carrier[f]) + " (\"" +
+                               mesh.targetNames[carrier[f]] + "\") and " + std::to_string(k) + " (\"" +
+                               mesh.targetNames[k] + "\") both name the FACS weight " + std::string(kFacsNames[f]) +
+                               ": the first carries it, the second keeps a weight of its own");
+            continue;
         }
+        carrier[f] = static_cast<int>(k);
+        mesh.targetFacs[k] = f;
     }
-    if (unmappedCount > 0)
-        warnings.push_back(place + ": " + std::to_string(unmappedCount) +
-                           " morph targets have no FACS name and are ignored: " + unmapped);
 }
 
 }  // namespace
@@ -300,7 +303,11 @@ ConvertedMesh convertMesh(const tinygltf::Model& model, int meshIndex, const std
     if (!src.weights.empty() && src.weights.size() != targetCount)
         throw InputError(place + ": has " + std::to_string(src.weights.size()) + " weights for " +
                          std::to_string(targetCount) + " morph targets");
-    for (double w : src.weights) out.mesh.weights.push_back(static_cast<float>(w));
+    for (double w : src.weights) {
+        if (!std::isfinite(static_cast<float>(w)))
+            throw InputError(place + ": weights: not a finite float: " + std::to_string(w));
+        out.mesh.weights.push_back(static_cast<float>(w));
+    }
     mapFacs(out.mesh, targetCount, place, warnings);
     return out;
 }

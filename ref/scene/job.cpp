@@ -27,6 +27,13 @@
 
 namespace ohref::ref {
 
+MorphWeightDesc::MorphWeightDesc(int facsIndex, float w)
+    : facs(facsIndex), name(facsIndex >= 0 && facsIndex < kFacsCount ? std::string(kFacsNames[facsIndex]) : std::string()), weight(w) {}
+
+MorphWeightDesc::MorphWeightDesc(std::string targetName, float w) : facs(facsIndex(targetName)), weight(w) {
+    name = facs >= 0 ? std::string(kFacsNames[facs]) : std::move(targetName);
+}
+
 namespace {
 
 using Json = JsonReader::Json;
@@ -166,20 +173,21 @@ ClipDesc readClip(const JsonReader& r, const Json& v, const std::string& ptr) {
     return clip;
 }
 
-// FACS name -> weight, in file order; names matched as morph targets are (ref/scene/facs.h), and two
-// spellings of one FACS weight are an error rather than "the last one wins".
-void readMorphWeights(const JsonReader& r, const Json& v, const std::string& ptr,
-                      std::vector<std::pair<int, float>>& out) {
-    if (!v.is_object()) r.fail(ptr, "expected an object of FACS name: weight, got " + jsonCompact(v));
+// Name -> weight, in file order. A name that maps to a FACS weight (as morph target names are
+// matched, ref/scene/facs.h) is that weight, and two spellings of one FACS weight are an error
+// rather than "the last one wins"; any other name is a morph target's own name, checked against
+// the scene when the pose is evaluated (ref/pose/pose.h).
+void readMorphWeights(const JsonReader& r, const Json& v, const std::string& ptr, std::vector<MorphWeightDesc>& out) {
+    if (!v.is_object()) r.fail(ptr, "expected an object of morph target name: weight, got " + jsonCompact(v));
     out.clear();
     for (const auto& [name, weight] : v.items()) {
         const std::string p = jsonChild(ptr, name);
-        const int index = facsIndex(name);
-        if (index < 0) r.fail(p, "unknown FACS name (expected one of the 52 ARKit names, e.g. eyeBlinkLeft)");
-        for (const auto& [seen, w] : out)
-            if (seen == index)
-                r.fail(p, "names " + std::string(kFacsNames[index]) + ", which is already set in this object");
-        out.emplace_back(index, r.floatIn(weight, p, 0.0f, 1.0f));
+        if (name.empty()) r.fail(p, "an empty morph target name");
+        MorphWeightDesc d(name, r.floatIn(weight, p, 0.0f, 1.0f));
+        for (const MorphWeightDesc& seen : out)
+            if (d.facs >= 0 && seen.facs == d.facs)
+                r.fail(p, "names " + d.name + ", which is already set in this object");
+        out.push_back(std::move(d));
     }
 }
 
@@ -273,8 +281,7 @@ Json poseValue(const PoseDesc& pose) {
         }
     }
     Json weights = Json::object();
-    for (const auto& [index, w] : pose.morphWeights)
-        weights[std::string(kFacsNames.at(static_cast<size_t>(index)))] = floatValue(w);
+    for (const MorphWeightDesc& m : pose.morphWeights) weights[m.name] = floatValue(m.weight);
     j["morphWeights"] = weights;
     if (!pose.file.empty()) j["file"] = pose.file;
     return j;

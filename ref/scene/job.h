@@ -68,13 +68,26 @@ struct ClipDesc {
     bool loop = true;       // wrap clip time into [0, duration)
 };
 
+// One entry of a job's pose.morphWeights: a FACS weight, or a morph target's own name.
+struct MorphWeightDesc {
+    int facs = -1;     // FACS index 0..51; -1: `name` is the name of morph targets that carry no FACS weight
+    std::string name;  // a FACS weight's canonical name (kFacsNames), or the target name as the job spells it
+    float weight = 0.0f;
+    MorphWeightDesc() = default;
+    MorphWeightDesc(int facsIndex, float w);          // a FACS weight
+    MorphWeightDesc(std::string targetName, float w);  // by name: a FACS weight when the name maps to one
+    bool operator==(const MorphWeightDesc&) const = default;
+};
+
 struct PoseDesc {
     float time = 0.0f;  // seconds
     // Clips to blend. Empty (the default) means: the scene's first animation, weight 1, if any.
     std::vector<ClipDesc> clips;
     bool clipsGiven = false;  // "clips": [] explicitly means the rest pose
-    // Explicit FACS weights by name, applied after the clips; each in [0, 1].
-    std::vector<std::pair<int, float>> morphWeights;  // (FACS index, weight), in file order
+    // Explicit morph weights by name, applied after the clips, in file order; each in [0, 1]. A
+    // FACS name sets that FACS weight; any other name sets the targets of that name which carry
+    // no FACS weight (resolved against the scene when the pose is evaluated, docs/job.md).
+    std::vector<MorphWeightDesc> morphWeights;
     std::string file;  // a PoseFrame JSON (ref/pose/pose_file.h); replaces clips and time when set
 };
 

@@ -201,7 +201,7 @@ TEST(JobParse, FullExample) {
     EXPECT_EQ(job.pose.clips[1].offset, 0.5f);
     EXPECT_FALSE(job.pose.clips[1].loop);
     // File order, not alphabetical; "mouthSmile_R" is the variant of mouthSmileRight.
-    const std::vector<std::pair<int, float>> weights{
+    const std::vector<MorphWeightDesc> weights{
         {facsIndex("jawOpen"), 0.4f}, {facsIndex("eyeBlinkLeft"), 1.0f}, {facsIndex("mouthSmileRight"), 0.25f}};
     EXPECT_EQ(job.pose.morphWeights, weights);
     EXPECT_TRUE(job.pose.file.empty());
@@ -362,9 +362,14 @@ TEST(JobErrors, DuplicateKey) {
 }
 
 // An unknown FACS name is an error naming it; weights lie in [0, 1].
-TEST(JobErrors, UnknownFacsName) {
-    expectError(R"({"pose": {"morphWeights": {"jawOpen": 0.5, "eyeBlinkLeftt": 1}}})",
-                "job.json: /pose/morphWeights/eyeBlinkLeftt: unknown FACS name");
+// A name that is not a FACS name is a morph target's own name, checked against the scene when the
+// pose is evaluated (ref/pose/pose_test.cpp); the reader keeps it as spelled.
+TEST(JobErrors, MorphWeightNames) {
+    const Job job = parseJob(R"({"pose": {"morphWeights": {"jawOpen": 0.5, "Angry": 1}}})", "job.json");
+    ASSERT_EQ(job.pose.morphWeights.size(), 2u);
+    EXPECT_EQ(job.pose.morphWeights[1], MorphWeightDesc("Angry", 1.0f));
+    EXPECT_EQ(job.pose.morphWeights[1].facs, -1);
+    expectError(R"({"pose": {"morphWeights": {"": 0.5}}})", "job.json: /pose/morphWeights/: an empty morph target name");
     expectError(R"({"pose": {"morphWeights": {"jawOpen": 1.5}}})",
                 "job.json: /pose/morphWeights/jawOpen: 1.5 is out of range [0, 1]");
     expectError(R"({"pose": {"morphWeights": [0.5]}})", "job.json: /pose/morphWeights: expected an object");
@@ -377,11 +382,11 @@ TEST(JobErrors, UnknownFacsName) {
 TEST(JobParse, FacsVariantAccepted) {
     const Job job = parseJob(R"({"pose": {"morphWeights": {"eyeBlink_L": 0.75, "EyeBlinkRight": 0}}})", "job.json");
     ASSERT_EQ(job.pose.morphWeights.size(), 2u);
-    EXPECT_EQ(job.pose.morphWeights[0].first, facsIndex("eyeBlinkLeft"));
-    EXPECT_EQ(kFacsNames[job.pose.morphWeights[0].first], "eyeBlinkLeft");
-    EXPECT_EQ(job.pose.morphWeights[0].second, 0.75f);
-    EXPECT_EQ(kFacsNames[job.pose.morphWeights[1].first], "eyeBlinkRight");
-    EXPECT_EQ(job.pose.morphWeights[1].second, 0.0f);
+    EXPECT_EQ(job.pose.morphWeights[0].facs, facsIndex("eyeBlinkLeft"));
+    EXPECT_EQ(kFacsNames[job.pose.morphWeights[0].facs], "eyeBlinkLeft");
+    EXPECT_EQ(job.pose.morphWeights[0].weight, 0.75f);
+    EXPECT_EQ(kFacsNames[job.pose.morphWeights[1].facs], "eyeBlinkRight");
+    EXPECT_EQ(job.pose.morphWeights[1].weight, 0.0f);
 }
 
 // Relative paths resolve against the job file's folder; absolute and builtin: ones stay as given.

@@ -124,7 +124,9 @@ struct Mesh {
     std::vector<Primitive> primitives;
     std::vector<std::string> targetNames;  // mesh.extras.targetNames; may be empty
     std::vector<float> weights;            // mesh.weights (default morph weights)
-    // For each morph target, its FACS index 0..51 (ref/scene/facs.h), or -1 when it has none.
+    // For each morph target, the FACS weight 0..51 (ref/scene/facs.h) it carries, or -1: a target
+    // with no FACS name, or a second one for the same FACS weight, has a weight of its own
+    // (PoseFrame::targetWeights, docs/pose.md "Morph targets").
     std::vector<int> targetFacs;
 };
 
@@ -139,6 +141,7 @@ struct Node {
     std::optional<glm::mat4> matrix;
     int mesh = -1;
     int skin = -1;
+    std::vector<float> weights;  // node.weights: the mesh's default morph weights on this node; may be empty
     bool background = false;  // extras.background (docs/pipeline.md §5.6, DoF)
 };
 
