@@ -108,6 +108,32 @@ Texture morphTexture(const ref::Primitive& prim, const std::vector<int>& targets
     return uploadFloatTexture(kMorphTextureWidth, height, data);
 }
 
+// A flat-normal primitive's bind position, JOINTS_0 (as floats: exact below 2^24) and WEIGHTS_0,
+// 3 texels per vertex, row-major at kMorphTextureWidth: the skinning shader poses each triangle's
+// three corners from it (u_corners, shaders_skin.cpp). An unskinned primitive has joint 0, weight 1.
+Texture cornerTexture(const ref::Primitive& prim, bool skinned) {
+    const std::size_t n = prim.positions.size();
+    const std::size_t texels = std::max<std::size_t>(1, n * 3);
+    const int height = static_cast<int>((texels + kMorphTextureWidth - 1) / kMorphTextureWidth);
+    GLint maxSize = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+    if (height > maxSize)
+        throw GlError("the flat-normal corners need a " + std::to_string(kMorphTextureWidth) + "x" +
+                      std::to_string(height) + " texture, over GL_MAX_TEXTURE_SIZE " + std::to_string(maxSize));
+    std::vector<float> data(static_cast<std::size_t>(height) * kMorphTextureWidth * 4, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        float* texel = &data[v * 3 * 4];
+        std::memcpy(texel, glm::value_ptr(prim.positions[v]), 3 * sizeof(float));
+        const glm::uvec4 j = skinned ? prim.joints[v] : glm::uvec4(0u);
+        const glm::vec4 w = skinned ? prim.weights[v] : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+        for (int c = 0; c < 4; ++c) {
+            texel[4 + c] = static_cast<float>(j[c]);
+            texel[8 + c] = w[c];
+        }
+    }
+    return uploadFloatTexture(kMorphTextureWidth, height, data);
+}
+
 // ohref's decoded mip chain (shading/texture.h) as a GL texture: RGBA32F when float textures
 // can be filtered (OES_texture_float_linear), else RGBA16F.
 Texture materialTexture(const raster::Image<raster::Rgba8>& image, bool srgb, bool floatLinear) {
@@ -280,6 +306,8 @@ void GpuScene::uploadVertices(GpuDraw& d, const ref::Primitive& prim, bool skinn
         const float uv[4] = {uv0.x, uv0.y, uv1.x, uv1.y};
         std::memcpy(&uvs[i * 4], uv, sizeof uv);
     }
+    d.flat = prim.flatNormals;
+    if (d.flat) d.corners = cornerTexture(prim, skinned);
     d.bindPose = makeBuffer();
     glBindBuffer(GL_ARRAY_BUFFER, d.bindPose.id());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bind.size() * sizeof(BindVertex)), bind.data(), GL_STATIC_DRAW);
@@ -341,6 +369,8 @@ void GpuScene::skin() {
         glUniform1iv(skinProgram_.uniform("u_morphChannels"), 52, d.morphChannels.data());
         skinProgram_.set("u_vertexCount", d.primitiveVertices);
         skinProgram_.set("u_morphFirst", d.morphFirst ? 1 : 0);
+        skinProgram_.bindTexture("u_corners", 2, GL_TEXTURE_2D, d.corners.id());  // 0 unless flat: never read
+        skinProgram_.set("u_flat", d.flat ? 1 : 0);
         glBindVertexArray(d.skinVao.id());
         glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, d.posed.id());
         glBeginTransformFeedback(GL_POINTS);

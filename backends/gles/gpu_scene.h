@@ -6,7 +6,9 @@
 // normal, tangent, JOINTS_0, WEIGHTS_0, vertex index), its joint palette and normal matrices
 // (the PoseFrame's, ref::normalMatrices; an unskinned mesh gets its node's world matrix as joint 0
 // with weight 1 and is morphed before it, as ohref does), its morph deltas, and the posed buffer
-// that skin() fills by transform feedback: the input of every later pass, never read back.
+// that skin() fills by transform feedback: the input of every later pass, never read back. A
+// flat-normal primitive also holds its corners (bind position, joints, weights per vertex), from
+// which every vertex poses its triangle to take the posed face normal (shaders_skin.cpp).
 //
 // Indexed (the frame) or de-indexed (--mode ids: three vertices per triangle, so a flat varying
 // from gl_VertexID / 3 names the triangle, WebGL 2 having no gl_PrimitiveID). Material textures
@@ -52,6 +54,8 @@ struct GpuDraw {
     Buffer bindPose, posed, uvs, indices;
     VertexArray skinVao, drawVao;
     Texture palette, morphs;
+    Texture corners;    // flat: the bind positions, joints and weights the shader poses corners from
+    bool flat = false;  // ref::Primitive::flatNormals: the posed normal is the posed triangle's
     int morphCount = 0;
     std::array<float, 52> morphWeights{};
     std::array<int, 52> morphTargets{}, morphChannels{};
