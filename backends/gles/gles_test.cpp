@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace ohref::gles {
 namespace {
@@ -73,6 +74,31 @@ TEST(GlesSkinning, TransformFeedbackMatchesOhrefWithMorphs) {
         // Metres and unit vectors: a few float ulps (the GPU may contract a·b + c into an FMA).
         EXPECT_LE(maxSkinningDifference(loaded.scene, job), 1e-6f);
     }
+}
+
+// Targets that carry no FACS weight are added after the FACS weights, as ohref adds them
+// (ref::activeMorphs): RobotExpressive's face with a job's "Angry" and "Sad", over its Idle clip.
+TEST(GlesSkinning, TargetsWithWeightsOfTheirOwnMatchOhref) {
+    const std::string robot = OHREF_SHARED_DIR "/assets/RobotExpressive/RobotExpressive.glb";
+    if (!std::filesystem::exists(robot)) GTEST_SKIP() << "needs ../shared/assets: no " << robot;
+    std::string why;
+    if (!eglAvailable(&why)) GTEST_SKIP() << "no EGL display with OpenGL ES 3.0 here: " << why;
+    ref::Job job = ref::defaultJob();
+    job.scene = robot;
+    job.pose.time = 0.7f;
+    job.pose.clipsGiven = true;
+    job.pose.clips = {ref::ClipDesc{"Idle"}};
+    job.pose.morphWeights = {{"Angry", 1.0f}, {"Sad", 0.5f}};
+    const ref::LoadResult loaded = ref::loadScene(job);
+    const ref::CpuPhase cpu = ref::runCpuPhase(loaded.scene, job);
+    std::size_t own = 0;
+    for (const ref::PosedMesh& m : cpu.posed.meshes)
+        for (const ref::Primitive& p : loaded.scene.meshes[m.mesh].primitives)
+            own += ref::activeMorphs(loaded.scene, cpu.pose, m.node, p).size();
+    EXPECT_EQ(own, 6u);  // the Head's three primitives, two targets each
+    EglContext context;
+    // Positions up to 5 units: a few float ulps.
+    EXPECT_LE(maxSkinningDifference(loaded.scene, job), 4e-6f);
 }
 
 }  // namespace
