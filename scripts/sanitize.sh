@@ -4,7 +4,7 @@
 #   scripts/sanitize.sh asan       # only AddressSanitizer + UndefinedBehaviorSanitizer
 #   scripts/sanitize.sh tsan       # only ThreadSanitizer
 # 1. build-asan: clang++, OHREF_SANITIZE=address,undefined at -O1, every target, and the WHOLE
-#    ctest suite run there (leaks included). The same build has OHREF_FUZZ=ON, so the libFuzzer
+#    ctest suite run there (leaks included), in random order (CI's second order of the suite). The same build has OHREF_FUZZ=ON, so the libFuzzer
 #    targets come with it: `OHREF_FUZZ_BUILD_DIR=build-asan scripts/fuzz.sh N` then builds
 #    nothing but links the targets (one sanitizer build for CI instead of two).
 # 2. build-tsan: clang++, OHREF_SANITIZE=thread, only the test programs that hold the threaded
@@ -42,7 +42,7 @@ for step in "${steps[@]}"; do
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DOHREF_SANITIZE=address,undefined -DOHREF_FUZZ=ON > /dev/null
       cmake --build build-asan -j"$jobs"
       ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1} \
-        ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1500 -E "$asan_excluded|^Gles"
+        ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1500 --schedule-random -E "$asan_excluded|^Gles"
       # The GLES backend's tests with leak detection off: Mesa's driver (loaded with dlopen, its
       # shaders JIT-compiled) keeps allocations until exit that LeakSanitizer cannot attribute;
       # ASan's and UBSan's checks of every access stay on.
