@@ -32,6 +32,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+# Zstandard, for KTX2 levels with supercompressionScheme 2 (ref/io/ktx2.cpp); Debian's libzstd-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory of its
 # target (a build-machine leftover; OIIO's public headers do not need OpenCV). CMake refuses an
@@ -124,7 +127,7 @@ ohref_folder_library(raster DIRS raster DEPS glm::glm TBB::tbb Imath::Imath)
 ohref_folder_library(shading DIRS shading DEPS ohref_raster)
 ohref_folder_library(post DIRS post DEPS ohref_shading)
 ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-  nlohmann_json::nlohmann_json OpenSSL::Crypto TEST_DEPS ohref_scene)
+  nlohmann_json::nlohmann_json OpenSSL::Crypto PkgConfig::ZSTD TEST_DEPS ohref_scene)
 ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_shading
   TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm TEST_DEPS ohref_pose)
 ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)

@@ -13,6 +13,7 @@ packages=(
   libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
   libssl-dev                             # SHA-256 (libcrypto's EVP digests)
+  libzstd-dev                            # KTX2 textures with Zstandard supercompression
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # ohref-gles on Mesa llvmpipe (optional)
