@@ -115,6 +115,10 @@ Texture2D makeTexture(const Image<Rgba8>& image, bool srgb) {
     if (image.width <= 0 || image.height <= 0 || image.empty())
         throw std::invalid_argument("makeTexture: empty image (" + std::to_string(image.width) + "×" +
                                     std::to_string(image.height) + ")");
+    return buildChain(decodeTexels(image, srgb));
+}
+
+Image<Rgba32f> decodeTexels(const Image<Rgba8>& image, bool srgb) {
     // docs/algorithms.md §7.6: decode per texel before filtering; sRGB rgb by the exact table, alpha
     // (and linear data) as byte / 255, one correctly rounded float division.
     Image<Rgba32f> level0(image.width, image.height, Rgba32f{});
@@ -127,7 +131,30 @@ Texture2D makeTexture(const Image<Rgba8>& image, bool srgb) {
                           : Rgba32f{p.r / 255.0f, p.g / 255.0f, p.b / 255.0f, p.a / 255.0f};
         }
     });
-    return buildChain(std::move(level0));
+    return level0;
+}
+
+Texture2D makeTextureFromLevels(std::vector<Image<Rgba32f>> levels) {
+    if (levels.empty() || levels[0].width <= 0 || levels[0].height <= 0 || levels[0].empty())
+        throw std::invalid_argument("makeTextureFromLevels: no level 0");
+    const int w = levels[0].width, h = levels[0].height;
+    int fullChain = 1;
+    while ((std::max(w, h) >> fullChain) > 0) ++fullChain;
+    if (static_cast<int>(levels.size()) > fullChain)
+        throw std::invalid_argument("makeTextureFromLevels: " + std::to_string(levels.size()) +
+                                    " levels, the full chain has " + std::to_string(fullChain));
+    Texture2D tex;
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        const int lw = std::max(1, w >> l), lh = std::max(1, h >> l);
+        if (levels[l].width != lw || levels[l].height != lh ||
+            levels[l].pixels.size() != static_cast<std::size_t>(lw) * lh)
+            throw std::invalid_argument("makeTextureFromLevels: level " + std::to_string(l) + " is " +
+                                        std::to_string(levels[l].width) + "×" + std::to_string(levels[l].height) +
+                                        ", expected " + std::to_string(lw) + "×" + std::to_string(lh));
+        tex.sizes.emplace_back(static_cast<float>(lw), static_cast<float>(lh));
+    }
+    tex.levels = std::move(levels);
+    return tex;
 }
 
 Texture2D makeTexture(Image<Rgba32f> level0) {

@@ -63,6 +63,16 @@ Texture2D makeTexture(const raster::Image<raster::Rgba8>& image, bool srgb);
 // The same chain from linear float data already decoded (environments, tests).
 Texture2D makeTexture(raster::Image<raster::Rgba32f> level0);
 
+// The per-texel decode of makeTexture alone (no mips): sRGB rgb via srgb8ToLinear and alpha
+// byte / 255, or every channel byte / 255.
+raster::Image<raster::Rgba32f> decodeTexels(const raster::Image<raster::Rgba8>& image, bool srgb);
+
+// A texture of the given levels as they are, none generated (KTX2: the file's own levels).
+// Level l must be max(1, floor(W/2^l)) × max(1, floor(H/2^l)) of level 0, and there may be
+// fewer levels than the full chain: the sampler then clamps the level of detail to the last
+// one, as GL does with TEXTURE_MAX_LEVEL = levels − 1. Throws std::invalid_argument otherwise.
+Texture2D makeTextureFromLevels(std::vector<raster::Image<raster::Rgba32f>> levels);
+
 // The 2×2 box reduction of one level into the next (sizes and odd-size rule above).
 raster::Image<raster::Rgba32f> downsampleBox(const raster::Image<raster::Rgba32f>& level);
 

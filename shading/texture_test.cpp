@@ -382,3 +382,62 @@ TEST(TextureTransform, DerivativesIgnoreOffset) {
 
 }  // namespace
 }  // namespace ohref::shading
+
+namespace ohref::shading {
+namespace {
+
+raster::Image<raster::Rgba32f> flatLevel(int w, int h, float v) {
+    return raster::Image<raster::Rgba32f>(w, h, raster::Rgba32f{v, v, v, 1.0f});
+}
+
+// A file's own levels, fewer than the full chain: GL with TEXTURE_MAX_LEVEL = levels − 1 clamps
+// the level of detail to the last level, for every mipmap filter.
+TEST(TextureFromLevels, FewerLevelsClampTheLodToTheLastOne) {
+    std::vector<raster::Image<raster::Rgba32f>> levels;
+    levels.push_back(flatLevel(8, 4, 0.25f));
+    levels.push_back(flatLevel(4, 2, 0.5f));  // 2 of the 4 levels of 8×4
+    const Texture2D tex = makeTextureFromLevels(std::move(levels));
+    ASSERT_EQ(tex.maxLevel(), 1);
+    EXPECT_EQ(tex.sizes[1], glm::vec2(4.0f, 2.0f));
+    for (MinFilter f : {MinFilter::LinearMipmapLinear, MinFilter::NearestMipmapNearest, MinFilter::LinearMipmapNearest,
+                        MinFilter::NearestMipmapLinear}) {
+        SamplerState s;
+        s.minFilter = f;
+        EXPECT_EQ(sampleLod(tex, s, {0.3f, 0.6f}, 6.0f).r, 0.5f) << static_cast<int>(f);
+        // Derivatives of 64 texels of level 0 (λ = 6) through sampleGrad too.
+        EXPECT_EQ(sampleGrad(tex, s, {0.3f, 0.6f}, {8.0f, 0.0f}, {0.0f, 0.0f}).r, 0.5f) << static_cast<int>(f);
+    }
+    SamplerState s;
+    // λ = 0.5 between the two levels: mix(0.25, 0.5, 0.5).
+    EXPECT_EQ(sampleLod(tex, s, {0.3f, 0.6f}, 0.5f).r, 0.375f);
+}
+
+TEST(TextureFromLevels, LevelSizesMustFollowTheChain) {
+    std::vector<raster::Image<raster::Rgba32f>> levels;
+    levels.push_back(flatLevel(8, 4, 0.0f));
+    levels.push_back(flatLevel(4, 4, 0.0f));
+    EXPECT_THROW((void)makeTextureFromLevels(levels), std::invalid_argument);
+    levels[1] = flatLevel(4, 2, 0.0f);
+    for (int i = 0; i < 3; ++i) levels.push_back(flatLevel(1, 1, 0.0f));  // 5 levels, the chain has 4
+    EXPECT_THROW((void)makeTextureFromLevels(levels), std::invalid_argument);
+    EXPECT_THROW((void)makeTextureFromLevels({}), std::invalid_argument);
+}
+
+// makeTexture is decodeTexels then the box chain: the same level 0 bits.
+TEST(TextureFromLevels, DecodeTexelsIsMakeTexturesLevel0) {
+    raster::Image<raster::Rgba8> img(3, 2);
+    for (std::size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = {static_cast<std::uint8_t>(40 * i), static_cast<std::uint8_t>(255 - 30 * i), 7, 128};
+    for (bool srgb : {false, true}) {
+        const raster::Image<raster::Rgba32f> d = decodeTexels(img, srgb);
+        const Texture2D t = makeTexture(img, srgb);
+        for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+            EXPECT_EQ(d.pixels[i].r, t.levels[0].pixels[i].r);
+            EXPECT_EQ(d.pixels[i].g, t.levels[0].pixels[i].g);
+            EXPECT_EQ(d.pixels[i].a, 128.0f / 255.0f);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace ohref::shading

@@ -41,6 +41,7 @@ int run(int argc, char** argv) {
     commands.push_back(poseCommand());
     commands.push_back(exportSceneCommand());
     commands.push_back(infoCommand());
+    commands.push_back(textureCommand());
     commands.push_back(checkVisibilityCommand());
     commands.push_back(checkShadowsCommand());
     commands.push_back(diffCommand());

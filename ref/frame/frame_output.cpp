@@ -166,6 +166,9 @@ void writePassesSheet(const Frame& frame, const std::string& path) {
                             rgb[0] = d.r / 255.0f, rgb[1] = d.g / 255.0f, rgb[2] = d.b / 255.0f;
                         } else if constexpr (std::is_same_v<P, raster::Rgba8>) {
                             rgb[0] = p.r / 255.0f, rgb[1] = p.g / 255.0f, rgb[2] = p.b / 255.0f;
+                        } else if constexpr (std::is_same_v<P, raster::Rgba32f>) {
+                            rgb[0] = std::clamp(p.r, 0.0f, 1.0f), rgb[1] = std::clamp(p.g, 0.0f, 1.0f),
+                            rgb[2] = std::clamp(p.b, 0.0f, 1.0f);
                         } else if constexpr (std::is_same_v<P, std::uint32_t>) {
                             const std::uint32_t hsh = (p == raster::kNoTriangle ? 0u : (p + 1u) * 2654435761u);
                             rgb[0] = ((hsh >> 8) & 255) / 255.0f, rgb[1] = ((hsh >> 16) & 255) / 255.0f,

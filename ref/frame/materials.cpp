@@ -31,7 +31,8 @@ shading::SamplerState samplerState(const Sampler& s) {
 }  // namespace
 
 void TextureSet::require(const TextureRef& ref, bool srgb) {
-    if (ref.valid()) wanted_.push_back(ref.texture * 2 + (srgb ? 1 : 0));
+    // A KTX2 texture brings its own decoded levels (its format, not the slot, decides the decode).
+    if (ref.valid() && !scene_.textures[ref.texture].levels) wanted_.push_back(ref.texture * 2 + (srgb ? 1 : 0));
 }
 
 void TextureSet::build() {
@@ -42,7 +43,8 @@ void TextureSet::build() {
 shading::TextureBinding TextureSet::bind(const TextureRef& ref, bool srgb) const {
     shading::TextureBinding b;
     if (!ref.valid()) return b;
-    b.texture = built_[ref.texture * 2 + (srgb ? 1 : 0)].get();
+    const Texture& t = scene_.textures[ref.texture];
+    b.texture = t.levels ? t.levels.get() : built_[ref.texture * 2 + (srgb ? 1 : 0)].get();
     b.sampler = samplerState(ref.sampler);
     b.texCoord = ref.texCoord == 1 ? 1 : 0;
     b.hasTransform = ref.hasTransform;

@@ -1,7 +1,8 @@
 // ref/frame/materials.h: the frame's textures and materials as the forward pass samples them.
 //
 // TextureSet builds one mip chain (shading/texture.h) per (scene texture, colour space) that a
-// drawn material uses, once per frame and in a fixed order; surfaceMaterial binds a glTF material
+// drawn material uses, once per frame and in a fixed order (a KTX2 texture's own decoded levels
+// are used as they are, in any slot); surfaceMaterial binds a glTF material
 // (ref/scene/scene.h) to those chains with its samplers and texture transforms. BLEND is drawn as
 // MASK (the frame is opaque; docs/scene.md).
 #pragma once

@@ -150,6 +150,9 @@ void addLayer(const std::string& layer, const Image<Rgba16f>& image, ExrChannels
 void addLayer(const std::string& layer, const Image<Rgb16f>& image, ExrChannels& out) {
     addChannels(layer, image, Imf::HALF, {"R", "G", "B"}, out);
 }
+void addLayer(const std::string& layer, const Image<raster::Rgba32f>& image, ExrChannels& out) {
+    addChannels(layer, image, Imf::FLOAT, {"R", "G", "B", "A"}, out);
+}
 void addLayer(const std::string& layer, const Image<float>& image, ExrChannels& out) {
     addChannels(layer, image, Imf::FLOAT, {"Y"}, out);
 }

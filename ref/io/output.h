@@ -7,6 +7,7 @@
 //   Image<Rgb16f>    → <layer>.R .G .B      HALF, bit-exact
 //   Image<Rgba8>     → <layer>.R .G .B .A   HALF holding code/255 rounded to nearest;
 //                                           round(h·255) gives the code back exactly (tested for all 256)
+//   Image<Rgba32f>   → <layer>.R .G .B .A   FLOAT, exact (decoded textures: `ohref texture`)
 //   Image<float>     → <layer>.Y            FLOAT (single-channel data, e.g. depth as float)
 //   Image<uint32_t>  → <layer>.Y            UINT  (triangle IDs, depth24 codes), exact
 // Row 0 of every image is the top row of the file and is written first; framebuffers kept in
@@ -45,7 +46,7 @@ namespace ohref::ref {
 struct ExrLayer {
     std::string name;
     std::variant<const raster::Image<raster::Rgba16f>*, const raster::Image<raster::Rgb16f>*,
-                 const raster::Image<raster::Rgba8>*, const raster::Image<float>*,
+                 const raster::Image<raster::Rgba8>*, const raster::Image<raster::Rgba32f>*, const raster::Image<float>*,
                  const raster::Image<std::uint32_t>*>
         image;
 };

@@ -3,6 +3,7 @@
 #include "ref/io/error.h"
 #include "ref/scene/gltf_accessor.h"
 #include "ref/scene/limits.h"
+#include "ref/scene/texture_file.h"
 
 #include <cmath>
 #include <cstdint>
@@ -11,60 +12,6 @@
 namespace ohref::ref::gltf {
 
 namespace {
-
-// RGBA8 from a decoded tinygltf image: grey, grey+alpha and RGB expanded, 16 bits rounded.
-raster::Image<raster::Rgba8> toRgba8(const tinygltf::Image& img, const std::string& place) {
-    const int channels = img.component, bytesPer = img.bits / 8;
-    if (img.width <= 0 || img.height <= 0 || channels < 1 || channels > 4 || (bytesPer != 1 && bytesPer != 2) ||
-        img.image.size() < static_cast<std::size_t>(img.width) * img.height * channels * bytesPer)
-        throw InputError(place + ": decoded to an unexpected layout");
-    raster::Image<raster::Rgba8> out(img.width, img.height);
-    const auto channel = [&](std::size_t pixel, int c) -> std::uint8_t {
-        const std::size_t at = (pixel * channels + c) * bytesPer;
-        if (bytesPer == 1) return img.image[at];
-        std::uint16_t v;
-        std::memcpy(&v, img.image.data() + at, 2);
-        return static_cast<std::uint8_t>((static_cast<std::uint32_t>(v) * 255 + 32767) / 65535);
-    };
-    for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-        raster::Rgba8& p = out.pixels[i];
-        if (channels <= 2) {
-            p.r = p.g = p.b = channel(i, 0);
-            p.a = channels == 2 ? channel(i, 1) : 255;
-        } else {
-            p.r = channel(i, 0), p.g = channel(i, 1), p.b = channel(i, 2);
-            p.a = channels == 4 ? channel(i, 3) : 255;
-        }
-    }
-    return out;
-}
-
-// The width and height a PNG (IHDR) or JPEG (its SOFn marker) declares, read before decoding;
-// false when the header is neither (the decoder then says what is wrong).
-bool encodedImageSize(const std::vector<unsigned char>& b, std::uint64_t& w, std::uint64_t& h) {
-    const auto be16 = [&](std::size_t at) { return static_cast<std::uint64_t>(b[at]) << 8 | b[at + 1]; };
-    const auto be32 = [&](std::size_t at) { return be16(at) << 16 | be16(at + 2); };
-    static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (b.size() >= 24 && std::memcmp(b.data(), kPng, 8) == 0) {
-        w = be32(16), h = be32(20);
-        return true;
-    }
-    if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return false;
-    for (std::size_t at = 2; at + 9 < b.size();) {
-        if (b[at] != 0xFF) return false;
-        const unsigned char marker = b[at + 1];
-        if (marker == 0xFF) {  // fill byte
-            ++at;
-            continue;
-        }
-        if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC) {
-            h = be16(at + 5), w = be16(at + 7);
-            return true;
-        }
-        at += 2 + be16(at + 2);
-    }
-    return false;
-}
 
 Sampler samplerOf(const tinygltf::Model& model, int index, const std::string& place) {
     Sampler s;
@@ -152,26 +99,7 @@ void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& 
         const tinygltf::Image& src = model.images[i];
         const std::string label = !src.name.empty() ? src.name : src.uri.rfind("data:", 0) == 0 ? "" : src.uri;
         const std::string place = file + ": image " + std::to_string(i) + " (\"" + label + "\")";
-        // Refused before decoding: an encoded image or a declared size above the limits.
-        if (src.image.size() > kMaxEncodedImageBytes)
-            throw InputError(place + ": " + std::to_string(src.image.size()) + " bytes, above the limit of " +
-                             std::to_string(kMaxEncodedImageBytes) + " (docs/scene.md \"Limits\")");
-        std::uint64_t w = 0, h = 0;
-        if (encodedImageSize(src.image, w, h) && (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels))
-            throw InputError(place + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
-                             std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
-                             " in all (docs/scene.md \"Limits\")");
-        tinygltf::Image decoded;
-        std::string err, warn;
-        if (src.image.empty() ||
-            !tinygltf::LoadImageData(&decoded, static_cast<int>(i), &err, &warn, 0, 0, src.image.data(),
-                                     static_cast<int>(src.image.size()), nullptr))
-            throw InputError(place + ": does not decode as PNG or JPEG (" + std::to_string(src.image.size()) +
-                             " bytes)");
-        Texture t;
-        t.name = label;
-        t.image = toRgba8(decoded, place);
-        scene.textures.push_back(std::move(t));
+        scene.textures.push_back(decodeTexture(src.image, place, label));
     }
 }
 

@@ -13,12 +13,14 @@
 #pragma once
 
 #include "raster/image.h"
+#include "shading/texture.h"
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,11 +46,18 @@ struct Sampler {
     friend bool operator==(const Sampler&, const Sampler&) = default;
 };
 
-// A decoded image: RGBA8, row 0 = top row of the file (glTF UV (0,0)). Whether it holds sRGB or
-// linear data is decided by the material slot that uses it, not by the image.
+// A decoded image: RGBA8, row 0 = top row of the file (glTF UV (0,0)). For PNG and JPEG, whether
+// it holds sRGB or linear data is decided by the material slot that uses it, not by the image,
+// and the frame builds its mip chain. A KTX2 texture (docs/scene.md "KTX2") carries the file's
+// own levels in `levels`, decoded to linear float as the GPU samples its format (BC7 sRGB per
+// texel through the exact table, BC7 UNORM as byte / 255, BC5 as the specification's float),
+// whatever the slot; `image` then holds level 0 in 8 bits (BC7 exactly, BC5 rounded), which only
+// the export and ohref-gles read.
 struct Texture {
     std::string name;
     raster::Image<raster::Rgba8> image;
+    std::shared_ptr<const shading::Texture2D> levels;  // KTX2 only; null for PNG/JPEG
+    std::string format = "RGBA8";  // made in code; "PNG", "JPEG", "KTX2 BC7_SRGB", "KTX2 BC7_UNORM", "KTX2 BC5_UNORM"
 };
 
 // One texture slot of a material. `texture < 0` means the slot is empty.
