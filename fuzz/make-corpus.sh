@@ -3,7 +3,7 @@
 # inputs and, when ../shared/assets exists, its small glTF files. Nothing is written into the
 # repository: OUT_DIR is normally a temporary folder made by scripts/fuzz.sh.
 #   fuzz/make-corpus.sh OUT_DIR [OHREF_BINARY]     # binary default: build-fuzz/ohref
-# Makes OUT_DIR/{gltf,job,pose,image}:
+# Makes OUT_DIR/{gltf,job,pose,image,ktx2}:
 #   gltf   a one-triangle .gltf with a data: buffer (tests/data/triangle.gltf), it and the built-in human
 #          exported as .glb by `ohref export-scene` (each when not larger than
 #          OHREF_SEED_MAX_BYTES), and every .glb or
@@ -13,6 +13,8 @@
 #   pose   `ohref pose` of the default job and of the golden jobs on builtin:human
 #   image  `ohref render --width 16 --height 9` EXR and PNG (quality high and low), and
 #          `ohref pass skinning` posed vertices of the built-in human and of the triangle
+#   ktx2   a 4x4 BC7_SRGB KTX2 of one mode-6 block, written here byte by byte, and the .ktx2
+#          files of ../shared/assets/ktx2 when it exists
 # Seeds above OHREF_SEED_MAX_BYTES (default 256 KiB) are left out: they slow every execution
 # (the exported human is 15 MB, its posed vertices 800 KB, the frame EXR at high 1.2 MB).
 # Committed regression inputs (fuzz/regressions/<target>/) are added to their target's seeds.
@@ -21,7 +23,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:?usage: fuzz/make-corpus.sh OUT_DIR [OHREF_BINARY]}
 ohref=$(realpath "${2:-$repo/build-fuzz/ohref}")
 max_bytes=${OHREF_SEED_MAX_BYTES:-262144}
-mkdir -p "$out"/{gltf,job,pose,image}
+mkdir -p "$out"/{gltf,job,pose,image,ktx2}
 out=$(cd "$out" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -63,10 +65,24 @@ for f in "$out"/image/*; do
   if ! small "$f"; then rm "$f"; fi
 done
 
+# KTX2: identifier, header (vkFormat 146, typeSize 1, 4x4, depth 0, layers 0, faces 1, 1 level,
+# no supercompression), index (DFD at 104, 44 bytes), level 0 at 160 (16 bytes), the DFD (basic
+# block: BC7 model 134, BT.709, sRGB, 4x4 blocks of 16 bytes, one sample), padding, one block.
+le32() { printf '\\x%02x\\x%02x\\x%02x\\x%02x' $(($1 & 255)) $(($1 >> 8 & 255)) $(($1 >> 16 & 255)) $(($1 >> 24 & 255)); }
+{
+  printf '\xabKTX 20\xbb\r\n\x1a\n'
+  for v in 146 1 4 4 0 0 1 1 0 104 44 0 0 0 0 0 0 160 0 16 0 16 0; do printf "$(le32 $v)"; done
+  for v in 44 0 $((2 | 40 << 16)) $((134 | 1 << 8 | 2 << 16)) $((3 | 3 << 8)) 16 0 $((127 << 16)) 0 0 0  0 0 0; do
+    printf "$(le32 $v)"
+  done
+  printf "$(le32 $((0x40 | 0x91 << 8 | 0x2c << 16 | 0xe7 << 24)))$(le32 0x5a3c1f08)$(le32 0x0d6b2e97)$(le32 0xc4f0813b)"
+} > "$out/ktx2/bc7_srgb_4x4.ktx2"
+if [[ -d "$repo/../shared/assets/ktx2" ]]; then cp "$repo"/../shared/assets/ktx2/*.ktx2 "$out/ktx2/"; fi
+
 # Committed regression inputs.
-for t in gltf job pose image; do
+for t in gltf job pose image ktx2; do
   if [[ -d "$repo/fuzz/regressions/$t" ]]; then cp "$repo/fuzz/regressions/$t"/* "$out/$t/" 2>/dev/null || true; fi
 done
-for t in gltf job pose image; do
+for t in gltf job pose image ktx2; do
   echo "fuzz corpus $t: $(ls "$out/$t" | wc -l) files, $(du -sk "$out/$t" | cut -f1) KiB"
 done

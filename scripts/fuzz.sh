@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-30}
 build_dir=${OHREF_FUZZ_BUILD_DIR:-build-fuzz}
 findings=$(mkdir -p "${OHREF_FUZZ_FINDINGS:-$build_dir/fuzz-findings}" && cd "${OHREF_FUZZ_FINDINGS:-$build_dir/fuzz-findings}" && pwd)
-targets=(${OHREF_FUZZ_TARGETS:-fuzz_gltf fuzz_job fuzz_pose fuzz_image})
+targets=(${OHREF_FUZZ_TARGETS:-fuzz_gltf fuzz_job fuzz_pose fuzz_image fuzz_ktx2})
 jobs=${OHREF_FUZZ_JOBS:-$(nproc)}
 
 # Packages, as scripts/setup.sh installs them (the rest of ohref's come from there).
