@@ -33,7 +33,7 @@ class DiffCommand final : public Command {
         diff->add_option("--tolerances", diffOptions.tolerancesFile, "Tolerance file (JSON, per layer; docs/diff.md)");
         diff->add_option("--heatmap", diffOptions.heatmapPng, "Write a heatmap PNG of the error");
         diff->add_option("--json", diffOptions.jsonOut, "Write every metric as JSON");
-        diff->add_option("--flip-ppd", diffOptions.flipPpd, "FLIP pixels per degree (default 67)");
+        diff->add_option("--flip-ppd", diffOptions.flipPpd, "FLIP pixels per degree (default 67.0206, NVIDIA's)");
         return diff;
     }
     int run() override {

@@ -24,6 +24,8 @@
 // Not here: the command line (ref/app/main.cpp maps InputError to exit 2), rendering.
 #pragma once
 
+#include "ref/verify/flip.h"
+
 #include <limits>
 #include <string>
 #include <vector>
@@ -42,7 +44,7 @@ struct DiffOptions {
     double allowedFailShare = 0.0;    // a layer passes when at most this share of pixels fails
     std::string tolerancesFile;       // JSON, per layer; its keys override the values above
     std::string heatmapPng, jsonOut;  // optional outputs of runDiff
-    double flipPpd = 67.0;            // ꟻLIP pixels per degree
+    double flipPpd = FlipParams{}.ppd;  // ꟻLIP pixels per degree (NVIDIA's default, ref/verify/flip.h)
 };
 
 struct ChannelMetrics {

@@ -30,19 +30,14 @@ struct Plane {
     double at(int x, int y) const { return v[static_cast<std::size_t>(y) * width + x]; }
 };
 
-enum class Border { Clamp, Mirror };
-
-int borderIndex(int i, int n, Border border) {
-    if (border == Border::Clamp) return std::clamp(i, 0, n - 1);
-    // Mirror with the edge sample repeated (… b a | a b …), folded until it lands inside.
-    while (i < 0 || i >= n) i = i < 0 ? -i - 1 : 2 * n - i - 1;
-    return i;
-}
+// Every filter clamps to the edge (… a a | a b …), as NVIDIA's implementation does in both its
+// colour and its feature filters.
+int borderIndex(int i, int n) { return std::clamp(i, 0, n - 1); }
 
 // One separable pass: out = in * k along x (horizontal) or y, k indexed from −r to r. Each
 // output is Σ_t k[t]·in[i + t] in tap order in both directions; the border is resolved once per
 // row (a padded copy) or once per source row, so the inner loops are plain dot products.
-Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal, Border border) {
+Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal) {
     Plane out{in.width, in.height, std::vector<double>(in.v.size(), 0.0)};
     const int r = static_cast<int>(k.size() / 2), w = in.width;
     ohref::parallelFor(tbb::blocked_range<int>(0, in.height, 16), [&](const tbb::blocked_range<int>& rows) {
@@ -50,7 +45,7 @@ Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal,
         for (int y = rows.begin(); y < rows.end(); ++y) {
             double* dst = &out.at(0, y);
             if (horizontal) {
-                for (int i = 0; i < w + 2 * r; ++i) padded[i] = in.at(borderIndex(i - r, w, border), y);
+                for (int i = 0; i < w + 2 * r; ++i) padded[i] = in.at(borderIndex(i - r, w), y);
                 for (int x = 0; x < w; ++x) {
                     double sum = 0.0;
                     for (int t = 0; t <= 2 * r; ++t) sum += k[t] * padded[x + t];
@@ -58,7 +53,7 @@ Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal,
                 }
             } else {
                 for (int t = 0; t <= 2 * r; ++t) {
-                    const double* src = in.v.data() + static_cast<std::size_t>(borderIndex(y + t - r, in.height, border)) * w;
+                    const double* src = in.v.data() + static_cast<std::size_t>(borderIndex(y + t - r, in.height)) * w;
                     for (int x = 0; x < w; ++x) dst[x] += k[t] * src[x];
                 }
             }
@@ -67,8 +62,8 @@ Plane convolve1d(const Plane& in, const std::vector<double>& k, bool horizontal,
     return out;
 }
 
-Plane separable(const Plane& in, const std::vector<double>& kx, const std::vector<double>& ky, Border border) {
-    return convolve1d(convolve1d(in, kx, true, border), ky, false, border);
+Plane separable(const Plane& in, const std::vector<double>& kx, const std::vector<double>& ky) {
+    return convolve1d(convolve1d(in, kx, true), ky, false);
 }
 
 // sRGB transfer (IEC 61966-2-1) and the linear-sRGB ↔ XYZ (D65) matrices.
@@ -160,7 +155,7 @@ Plane filterCsf(const Plane& in, const Csf& csf, double ppd) {
     }
     Plane out{in.width, in.height, std::vector<double>(in.v.size(), 0.0)};
     for (std::size_t i = 0; i < g.size(); ++i) {
-        const Plane term = separable(in, g[i], g[i], Border::Clamp);
+        const Plane term = separable(in, g[i], g[i]);
         for (std::size_t p = 0; p < out.v.size(); ++p) out.v[p] += scale[i] / total * term.v[p];
     }
     return out;
@@ -222,8 +217,8 @@ FeatureKernels featureKernels(double ppd) {
 
 // ‖(∂x, ∂y)‖ of a feature filter on the normalised achromatic channel (Y + 16)/116.
 Plane featureMagnitude(const Plane& luma, const std::vector<double>& h, const std::vector<double>& g) {
-    const Plane fx = separable(luma, h, g, Border::Mirror);
-    const Plane fy = separable(luma, g, h, Border::Mirror);
+    const Plane fx = separable(luma, h, g);
+    const Plane fy = separable(luma, g, h);
     Plane out{luma.width, luma.height, std::vector<double>(luma.v.size())};
     for (std::size_t i = 0; i < out.v.size(); ++i) out.v[i] = std::hypot(fx.v[i], fy.v[i]);
     return out;

@@ -13,7 +13,8 @@
 //   combined: ΔE = ΔEc^(1 − ΔEf).
 // Every Gaussian here is separable, and the one two-term CSF (blue–yellow) is a sum of two
 // separable terms, so every filter runs as row and column passes with the paper's 2-D weights.
-// Borders: the CSF clamps to the edge, the feature filters mirror (a b | b a).
+// Borders: every filter clamps to the edge, as NVIDIA's implementation (NVlabs/flip) does; with
+// it, ohref's mean agrees with NVIDIA's tool within 1e-5 (ref/verify/flip_test.cpp).
 //
 // Note on the normalisation: the error is 1 exactly for the pair that defines cmax (pure green
 // against pure blue); black against white gives (100^0.7 − pc·cmax)/(cmax − pc·cmax)·(1 − pt) + pt
@@ -22,13 +23,16 @@
 // Not here: HDR-FLIP (HDR layers are tonemapped by ref/diff before they get here), choosing layers.
 #pragma once
 
+#include <numbers>
 #include <vector>
 
 namespace ohref::ref {
 
 // The paper's constants.
 struct FlipParams {
-    double ppd = 67.0;  // pixels per degree: 0.7 m from a 0.7 m wide 4K display, the paper's default
+    // Pixels per degree: 0.7 m from a 0.7 m wide display of 3840 pixels, NVIDIA's default,
+    // distance · (pixels / width) · π/180 = 67.0206.
+    double ppd = 0.7 * (3840.0 / 0.7) * std::numbers::pi / 180.0;
 };
 
 // Per-pixel ꟻLIP error in [0,1] of `test` against `reference`, both `width`×`height`, 3 floats

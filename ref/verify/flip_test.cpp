@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace ohref::ref {
@@ -82,6 +84,54 @@ TEST(Flip, AMovedEdgeGivesErrorsNearTheEdgeOnly) {
     }
     EXPECT_GT(map[8 * kSize + 8], 0.5f) << "the pixel that changed";
     EXPECT_LT(map[8 * kSize + 0], map[8 * kSize + 8]) << "far from the edge";
+}
+
+// Sharp edges and points at the border, against NVIDIA's own implementation (NVlabs/flip v1.6,
+// its C++ tool on PNGs of exactly these 8-bit images, default pixels per degree, mean printed to
+// 9 decimals). Its feature filters clamp to the edge like its colour filters; mirrored feature
+// borders were 1.4e-3 off on the shifted checkerboard. The remaining difference is float (NVIDIA)
+// against double (ohref) arithmetic.
+struct NvidiaCase {
+    const char* name;
+    std::array<int, 3> (*reference)(int x, int y);
+    std::array<int, 3> (*test)(int x, int y);
+    double nvidiaMean;
+};
+
+std::array<int, 3> grey(int v) { return {v, v, v}; }
+
+const NvidiaCase kNvidiaCases[] = {
+    {"checkerboard shifted by a pixel", [](int x, int y) { return grey(((x / 4) + (y / 4)) % 2 ? 255 : 0); },
+     [](int x, int y) { return grey((((x + 1) / 4) + (y / 4)) % 2 ? 255 : 0); }, 0.331611663},
+    {"a point at the border moved by a pixel", [](int x, int y) { return grey(x == 1 && y == 1 ? 255 : 0); },
+     [](int x, int y) { return grey(x == 2 && y == 1 ? 255 : 0); }, 0.009623944},
+    {"an edge two pixels from the border moved by one", [](int x, int) { return grey(x < 2 ? 255 : 128); },
+     [](int x, int) { return grey(x < 3 ? 255 : 128); }, 0.062712736},
+    {"a coloured corner against none",
+     [](int x, int y) { return x >= 30 && y >= 22 ? std::array<int, 3>{200, 40, 10} : grey(10); },
+     [](int, int) { return grey(10); }, 0.014727581},
+    {"a sawtooth brightened", [](int x, int) { return grey((x * 8) % 256); },
+     [](int x, int) { return grey(std::min(255, (x * 8) % 256 + 20)); }, 0.301684767},
+};
+
+TEST(Flip, AgreesWithNvidiasImplementationAtTheBorders) {
+    constexpr int w = 32, h = 24;
+    for (const NvidiaCase& c : kNvidiaCases) {
+        std::vector<float> ref, test;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int k = 0; k < 3; ++k) {
+                    ref.push_back(static_cast<float>(c.reference(x, y)[k]) / 255.0f);
+                    test.push_back(static_cast<float>(c.test(x, y)[k]) / 255.0f);
+                }
+        EXPECT_NEAR(flipMean(flipErrorMap(FlipParams{}, test, ref, w, h)), c.nvidiaMean, 1e-5) << c.name;
+    }
+}
+
+// NVIDIA's default viewing conditions: 0.7 m from a 0.7 m wide display of 3840 pixels.
+TEST(Flip, DefaultPixelsPerDegreeIsNvidias) {
+    EXPECT_NEAR(FlipParams{}.ppd, 67.0206, 1e-4);
+    EXPECT_DOUBLE_EQ(FlipParams{}.ppd, 0.7 * (3840.0 / 0.7) * std::numbers::pi / 180.0);
 }
 
 }  // namespace
