@@ -210,6 +210,7 @@ void GpuScene::setMaterial(GpuDraw& d, const ref::Material& mat) {
         if (!r.valid()) continue;
         const bool srgb = s == kBaseColor || s == kEmissive;
         Texture& t = textures_[r.texture * 2 + (srgb ? 1 : 0)];
+        ref::requireDecoded(scene_.textures[r.texture]);
         const raster::Image<raster::Rgba8>& image = scene_.textures[r.texture].image;
         if (!t.id()) t = engineTextures_ ? engineTexture(image, srgb) : materialTexture(image, srgb, floatLinear_);
         GpuTextureSlot& slot = d.slots[s];

@@ -35,6 +35,7 @@ void TextureSet::require(const TextureRef& ref, bool srgb) {
 }
 
 void TextureSet::build() {
+    for (int key : wanted_) requireDecoded(scene_.textures[key / 2]);
     for (int key : wanted_)
         if (!built_[key]) built_[key] = std::make_unique<shading::Texture2D>(shading::makeTexture(scene_.textures[key / 2].image, key % 2));
 }

@@ -187,5 +187,69 @@ TEST(PoseAssets, FoxNormalsAreThePosedFacesNormals) {
     }
 }
 
+// facecap.glb (EXT_meshopt_compression, KHR_mesh_quantization, KHR_texture_basisu) against
+// facecap_decoded.glb, the same file decoded to float32 (assets/facecap_arkit52/CREDIT.txt).
+// The original stores POSITION and the morph POSITION deltas as integers (UNSIGNED_SHORT,
+// SHORT, not normalized) that float32 holds exactly, so the two bind poses are the same numbers;
+// the animations store morph weights as UNSIGNED_BYTE/255 and rotations as SHORT/32767
+// (QUATERNION filter), which the decoded file holds as the float32 of the same quotients. A
+// decoding fault (a wrong byte, filter or normalisation) moves a vertex by at least one step of
+// a stored integer: one POSITION step is the mesh nodes' scale chain, 0.00194938469 × 0.01 × 10
+// = 1.949e-4 world units; one weight step (1/255) moves a vertex by its delta / 255; one rotation
+// step (1/32767) by ~3e-5 × the distance to the pivot. The tolerance is half a POSITION step,
+// 9.7e-5: far above float rounding (the head is ~2 units across: ~1e-7 per operation), below any
+// decoding fault. Normals: the two files were decoded by different meshoptimizer versions, whose
+// OCTAHEDRAL filters round differently: 18 of the 4368 normals are one 8-bit step apart in one
+// component (1/127, 0.39° here); the tolerance is 1°, about two such steps.
+TEST(PoseAssets, FacecapMeshoptPosesLikeItsDecodedCopy) {
+    SKIP_WITHOUT_ASSETS();
+    const LoadResult packed = loadGltf(kAssets + "/facecap_arkit52/facecap.glb");
+    const LoadResult plain = loadGltf(kAssets + "/facecap_arkit52/facecap_decoded.glb");
+    const Scene& a = packed.scene;
+    const Scene& b = plain.scene;
+    ASSERT_EQ(a.meshes.size(), b.meshes.size());
+    for (std::size_t m = 0; m < a.meshes.size(); ++m) {
+        EXPECT_EQ(a.meshes[m].targetNames, b.meshes[m].targetNames) << m;
+        EXPECT_EQ(a.meshes[m].targetFacs, b.meshes[m].targetFacs) << m;
+        ASSERT_EQ(a.meshes[m].primitives.size(), b.meshes[m].primitives.size());
+        for (std::size_t p = 0; p < a.meshes[m].primitives.size(); ++p) {
+            const Primitive& pa = a.meshes[m].primitives[p];
+            const Primitive& pb = b.meshes[m].primitives[p];
+            EXPECT_EQ(pa.targets.size(), pb.targets.size());
+            EXPECT_EQ(pa.indices.size() / 3, pb.indices.size() / 3);
+            EXPECT_EQ(pa.indices, pb.indices);
+            EXPECT_EQ(pa.positions, pb.positions);  // integers, exact in float32
+        }
+    }
+    EXPECT_EQ(a.meshes[2].primitives[0].targets.size(), 52u);
+    EXPECT_EQ(a.meshes[2].primitives[0].indices.size() / 3, 5032u);
+    EXPECT_EQ(a.animations.size(), 4u);
+    // The KTX2 base colour loads without texels; the decoded copy's PNG has them.
+    ASSERT_EQ(a.textures.size(), 1u);
+    EXPECT_NE(a.textures[0].undecodable.find("KHR_texture_basisu"), std::string::npos);
+    EXPECT_TRUE(b.textures[0].undecodable.empty());
+
+    float worst = 0.0f, worstNormal = 0.0f;
+    for (std::size_t clip = 0; clip < a.animations.size(); ++clip)
+        for (float t : {0.0f, 1.3f, 4.71f, 9.05f}) {
+            const PoseDesc pose = clipAt("#" + std::to_string(clip), t);
+            const PosedScene pa = skinScene(a, evaluatePose(a, pose, "test"), MorphOrder::AfterSkinning);
+            const PosedScene pb = skinScene(b, evaluatePose(b, pose, "test"), MorphOrder::AfterSkinning);
+            worst = std::max(worst, maxDistance(pa, pb));
+            for (std::size_t m = 0; m < pa.meshes.size(); ++m)
+                for (std::size_t p = 0; p < pa.meshes[m].primitives.size(); ++p)
+                    for (std::size_t v = 0; v < pa.meshes[m].primitives[p].normals.size(); ++v) {
+                        const float c = glm::dot(glm::normalize(pa.meshes[m].primitives[p].normals[v]),
+                                                 glm::normalize(pb.meshes[m].primitives[p].normals[v]));
+                        worstNormal = std::max(worstNormal, std::acos(std::clamp(c, -1.0f, 1.0f)));
+                    }
+        }
+    std::printf("  facecap.glb vs facecap_decoded.glb, 4 clips x 4 times: max position difference %.3g "
+                "(half a POSITION step: 9.7e-5), max normal angle %.3g deg\n",
+                worst, worstNormal * 180.0 / 3.14159265358979);
+    EXPECT_LT(worst, 9.7e-5f);
+    EXPECT_LT(worstNormal, glm::radians(1.0f));
+}
+
 }  // namespace
 }  // namespace ohref::ref

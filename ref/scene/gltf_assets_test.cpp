@@ -59,14 +59,25 @@ TEST(GltfLoaderAssets, FacecapDecodedHas52FacsTargets) {
     EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
 }
 
-// The original needs meshopt and basisu: that error, naming both, not a buffer or image error.
-TEST(GltfLoaderAssets, FacecapOriginalNamesBothUnsupportedExtensions) {
+// The original (meshopt-compressed, quantized, a KTX2 base colour) loads like its decoded copy
+// (ref/pose/pose_assets_test.cpp compares the poses); its KTX2 image loads without texels, and
+// whatever shades it says why and what to use instead.
+TEST(GltfLoaderAssets, FacecapOriginalLoadsItsKtx2ImageUndecoded) {
     SKIP_WITHOUT_ASSETS();
     const std::string path = kAssets + "/facecap_arkit52/facecap.glb";
-    const std::string msg = errorOf([&] { loadGltf(path); });
-    EXPECT_TRUE(contains(msg, path + ": extensionsRequired: unsupported extensions")) << msg;
-    EXPECT_TRUE(contains(msg, "EXT_meshopt_compression")) << msg;
-    EXPECT_TRUE(contains(msg, "KHR_texture_basisu")) << msg;
+    const LoadResult r = loadGltf(path);
+    EXPECT_EQ(r.scene.nodes.size(), 13u);
+    ASSERT_EQ(r.scene.meshes.size(), 4u);
+    EXPECT_EQ(vertexCount(r.scene), 4368u);
+    EXPECT_EQ(r.scene.meshes[2].targetFacs.size(), 52u);
+    ASSERT_EQ(r.scene.textures.size(), 1u);
+    EXPECT_EQ(r.scene.textures[0].image.width, 0);
+    EXPECT_EQ(r.scene.materials.at(0).baseColorTexture.texture, 0);  // KHR_texture_basisu's source
+    EXPECT_TRUE(r.scene.materials[0].baseColorTexture.hasTransform);
+    const std::string msg = errorOf([&] { requireDecoded(r.scene.textures[0]); });
+    EXPECT_EQ(msg, path + ": image 0 (mimeType image/ktx2, KHR_texture_basisu) cannot be decoded by ohref; use a "
+                          "PNG/JPEG image or the decoded asset");
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
 }
 
 TEST(GltfLoaderAssets, BrunetteSkinnedWithArkitTargets) {

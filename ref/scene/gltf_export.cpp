@@ -279,6 +279,7 @@ void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path
     static const std::string kPngUri = "data:image/png;base64,";
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture& t = scene.textures[i];
+        requireDecoded(t);
         tinygltf::Image img;
         img.width = t.image.width;
         img.height = t.image.height;

@@ -5,6 +5,7 @@
 #include "ref/scene/gltf_accessor.h"
 #include "ref/scene/gltf_files.h"
 #include "ref/scene/gltf_material.h"
+#include "ref/scene/gltf_meshopt.h"
 #include "ref/scene/gltf_mesh.h"
 #include "ref/scene/limits.h"
 
@@ -28,9 +29,13 @@ void setAllowUrisOutsideAssetFolder(bool allow) { gAllowOutside = allow; }
 bool allowUrisOutsideAssetFolder() { return gAllowOutside; }
 
 const std::vector<std::string>& supportedGltfExtensions() {
+    // EXT_meshopt_compression: decoded into the bufferViews (ref/scene/gltf_meshopt.h).
     // KHR_mesh_quantization needs nothing beyond integer attributes, which gltf_accessor decodes.
+    // KHR_texture_basisu: its texture source is read, its KTX2 image loaded without texels
+    // (Texture::undecodable), so that what does not shade works and what does is refused.
     // KHR_texture_transform is read on every textureInfo into TextureRef (ref/scene/gltf_material.cpp).
-    static const std::vector<std::string> kSupported = {"KHR_materials_emissive_strength", "KHR_mesh_quantization",
+    static const std::vector<std::string> kSupported = {"EXT_meshopt_compression", "KHR_materials_emissive_strength",
+                                                        "KHR_mesh_quantization", "KHR_texture_basisu",
                                                         "KHR_texture_transform"};
     return kSupported;
 }
@@ -49,7 +54,8 @@ std::uint32_t readU32(const std::string& bytes, std::size_t at) {
 
 // The JSON text of a .glb (glTF §4.4), its header and chunk lengths checked against the file;
 // `*binLength` is the BIN chunk's length (0 without one).
-std::string glbJson(const std::string& file, const std::string& bytes, std::uint64_t* binLength) {
+// `*binAt` is where the chunks after the JSON chunk start.
+std::string glbJson(const std::string& file, const std::string& bytes, std::uint64_t* binLength, std::uint64_t* binAt) {
     if (bytes.size() < 20)
         throw InputError(file + ": truncated: " + std::to_string(bytes.size()) + " bytes, a .glb needs at least 20");
     if (readU32(bytes, 4) != 2)
@@ -64,6 +70,7 @@ std::string glbJson(const std::string& file, const std::string& bytes, std::uint
         throw InputError(file + ": truncated: the JSON chunk (" + std::to_string(jsonLength) +
                          " bytes) ends beyond the GLB length (" + std::to_string(length) + ")");
     std::uint64_t at = 20 + ((jsonLength + 3) & ~std::uint64_t{3});
+    *binAt = std::min(at, length);
     *binLength = 0;
     if (at + 8 <= length) {
         *binLength = readU32(bytes, at);
@@ -81,11 +88,10 @@ struct BufferInfo {
     bool hasUri = false;
 };
 
-// Returns each buffer's declared byteLength.
+// Returns each buffer's declared byteLength, and the parsed JSON in `json`.
 // Checks every uri (ref/scene/gltf_files.h) and records the files they name in `files`.
 std::vector<BufferInfo> preflight(const std::string& file, const std::string& jsonText,
-                                  std::vector<std::string>& warnings, gltf::ExternalFiles& files) {
-    nlohmann::json json;
+                                  std::vector<std::string>& warnings, gltf::ExternalFiles& files, nlohmann::json& json) {
     try {
         json = nlohmann::json::parse(jsonText);
     } catch (const nlohmann::json::exception& e) {
@@ -162,18 +168,44 @@ bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
     return true;
 }
 
+// The file's bytes with its JSON replaced by `json` (a .glb keeps its chunks after the JSON).
+std::string withJson(const std::string& file, const std::string& bytes, bool binary, std::uint64_t binAt, const nlohmann::json& json) {
+    std::string text = json.dump();
+    if (!binary) return text;
+    while (text.size() % 4) text.push_back(' ');
+    const std::uint64_t length = std::min<std::uint64_t>(readU32(bytes, 8), bytes.size());
+    const std::uint64_t total = 20 + text.size() + (length - binAt);
+    if (total > std::numeric_limits<std::uint32_t>::max())
+        throw InputError(file + ": grows beyond 4 GiB when its placeholder buffers are marked");
+    std::string out = bytes.substr(0, 20);
+    const auto put = [&](std::size_t at, std::uint32_t v) { std::memcpy(out.data() + at, &v, 4); };
+    put(8, static_cast<std::uint32_t>(total));
+    put(12, static_cast<std::uint32_t>(text.size()));
+    out += text;
+    out.append(bytes, binAt, length - binAt);
+    return out;
+}
+
 tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& warnings) {
     // A regular file within the limit (ref/io/input_file.h): a FIFO or a device is refused at once.
-    const std::string bytes = readInputFile(file, kMaxInputFileBytes, "a glTF file");
+    std::string bytes = readInputFile(file, kMaxInputFileBytes, "a glTF file");
     const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-    std::uint64_t binLength = 0;
-    const std::string jsonText = binary ? glbJson(file, bytes, &binLength) : bytes;
+    std::uint64_t binLength = 0, binAt = 0;
+    const std::string jsonText = binary ? glbJson(file, bytes, &binLength, &binAt) : bytes;
     gltf::ExternalFiles files;
     files.file = file;
-    const std::vector<BufferInfo> buffers = preflight(file, jsonText, warnings, files);
+    nlohmann::json json;
+    const std::vector<BufferInfo> buffers = preflight(file, jsonText, warnings, files, json);
     if (binary && !buffers.empty() && !buffers[0].hasUri && buffers[0].byteLength > binLength)
         throw InputError(file + ": truncated: buffer 0 has byteLength " + std::to_string(buffers[0].byteLength) +
                          ", the BIN chunk holds " + std::to_string(binLength) + " bytes");
+    // EXT_meshopt_compression: checked on the JSON; its placeholder buffers given a byte of data
+    // so that tinygltf accepts them (ref/scene/gltf_meshopt.h).
+    const gltf::MeshoptPlan meshopt = gltf::planMeshopt(file, json, binary);
+    if (!meshopt.placeholders.empty()) {
+        gltf::patchPlaceholders(meshopt, json);
+        bytes = withJson(file, bytes, binary, binAt, json);
+    }
 
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepImageBytes, nullptr);
@@ -197,11 +229,13 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
     }
     // A buffer shorter than its byteLength is a truncated .bin, data URI or BIN chunk.
     for (std::size_t i = 0; i < model.buffers.size() && i < buffers.size(); ++i)
-        if (model.buffers[i].data.size() < buffers[i].byteLength)
+        if (model.buffers[i].data.size() < buffers[i].byteLength &&
+            std::find(meshopt.placeholders.begin(), meshopt.placeholders.end(), static_cast<int>(i)) == meshopt.placeholders.end())
             throw InputError(file + ": truncated: buffer " + std::to_string(i) + " (\"" +
                              (model.buffers[i].uri.rfind("data:", 0) == 0 ? "data URI" : model.buffers[i].uri) +
                              "\") has " + std::to_string(model.buffers[i].data.size()) + " bytes, its byteLength is " +
                              std::to_string(buffers[i].byteLength));
+    gltf::decodeMeshopt(file, meshopt, model);
     return model;
 }
 

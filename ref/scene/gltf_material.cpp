@@ -125,6 +125,26 @@ void textureTransform(const tinygltf::ExtensionMap& extensions, const std::strin
     }
 }
 
+// The image of a texture: `source` (PNG/JPEG, or the fallback of KHR_texture_basisu) when
+// given, else KHR_texture_basisu's `source` (a KTX2 image, loaded without texels); -1 when
+// neither is given.
+int textureSource(const tinygltf::Texture& tex, const std::string& place) {
+    if (tex.source >= 0) return tex.source;
+    const auto it = tex.extensions.find("KHR_texture_basisu");
+    if (it == tex.extensions.end()) return -1;
+    const tinygltf::Value& ext = it->second;
+    if (!ext.IsObject() || !ext.Has("source") || !ext.Get("source").IsInt() || ext.Get("source").GetNumberAsInt() < 0)
+        throw InputError(place + ": KHR_texture_basisu: source: expected a non-negative integer");
+    return ext.Get("source").GetNumberAsInt();
+}
+
+// Whether an image is KTX2 (KHR_texture_basisu's container): by mimeType or by its identifier.
+bool isKtx2(const tinygltf::Image& image) {
+    static const unsigned char kKtx2[12] = {0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'};
+    return image.mimeType == "image/ktx2" ||
+           (image.image.size() >= 12 && std::memcmp(image.image.data(), kKtx2, 12) == 0);
+}
+
 TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, double scale,
                       const tinygltf::ExtensionMap& extensions, const std::string& place,
                       std::vector<std::string>& warnings) {
@@ -133,9 +153,10 @@ TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, dou
     checkIndex(index, model.textures, place, "texture");
     const tinygltf::Texture& tex = model.textures[index];
     const std::string tplace = place + ": texture " + std::to_string(index);
-    if (tex.source < 0) throw InputError(tplace + ": has no PNG/JPEG source image");
-    checkIndex(tex.source, model.images, tplace, "image");
-    ref.texture = tex.source;
+    const int source = textureSource(tex, tplace);
+    if (source < 0) throw InputError(tplace + ": has no source image");
+    checkIndex(source, model.images, tplace, "image");
+    ref.texture = source;
     ref.texCoord = texCoord;
     textureTransform(extensions, tplace, ref);
     if (ref.texCoord > 1)
@@ -161,6 +182,17 @@ void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& 
             throw InputError(place + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
                              std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
                              " in all (docs/scene.md \"Limits\")");
+        // KTX2 is a valid format ohref does not decode: the texture loads without texels, and
+        // only what needs them refuses it (Texture::undecodable, ref/scene/scene.h).
+        if (isKtx2(src)) {
+            Texture t;
+            t.name = label;
+            t.undecodable = file + ": image " + std::to_string(i) + (label.empty() ? "" : " (\"" + label + "\")") +
+                            " (mimeType image/ktx2, KHR_texture_basisu) cannot be decoded by ohref; use a PNG/JPEG " +
+                            "image or the decoded asset";
+            scene.textures.push_back(std::move(t));
+            continue;
+        }
         tinygltf::Image decoded;
         std::string err, warn;
         if (src.image.empty() ||

@@ -16,6 +16,10 @@ inline constexpr std::uint64_t kMaxTextureSide = 16384;                      // 
 inline constexpr std::uint64_t kMaxTexturePixels = std::uint64_t{1} << 26;   // width × height (8192², 1 GiB as float RGBA)
 inline constexpr std::uint64_t kMaxEncodedImageBytes = std::uint64_t{256} << 20;  // one PNG/JPEG as stored
 inline constexpr std::uint64_t kMaxDataUriBytes = std::uint64_t{64} << 20;        // one data: URI, decoded (a .bin or .glb for more)
+// EXT_meshopt_compression (ref/scene/gltf_meshopt.h): the bytes decoded from one file (the sum
+// of count × byteStride over its compressed bufferViews), and the sum of its placeholder
+// buffers' byteLength, each checked before anything is allocated or decoded.
+inline constexpr std::uint64_t kMaxMeshoptDecodedBytes = std::uint64_t{1} << 30;  // 1 GiB
 inline constexpr int kMaxOutputSide = 16384;  // job output.width/height (ref/scene/job.cpp)
 
 // Whether a glTF may name files outside its own folder (absolute paths, "..", symbolic links

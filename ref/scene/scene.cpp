@@ -1,10 +1,16 @@
 #include "ref/scene/scene.h"
 
+#include "ref/io/error.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 
 namespace ohref::ref {
+
+void requireDecoded(const Texture& t) {
+    if (!t.undecodable.empty()) throw InputError(t.undecodable);
+}
 
 float Animation::duration() const {
     float end = 0.0f;

@@ -46,10 +46,18 @@ struct Sampler {
 
 // A decoded image: RGBA8, row 0 = top row of the file (glTF UV (0,0)). Whether it holds sRGB or
 // linear data is decided by the material slot that uses it, not by the image.
+// An image in a format ohref does not decode (KTX2, KHR_texture_basisu) loads without pixels:
+// `undecodable` then says so ("<file>: image 0 (...) cannot be decoded by ohref; ..."), and
+// whatever needs its texels (shading, the GLES upload, the export) throws it as an InputError
+// (requireDecoded). Skinning, posing and geometry passes never look at it.
 struct Texture {
     std::string name;
     raster::Image<raster::Rgba8> image;
+    std::string undecodable;  // empty: `image` holds the texels
 };
+
+// Throws InputError(t.undecodable) when `t` has no texels.
+void requireDecoded(const Texture& t);
 
 // One texture slot of a material. `texture < 0` means the slot is empty.
 struct TextureRef {

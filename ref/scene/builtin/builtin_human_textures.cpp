@@ -66,9 +66,9 @@ SkinTextures buildSkinTextures() {
     constexpr int n = kSkinTextureSize;
     const std::vector<Texel> texels = sampleSurface(n);
     SkinTextures out;
-    out.albedo = {"skin_albedo", raster::Image<raster::Rgba8>(n, n)};
-    out.normal = {"skin_normal", raster::Image<raster::Rgba8>(n, n)};
-    out.orm = {"skin_orm", raster::Image<raster::Rgba8>(n, n)};
+    out.albedo = {"skin_albedo", raster::Image<raster::Rgba8>(n, n), {}};
+    out.normal = {"skin_normal", raster::Image<raster::Rgba8>(n, n), {}};
+    out.orm = {"skin_orm", raster::Image<raster::Rgba8>(n, n), {}};
 
     std::vector<double> height(static_cast<std::size_t>(n) * n);
     for (int y = 0; y < n; ++y)
@@ -125,7 +125,7 @@ SkinTextures buildSkinTextures() {
 // 30°) is the band v < 1/6 and the pupil (about 10°) v < 0.055; u is the azimuth.
 Texture buildEyeTexture() {
     constexpr int n = kEyeTextureSize;
-    Texture tex{"eye_albedo", raster::Image<raster::Rgba8>(n, n)};
+    Texture tex{"eye_albedo", raster::Image<raster::Rgba8>(n, n), {}};
     for (int y = 0; y < n; ++y) {
         const double v = (y + 0.5) / n;
         for (int x = 0; x < n; ++x) {
