@@ -6,7 +6,8 @@
 # Makes OUT_DIR/{gltf,job,pose,image}:
 #   gltf   a one-triangle .gltf with a data: buffer (tests/data/triangle.gltf), it and the built-in human
 #          exported as .glb by `ohref export-scene` (each when not larger than
-#          OHREF_SEED_MAX_BYTES), and every .glb or
+#          OHREF_SEED_MAX_BYTES), the exported triangle compressed by `gltfpack -c`
+#          (EXT_meshopt_compression; only where gltfpack is installed), and every .glb or
 #          .gltf of ../shared/assets up to that size (a .gltf whose buffers are separate files
 #          is still a seed: its JSON is what gets mutated)
 #   job    golden/jobs/*.json and the job.json of the export
@@ -35,6 +36,13 @@ cp "$repo/tests/data/triangle.gltf" "$out/gltf/triangle.gltf"
 if small export/human.glb; then cp export/human.glb "$out/gltf/builtin_human.glb"; fi
 "$ohref" export-scene "$out/gltf/triangle.gltf" -o export_triangle > /dev/null
 cp export_triangle/*.glb "$out/gltf/exported_triangle.glb"
+# The exported triangle compressed by gltfpack (EXT_meshopt_compression, KHR_mesh_quantization,
+# a placeholder fallback buffer), when gltfpack is installed (Debian: gltfpack).
+if command -v gltfpack > /dev/null; then
+  gltfpack -i "$out/gltf/exported_triangle.glb" -o "$out/gltf/triangle_meshopt.glb" -c > /dev/null
+else
+  echo "fuzz corpus gltf: no gltfpack: no meshopt-compressed seed (apt-get install gltfpack)"
+fi
 if [[ -d "$repo/../shared/assets" ]]; then
   while IFS= read -r -d '' f; do
     if small "$f"; then cp "$f" "$out/gltf/asset_$(basename "$(dirname "$f")")_$(basename "$f")"; fi

@@ -18,7 +18,7 @@ targets=(${OHREF_FUZZ_TARGETS:-fuzz_gltf fuzz_job fuzz_pose fuzz_image})
 jobs=${OHREF_FUZZ_JOBS:-$(nproc)}
 
 # Packages, as scripts/setup.sh installs them (the rest of ohref's come from there).
-packages=(clang libclang-rt-14-dev)
+packages=(clang libclang-rt-14-dev gltfpack)  # gltfpack: the meshopt seed (fuzz/make-corpus.sh)
 . scripts/install-packages.sh
 install_packages "${packages[@]}"
 

@@ -12,6 +12,7 @@ packages=(
   libopenimageio-dev openimageio-tools   # OIIO's CMake config requires its tools to exist
   libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libcli11-dev
+  libmeshoptimizer-dev                   # EXT_meshopt_compression (docs/scene.md)
   libssl-dev                             # SHA-256 (libcrypto's EVP digests)
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
