@@ -345,6 +345,22 @@ int targetCountOf(const Scene& scene, int node) {
     return static_cast<int>(scene.meshes[mesh].primitives[0].targets.size());
 }
 
+// glTF 2.0's animation sampler outputs: translation and scale float; rotation and weights float
+// or a normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT (decoded by gltf_accessor as
+// max(c/127, -1), c/255, max(c/32767, -1), c/65535). KHR_mesh_quantization adds none.
+void checkOutputType(const tinygltf::Model& model, int accessor, AnimPath path, const std::string& place) {
+    const tinygltf::Accessor& a = model.accessors[accessor];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return;
+    const bool small = a.componentType >= TINYGLTF_COMPONENT_TYPE_BYTE && a.componentType <= TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    const bool rotationOrWeights = path == AnimPath::Rotation || path == AnimPath::Weights;
+    if (rotationOrWeights && small && a.normalized) return;
+    const std::string what = rotationOrWeights ? (path == AnimPath::Rotation ? "rotation" : "weights") : "translation or scale";
+    throw InputError(place + ": accessor " + std::to_string(accessor) + " (animation output): componentType " +
+                     std::to_string(a.componentType) + (a.normalized ? " normalized" : "") + ": a " + what + " output " +
+                     (rotationOrWeights ? "is float or a normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
+                                        : "is float"));
+}
+
 void convertAnimation(const tinygltf::Model& model, int index, const std::string& file, Scene& scene,
                       std::vector<std::string>& warnings) {
     const tinygltf::Animation& src = model.animations[index];
@@ -352,6 +368,7 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
     Animation anim;
     anim.name = src.name;
     std::vector<int> components(src.samplers.size(), 0);
+    std::vector<int> pathOf(src.samplers.size(), -1);  // the AnimPath of a channel using the sampler
     for (std::size_t c = 0; c < src.channels.size(); ++c) {
         const tinygltf::AnimationChannel& ch = src.channels[c];
         const std::string cplace = place + ": channel " + std::to_string(c);
@@ -380,6 +397,7 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
             throw InputError(cplace + ": sampler " + std::to_string(ch.sampler) +
                              " is shared by channels of different widths");
         components[ch.sampler] = comps;
+        pathOf[ch.sampler] = static_cast<int>(out.path);
         anim.channels.push_back(out);
     }
     for (std::size_t s = 0; s < src.samplers.size(); ++s) {
@@ -401,6 +419,7 @@ void convertAnimation(const tinygltf::Model& model, int index, const std::string
                                  std::to_string(k) + " time " + std::to_string(out.input[k]) +
                                  " is not finite and strictly increasing");
         const auto output = readAccessor(model, ss.output, file, "animation output");
+        if (pathOf[s] >= 0) checkOutputType(model, ss.output, static_cast<AnimPath>(pathOf[s]), splace);
         out.components = components[s] != 0 ? components[s] : output.components;
         const std::size_t perKey =
             static_cast<std::size_t>(out.components) * (out.interpolation == Interpolation::CubicSpline ? 3 : 1);
