@@ -151,14 +151,36 @@ TEST(Cli, InfoRunsTheCpuPhaseOfTheDefaultJob) {
     EXPECT_EQ(r.output.find("\"bust\"                   culled"), std::string::npos) << r.output;
 }
 
-// The original facecap.glb needs two extensions ohref does not support: the message names both.
-TEST(Cli, UnsupportedRequiredExtensionsAreNamed) {
-    const std::string path = std::string(OHREF_SHARED_DIR) + "/assets/facecap_arkit52/facecap.glb";
-    if (!fs::exists(path)) GTEST_SKIP() << "../shared/assets is absent: " << path;
-    const RunResult r = runOhref("info " + path);
-    EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.output.find("EXT_meshopt_compression"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("KHR_texture_basisu"), std::string::npos) << r.output;
+// The original facecap.glb (EXT_meshopt_compression, KHR_mesh_quantization, a KTX2 base colour):
+// info and the skinning pass work, and the posed vertices equal those of its decoded copy
+// (`ohref diff`, exit 0 at a tolerance of 0 mm); a render, which shades the KTX2 texture, is exit 2
+// naming the image and the way out, and writes nothing.
+TEST(Cli, FacecapMeshoptSkinsAndRefusesToShadeItsKtx2Texture) {
+    const std::string assets = std::string(OHREF_SHARED_DIR) + "/assets/facecap_arkit52/";
+    if (!fs::exists(assets + "facecap.glb")) GTEST_SKIP() << "../shared/assets is absent: " << assets;
+    const fs::path dir = freshDir("facecap");
+    const RunResult info = runOhref("info " + assets + "facecap.glb");
+    EXPECT_EQ(info.exitCode, 0) << info.output;
+    EXPECT_NE(info.output.find("textures     1 (1 not decodable by ohref"), std::string::npos) << info.output;
+    for (const char* name : {"facecap", "facecap_decoded"}) {
+        writeText(dir / (std::string(name) + ".json"),
+                  "{\"scene\": \"" + assets + name + ".glb\", \"pose\": {\"time\": 3.2}}");
+        const RunResult r = runOhref("pass skinning --quiet " + (dir / (std::string(name) + ".json")).string() + " -o " +
+                                     (dir / (std::string(name) + ".ohpv")).string());
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+    }
+    const RunResult diff = runOhref("diff " + (dir / "facecap.ohpv").string() + " " + (dir / "facecap_decoded.ohpv").string());
+    EXPECT_EQ(diff.exitCode, 0) << diff.output;
+    EXPECT_NE(diff.output.find("position max 0 mm"), std::string::npos) << diff.output;
+    const RunResult render = runOhref("render --width 32 --height 18 --quality low " + (dir / "facecap.json").string() +
+                                      " -o " + (dir / "frame.exr").string());
+    EXPECT_EQ(render.exitCode, 2) << render.output;
+    EXPECT_NE(render.output.find("facecap.glb: image 0 (mimeType image/ktx2, KHR_texture_basisu) cannot be decoded by "
+                                 "ohref; use a PNG/JPEG image or the decoded asset"),
+              std::string::npos)
+        << render.output;
+    EXPECT_FALSE(fs::exists(dir / "frame.exr"));
+    EXPECT_FALSE(fs::exists(dir / "frame.png"));
 }
 
 // `ohref render` writes the EXR (every buffer a layer, the job in the header) and the

@@ -88,8 +88,12 @@ int commandInfo(const std::string& arg) {
     std::printf("nodes        %zu\nmeshes       %zu (%zu primitives, %zu triangles, %zu vertices)\n", scene.nodes.size(),
                 scene.meshes.size(), prims, tris, verts);
     std::printf("morphs       %zu targets, %zu mapped to FACS\n", targets, facsMapped);
-    std::printf("skins        %zu (%zu joints)\nmaterials    %zu (%zu skin)\ntextures     %zu\n", scene.skins.size(), joints,
+    std::size_t undecodable = 0;
+    for (const Texture& t : scene.textures) undecodable += t.undecodable.empty() ? 0 : 1;
+    std::printf("skins        %zu (%zu joints)\nmaterials    %zu (%zu skin)\ntextures     %zu", scene.skins.size(), joints,
                 scene.materials.size(), sss, scene.textures.size());
+    if (undecodable > 0) std::printf(" (%zu not decodable by ohref: shading them is refused)", undecodable);
+    std::printf("\n");
     for (const Animation& a : scene.animations)
         std::printf("animation    \"%s\" %.3f s, %zu channels\n", a.name.c_str(), a.duration(), a.channels.size());
 

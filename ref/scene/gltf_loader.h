@@ -1,6 +1,7 @@
 // ref/scene/gltf_loader.h: glTF 2.0 (.gltf, .glb) into a validated Scene, through tinygltf.
 //
-// Reads the node hierarchy, every mesh primitive (indexed or not; triangles, strips and fans as
+// Decodes EXT_meshopt_compression bufferViews first (ref/scene/gltf_meshopt.h), then reads the
+// node hierarchy, every mesh primitive (indexed or not; triangles, strips and fans as
 // triangle lists; points and lines skipped with a warning), skins, morph targets (POSITION,
 // NORMAL, TANGENT deltas) with `mesh.extras.targetNames` matched to FACS (ref/scene/facs.h), metallic-
 // roughness materials with `extras.sss`, every PNG/JPEG image decoded to RGBA8, samplers,
@@ -35,7 +36,9 @@ struct LoadResult {
 };
 
 // The glTF extensions ohref implements (and so accepts in extensionsRequired):
-// KHR_materials_emissive_strength, KHR_mesh_quantization, KHR_texture_transform.
+// EXT_meshopt_compression (ref/scene/gltf_meshopt.h), KHR_materials_emissive_strength,
+// KHR_mesh_quantization, KHR_texture_basisu (the texture's source read, its KTX2 image loaded
+// without texels: Texture::undecodable) and KHR_texture_transform.
 const std::vector<std::string>& supportedGltfExtensions();
 
 // A vertex whose WEIGHTS_0 sum is further than this from 1 is "not normalised" (docs/scene.md).

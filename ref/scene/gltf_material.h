@@ -3,7 +3,8 @@
 //
 // decodeImages decodes every PNG/JPEG image to RGBA8 (grey, grey+alpha and RGB expanded, 16 bits
 // rounded), refusing before it decodes an encoded image, or a size its header declares, above
-// ref/scene/limits.h. convertMaterial reads the metallic-roughness factors,
+// ref/scene/limits.h; a KTX2 image (KHR_texture_basisu) becomes a Texture without texels whose
+// `undecodable` says why. A texture's image is its `source`, else KHR_texture_basisu's. convertMaterial reads the metallic-roughness factors,
 // KHR_materials_emissive_strength, the five textureInfos (their samplers and
 // KHR_texture_transform), alphaMode (BLEND drawn as MASK, with a warning) and `extras.sss`.
 // Bad values are InputErrors naming the material, the slot, the texture and the image.
