@@ -98,7 +98,7 @@ TEST(GltfQuantization, EveryIntegerTypeOfEveryQuantizedAttributeDecodes) {
             }
             nlohmann::json target = {{"POSITION", quantized(b, type, 3, normalized, values)}};
             if (unit) target["NORMAL"] = quantized(b, type, 3, true, values);
-            prim["targets"] = {target};
+            prim["targets"] = nlohmann::json::array({target});
             const LoadResult r = loadGltf(b.writeGltf(dir));
             const Primitive& p = r.scene.meshes[0].primitives[0];
             for (int v = 0; v < 3; ++v)
