@@ -92,10 +92,10 @@ Ktx2Format formatOf(std::uint32_t vkFormat, std::span<const std::uint8_t> b, std
     if (vkFormat == 0 && within(dfdOffset, dfdLength, b.size()) && dfdLength >= 16) {
         const int model = b[dfdOffset + 12];
         if (model == kModelEtc1s || model == kModelUastc)
-            throw InputError(place + ": vkFormat 0 with colour model " + std::string(model == kModelEtc1s ? "ETC1S" : "UASTC") +
+            throw Ktx2Unsupported(place + ": vkFormat 0 with colour model " + std::string(model == kModelEtc1s ? "ETC1S" : "UASTC") +
                              ": Basis Universal data; " + kBasisWayOut);
     }
-    throw InputError(place + ": vkFormat " + num(vkFormat) +
+    throw Ktx2Unsupported(place + ": vkFormat " + num(vkFormat) +
                      " is not supported (ohref reads 145 BC7_UNORM_BLOCK, 146 BC7_SRGB_BLOCK, 141 BC5_UNORM_BLOCK)");
 }
 
@@ -132,6 +132,13 @@ bool isKtx2(std::span<const std::uint8_t> bytes) {
     return bytes.size() >= sizeof kIdentifier && std::memcmp(bytes.data(), kIdentifier, sizeof kIdentifier) == 0;
 }
 
+bool ktx2Decodable(std::span<const std::uint8_t> b) {
+    if (!isKtx2(b) || b.size() < kHeaderEnd) return false;
+    const std::uint32_t vk = u32(b, 12), scheme = u32(b, 44);
+    return (vk == kVkBc7Unorm || vk == kVkBc7Srgb || vk == kVkBc5Unorm) && (scheme == kSchemeNone || scheme == kSchemeZstd) &&
+           u32(b, 24) > 0 && u32(b, 28) == 0 && u32(b, 32) == 0 && u32(b, 36) == 1;
+}
+
 Ktx2Texture readKtx2(std::span<const std::uint8_t> b, const std::string& place, const Ktx2Limits& limits) {
     if (!isKtx2(b)) throw InputError(place + ": not a KTX2 file (its first 12 bytes are not the KTX 2.0 identifier)");
     if (b.size() < kHeaderEnd)
@@ -142,19 +149,19 @@ Ktx2Texture readKtx2(std::span<const std::uint8_t> b, const std::string& place, 
                         scheme = u32(b, 44);
     const std::uint32_t dfdOffset = u32(b, 48), dfdLength = u32(b, 52);
     if (scheme == kSchemeBasisLz)
-        throw InputError(place + ": supercompressionScheme 1 (BasisLZ): Basis Universal data; " + kBasisWayOut);
+        throw Ktx2Unsupported(place + ": supercompressionScheme 1 (BasisLZ): Basis Universal data; " + kBasisWayOut);
     const Ktx2Format format = formatOf(vkFormat, b, dfdOffset, dfdLength, place);
     if (scheme != kSchemeNone && scheme != kSchemeZstd)
-        throw InputError(place + ": supercompressionScheme " + num(scheme) + (scheme == kSchemeZlib ? " (ZLIB)" : "") +
+        throw Ktx2Unsupported(place + ": supercompressionScheme " + num(scheme) + (scheme == kSchemeZlib ? " (ZLIB)" : "") +
                          " is not supported (ohref reads 0, none, and 2, Zstandard)");
     if (typeSize != 1) throw InputError(place + ": typeSize " + num(typeSize) + ", expected 1 for a block format");
     const std::string only = "; ohref reads 2D textures only (pixelDepth 0, layerCount 0, faceCount 1)";
-    if (depth != 0) throw InputError(place + ": pixelDepth " + num(depth) + ": a 3D texture" + only);
-    if (layers != 0) throw InputError(place + ": layerCount " + num(layers) + ": an array texture" + only);
+    if (depth != 0) throw Ktx2Unsupported(place + ": pixelDepth " + num(depth) + ": a 3D texture" + only);
+    if (layers != 0) throw Ktx2Unsupported(place + ": layerCount " + num(layers) + ": an array texture" + only);
     if (faces != 1)
-        throw InputError(place + ": faceCount " + num(faces) + (faces == 6 ? ": a cube map" : "") + only);
+        throw Ktx2Unsupported(place + ": faceCount " + num(faces) + (faces == 6 ? ": a cube map" : "") + only);
     if (width == 0) throw InputError(place + ": pixelWidth 0, expected at least 1");
-    if (height == 0) throw InputError(place + ": pixelHeight 0: a 1D texture" + only);
+    if (height == 0) throw Ktx2Unsupported(place + ": pixelHeight 0: a 1D texture" + only);
     if (width > limits.maxSide || height > limits.maxSide ||
         static_cast<std::uint64_t>(width) * height > limits.maxPixels)
         throw InputError(place + ": " + num(width) + "x" + num(height) + " texels, above the limit of " +

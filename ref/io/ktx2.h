@@ -18,6 +18,8 @@
 // offline. Every failure is an InputError "<place>: <field>: <problem>".
 #pragma once
 
+#include "ref/io/error.h"
+
 #include <cstdint>
 #include <span>
 #include <string>
@@ -48,8 +50,21 @@ struct Ktx2Texture {
     std::vector<Ktx2Level> levels;       // level 0 first
 };
 
+// A well-formed KTX2 that ohref does not decode: Basis Universal data, another vkFormat or
+// supercompression, a 3D, array, cube or 1D texture. A glTF image of that kind loads without
+// texels (Texture::undecodable) and is refused only where shaded; a malformed file (truncated,
+// inconsistent, above the limits) is a plain InputError at once.
+class Ktx2Unsupported : public InputError {
+  public:
+    using InputError::InputError;
+};
+
 // Whether `bytes` start with the KTX 2.0 identifier («KTX 20»\r\n\x1A\n).
 bool isKtx2(std::span<const std::uint8_t> bytes);
+
+// Whether `bytes` are a KTX2 whose header names what readKtx2 decodes (vkFormat 145, 146 or
+// 141, supercompressionScheme 0 or 2, a 2D texture); the rest of the file is not checked.
+bool ktx2Decodable(std::span<const std::uint8_t> bytes);
 
 // Reads and checks a KTX2 file; `place` names it in errors (a path, or "<gltf>: image N").
 Ktx2Texture readKtx2(std::span<const std::uint8_t> bytes, const std::string& place, const Ktx2Limits& limits);

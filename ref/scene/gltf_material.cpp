@@ -1,6 +1,7 @@
 #include "ref/scene/gltf_material.h"
 
 #include "ref/io/error.h"
+#include "ref/io/ktx2.h"
 #include "ref/scene/gltf_accessor.h"
 #include "ref/scene/limits.h"
 #include "ref/scene/texture_file.h"
@@ -72,6 +73,22 @@ void textureTransform(const tinygltf::ExtensionMap& extensions, const std::strin
     }
 }
 
+// The image of a texture (docs/scene.md "KTX2"): KHR_texture_basisu's `source` when that image is
+// a KTX2 ohref decodes (BC7/BC5 blocks: what a client of the extension samples), else `source`
+// (PNG/JPEG, or the fallback of KHR_texture_basisu) when given, else KHR_texture_basisu's
+// `source` (a KTX2 loaded without texels, refused where shaded); -1 when neither is given.
+int textureSource(const tinygltf::Model& model, const tinygltf::Texture& tex, const std::string& place) {
+    const auto it = tex.extensions.find("KHR_texture_basisu");
+    if (it == tex.extensions.end()) return tex.source;
+    const tinygltf::Value& ext = it->second;
+    if (!ext.IsObject() || !ext.Has("source") || !ext.Get("source").IsInt() || ext.Get("source").GetNumberAsInt() < 0)
+        throw InputError(place + ": KHR_texture_basisu: source: expected a non-negative integer");
+    const int basisu = ext.Get("source").GetNumberAsInt();
+    checkIndex(basisu, model.images, place + ": KHR_texture_basisu", "image");
+    if (tex.source < 0 || ktx2Decodable(model.images[basisu].image)) return basisu;
+    return tex.source;
+}
+
 TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, double scale,
                       const tinygltf::ExtensionMap& extensions, const std::string& place,
                       std::vector<std::string>& warnings) {
@@ -80,9 +97,10 @@ TextureRef textureRef(const tinygltf::Model& model, int index, int texCoord, dou
     checkIndex(index, model.textures, place, "texture");
     const tinygltf::Texture& tex = model.textures[index];
     const std::string tplace = place + ": texture " + std::to_string(index);
-    if (tex.source < 0) throw InputError(tplace + ": has no PNG/JPEG source image");
-    checkIndex(tex.source, model.images, tplace, "image");
-    ref.texture = tex.source;
+    const int source = textureSource(model, tex, tplace);
+    if (source < 0) throw InputError(tplace + ": has no source image");
+    checkIndex(source, model.images, tplace, "image");
+    ref.texture = source;
     ref.texCoord = texCoord;
     textureTransform(extensions, tplace, ref);
     if (ref.texCoord > 1)
@@ -99,7 +117,18 @@ void decodeImages(const tinygltf::Model& model, const std::string& file, Scene& 
         const tinygltf::Image& src = model.images[i];
         const std::string label = !src.name.empty() ? src.name : src.uri.rfind("data:", 0) == 0 ? "" : src.uri;
         const std::string place = file + ": image " + std::to_string(i) + " (\"" + label + "\")";
-        scene.textures.push_back(decodeTexture(src.image, place, label));
+        // A KTX2 of BC7/BC5 blocks is decoded with its own levels (ref/scene/texture_file.h). One
+        // ohref does not decode (Basis Universal, other formats) loads without texels, and only
+        // what needs them refuses it (Texture::undecodable); a malformed one is refused here.
+        try {
+            scene.textures.push_back(decodeTexture(src.image, place, label));
+        } catch (const Ktx2Unsupported& e) {
+            Texture t;
+            t.name = label;
+            t.format = "KTX2";
+            t.undecodable = e.what();
+            scene.textures.push_back(std::move(t));
+        }
     }
 }
 

@@ -1,9 +1,12 @@
 // ref/scene/gltf_material.h: glTF images, samplers and materials into ohref's Texture and
 // Material (part of ref/scene/gltf_loader.h).
 //
-// decodeImages decodes every PNG/JPEG image to RGBA8 (grey, grey+alpha and RGB expanded, 16 bits
-// rounded), refusing before it decodes an encoded image, or a size its header declares, above
-// ref/scene/limits.h. convertMaterial reads the metallic-roughness factors,
+// decodeImages decodes every image through ref/scene/texture_file.h: PNG/JPEG to RGBA8, a KTX2 of
+// BC7/BC5 blocks to its own levels in linear float, refusing before it decodes an encoded image,
+// or a size its header declares, above ref/scene/limits.h; a KTX2 ohref does not decode (Basis
+// Universal, other formats: Ktx2Unsupported) becomes a Texture without texels whose
+// `undecodable` says why. A texture's image is KHR_texture_basisu's `source` when that is a
+// KTX2 ohref decodes, else its `source`, else KHR_texture_basisu's. convertMaterial reads the metallic-roughness factors,
 // KHR_materials_emissive_strength, the five textureInfos (their samplers and
 // KHR_texture_transform), alphaMode (BLEND drawn as MASK, with a warning) and `extras.sss`.
 // Bad values are InputErrors naming the material, the slot, the texture and the image.

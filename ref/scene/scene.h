@@ -48,17 +48,26 @@ struct Sampler {
 
 // A decoded image: RGBA8, row 0 = top row of the file (glTF UV (0,0)). For PNG and JPEG, whether
 // it holds sRGB or linear data is decided by the material slot that uses it, not by the image,
-// and the frame builds its mip chain. A KTX2 texture (docs/scene.md "KTX2") carries the file's
-// own levels in `levels`, decoded to linear float as the GPU samples its format (BC7 sRGB per
-// texel through the exact table, BC7 UNORM as byte / 255, BC5 as the specification's float),
-// whatever the slot; `image` then holds level 0 in 8 bits (BC7 exactly, BC5 rounded), which only
-// the export and ohref-gles read.
+// and the frame builds its mip chain. A KTX2 texture of BC7 or BC5 blocks (docs/scene.md "KTX2")
+// carries the file's own levels in `levels`, decoded to linear float as the GPU samples its
+// format (BC7 sRGB per texel through the exact table, BC7 UNORM as byte / 255, BC5 as the
+// specification's float), whatever the slot; `image` then holds level 0 in 8 bits (BC7 exactly,
+// BC5 rounded), which only the export and ohref-gles read.
+// An image in a format ohref does not decode (Basis Universal KTX2, other KTX2 formats) loads
+// without pixels: `undecodable` then says so ("<file>: image 0 (...): ... Basis Universal data;
+// transcode it to BC7/BC5 KTX2 offline ..."), and whatever needs its texels (shading, the GLES
+// upload, the export) throws it as an InputError (requireDecoded). Skinning, posing and
+// geometry passes never look at it.
 struct Texture {
     std::string name;
     raster::Image<raster::Rgba8> image;
-    std::shared_ptr<const shading::Texture2D> levels;  // KTX2 only; null for PNG/JPEG
+    std::shared_ptr<const shading::Texture2D> levels;  // KTX2 BC7/BC5 only; null otherwise
     std::string format = "RGBA8";  // made in code; "PNG", "JPEG", "KTX2 BC7_SRGB", "KTX2 BC7_UNORM", "KTX2 BC5_UNORM"
+    std::string undecodable;       // empty: `image` holds the texels
 };
+
+// Throws InputError(t.undecodable) when `t` has no texels.
+void requireDecoded(const Texture& t);
 
 // One texture slot of a material. `texture < 0` means the slot is empty.
 struct TextureRef {
