@@ -2,9 +2,13 @@
 # headless through EGL, diffed against ohref pass by pass (docs/gles.md). Built only when the
 # top-level option OHREF_GLES is on (EGL and GLESv2 found).
 
+# The shaders are backends/shaders/*, shared with the WebGL backend, embedded as string literals.
+include(${CMAKE_SOURCE_DIR}/backends/shaders/shaders.cmake)
+ohref_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp)
+
 add_library(ohref_gles STATIC
   egl_context.cpp gl_util.cpp gpu_scene.cpp gpu_ibl.cpp gles_frame.cpp ids_check.cpp
-  shaders_skin.cpp shaders_forward.cpp shaders_post.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp)
 target_include_directories(ohref_gles PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(ohref_gles PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
 target_link_libraries(ohref_gles PUBLIC ohref_verify ${OHREF_EGL_LIBRARY} ${OHREF_GLESV2_LIBRARY})

@@ -91,7 +91,7 @@ Texture morphTexture(const ref::Primitive& prim, const std::vector<int>& targets
 
 // A flat-normal primitive's bind position, JOINTS_0 (as floats: exact below 2^24) and WEIGHTS_0,
 // 3 texels per vertex, row-major at kMorphTextureWidth: the skinning shader poses each triangle's
-// three corners from it (u_corners, shaders_skin.cpp). An unskinned primitive has joint 0, weight 1.
+// three corners from it (u_corners, backends/shaders/skin.vert). An unskinned primitive has joint 0, weight 1.
 Texture cornerTexture(const ref::Primitive& prim, bool skinned) {
     const std::size_t n = prim.positions.size();
     const std::size_t texels = std::max<std::size_t>(1, n * 3);

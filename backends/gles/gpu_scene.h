@@ -8,7 +8,7 @@
 // with weight 1 and is morphed before it, as ohref does), its morph deltas, and the posed buffer
 // that skin() fills by transform feedback: the input of every later pass, never read back. A
 // flat-normal primitive also holds its corners (bind position, joints, weights per vertex), from
-// which every vertex poses its triangle to take the posed face normal (shaders_skin.cpp).
+// which every vertex poses its triangle to take the posed face normal (backends/shaders/skin.vert).
 //
 // Indexed (the frame) or de-indexed (--mode ids: three vertices per triangle, so a flat varying
 // from gl_VertexID / 3 names the triangle, WebGL 2 having no gl_PrimitiveID). Material textures

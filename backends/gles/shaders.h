@@ -1,5 +1,10 @@
 // backends/gles/shaders.h: the GLSL ES 3.00 sources of every pass, one string per shader.
 //
+// The sources are the files of backends/shaders/ (one per shader, with the comments on their
+// decisions), embedded at configure time by backends/shaders/shaders.cmake into a generated .cpp,
+// so ohref-gles stays one self-contained binary; the WebGL backend (backends/webgl) loads the same
+// files, so the two ports run the same shader text.
+//
 // Each shader reproduces the math of the ohref unit named beside it, in the same float32 order
 // (the unit's header documents it); the comments in the sources say where GLSL can round
 // differently (FMA contraction, pow/exp/sqrt accuracy, bilinear weight precision). Only WebGL 2
@@ -9,11 +14,11 @@
 
 namespace ohref::gles::shaders {
 
-// shaders_skin.cpp: docs/pipeline.md §5.2 through transform feedback (ref/pose/skinning.h).
+// skin.vert, skin.frag: docs/pipeline.md §5.2 through transform feedback (ref/pose/skinning.h).
 extern const char* const kSkinVertex;
 extern const char* const kSkinFragment;  // never runs (RASTERIZER_DISCARD)
 
-// shaders_forward.cpp: the geometry passes.
+// geometry.vert, material_prologue.glsl, ids.frag, depth_only.frag, forward.frag: the geometry passes.
 extern const char* const kGeometryVertex;   // posed world position → clip (camera or light)
 // The material uniforms and UV/base-colour helpers; the ids and forward fragment shaders are
 // compiled as kMaterialPrologue + their body.
@@ -22,7 +27,7 @@ extern const char* const kIdsFragment;      // flat triangle IDs (--mode ids), a
 extern const char* const kDepthOnlyFragment;  // the shadow pass (no colour)
 extern const char* const kForwardFragment;  // docs/pipeline.md §5.4 (shading/forward.h)
 
-// shaders_post.cpp: full-screen passes (post/*.h).
+// fullscreen.vert and the *.frag of the post passes (post/*.h).
 extern const char* const kFullscreenVertex;
 extern const char* const kDepthCopyFragment;  // DEPTH_COMPONENT24 → R32F (ES cannot read depth)
 extern const char* const kSssBlurFragment;    // post/sss.h sssBlur, one direction

@@ -1,4 +1,5 @@
-// backends/gles/shaders_skin.cpp: GPU skinning and morphs by transform feedback.
+#version 300 es
+// backends/shaders/skin.vert (ohref-gles: shaders::kSkinVertex; WebGL: backends/webgl)
 //
 // The seed's vertex shader (docs/pipeline.md §5.2, ref/pose/skinning.h): p' = Σᵢ wᵢ·(J[jᵢ]·(p, 1)) in the
 // order x, y, z, w of the weights; normals by each joint's normal matrix (the inverse-transpose of
@@ -23,11 +24,6 @@
 // product's length is zero or not finite. Its position and tangent are computed as any vertex's.
 // The three vertices of a triangle compute the same corners, so they get the same normal. Other
 // primitives never read u_corners.
-#include "backends/gles/shaders.h"
-
-namespace ohref::gles::shaders {
-
-const char* const kSkinVertex = R"(#version 300 es
 precision highp float;
 precision highp int;
 layout(location = 0) in vec3 a_position;
@@ -133,12 +129,3 @@ void main() {
     v_tangent = vec4(safeNormalize(ts), a_tangent.w);
     gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
-)";
-
-const char* const kSkinFragment = R"(#version 300 es
-precision mediump float;
-out vec4 o_color;
-void main() { o_color = vec4(0.0); }
-)";
-
-}  // namespace ohref::gles::shaders
