@@ -8,7 +8,6 @@
 #include "post/sss.h"
 #include "ref/frame/frame_output.h"
 #include "ref/pose/skinning.h"
-#include "shading/lights.h"
 #include "shading/shadow.h"
 
 #include <algorithm>
@@ -116,19 +115,9 @@ void clearForward(const Job& job) {
 }
 
 void setLights(const Program& p, const Job& job) {
-    const ref::Lighting& l = job.lighting;
-    const std::array<shading::DirectionalLight, 3> lights = {
-        shading::makeDirectionalLight(l.key.direction, l.key.color, l.key.intensity),
-        shading::makeDirectionalLight(l.fill.direction, l.fill.color, l.fill.intensity),
-        shading::makeDirectionalLight(l.rim.direction, l.rim.color, l.rim.intensity)};
-    std::array<float, 9> toLight, radiance;
-    for (int i = 0; i < 3; ++i)
-        for (int c = 0; c < 3; ++c) {
-            toLight[i * 3 + c] = lights[i].toLight[c];
-            radiance[i * 3 + c] = lights[i].radiance[c];
-        }
-    glUniform3fv(p.uniform("u_toLight"), 3, toLight.data());
-    glUniform3fv(p.uniform("u_radiance"), 3, radiance.data());
+    const LightUniforms u = lightUniforms(job);
+    glUniform3fv(p.uniform("u_toLight"), 3, u.toLight.data());
+    glUniform3fv(p.uniform("u_radiance"), 3, u.radiance.data());
 }
 
 void sssPasses(const GlesRenderer::Programs& P, const Job& job, Targets& t, int w, int h) {
@@ -214,13 +203,7 @@ void dofPass(const GlesRenderer::Programs& P, const Job& job, const RenderTarget
     bindTarget(t.hdrDof);
     const Program& p = P.dof;
     p.use();
-    std::array<float, post::kDofTaps * 3> spiral;
-    for (int i = 0; i < post::kDofTaps; ++i) {  // post/dof.cpp unitSpiral
-        spiral[i * 3] = std::sqrt((static_cast<float>(i) + 0.5f) / static_cast<float>(post::kDofTaps));
-        const float theta = static_cast<float>(i) * post::kGoldenAngle;
-        spiral[i * 3 + 1] = std::cos(theta);
-        spiral[i * 3 + 2] = std::sin(theta);
-    }
+    const std::vector<float> spiral = dofSpiral();
     glUniform3fv(p.uniform("u_spiral"), post::kDofTaps, spiral.data());
     p.set("u_focalDistance", job.dof.focalDistance);
     p.set("u_focalRange", job.dof.focalRange);
@@ -232,13 +215,10 @@ void dofPass(const GlesRenderer::Programs& P, const Job& job, const RenderTarget
 }
 
 void fxaaPass(const Program& p, bool high, const RenderTarget& in, const RenderTarget& out) {
-    // docs/algorithms.md §1.2: preset 29 (12 steps) at high, 15 (8 steps) at medium.
-    static const float kP29[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 8.0f};
-    static const float kP15[12] = {1.0f, 1.5f, 2.0f, 2.0f, 2.0f, 2.0f, 4.0f, 12.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     bindTarget(out);
     p.use();
     p.set("u_steps", high ? 12 : 8);
-    glUniform1fv(p.uniform("u_step"), 12, high ? kP29 : kP15);
+    glUniform1fv(p.uniform("u_step"), 12, fxaaSteps(high).data());
     const post::FxaaParams defaults;
     p.set("u_subpix", defaults.subpix);
     p.set("u_edgeThreshold", defaults.edgeThreshold);

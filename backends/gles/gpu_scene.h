@@ -1,8 +1,8 @@
 // backends/gles/gpu_scene.h: the job's scene on the GPU, and its skinning by transform feedback.
 //
-// One GpuDraw per primitive of every mesh the CPU phase did not cull, in ohref's draw order
-// (ref/frame/frame.cpp: node order, then primitive order), so triangle t of draw d is the source
-// triangle firstTriangle + t of raster/draw.h. Each draw holds its bind-pose vertices (position,
+// One GpuDraw per DrawData (draw_data.h: built on the CPU, the same data the WebGL export writes),
+// in ohref's draw order, so triangle t of draw d is the source triangle firstTriangle + t of
+// raster/draw.h. Each draw holds its bind-pose vertices (position,
 // normal, tangent, JOINTS_0, WEIGHTS_0, vertex index), its joint palette and normal matrices
 // (the PoseFrame's, ref::normalMatrices; an unskinned mesh gets its node's world matrix as joint 0
 // with weight 1 and is morphed before it, as ohref does), its morph deltas, and the posed buffer
@@ -17,6 +17,7 @@
 // else RGBA16F; the GPU then filters the very texels ohref filters (docs/gles.md).
 #pragma once
 
+#include "backends/gles/draw_data.h"
 #include "backends/gles/gl_util.h"
 #include "ref/pose/cpu_phase.h"
 #include "ref/scene/job.h"
@@ -28,38 +29,13 @@
 
 namespace ohref::gles {
 
-// One texture slot of a draw's material.
-struct GpuTextureSlot {
-    GLuint texture = 0;  // 0: empty slot
-    GLuint sampler = 0;
-    int texCoord = 0;
-    glm::vec4 transform{0.0f, 0.0f, 1.0f, 0.0f};  // offset.xy, cos, sin (KHR_texture_transform)
-    glm::vec2 transformScale{1.0f};
-};
-
-enum TextureSlot { kBaseColor, kMetallicRoughness, kNormal, kOcclusion, kEmissive, kSlotCount };
-
-struct GpuDraw {
-    int posedMesh = -1, primitive = -1;
-    std::uint32_t firstTriangle = 0;  // raster/draw.h's drawBase
-    GLsizei triangles = 0;
-    GLsizei vertices = 0;  // of the skinned stream
-    int primitiveVertices = 0;  // of the primitive (the morph texture's stride)
-    bool indexed = true;
-    bool doubleSided = false, alphaMask = false, sss = false, background = false;
-    float alphaCutoff = 0.5f;
-    const ref::Material* material = nullptr;  // null: glTF's default material
-    std::array<GpuTextureSlot, kSlotCount> slots;
-
-    Buffer bindPose, posed, uvs, indices;
+// A draw's data (draw_data.h) and its GL objects. The CPU arrays are released after upload.
+struct GpuDraw : DrawData {
+    std::array<GLuint, kSlotCount> slotTexture{}, slotSampler{};  // 0: empty slot
+    Buffer bindPose, posed, uvBuffer, indexBuffer;
     VertexArray skinVao, drawVao;
-    Texture palette, morphs;
-    Texture corners;    // flat: the bind positions, joints and weights the shader poses corners from
-    bool flat = false;  // ref::Primitive::flatNormals: the posed normal is the posed triangle's
-    int morphCount = 0;
-    std::array<float, 52> morphWeights{};
-    std::array<int, 52> morphTargets{}, morphChannels{};
-    bool morphFirst = false;
+    Texture paletteTexture, morphTexture;
+    Texture cornerTexture;  // flat: the bind positions, joints and weights the shader poses corners from
 };
 
 class GpuScene {
@@ -79,10 +55,8 @@ class GpuScene {
     std::uint32_t triangleCount() const { return triangleCount_; }
 
   private:
-    void setMaterial(GpuDraw& d, const ref::Material& material);
-    void setPose(GpuDraw& d, const ref::CpuPhase& cpu, const ref::Job& job, const ref::PosedMesh& mesh,
-                 const ref::Primitive& prim, bool skinned);
-    void uploadVertices(GpuDraw& d, const ref::Primitive& prim, bool skinned);
+    void uploadMaterial(GpuDraw& d);
+    void uploadVertices(GpuDraw& d);
 
     const ref::Scene& scene_;
     bool engineTextures_ = false;
