@@ -2,19 +2,21 @@
 //
 //   ohref-gles [JOB] [-o OUT.exr] [--png OUT.png] [--width W --height H] [--mode frame|ids]
 //              [--check] [--bench N] [--quiet] [--snap-vertices] [--explicit-lod]
-//              [--engine-textures]
+//              [--engine-textures] [--export-webgl DIR]
 // Renders the job (the built-in default job without one) through GLES 3.0 on a headless EGL
 // context and writes the EXR with ohref's layer and part names (ref::writeFrameExr), and the
 // final image as PNG. --mode ids writes depth and triangle_id; with --check it also rasterizes the
 // job with ohref and prints the agreement (ids_check.h), exit 1 when it fails. --bench N renders
 // the frame N times after one warm-up and prints the median ms of each pass (glFinish between
 // passes), writing nothing. --snap-vertices, --explicit-lod and --engine-textures are
-// diagnostics (gles_frame.h GlesOptions). Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// diagnostics (gles_frame.h GlesOptions). --export-webgl DIR writes what backends/webgl draws
+// (webgl_export.h; with --mode ids the de-indexed streams) and creates no GL context. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/gpu_ibl.h"
 #include "backends/gles/ids_check.h"
+#include "backends/gles/webgl_export.h"
 #include "ref/pose/cpu_phase.h"
 #include "ref/scene/environment.h"
 #include "ref/io/error.h"
@@ -37,7 +39,7 @@ namespace {
 using namespace ohref;
 
 struct Options {
-    std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame";
+    std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl;
     int width = 0, height = 0, bench = 0;
     bool check = false, quiet = false;
     gles::GlesOptions diagnostics;
@@ -85,6 +87,11 @@ int run(const Options& o) {
     const ref::LoadResult loaded = ref::loadScene(job);
     if (!o.quiet)
         for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
+    if (!o.exportWebgl.empty()) {  // no GL: the data the WebGL port draws (webgl_export.h)
+        gles::exportWebgl(loaded.scene, job, o.exportWebgl, o.mode == "ids");
+        if (!o.quiet) std::printf("ohref-gles: wrote %s/manifest.json and data.bin (%s)\n", o.exportWebgl.c_str(), o.mode.c_str());
+        return 0;
+    }
     gles::EglContext context;
     gles::GlesRenderer renderer(o.diagnostics);
     const bool ids = o.mode == "ids";
@@ -133,6 +140,8 @@ int main(int argc, char** argv) {
     app.add_flag("--check", o.check, "with --mode ids: compare with ohref's rasterizer, exit 1 below 99.9 %");
     app.add_option("--bench", o.bench, "render N frames after a warm-up, print the median ms per pass");
     app.add_flag("--quiet", o.quiet, "print nothing but errors");
+    app.add_option("--export-webgl", o.exportWebgl,
+                   "write the job's draw data, textures, IBL and uniforms for backends/webgl into DIR (no GL), then exit");
     app.add_flag("--snap-vertices", o.diagnostics.snapVertices,
                  "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
     app.add_flag("--explicit-lod", o.diagnostics.explicitLod,
