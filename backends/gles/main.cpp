@@ -2,7 +2,7 @@
 //
 //   ohref-gles [JOB] [-o OUT.exr] [--png OUT.png] [--width W --height H] [--mode frame|ids]
 //              [--check] [--bench N] [--quiet] [--snap-vertices] [--explicit-lod]
-//              [--engine-textures] [--export-webgl DIR]
+//              [--engine-textures] [--export-webgl DIR] [--check-ids CAPTURE.exr]
 // Renders the job (the built-in default job without one) through GLES 3.0 on a headless EGL
 // context and writes the EXR with ohref's layer and part names (ref::writeFrameExr), and the
 // final image as PNG. --mode ids writes depth and triangle_id; with --check it also rasterizes the
@@ -10,7 +10,8 @@
 // the frame N times after one warm-up and prints the median ms of each pass (glFinish between
 // passes), writing nothing. --snap-vertices, --explicit-lod and --engine-textures are
 // diagnostics (gles_frame.h GlesOptions). --export-webgl DIR writes what backends/webgl draws
-// (webgl_export.h; with --mode ids the de-indexed streams) and creates no GL context. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// (webgl_export.h; with --mode ids the de-indexed streams) and creates no GL context;
+// --check-ids CAPTURE.exr compares another renderer's triangle_id layer with ohref as --check does. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
 #include "backends/gles/gles_frame.h"
@@ -39,8 +40,9 @@ namespace {
 using namespace ohref;
 
 struct Options {
-    std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl;
+    std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl, checkIds;
     int width = 0, height = 0, bench = 0;
+    double minAgreement = ref::kVisibilityMinAgreement;
     bool check = false, quiet = false;
     gles::GlesOptions diagnostics;
 };
@@ -87,6 +89,22 @@ int run(const Options& o) {
     const ref::LoadResult loaded = ref::loadScene(job);
     if (!o.quiet)
         for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
+    if (!o.checkIds.empty()) {  // no GL: another renderer's IDs (backends/webgl) against ohref's
+        int w = 0, h = 0;
+        ref::internalSize(job.quality, job.width, job.height, w, h);
+        const std::vector<std::uint32_t> ids = ref::readExrUintChannel(o.checkIds, "triangle_id");
+        if (ids.size() != static_cast<std::size_t>(w) * h)
+            throw InputError(o.checkIds + ": triangle_id has " + std::to_string(ids.size()) + " pixels, the job's internal size " +
+                             std::to_string(w) + "x" + std::to_string(h) + " has " + std::to_string(w * h));
+        const ref::Frame reference = ref::renderFrame(loaded.scene, job);
+        const gles::IdsReport report = gles::compareIds(ref::rasterSources(reference), ids, w, h);
+        const bool passes = report.agreement() >= o.minAgreement && report.disagreeOffEdge == 0;
+        std::printf("ids check of %s %dx%d: %s: %s (at least %.4g %% and none off an edge)\n", o.checkIds.c_str(), w, h,
+                    report.summary().c_str(), passes ? "pass" : "FAIL", 100.0 * o.minAgreement);
+        for (const gles::IdsMismatch& m : report.firstOffEdge)
+            std::printf("  off an edge: (%d, %d) ohref %u, capture %u\n", m.x, m.y, m.ohref, m.gles);
+        return passes ? 0 : 1;
+    }
     if (!o.exportWebgl.empty()) {  // no GL: the data the WebGL port draws (webgl_export.h)
         gles::exportWebgl(loaded.scene, job, o.exportWebgl, o.mode == "ids");
         if (!o.quiet) std::printf("ohref-gles: wrote %s/manifest.json and data.bin (%s)\n", o.exportWebgl.c_str(), o.mode.c_str());
@@ -142,6 +160,10 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", o.quiet, "print nothing but errors");
     app.add_option("--export-webgl", o.exportWebgl,
                    "write the job's draw data, textures, IBL and uniforms for backends/webgl into DIR (no GL), then exit");
+    app.add_option("--check-ids", o.checkIds,
+                   "compare CAPTURE.exr's triangle_id (source numbers, e.g. backends/webgl --mode ids) with ohref's rasterizer (no GL)");
+    app.add_option("--min-agreement", o.minAgreement,
+                   "with --check-ids: the share of covered pixels that must agree (default 0.999; docs/backends.md 5c for SwiftShader's)");
     app.add_flag("--snap-vertices", o.diagnostics.snapVertices,
                  "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
     app.add_flag("--explicit-lod", o.diagnostics.explicitLod,

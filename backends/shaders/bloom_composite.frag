@@ -8,5 +8,6 @@ layout(location = 0) out vec4 o_hdr;
 void main() {
     ivec2 xy = ivec2(gl_FragCoord.xy);
     vec4 c = texelFetch(u_hdr, xy, 0), b = texelFetch(u_bloom, xy, 0);
-    o_hdr = vec4(c.r + (u_intensity * b.r), c.g + (u_intensity * b.g), c.b + (u_intensity * b.b), c.a);
+    // Saturated as ohref's fp16 store (forward.frag).
+    o_hdr = clamp(vec4(c.r + (u_intensity * b.r), c.g + (u_intensity * b.g), c.b + (u_intensity * b.b), c.a), -65504.0, 65504.0);
 }

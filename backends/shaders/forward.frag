@@ -146,8 +146,11 @@ void main() {
         iblSpecular = prefiltered * ((Fr * brdf.x) + vec3(brdf.y));
     }
     vec3 color = ((iblDiffuse + iblSpecular) + (directDiffuse + specular)) + emissive;
-    o_hdrColor = vec4(color, 1.0);
-    o_sssAccum = u_sss != 0 ? vec4(directDiffuse + iblDiffuse, 0.0) : vec4(0.0);
+    // Saturated at the largest half before the RGBA16F stores, as ohref's store saturates finite
+    // overflow (docs/algorithms.md §9.5): a GPU may store a value ≥ 65520 as Inf or, as SwiftShader
+    // does, as NaN. The same bits everywhere below 65504.
+    o_hdrColor = vec4(clamp(color, -65504.0, 65504.0), 1.0);
+    o_sssAccum = u_sss != 0 ? vec4(clamp(directDiffuse + iblDiffuse, -65504.0, 65504.0), 0.0) : vec4(0.0);
     mat4 w = u_view;
     float viewDepth = -(((w[0][2] * v_posWorld.x + w[1][2] * v_posWorld.y) + w[2][2] * v_posWorld.z) + w[3][2]);
     o_surface = vec4(viewDepth, u_sss != 0 ? 1.0 : 0.0, u_background != 0 ? 1.0 : 0.0, 1.0);

@@ -23,5 +23,6 @@ void main() {
     diagonal += tap(uv, vec2(h.x, -h.y));
     diagonal += tap(uv, vec2(-h.x, -h.y));
     vec4 up = (axis + (2.0 * diagonal)) / 12.0;
-    o_colour = u_hasAdd != 0 ? up + texelFetch(u_add, ivec2(gl_FragCoord.xy), 0) : up;
+    // The level sum can exceed its inputs: saturated as ohref's fp16 store (forward.frag).
+    o_colour = clamp(u_hasAdd != 0 ? up + texelFetch(u_add, ivec2(gl_FragCoord.xy), 0) : up, -65504.0, 65504.0);
 }

@@ -12,5 +12,5 @@ void main() {
     vec4 hdr = texelFetch(u_hdr, xy, 0);
     if (texelFetch(u_surface, xy, 0).g == 0.0) { o_hdr = hdr; return; }
     vec3 d = texelFetch(u_blurred, xy, 0).rgb - texelFetch(u_accum, xy, 0).rgb;
-    o_hdr = vec4(hdr.rgb + u_strength * d, hdr.a);
+    o_hdr = vec4(clamp(hdr.rgb + u_strength * d, -65504.0, 65504.0), hdr.a);  // saturated as forward.frag's
 }

@@ -77,8 +77,8 @@ async function main() {
   }
   const { targets: t, timings } = render(gl, P, manifest, data);
   const entries = mode === 'ids'
-    ? [{ name: 'depth', texture: t.ids.depth, width: t.ids.width, height: t.ids.height, format: 'depth24' },
-      { name: 'triangle_id', framebuffer: t.ids.fbo, attachment: gl.COLOR_ATTACHMENT0, format: 'uint', width: t.ids.width, height: t.ids.height }]
+    ? [{ name: 'triangle_id', framebuffer: t.ids.fbo, attachment: gl.COLOR_ATTACHMENT0, format: 'uint', width: t.ids.width, height: t.ids.height },
+      { name: 'depth', texture: t.ids.depth, width: t.ids.width, height: t.ids.height, format: 'depth24' }]
     : frameEntries(gl, manifest, t);
   const start = performance.now();
   const exr = captureBuffers(gl, entries);
