@@ -13,16 +13,40 @@ export const kShaderFiles = [
   'kawase_up.frag', 'bloom_composite.frag', 'dof.frag', 'tonemap.frag', 'fxaa.frag', 'blit.frag',
 ];
 
-export function makePrograms(gl) {
-  const fs = (name) => new Program(gl, name, shaderText('fullscreen.vert'), shaderText(name));
+// Diagnostic half-toward-zero (docs/backends.md 5c; off in the engine's frame): each fp16
+// output rounded toward zero in the shader, as ohref's store rounds (docs/algorithms.md §9.5),
+// so that the GPU's round-to-nearest store keeps it exactly. The shared shader is not edited: its
+// main() is renamed and called from a main() that rounds the outputs afterwards.
+const kTowardZero = `
+float ohrefTowardZero(float x) {
+    if (isinf(x) || isnan(x)) return x;
+    float a = abs(x);
+    if (a >= 65504.0) return sign(x) * 65504.0;
+    if (a < 6.103515625e-05) return sign(x) * (floor(a * 16777216.0) / 16777216.0);  // subnormal halfs: steps of 2^-24
+    return uintBitsToFloat(floatBitsToUint(x) & 0xFFFFE000u);  // 10 mantissa bits kept
+}
+vec4 ohrefTowardZero(vec4 v) { return vec4(ohrefTowardZero(v.x), ohrefTowardZero(v.y), ohrefTowardZero(v.z), ohrefTowardZero(v.w)); }
+`;
+function roundingHalfOutputs(text, outputs) {
+  const renamed = text.replace(/\bvoid main\(\)/, 'void ohref_main()');
+  if (renamed === text) throw new Error('half-toward-zero: no main()');
+  return `${renamed}${kTowardZero}void main() {\n    ohref_main();\n${outputs.map((o) => `    ${o} = ohrefTowardZero(${o});\n`).join('')}}\n`;
+}
+
+export function makePrograms(gl, diagnostics = []) {
+  const towardZero = diagnostics.includes('half-toward-zero');
+  const frag = (text, outputs) => (towardZero && outputs.length ? roundingHalfOutputs(text, outputs) : text);
+  const fs = (name, outputs = []) => new Program(gl, name, shaderText('fullscreen.vert'), frag(shaderText(name), outputs));
   return {
+    explicitLod: diagnostics.includes('explicit-lod'),
     ids: new Program(gl, 'ids', shaderText('geometry.vert'), shaderText('material_prologue.glsl', 'ids.frag')),
     depthOnly: new Program(gl, 'shadow', shaderText('geometry.vert'), shaderText('depth_only.frag')),
-    forward: new Program(gl, 'forward', shaderText('geometry.vert'), shaderText('material_prologue.glsl', 'forward.frag')),
-    depthCopy: fs('depth_copy.frag'), sssBlur: fs('sss_blur.frag'), sssComposite: fs('sss_composite.frag'),
-    bright: fs('bloom_bright.frag'), down: fs('kawase_down.frag'), up: fs('kawase_up.frag'),
-    bloomComposite: fs('bloom_composite.frag'), dof: fs('dof.frag'), tonemap: fs('tonemap.frag'), fxaa: fs('fxaa.frag'),
-    blit: fs('blit.frag'),
+    forward: new Program(gl, 'forward', shaderText('geometry.vert'),
+      frag(shaderText('material_prologue.glsl', 'forward.frag'), ['o_hdrColor', 'o_sssAccum'])),
+    depthCopy: fs('depth_copy.frag'), sssBlur: fs('sss_blur.frag', ['o_colour']), sssComposite: fs('sss_composite.frag', ['o_hdr']),
+    bright: fs('bloom_bright.frag', ['o_bright']), down: fs('kawase_down.frag', ['o_colour']), up: fs('kawase_up.frag', ['o_colour']),
+    bloomComposite: fs('bloom_composite.frag', ['o_hdr']), dof: fs('dof.frag', ['o_hdr']), tonemap: fs('tonemap.frag'),
+    fxaa: fs('fxaa.frag'), blit: fs('blit.frag'),
   };
 }
 
@@ -34,11 +58,12 @@ function timed(gl, timings, name, f) {
   timings.push({ pass: name, ms: performance.now() - start });
 }
 
-function drawGeometry(gl, program, scene, viewProjection, cull, material) {
+function drawGeometry(gl, program, scene, viewProjection, cull, material, explicitLod = false) {
   program.use();
   program.mat4('u_viewProjection', viewProjection);
-  program.vec2('u_snapSize', [0, 0]);  // the diagnostics of ohref-gles stay off: the engine's frame
-  if (material) program.int('u_explicitLod', 0);
+  // ohref-gles's --snap-vertices stays off: SwiftShader snaps to 1/16 pixel after it anyway.
+  program.vec2('u_snapSize', [0, 0]);
+  if (material) program.int('u_explicitLod', explicitLod ? 1 : 0);  // diagnostic explicit-lod
   gl.frontFace(gl.CCW);
   gl.cullFace(gl.BACK);
   for (const d of scene.draws) {
@@ -219,7 +244,7 @@ export function renderFrame(gl, P, m, data) {
     p.texture('u_irradiance', 1, gl.TEXTURE_CUBE_MAP, ibl.irradiance);
     p.texture('u_prefiltered', 2, gl.TEXTURE_CUBE_MAP, ibl.prefiltered);
     p.texture('u_brdfLut', 3, gl.TEXTURE_2D, ibl.brdfLut);
-    drawGeometry(gl, p, scene, m.viewProjection, true, true);
+    drawGeometry(gl, p, scene, m.viewProjection, true, true, P.explicitLod);
     gl.disable(gl.DEPTH_TEST);
     t.depthCopy = makeTarget(gl, w, h, Format.R32f);
     copyDepth(gl, P, t.hdrColor.depth, t.depthCopy);

@@ -2,7 +2,8 @@
 // /data/data.bin) and the shared shaders (/shaders/), renders the frame (or --mode ids), captures
 // every buffer with ohref's layer names into one EXR (capture.js) and POSTs it to the runner
 // (/capture), then the renderer string and the timings (/result). Query: ?mode=frame|ids&bench=N
-// (bench: N frames after one warm-up, timings only, nothing captured).
+// (bench: N frames after one warm-up, timings only, nothing captured)&diag=LIST (diagnostics,
+// comma-separated: half-toward-zero, explicit-lod; frame.js).
 import { loadShaders } from './gl.js';
 import { kShaderFiles, makePrograms, renderFrame, renderIds } from './frame.js';
 import { captureBuffers } from './capture.js';
@@ -43,6 +44,7 @@ function median(v) {
 async function main() {
   const params = new URLSearchParams(location.search);
   const mode = params.get('mode') ?? 'frame', bench = Number(params.get('bench') ?? 0);
+  const diagnostics = (params.get('diag') ?? '').split(',').filter((d) => d);
   const canvas = document.createElement('canvas');
   canvas.width = canvas.height = 1;
   const gl = canvas.getContext('webgl2', { antialias: false, depth: false, stencil: false, alpha: true });
@@ -55,7 +57,7 @@ async function main() {
   if (manifest.mode !== mode) throw new Error(`the export is for --mode ${manifest.mode}, not ${mode}`);
   const data = await (await fetch('/data/data.bin')).arrayBuffer();
   await loadShaders('/shaders', kShaderFiles);
-  const P = makePrograms(gl);
+  const P = makePrograms(gl, diagnostics);
   const render = mode === 'ids' ? renderIds : renderFrame;
   if (bench > 0) {
     const perPass = new Map(), totals = [];

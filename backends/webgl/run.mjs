@@ -2,11 +2,12 @@
 // backends/webgl/run.mjs: renders an export (`ohref-gles JOB --export-webgl DIR`) in headless
 // Chromium on SwiftShader and writes the capture (one EXR with ohref's layer names).
 //
-//   node run.mjs DIR -o capture.exr [--mode frame|ids] [--bench N] [--page PATH] [--timeout S] [--quiet]
+//   node run.mjs DIR -o capture.exr [--mode frame|ids] [--bench N] [--page PATH] [--timeout S] [--diag LIST] [--quiet]
 //
 // It serves, on 127.0.0.1 (a free port), backends/webgl/ as /webgl/, backends/shaders/ as
 // /shaders/ and DIR as /data/, and takes the page's POSTs: /capture (the EXR), /result (renderer
-// and timings, printed), /error. --page serves another page of backends/webgl (the capture test's).
+// and timings, printed), /error. --page serves another page of backends/webgl (the capture test's);
+// --diag passes diagnostics to the page (main.js: half-toward-zero, explicit-lod).
 // Chromium is the real binary (/usr/lib/chromium/chromium, or $OHREF_CHROMIUM), not the
 // /usr/bin/chromium wrapper, which adds flags from /etc/chromium.d; its profile is a fresh folder,
 // removed at the end. Exit 0 done, 2 bad arguments or input, 3 a failure in the page or the
@@ -21,12 +22,12 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const shaders = path.join(here, '..', 'shaders');
 
 function usage(message) {
-  process.stderr.write(`run.mjs: ${message}\nusage: node run.mjs DIR -o capture.exr [--mode frame|ids] [--bench N] [--page PATH] [--timeout S] [--quiet]\n`);
+  process.stderr.write(`run.mjs: ${message}\nusage: node run.mjs DIR -o capture.exr [--mode frame|ids] [--bench N] [--page PATH] [--timeout S] [--diag LIST] [--quiet]\n`);
   process.exit(2);
 }
 
 function parse(argv) {
-  const o = { dir: null, out: null, mode: 'frame', bench: 0, page: 'index.html', timeout: 600, quiet: false };
+  const o = { dir: null, out: null, mode: 'frame', bench: 0, page: 'index.html', timeout: 600, quiet: false, diag: '' };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i], next = () => { if (i + 1 >= argv.length) usage(`${a} needs a value`); return argv[++i]; };
     if (a === '-o' || a === '--output') o.out = next();
@@ -35,6 +36,7 @@ function parse(argv) {
     else if (a === '--page') o.page = next();
     else if (a === '--timeout') o.timeout = Number(next());
     else if (a === '--quiet') o.quiet = true;
+    else if (a === '--diag') o.diag = next();
     else if (a.startsWith('-')) usage(`unknown option ${a}`);
     else if (!o.dir) o.dir = a;
     else usage(`one export folder, not ${a}`);
@@ -115,7 +117,7 @@ async function main() {
     const page = context.pages()[0] ?? await context.newPage();
     page.on('console', (m) => { if (!o.quiet || m.type() === 'error') process.stderr.write(`page: ${m.text()}\n`); });
     page.on('pageerror', (e) => { result.error = String(e); settle(); });
-    const query = new URLSearchParams({ mode: o.mode, bench: String(o.bench) });
+    const query = new URLSearchParams({ mode: o.mode, bench: String(o.bench), diag: o.diag });
     await page.goto(`http://127.0.0.1:${port}/?${query}`);
     const timer = setTimeout(() => { result.error = `no result after ${o.timeout} s`; settle(); }, o.timeout * 1000);
     await done;
