@@ -102,6 +102,7 @@ async function main() {
       return;
     }
     if (url.pathname === '/') return serveFile(res, here, o.page);
+    if (url.pathname === '/favicon.ico') return res.writeHead(204).end();
     if (url.pathname.startsWith('/webgl/')) return serveFile(res, here, url.pathname.slice('/webgl/'.length));
     if (url.pathname.startsWith('/shaders/')) return serveFile(res, shaders, url.pathname.slice('/shaders/'.length));
     if (url.pathname.startsWith('/data/') && o.dir) return serveFile(res, o.dir, url.pathname.slice('/data/'.length));
