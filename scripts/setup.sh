@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs exactly what ohref needs from Debian 12's packages and builds it (Release) in build/.
+# Installs exactly what ohref needs from Debian 12's packages and builds it (Release) in build/;
+# with npm present, also the WebGL port's runner (npm ci in backends/webgl).
 #   scripts/setup.sh            # apt-get install + configure + build
 #   CXX=clang++ scripts/setup.sh  # the same with clang (installs clang too)
 # Needs root (or sudo) for apt-get. Safe to run again.
@@ -16,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # ohref-gles on Mesa llvmpipe (optional)
+  chromium                               # the WebGL 2 port, headless on SwiftShader (optional)
 )
 if [[ "${CXX:-}" == *clang* ]]; then packages+=(clang); fi
 
@@ -25,3 +27,12 @@ install_packages "${packages[@]}"
 build_dir=${OHREF_BUILD_DIR:-build}
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build_dir" -j"$(nproc)"
+
+# The WebGL 2 port's runner (backends/webgl: playwright-core, pinned by its package-lock.json).
+# Optional: without node or the npm registry its tests and CI steps skip, saying so.
+if command -v npm > /dev/null; then
+  (cd backends/webgl && npm ci --no-audit --no-fund) ||
+    echo "setup: skipped npm ci in backends/webgl (no npm registry?): the WebGL port's tests will skip" >&2
+else
+  echo "setup: node/npm not installed: the WebGL port's tests will skip (apt-get install nodejs npm, then npm ci in backends/webgl)" >&2
+fi
