@@ -78,6 +78,7 @@ void drawGeometry(const Program& program, GpuScene& scene, const GeometryPass& p
     program.set("u_viewProjection", pass.viewProjection);
     program.set("u_snapSize", options.snapVertices ? glm::vec2(static_cast<float>(pass.width), static_cast<float>(pass.height))
                                                    : glm::vec2(0.0f));
+    program.set("u_snapSteps", options.snapSteps);
     if (material) program.set("u_explicitLod", options.explicitLod ? 1 : 0);
     glFrontFace(GL_CCW);
     glCullFace(GL_BACK);

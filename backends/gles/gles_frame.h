@@ -33,7 +33,8 @@ namespace ohref::gles {
 // Diagnostics that take one llvmpipe difference out of the comparison (docs/gles.md); both off
 // renders as the engine does.
 struct GlesOptions {
-    bool snapVertices = false;  // window x, y rounded to 1/256 pixel in the vertex shader
+    bool snapVertices = false;  // window x, y rounded to 1/snapSteps pixel in the vertex shader
+    float snapSteps = 256.0f;   // ohref's 8 sub-pixel bits; 16 reproduces SwiftShader's 4
     bool explicitLod = false;   // material textures at textureLod(log2 ρ) from dFdx/dFdy
     bool engineTextures = false;  // material textures as SRGB8/RGBA8 + glGenerateMipmap
 };

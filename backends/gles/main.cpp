@@ -166,6 +166,8 @@ int main(int argc, char** argv) {
                    "with --check-ids: the share of covered pixels that must agree (default 0.999; docs/backends.md 5c for SwiftShader's)");
     app.add_flag("--snap-vertices", o.diagnostics.snapVertices,
                  "diagnostic: round window x, y to 1/256 pixel in the vertex shader, as ohref's setup does");
+    app.add_option("--snap-steps", o.diagnostics.snapSteps,
+                   "with --snap-vertices: grid steps per pixel (default 256; 16 reproduces SwiftShader's 4 sub-pixel bits)");
     app.add_flag("--explicit-lod", o.diagnostics.explicitLod,
                  "diagnostic: sample material textures at docs/algorithms.md 7.4's LOD from dFdx/dFdy (textureLod)");
     app.add_flag("--engine-textures", o.diagnostics.engineTextures,

@@ -24,6 +24,7 @@ layout(location = 4) in vec2 a_uv1;
 uniform mat4 u_viewProjection;
 uniform uint u_firstTriangle;
 uniform vec2 u_snapSize;  // --snap-vertices: the target's size; (0, 0) off
+uniform float u_snapSteps;  // --snap-vertices: grid steps per pixel (256 unless --snap-steps)
 out vec3 v_posWorld;
 out vec3 v_normal;
 out vec4 v_tangent;
@@ -33,12 +34,13 @@ flat out uint v_triangle;
 void main() {
     mat4 m = u_viewProjection;
     gl_Position = ((m[0] * a_position.x + m[1] * a_position.y) + m[2] * a_position.z) + m[3];
-    // Diagnostic (--snap-vertices): window x, y rounded to 1/256 pixel here, as ohref's setup
-    // snaps them, so that a rasterizer which sets its attribute and depth planes up from the
-    // unsnapped floats (llvmpipe) interpolates from ohref's positions. Off in the engine's frame.
+    // Diagnostic (--snap-vertices): window x, y rounded to 1/u_snapSteps pixel here (256: as
+    // ohref's setup snaps them), so that a rasterizer which sets its attribute and depth planes up
+    // from the unsnapped floats (llvmpipe) interpolates from ohref's positions; 16 reproduces a
+    // rasterizer with 4 sub-pixel bits (SwiftShader, docs/backends.md §5c). Off in the engine's frame.
     if (u_snapSize.x > 0.0 && gl_Position.w > 0.0) {
         vec2 win = (gl_Position.xy / gl_Position.w * 0.5 + 0.5) * u_snapSize;
-        win = floor(win * 256.0 + 0.5) / 256.0;
+        win = floor(win * u_snapSteps + 0.5) / u_snapSteps;
         gl_Position.xy = ((win / u_snapSize) * 2.0 - 1.0) * gl_Position.w;
     }
     v_posWorld = a_position;

@@ -63,6 +63,7 @@ function drawGeometry(gl, program, scene, viewProjection, cull, material, explic
   program.mat4('u_viewProjection', viewProjection);
   // ohref-gles's --snap-vertices stays off: SwiftShader snaps to 1/16 pixel after it anyway.
   program.vec2('u_snapSize', [0, 0]);
+  program.float('u_snapSteps', 256);
   if (material) program.int('u_explicitLod', explicitLod ? 1 : 0);  // diagnostic explicit-lod
   gl.frontFace(gl.CCW);
   gl.cullFace(gl.BACK);
