@@ -1,126 +1,4 @@
-// backends/gles/shaders_forward.cpp: the geometry passes — triangle IDs, the shadow map and the
-// forward PBR pass (docs/pipeline.md §5.3–5.4).
-//
-// The vertex shader transforms the posed world position as raster::transformToClip sums it,
-// ((m0·x + m1·y) + m2·z) + m3. The forward fragment shader is shading/forward.cpp's shade() line
-// for line (shading/brdf.cpp, shading/ibl.cpp ambientCombine, shading/shadow.cpp pcfShadow): same
-// operation order, same constants (π = 3.14159265, Schlick's x⁵ as (x²·x²)·x, mix written out as
-// x·(1 − a) + y·a). What GLSL may still do differently: contract a·b + c into an FMA, and evaluate
-// sqrt, division and normalize to its own accuracy; texture() picks its LOD from the GPU's
-// derivatives (docs/algorithms.md §7.4).
-//
-// Every sampler is declared highp: GLSL ES gives fragment-shader samplers lowp by default, and the
-// lookup then has the sampler's precision; Mesa lowers such lookups to fp16 (measured: albedo
-// texels came back rounded to halfs, 3.7e-4 darker on average, before this was written).
-#include "backends/gles/shaders.h"
-
-namespace ohref::gles::shaders {
-
-const char* const kGeometryVertex = R"(#version 300 es
-precision highp float;
-precision highp int;
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_tangent;
-layout(location = 3) in vec2 a_uv0;
-layout(location = 4) in vec2 a_uv1;
-uniform mat4 u_viewProjection;
-uniform uint u_firstTriangle;
-uniform vec2 u_snapSize;  // --snap-vertices: the target's size; (0, 0) off
-out vec3 v_posWorld;
-out vec3 v_normal;
-out vec4 v_tangent;
-out vec2 v_uv0;
-out vec2 v_uv1;
-flat out uint v_triangle;
-void main() {
-    mat4 m = u_viewProjection;
-    gl_Position = ((m[0] * a_position.x + m[1] * a_position.y) + m[2] * a_position.z) + m[3];
-    // Diagnostic (--snap-vertices): window x, y rounded to 1/256 pixel here, as ohref's setup
-    // snaps them, so that a rasterizer which sets its attribute and depth planes up from the
-    // unsnapped floats (llvmpipe) interpolates from ohref's positions. Off in the engine's frame.
-    if (u_snapSize.x > 0.0 && gl_Position.w > 0.0) {
-        vec2 win = (gl_Position.xy / gl_Position.w * 0.5 + 0.5) * u_snapSize;
-        win = floor(win * 256.0 + 0.5) / 256.0;
-        gl_Position.xy = ((win / u_snapSize) * 2.0 - 1.0) * gl_Position.w;
-    }
-    v_posWorld = a_position;
-    v_normal = a_normal;
-    v_tangent = a_tangent;
-    v_uv0 = a_uv0;
-    v_uv1 = a_uv1;
-    // De-indexed draws (--mode ids): three vertices per triangle, all naming it.
-    v_triangle = u_firstTriangle + uint(gl_VertexID / 3);
-}
-)";
-
-const char* const kMaterialPrologue = R"(#version 300 es
-precision highp float;
-precision highp int;
-uniform vec4 u_baseColorFactor;
-uniform float u_metallic;
-uniform float u_roughness;
-uniform vec3 u_emissive;
-uniform float u_normalScale;
-uniform float u_occlusionStrength;
-uniform int u_alphaMask;
-uniform float u_alphaCutoff;
-uniform int u_hasTexture[5];
-uniform int u_texCoord[5];
-uniform vec4 u_texTransform[5];  // offset.xy, cos, sin
-uniform vec2 u_texScale[5];
-uniform highp sampler2D u_baseColorTexture;
-uniform highp sampler2D u_metallicRoughnessTexture;
-uniform highp sampler2D u_normalTexture;
-uniform highp sampler2D u_occlusionTexture;
-uniform highp sampler2D u_emissiveTexture;
-in vec3 v_posWorld;
-in vec3 v_normal;
-in vec4 v_tangent;
-in vec2 v_uv0;
-in vec2 v_uv1;
-
-// KHR_texture_transform as shading/texture.h: S, then R (u' = c·u + s·v, v' = −s·u + c·v), then T.
-vec2 slotUv(int slot) {
-    vec2 uv = u_texCoord[slot] == 1 ? v_uv1 : v_uv0;
-    vec4 t = u_texTransform[slot];
-    vec2 s = uv * u_texScale[slot];
-    return vec2(t.z * s.x + t.w * s.y, -t.w * s.x + t.z * s.y) + t.xy;
-}
-// texture(), or with --explicit-lod (a diagnostic) textureLod at docs/algorithms.md §7.4's
-// λ = log2(max(|∂uv/∂x|, |∂uv/∂y|)) in level-0 texels from the GPU's dFdx/dFdy, instead of the
-// GPU's own LOD approximation.
-uniform int u_explicitLod;
-vec4 sampleSlot(highp sampler2D t, int slot) {
-    vec2 uv = slotUv(slot);
-    if (u_explicitLod == 0) return texture(t, uv);
-    vec2 size = vec2(textureSize(t, 0));
-    vec2 dx = dFdx(uv) * size, dy = dFdy(uv) * size;
-    float rho = max(sqrt(dx.x * dx.x + dx.y * dx.y), sqrt(dy.x * dy.x + dy.y * dy.y));
-    return textureLod(t, uv, log2(rho));
-}
-vec4 baseColor() {
-    vec4 base = u_baseColorFactor;
-    if (u_hasTexture[0] != 0) base = base * sampleSlot(u_baseColorTexture, 0);
-    return base;
-}
-)";
-
-const char* const kIdsFragment = R"(
-flat in uint v_triangle;
-layout(location = 0) out uint o_triangle;
-void main() {
-    if (u_alphaMask != 0 && baseColor().a < u_alphaCutoff) discard;
-    o_triangle = v_triangle;
-}
-)";
-
-const char* const kDepthOnlyFragment = R"(#version 300 es
-precision highp float;
-void main() {}
-)";
-
-const char* const kForwardFragment = R"(
+// backends/shaders/forward.frag (ohref-gles: shaders::kForwardFragment; WebGL: backends/webgl)
 uniform vec3 u_cameraPosWorld;
 uniform mat4 u_view;
 uniform vec3 u_toLight[3];    // key, fill, rim
@@ -268,12 +146,12 @@ void main() {
         iblSpecular = prefiltered * ((Fr * brdf.x) + vec3(brdf.y));
     }
     vec3 color = ((iblDiffuse + iblSpecular) + (directDiffuse + specular)) + emissive;
-    o_hdrColor = vec4(color, 1.0);
-    o_sssAccum = u_sss != 0 ? vec4(directDiffuse + iblDiffuse, 0.0) : vec4(0.0);
+    // Saturated at the largest half before the RGBA16F stores, as ohref's store saturates finite
+    // overflow (docs/algorithms.md §9.5): a GPU may store a value ≥ 65520 as Inf or, as SwiftShader
+    // does, as NaN. The same bits everywhere below 65504.
+    o_hdrColor = vec4(clamp(color, -65504.0, 65504.0), 1.0);
+    o_sssAccum = u_sss != 0 ? vec4(clamp(directDiffuse + iblDiffuse, -65504.0, 65504.0), 0.0) : vec4(0.0);
     mat4 w = u_view;
     float viewDepth = -(((w[0][2] * v_posWorld.x + w[1][2] * v_posWorld.y) + w[2][2] * v_posWorld.z) + w[3][2]);
     o_surface = vec4(viewDepth, u_sss != 0 ? 1.0 : 0.0, u_background != 0 ? 1.0 : 0.0, 1.0);
 }
-)";
-
-}  // namespace ohref::gles::shaders
