@@ -26,17 +26,21 @@ using LayerHashes = std::vector<std::pair<std::string, std::string>>;
 // A small high-preset job (SSS, bloom and FXAA run) that renders in well under a second.
 constexpr const char* kSmallJob = R"({ "output": { "width": 96, "height": 54 }, "quality": "high", "pose": { "clips": [] } })";
 
-// A temporary golden folder with jobs/small.json, removed at the end of the test.
+// A temporary golden folder with jobs/small.json, removed at the end of the test. It lies two
+// levels below the test's own folder, as golden/ lies in a checkout, so that the default shared
+// folder <golden>/../../shared is inside the test's folder too (and absent), wherever the
+// temporary directory is.
 struct TempGolden {
-    fs::path dir;
+    fs::path root, dir;
     TempGolden() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("ohref-golden-" + std::to_string(::getpid()) + "-" + info->name());
-        fs::remove_all(dir);
+        root = fs::temp_directory_path() / ("ohref-golden-" + std::to_string(::getpid()) + "-" + info->name());
+        dir = root / "checkout" / "golden";
+        fs::remove_all(root);
         fs::create_directories(dir / "jobs");
         writeFileAtomic((dir / "jobs" / "small.json").string(), kSmallJob);
     }
-    ~TempGolden() { fs::remove_all(dir); }
+    ~TempGolden() { fs::remove_all(root); }
     void writeManifest(const LayerHashes& layers, bool needsShared = false, const std::string& job = "jobs/small.json") const {
         GoldenManifest m;
         m.scenes.push_back({"small", job, needsShared, layers});
