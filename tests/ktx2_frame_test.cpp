@@ -42,7 +42,7 @@ GltfBuilder texturedQuad(const nlohmann::json& textures, const nlohmann::json& i
     nlohmann::json material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0},
                                                          {"roughnessFactor", 0.6}}}};
     if (normalMap) material["normalTexture"] = {{"index", 1}};
-    b.json["materials"] = {material};
+    b.json["materials"] = nlohmann::json::array({material});  // {material} is the object itself under clang
     b.json["meshes"] = {{{"primitives", {{{"attributes", attrs}, {"indices", indices}, {"material", 0}}}}}};
     b.json["nodes"] = {{{"mesh", 0}}};
     b.json["scenes"] = {{{"nodes", {0}}}};
