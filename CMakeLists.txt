@@ -31,6 +31,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 # Zstandard, for KTX2 levels with supercompressionScheme 2 (ref/io/ktx2.cpp); Debian's libzstd-dev.
@@ -127,10 +128,13 @@ endfunction()
 ohref_folder_library(raster DIRS raster DEPS glm::glm TBB::tbb Imath::Imath)
 ohref_folder_library(shading DIRS shading DEPS ohref_raster)
 ohref_folder_library(post DIRS post DEPS ohref_shading)
-ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-  nlohmann_json::nlohmann_json OpenSSL::Crypto PkgConfig::ZSTD TEST_DEPS ohref_scene)
+# ref/io links no OpenImageIO: what needs it is the plugin libohref_oiio.so below, loaded with
+# dlopen on first use (ref/io/image_library.h). Tests may link OpenImageIO to make their inputs.
+ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenEXR::OpenEXR Imath::Imath ZLIB::ZLIB ${CMAKE_DL_LIBS}
+  nlohmann_json::nlohmann_json OpenSSL::Crypto PkgConfig::ZSTD TEST_DEPS ohref_scene OpenImageIO::OpenImageIO)
 ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_shading
-  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm meshoptimizer::meshoptimizer TEST_DEPS ohref_pose)
+  TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json glm::glm meshoptimizer::meshoptimizer
+  TEST_DEPS ohref_pose OpenImageIO::OpenImageIO)
 ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)
 ohref_folder_library(frame DIRS ref/frame DEPS ohref_pose ohref_post TEST_DEPS ohref_verify)
 ohref_folder_library(verify DIRS ref/verify DEPS ohref_frame)
@@ -138,10 +142,30 @@ ohref_folder_library(verify_embree DIRS ref/verify/embree DEPS ohref_verify embr
 ohref_folder_library(app DIRS ref/app DEPS ohref_verify_embree CLI11::CLI11)
 
 target_compile_definitions(ohref_io PUBLIC OHREF_VERSION="${PROJECT_VERSION}")
+# What `ohref bench --json` says of the build.
+target_compile_definitions(ohref_app PRIVATE OHREF_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  OHREF_BUILD_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" OHREF_BUILD_SANITIZE="${OHREF_SANITIZE}")
+# The last place ref/io/image_library.cpp looks for the plugin: this build tree, for programs
+# built in other folders of it (ohref-gles); the first is the executable's own folder.
+target_compile_definitions(ohref_io PRIVATE OHREF_IMAGE_LIBRARY_BUILD_DIR="${CMAKE_BINARY_DIR}")
+
+# libohref_oiio.so: the image plugin (ref/io/oiio/, ref/io/image_library.h), the one target that
+# links OpenImageIO. A module beside the executables of the build tree; everything that runs
+# them depends on it, so building ohref builds it. Built with the same sanitizer flags as the
+# rest (OHREF_SANITIZE applies to every target).
+add_library(ohref_oiio MODULE ref/io/oiio/oiio_image_library.cpp)
+target_include_directories(ohref_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(ohref_oiio PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS} -fvisibility=hidden)
+target_link_libraries(ohref_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(ohref_oiio PROPERTIES PREFIX "lib" OUTPUT_NAME ohref_oiio
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(ohref_io ohref_oiio)
 
 add_executable(ohref ref/app/main.cpp)
 target_compile_options(ohref PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
 target_link_libraries(ohref PRIVATE ohref_app)
+install(TARGETS ohref RUNTIME DESTINATION bin)
+install(TARGETS ohref_oiio LIBRARY DESTINATION lib/ohref)
 
 # Whole-frame, cross-folder and command-line tests.
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)

@@ -27,6 +27,7 @@ const std::map<std::string, std::set<std::string>>& allowedIncludes() {
         {"shading", {"raster"}},
         {"post", {"raster", "shading"}},
         {"ref/io", {"raster"}},
+        {"ref/io/oiio", {"raster", "ref/io"}},  // the image plugin (ref/io/image_library.h)
         {"ref/scene", {"raster", "shading", "ref/io", "ref/scene/builtin"}},
         {"ref/scene/builtin", {"raster", "shading", "ref/io", "ref/scene"}},
         {"ref/pose", {"raster", "shading", "ref/io", "ref/scene", "ref/scene/builtin"}},
@@ -110,6 +111,7 @@ TEST(Architecture, EveryLibraryFileIncludesOnlyItsRoomAndTheRoomsBelow) {
 TEST(Architecture, RoomsFindTheFilesTheyHold) {
     EXPECT_EQ(roomOf("ref/verify/embree/shadow_check.cpp"), "ref/verify/embree");
     EXPECT_EQ(roomOf("ref/verify/diff.cpp"), "ref/verify");
+    EXPECT_EQ(roomOf("ref/io/oiio/oiio_image_library.cpp"), "ref/io/oiio");
     EXPECT_EQ(roomOf("ref/scene/builtin/builtin_human.cpp"), "ref/scene/builtin");
     EXPECT_EQ(roomOf("ref/frame.cpp"), "");  // ref/ itself holds no files
     EXPECT_EQ(roomOf("raster/image.h"), "raster");

@@ -9,6 +9,7 @@
 #include "ref/app/commands.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/scene/limits.h"
 
 #include <CLI/CLI.hpp>
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
     } catch (const ohref::InputError& e) {
         std::fprintf(stderr, "ohref: %s\n", e.what());
         return ohref::kExitBadInput;
+    } catch (const ohref::ref::MissingLibraryError& e) {
+        std::fprintf(stderr, "ohref: %s\n", e.what());  // an incomplete installation: exit 3, not bad input
+        return ohref::kExitInternal;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ohref: internal error: %s\n", e.what());
         return ohref::kExitInternal;

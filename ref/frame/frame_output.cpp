@@ -3,10 +3,10 @@
 #include "post/tonemap.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/io/output.h"
+#include "ref/io/png_writer.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -141,8 +141,10 @@ void writePassesSheet(const Frame& frame, const std::string& path) {
     for (const Aov& a : aovs)
         if (std::visit([&](const auto* img) { return img->width == w && img->height == h; }, a.layer.image)) shown.push_back(&a);
     const int rows = static_cast<int>((shown.size() + cols - 1) / cols);
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(cols * tileW, rows * (tileH + label), 3, OIIO::TypeDesc::UINT8));
-    OIIO::ImageBufAlgo::zero(sheet);
+    const int sheetW = cols * tileW, sheetH = rows * (tileH + label);
+    if (shown.empty()) throw InputError(path + ": cannot write: the frame has no buffer of its internal size to show");
+    std::vector<std::uint8_t> sheet(static_cast<std::size_t>(sheetW) * static_cast<std::size_t>(sheetH) * 3, 0);
+    std::vector<TextLabel> labels;
     const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
     const bool haveFont = std::filesystem::exists(font);
     if (!haveFont) std::fprintf(stderr, "ohref: warning: %s: no font at %s: the sheet has no labels\n", path.c_str(), font.c_str());
@@ -179,13 +181,18 @@ void writePassesSheet(const Frame& frame, const std::string& path) {
                         }
                     },
                     shown[i]->layer.image);
-                sheet.setpixel(ox + tx, oy + label + ty, rgb);
+                // As OpenImageIO stores a float in 8 bits: clamped, times 255, rounded half up.
+                std::uint8_t* out = sheet.data() + (static_cast<std::size_t>(oy + label + ty) * sheetW + ox + tx) * 3;
+                for (int k = 0; k < 3; ++k) out[k] = static_cast<std::uint8_t>((rgb[k] > 0.0f ? std::min(rgb[k], 1.0f) : 0.0f) * 255.0f + 0.5f);
             }
-        if (haveFont) OIIO::ImageBufAlgo::render_text(sheet, ox + 6, oy + 18, shown[i]->name, 16, font);
+        labels.push_back({ox + 6, oy + 18, 16, shown[i]->name});
     }
-    writeAtomically(path, [&](const std::string& tmp) {
-        if (!sheet.write(tmp, OIIO::TypeDesc::UINT8, "png")) throw InputError(path + ": cannot write: " + sheet.geterror());
-    });
+    // The labels through OpenImageIO's text rendering, in the image plugin (ref/io/image_library.h).
+    if (haveFont && !labels.empty())
+        if (const std::string error = imageLibrary().drawLabels(sheet.data(), sheetW, sheetH, labels, font); !error.empty())
+            throw InputError(path + ": cannot write: " + error);
+    const std::vector<unsigned char> png = encodePng(sheet.data(), sheetW, sheetH, 3, kPngZlibLevel);
+    writeAtomically(path, [&](OutputFile& file) { file.write(png.data(), png.size()); });
 }
 
 }  // namespace ohref::ref

@@ -2,6 +2,7 @@
 
 #include "raster/formats.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/io/input_file.h"
 #include "ref/io/exr_header_check.h"
 #include "ref/pose/posed_vertices.h"
@@ -11,7 +12,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputPart.h>
 #include <OpenEXR/ImfMultiPartInputFile.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>
@@ -202,20 +202,24 @@ GivenBuffer loadPng(const InputSpec& spec, const BufferDesc& d) {
     if (d.format != BufferFormat::Rgba8)
         throw InputError(source + ": " + d.name + " is " + std::string(formatName(d.format)) + "; only RGBA8 buffers can be read from a PNG");
     // Straight alpha, as ohref writes it: the LDR alpha is the FXAA luma, not a coverage.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(spec.file, &config);
-    if (!in) throw InputError(source + ": cannot read: " + OIIO::geterror());
-    const OIIO::ImageSpec& s = in->spec();
-    if (s.nchannels != 4 || s.format != OIIO::TypeDesc::UINT8)
-        throw InputError(source + ": has " + std::to_string(s.nchannels) + " channels of " + s.format.c_str() + "; " + d.name +
-                         " is RGBA8: 4 channels of uint8");
-    if (s.width != d.width || s.height != d.height)
-        throw InputError(source + ": is " + std::to_string(s.width) + "x" + std::to_string(s.height) + "; " + d.name + " is " +
-                         std::to_string(d.width) + "x" + std::to_string(d.height) + " for this job");
-    raster::Image<raster::Rgba8> img(s.width, s.height);
-    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, img.pixels.data()))
-        throw InputError(source + ": cannot read: " + in->geterror());
+    // Through OpenImageIO, in the image plugin (ref/io/image_library.h).
+    ImageReadRequest request;
+    request.samples = ImageSamples::Uint8;
+    request.unassociatedAlpha = true;
+    request.check = [&](const ImageFileInfo& s) -> std::string {
+        if (s.channels != 4 || !s.eightBit)
+            return "has " + std::to_string(s.channels) + " channels of " + s.format + "; " + d.name +
+                   " is RGBA8: 4 channels of uint8";
+        if (s.width != d.width || s.height != d.height)
+            return "is " + std::to_string(s.width) + "x" + std::to_string(s.height) + "; " + d.name + " is " +
+                   std::to_string(d.width) + "x" + std::to_string(d.height) + " for this job";
+        return {};
+    };
+    const ImageReadResult read = imageLibrary().readImage(spec.file, request);
+    if (read.status == ImageReadStatus::Refused) throw InputError(source + ": " + read.error);
+    if (read.status != ImageReadStatus::Ok) throw InputError(source + ": cannot read: " + read.error);
+    raster::Image<raster::Rgba8> img(read.info.width, read.info.height);
+    std::memcpy(img.pixels.data(), read.bytes.data(), read.bytes.size());
     return {source, std::move(img)};
 }
 

@@ -1,9 +1,8 @@
 #include "ref/io/bc_decode.h"
 
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <cstring>
 #include <vector>
@@ -52,24 +51,13 @@ raster::Image<raster::Rgba8> decodeBc7(std::span<const std::uint8_t> blocks, int
     // Whole blocks: the DDS is the padded size, the texels past the level's edge are cropped below.
     const int paddedW = (width + 3) / 4 * 4, paddedH = (height + 3) / 4 * 4;
     std::vector<std::uint8_t> dds = bc7Dds(blocks, paddedW, paddedH);
-    OIIO::Filesystem::IOMemReader proxy(dds.data(), dds.size());
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("dds");
-    if (!in) throw InputError(place + ": BC7: OpenImageIO has no DDS reader");
-    in->set_ioproxy(&proxy);
-    OIIO::ImageSpec spec;
-    if (!in->open("bc7.dds", spec))
-        throw InputError(place + ": BC7: OpenImageIO's DDS reader refused the blocks: " + in->geterror());
-    if (spec.width != paddedW || spec.height != paddedH || spec.nchannels != 4)
-        throw InputError(place + ": BC7: OpenImageIO decoded " + std::to_string(spec.width) + "x" +
-                         std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
-                         " channels, expected " + std::to_string(paddedW) + "x" + std::to_string(paddedH) + " RGBA");
-    std::vector<raster::Rgba8> padded(static_cast<std::size_t>(paddedW) * paddedH);
-    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, padded.data()))
-        throw InputError(place + ": BC7: OpenImageIO could not decode the blocks: " + in->geterror());
-    in->close();
+    // OpenImageIO's DDS reader, in the image plugin (ref/io/image_library.h).
+    std::vector<std::uint8_t> padded;
+    if (const std::string error = imageLibrary().decodeDds(dds, paddedW, paddedH, padded); !error.empty())
+        throw InputError(place + ": BC7: " + error);
     raster::Image<raster::Rgba8> out(width, height);
     for (int y = 0; y < height; ++y)
-        std::memcpy(out.row(y).data(), padded.data() + static_cast<std::size_t>(y) * paddedW,
+        std::memcpy(out.row(y).data(), padded.data() + static_cast<std::size_t>(y) * paddedW * 4,
                     sizeof(raster::Rgba8) * width);
     return out;
 }

@@ -6,7 +6,7 @@
 //
 // BC7 (BPTC, Khronos Data Format Specification): every texel is an exact 8-bit RGBA value, so
 // the decode is exact in 8 bits. It goes through OpenImageIO 2.4's DDS reader (which embeds
-// bcdec): the blocks are wrapped in an in-memory DDS with a DX10 header (DXGI_FORMAT_BC7_UNORM,
+// bcdec), in the image plugin loaded on first use (ref/io/image_library.h): the blocks are wrapped in an in-memory DDS with a DX10 header (DXGI_FORMAT_BC7_UNORM,
 // 98) and read through an IOProxy, the DDS padded to whole blocks and cropped here. The sRGB
 // variant has the same bytes; its decode to linear (per texel, before any filtering) is the
 // caller's (ref/scene/texture_file.h), because OIIO 2.4 does not know DXGI 99.

@@ -3,6 +3,7 @@
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/io/exr_header_check.h"
+#include "ref/io/png_writer.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -15,8 +16,6 @@
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>
@@ -298,21 +297,9 @@ void writePng(const std::string& path, const Image<Rgba8>& image) {
     static_assert(sizeof(Rgba8) == 4, "Rgba8 pixels are packed bytes");
     if (image.empty()) cannotWrite(path, "the image is empty");
     outputTarget(path);  // a device or FIFO is refused before the image is encoded
-    // Encoded into memory: OIIO 2.4's PNG writer records a failed write but its close() still
-    // succeeds, and its file's last buffered bytes are flushed unchecked. The bytes are the same.
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out) cannotWrite(path, "no PNG writer: " + OIIO::geterror());
-    if (!out->set_ioproxy(&memory)) cannotWrite(path, "the PNG writer cannot write to memory");
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    // The bytes are straight (unassociated) alpha, as the framebuffer holds them: write them as
-    // they are instead of letting OIIO un-premultiply
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (!out->open(path, spec)) cannotWrite(path, out->geterror());
-    const bool ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
-    const bool closed = out->close();
-    if (!ok || !closed) cannotWrite(path, out->geterror());
+    // Encoded into memory (ref/io/png_writer.h), straight alpha as the framebuffer holds it, then
+    // written with checked writes.
+    const std::vector<unsigned char> bytes = encodePng(image);
     writeAtomically(path, [&](OutputFile& file) { file.write(bytes.data(), bytes.size()); });
 }
 

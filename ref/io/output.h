@@ -20,9 +20,9 @@
 // atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched.
 // OpenEXR writes through a stream over the temporary's descriptor (writeExrAtomically) whose
 // every write(2) is checked: its own file stream loses the last buffered bytes silently when the
-// disk is full. PNG output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs,
-// IDAT, IEND: no time or text chunk), encoded into memory (OIIO's PNG writer ignores the result
-// of its writes) and then written with checked writes, also atomic.
+// disk is full. PNG output is RGBA8 with straight alpha, encoded into memory by
+// ref/io/png_writer.h (chunks IHDR, IDAT, IEND: no time or text chunk) and then written with
+// checked writes, also atomic.
 //
 // Not here: choosing which buffers to write, flipping GL-order framebuffers, tonemapping.
 #pragma once

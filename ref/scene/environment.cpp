@@ -3,6 +3,7 @@
 #include "ref/io/output.h"
 #include "ref/scene/builtin/builtin_studio.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/io/input_file.h"
 #include "ref/scene/limits.h"
 
@@ -10,7 +11,6 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,23 +25,29 @@ EnvironmentImage loadEnvironment(const std::string& path) {
     if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
     // A regular file within its limit (a FIFO or device is refused before OpenImageIO opens it).
     checkInputFile(path, kMaxImageInputBytes, "an environment image");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path + ": cannot read as an image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw InputError(path + ": empty image");
-    // The size the header claims, refused before a pixel is allocated (the textures' limits).
-    const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
-    if (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels)
-        throw InputError(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
-                         std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
-                         " in all (docs/scene.md \"Limits\")");
-    // At most the first three channels are used (more are not read, whatever the header claims).
-    const int channels = std::min(spec.nchannels, 3);
-    std::vector<float> data(static_cast<std::size_t>(w * h) * static_cast<std::size_t>(channels));
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
-        throw InputError(path + ": cannot decode: " + in->geterror());
-    in->close();
+    // Through OpenImageIO, in the image plugin (ref/io/image_library.h).
+    ImageReadRequest request;
+    request.maxChannels = 3;  // at most the first three are used (more are not read, whatever the header claims)
+    request.check = [&](const ImageFileInfo& spec) -> std::string {
+        if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0) return "empty image";
+        // The size the header claims, refused before a pixel is allocated (the textures' limits).
+        const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
+        if (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels)
+            return std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
+                   std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
+                   " in all (docs/scene.md \"Limits\")";
+        return {};
+    };
+    const ImageReadResult read = imageLibrary().readImage(path, request);
+    switch (read.status) {
+        case ImageReadStatus::Ok: break;
+        case ImageReadStatus::CannotOpen: throw InputError(path + ": cannot read as an image: " + read.error);
+        case ImageReadStatus::Refused: throw InputError(path + ": " + read.error);
+        case ImageReadStatus::CannotDecode: throw InputError(path + ": cannot decode: " + read.error);
+    }
+    const ImageFileInfo& spec = read.info;
+    const int channels = read.channelsRead;
+    const std::vector<float>& data = read.floats;
 
     // Grey images are replicated to RGB; a fourth channel (alpha) is dropped.
     EnvironmentImage image(spec.width, spec.height);

@@ -4,6 +4,7 @@
 #include "raster/formats.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/io/input_file.h"
 #include "ref/io/exr_header_check.h"
 #include "ref/io/json_reader.h"
@@ -18,7 +19,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputPart.h>
 #include <OpenEXR/ImfMultiPartInputFile.h>
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 
@@ -137,22 +137,20 @@ LoadedImage loadExr(const std::string& path) {
     return image;
 }
 
-// PNG, JPEG, ...: one layer "image", values as OpenImageIO normalises them (code/max).
+// PNG, JPEG, ...: one layer "image", values as OpenImageIO normalises them (code/max), read
+// through the image plugin (ref/io/image_library.h).
 LoadedImage loadOther(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path + ": cannot read: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    const std::size_t n = static_cast<std::size_t>(spec.width) * spec.height;
-    std::vector<float> data(n * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
-        throw InputError(path + ": cannot read: " + in->geterror());
+    const ImageReadResult read = imageLibrary().readImage(path, ImageReadRequest{});
+    if (read.status != ImageReadStatus::Ok) throw InputError(path + ": cannot read: " + read.error);
+    const ImageFileInfo& spec = read.info;
+    const std::vector<float>& data = read.floats;
     LoadedLayer layer{"image", spec.width, spec.height, {}, {}, std::vector<double>(data.begin(), data.end()),
                       std::vector<std::uint16_t>(data.size(), 0)};
-    for (int c = 0; c < spec.nchannels; ++c) {
-        layer.channels.push_back(spec.nchannels == 1 ? "Y" : spec.channel_name(c));
+    for (int c = 0; c < spec.channels; ++c) {
+        layer.channels.push_back(spec.channels == 1 ? "Y" : spec.channelNames[c]);
         layer.isHalf.push_back(false);
     }
-    layer.eightBit = spec.format == OIIO::TypeDesc::UINT8;
+    layer.eightBit = spec.eightBit;
     return LoadedImage{path, false, {std::move(layer)}};
 }
 
