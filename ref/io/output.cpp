@@ -237,7 +237,8 @@ void writeExrParts(const std::string& path, std::span<const ExrPart> parts, cons
     for (const ExrPart& part : parts) data.push_back(gatherChannels(part.layers));
     // OpenEXR directly, not OpenImageIO: OIIO 2.4's EXR writer always adds a capDate attribute
     // (the current time), which would make the bytes depend on when the frame was rendered.
-    // Imf::Header holds only the required attributes; zip compression and increasing-Y order.
+    // Imf::Header holds only the required attributes; zip compression (at kExrZipLevel) and
+    // increasing-Y order.
     // Buffers of another size (the shadow map) go in parts of their own (OpenEXR 2 multi-part);
     // a single part is written as a plain scanline file.
     std::vector<Imf::Header> headers;
@@ -248,6 +249,7 @@ void writeExrParts(const std::string& path, std::span<const ExrPart> parts, cons
         // its own data window.
         if (p > 0) header.displayWindow() = headers[0].displayWindow();
         header.compression() = Imf::ZIP_COMPRESSION;
+        header.zipCompressionLevel() = kExrZipLevel;
         header.lineOrder() = Imf::INCREASING_Y;
         if (parts.size() > 1) {
             header.setName(parts[p].name);

@@ -11,8 +11,8 @@
 //   Image<float>     → <layer>.Y            FLOAT (single-channel data, e.g. depth as float)
 //   Image<uint32_t>  → <layer>.Y            UINT  (triangle IDs, depth24 codes), exact
 // Row 0 of every image is the top row of the file and is written first; framebuffers kept in
-// GL's window order are flipped by their owner before they get here. Compression is zip, and
-// the header holds only the attributes EXR requires (channels, compression, dataWindow,
+// GL's window order are flipped by their owner before they get here. Compression is zip
+// (16-line blocks) at zlib level kExrZipLevel, and the header holds only the attributes EXR requires (channels, compression, dataWindow,
 // displayWindow, lineOrder, pixelAspectRatio, screenWindowCenter, screenWindowWidth) plus the
 // caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
 // the same inputs give the same bytes (docs/architecture.md §7). The file is written with OpenEXR itself,
@@ -52,6 +52,11 @@ struct ExrLayer {
 };
 
 using StringMetadata = std::vector<std::pair<std::string, std::string>>;
+
+// The zlib level of every EXR ohref writes (OpenEXR's default is 4). Level 1 was chosen on the
+// default 1920x1080 frame (docs/cli.md "The EXR's layers"): about two thirds of level 4's
+// compression time for a file 15 % larger; the pixels are the same at every level.
+inline constexpr int kExrZipLevel = 1;
 
 // Writes all layers into one EXR at `path`, with each metadata pair as a string header
 // attribute. Metadata names must start with "ohref:" (e.g. "ohref:job", "ohref:version"), so

@@ -23,8 +23,10 @@ namespace ohref::ref {
 // alpha), row 0 the top row. zlibLevel is zlib's 0..9.
 std::vector<unsigned char> encodePng(const std::uint8_t* pixels, int width, int height, int channels, int zlibLevel);
 
-// encodePng of an RGBA8 image at the level ohref writes its PNGs with (kPngZlibLevel).
-inline constexpr int kPngZlibLevel = 6;
+// encodePng of an RGBA8 image at the level ohref writes its PNGs with. Level 3, measured on the
+// default 1920x1080 frame: 0.58 MB in 134 ms of CPU, where level 6 takes 207 ms for 0.48 MB
+// (the size libpng's default gave) and level 1 122 ms for 0.62 MB.
+inline constexpr int kPngZlibLevel = 3;
 std::vector<unsigned char> encodePng(const raster::Image<raster::Rgba8>& image);
 
 }  // namespace ohref::ref

@@ -5,6 +5,8 @@
 #include "ref/io/error.h"
 #include "ref/io/image_library.h"
 #include "ref/io/input_file.h"
+#include "ref/io/atomic_file.h"
+#include "ref/io/radiance_hdr.h"
 #include "ref/scene/limits.h"
 
 #include <OpenEXR/ImfChannelList.h>
@@ -16,6 +18,9 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <span>
 #include <utility>
 
 namespace ohref::ref {
@@ -25,10 +30,7 @@ EnvironmentImage loadEnvironment(const std::string& path) {
     if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
     // A regular file within its limit (a FIFO or device is refused before OpenImageIO opens it).
     checkInputFile(path, kMaxImageInputBytes, "an environment image");
-    // Through OpenImageIO, in the image plugin (ref/io/image_library.h).
-    ImageReadRequest request;
-    request.maxChannels = 3;  // at most the first three are used (more are not read, whatever the header claims)
-    request.check = [&](const ImageFileInfo& spec) -> std::string {
+    const auto check = [&](const ImageFileInfo& spec) -> std::string {
         if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0) return "empty image";
         // The size the header claims, refused before a pixel is allocated (the textures' limits).
         const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
@@ -38,12 +40,30 @@ EnvironmentImage loadEnvironment(const std::string& path) {
                    " in all (docs/scene.md \"Limits\")";
         return {};
     };
-    const ImageReadResult read = imageLibrary().readImage(path, request);
-    switch (read.status) {
-        case ImageReadStatus::Ok: break;
-        case ImageReadStatus::CannotOpen: throw InputError(path + ": cannot read as an image: " + read.error);
-        case ImageReadStatus::Refused: throw InputError(path + ": " + read.error);
-        case ImageReadStatus::CannotDecode: throw InputError(path + ": cannot decode: " + read.error);
+    ImageReadResult read;
+    char magic[2] = {};
+    std::ifstream(path, std::ios::binary).read(magic, 2);
+    // Only a Radiance file ("#?") is read whole here; anything else is the plugin's.
+    const std::string bytes = magic[0] == '#' && magic[1] == '?' ? readFile(path) : std::string();
+    const std::span<const std::uint8_t> file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    if (const std::optional<RadianceHeader> rgbe = radianceHeader(file)) {
+        // Radiance RGBE, read here (ref/io/radiance_hdr.h): the values OpenImageIO gives, without its plugin.
+        read.info = {rgbe->width, rgbe->height, 3, {"R", "G", "B"}, "float", false};
+        if (std::string refused = check(read.info); !refused.empty()) throw InputError(path + ": " + refused);
+        read.channelsRead = 3;
+        read.floats = decodeRadiance(file, *rgbe, path);
+    } else {
+        // Anything else through OpenImageIO, in the image plugin (ref/io/image_library.h).
+        ImageReadRequest request;
+        request.maxChannels = 3;  // at most the first three are used (more are not read, whatever the header claims)
+        request.check = check;
+        read = imageLibrary().readImage(path, request);
+        switch (read.status) {
+            case ImageReadStatus::Ok: break;
+            case ImageReadStatus::CannotOpen: throw InputError(path + ": cannot read as an image: " + read.error);
+            case ImageReadStatus::Refused: throw InputError(path + ": " + read.error);
+            case ImageReadStatus::CannotDecode: throw InputError(path + ": cannot decode: " + read.error);
+        }
     }
     const ImageFileInfo& spec = read.info;
     const int channels = read.channelsRead;
@@ -73,6 +93,7 @@ void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path)
     writeExrAtomically(path, [&](Imf::OStream& stream) {
         Imf::Header header(image.width, image.height);
         header.compression() = Imf::ZIP_COMPRESSION;
+        header.zipCompressionLevel() = kExrZipLevel;
         header.lineOrder() = Imf::INCREASING_Y;
         Imf::FrameBuffer frameBuffer;
         const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
