@@ -11,8 +11,8 @@
 //   Image<float>     → <layer>.Y            FLOAT (single-channel data, e.g. depth as float)
 //   Image<uint32_t>  → <layer>.Y            UINT  (triangle IDs, depth24 codes), exact
 // Row 0 of every image is the top row of the file and is written first; framebuffers kept in
-// GL's window order are flipped by their owner before they get here. Compression is zip, and
-// the header holds only the attributes EXR requires (channels, compression, dataWindow,
+// GL's window order are flipped by their owner before they get here. Compression is zip
+// (16-line blocks) at zlib level kExrZipLevel, and the header holds only the attributes EXR requires (channels, compression, dataWindow,
 // displayWindow, lineOrder, pixelAspectRatio, screenWindowCenter, screenWindowWidth) plus the
 // caller's string metadata ("ohref:job", "ohref:version", ...): no date, software or host, so
 // the same inputs give the same bytes (docs/architecture.md §7). The file is written with OpenEXR itself,
@@ -20,9 +20,9 @@
 // atomic (ref/io/atomic_file.h): a failed write leaves any old file at the path untouched.
 // OpenEXR writes through a stream over the temporary's descriptor (writeExrAtomically) whose
 // every write(2) is checked: its own file stream loses the last buffered bytes silently when the
-// disk is full. PNG output is RGBA8 with straight alpha, through OpenImageIO (chunks IHDR, oFFs,
-// IDAT, IEND: no time or text chunk), encoded into memory (OIIO's PNG writer ignores the result
-// of its writes) and then written with checked writes, also atomic.
+// disk is full. PNG output is RGBA8 with straight alpha, encoded into memory by
+// ref/io/png_writer.h (chunks IHDR, IDAT, IEND: no time or text chunk) and then written with
+// checked writes, also atomic.
 //
 // Not here: choosing which buffers to write, flipping GL-order framebuffers, tonemapping.
 #pragma once
@@ -52,6 +52,11 @@ struct ExrLayer {
 };
 
 using StringMetadata = std::vector<std::pair<std::string, std::string>>;
+
+// The zlib level of every EXR ohref writes (OpenEXR's default is 4). Level 1 was chosen on the
+// default 1920x1080 frame (docs/cli.md "The EXR's layers"): about two thirds of level 4's
+// compression time for a file 15 % larger; the pixels are the same at every level.
+inline constexpr int kExrZipLevel = 1;
 
 // Writes all layers into one EXR at `path`, with each metadata pair as a string header
 // attribute. Metadata names must start with "ohref:" (e.g. "ohref:job", "ohref:version"), so

@@ -3,19 +3,24 @@
 #include "ref/io/output.h"
 #include "ref/scene/builtin/builtin_studio.h"
 #include "ref/io/error.h"
+#include "ref/io/image_library.h"
 #include "ref/io/input_file.h"
+#include "ref/io/atomic_file.h"
+#include "ref/io/radiance_hdr.h"
 #include "ref/scene/limits.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <span>
 #include <utility>
 
 namespace ohref::ref {
@@ -25,23 +30,44 @@ EnvironmentImage loadEnvironment(const std::string& path) {
     if (path.rfind("builtin:", 0) == 0) throw InputError(path + ": unknown built-in environment (expected builtin:studio)");
     // A regular file within its limit (a FIFO or device is refused before OpenImageIO opens it).
     checkInputFile(path, kMaxImageInputBytes, "an environment image");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path + ": cannot read as an image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw InputError(path + ": empty image");
-    // The size the header claims, refused before a pixel is allocated (the textures' limits).
-    const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
-    if (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels)
-        throw InputError(path + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
-                         std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
-                         " in all (docs/scene.md \"Limits\")");
-    // At most the first three channels are used (more are not read, whatever the header claims).
-    const int channels = std::min(spec.nchannels, 3);
-    std::vector<float> data(static_cast<std::size_t>(w * h) * static_cast<std::size_t>(channels));
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, data.data()))
-        throw InputError(path + ": cannot decode: " + in->geterror());
-    in->close();
+    const auto check = [&](const ImageFileInfo& spec) -> std::string {
+        if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0) return "empty image";
+        // The size the header claims, refused before a pixel is allocated (the textures' limits).
+        const auto w = static_cast<std::uint64_t>(spec.width), h = static_cast<std::uint64_t>(spec.height);
+        if (w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexturePixels)
+            return std::to_string(w) + "x" + std::to_string(h) + " texels, above the limit of " +
+                   std::to_string(kMaxTextureSide) + " a side and " + std::to_string(kMaxTexturePixels) +
+                   " in all (docs/scene.md \"Limits\")";
+        return {};
+    };
+    ImageReadResult read;
+    char magic[2] = {};
+    std::ifstream(path, std::ios::binary).read(magic, 2);
+    // Only a Radiance file ("#?") is read whole here; anything else is the plugin's.
+    const std::string bytes = magic[0] == '#' && magic[1] == '?' ? readFile(path) : std::string();
+    const std::span<const std::uint8_t> file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    if (const std::optional<RadianceHeader> rgbe = radianceHeader(file)) {
+        // Radiance RGBE, read here (ref/io/radiance_hdr.h): the values OpenImageIO gives, without its plugin.
+        read.info = {rgbe->width, rgbe->height, 3, {"R", "G", "B"}, "float", false};
+        if (std::string refused = check(read.info); !refused.empty()) throw InputError(path + ": " + refused);
+        read.channelsRead = 3;
+        read.floats = decodeRadiance(file, *rgbe, path);
+    } else {
+        // Anything else through OpenImageIO, in the image plugin (ref/io/image_library.h).
+        ImageReadRequest request;
+        request.maxChannels = 3;  // at most the first three are used (more are not read, whatever the header claims)
+        request.check = check;
+        read = imageLibrary().readImage(path, request);
+        switch (read.status) {
+            case ImageReadStatus::Ok: break;
+            case ImageReadStatus::CannotOpen: throw InputError(path + ": cannot read as an image: " + read.error);
+            case ImageReadStatus::Refused: throw InputError(path + ": " + read.error);
+            case ImageReadStatus::CannotDecode: throw InputError(path + ": cannot decode: " + read.error);
+        }
+    }
+    const ImageFileInfo& spec = read.info;
+    const int channels = read.channelsRead;
+    const std::vector<float>& data = read.floats;
 
     // Grey images are replicated to RGB; a fourth channel (alpha) is dropped.
     EnvironmentImage image(spec.width, spec.height);
@@ -67,6 +93,7 @@ void writeEnvironmentExr(const EnvironmentImage& image, const std::string& path)
     writeExrAtomically(path, [&](Imf::OStream& stream) {
         Imf::Header header(image.width, image.height);
         header.compression() = Imf::ZIP_COMPRESSION;
+        header.zipCompressionLevel() = kExrZipLevel;
         header.lineOrder() = Imf::INCREASING_Y;
         Imf::FrameBuffer frameBuffer;
         const std::size_t pixel = sizeof(raster::Rgb32f), row = pixel * static_cast<std::size_t>(image.width);
