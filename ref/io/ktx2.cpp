@@ -2,6 +2,7 @@
 
 #include "ref/io/bc_decode.h"
 #include "ref/io/error.h"
+#include "raster/check.h"
 
 #include <zstd.h>
 
@@ -137,6 +138,58 @@ bool ktx2Decodable(std::span<const std::uint8_t> b) {
     const std::uint32_t vk = u32(b, 12), scheme = u32(b, 44);
     return (vk == kVkBc7Unorm || vk == kVkBc7Srgb || vk == kVkBc5Unorm) && (scheme == kSchemeNone || scheme == kSchemeZstd) &&
            u32(b, 24) > 0 && u32(b, 28) == 0 && u32(b, 32) == 0 && u32(b, 36) == 1;
+}
+
+std::vector<std::uint8_t> writeKtx2(Ktx2Format format, const std::vector<Ktx2Level>& levels) {
+    OHREF_CHECK(!levels.empty() && levels[0].width > 0 && levels[0].height > 0, "a KTX2 of at least one level");
+    const auto put32 = [](std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); };
+    const auto put64 = [](std::vector<std::uint8_t>& b, std::size_t at, std::uint64_t v) { std::memcpy(b.data() + at, &v, 8); };
+    const std::uint32_t width = static_cast<std::uint32_t>(levels[0].width),
+                        height = static_cast<std::uint32_t>(levels[0].height);
+    for (std::size_t l = 0; l < levels.size(); ++l)
+        OHREF_CHECK(levels[l].width == static_cast<int>(std::max(1u, width >> l)) &&
+                        levels[l].height == static_cast<int>(std::max(1u, height >> l)) &&
+                        levels[l].blocks.size() == bcLevelBytes(levels[l].width, levels[l].height),
+                    "KTX2 level l is max(1, W >> l) x max(1, H >> l) of whole blocks");
+    const bool bc5 = format == Ktx2Format::Bc5Unorm;
+    const std::uint32_t vkFormat = bc5 ? kVkBc5Unorm : format == Ktx2Format::Bc7Srgb ? kVkBc7Srgb : kVkBc7Unorm;
+    const std::size_t samples = bc5 ? 2 : 1, blockBytes = 24 + 16 * samples, dfdBytes = 4 + blockBytes;
+    const std::size_t dfdAt = kHeaderEnd + kLevelEntryBytes * levels.size();
+    std::vector<std::uint8_t> b(dfdAt + dfdBytes, 0);
+    std::memcpy(b.data(), kIdentifier, sizeof kIdentifier);
+    const std::uint32_t header[9] = {vkFormat, 1, width, height, 0, 0, 1, static_cast<std::uint32_t>(levels.size()),
+                                     kSchemeNone};
+    for (int i = 0; i < 9; ++i) put32(b, 12 + 4 * i, header[i]);
+    put32(b, 48, static_cast<std::uint32_t>(dfdAt));
+    put32(b, 52, static_cast<std::uint32_t>(dfdBytes));
+    // The DFD: dfdTotalSize, then the basic block: vendor 0 / type 0, versionNumber 2 (KDF 1.3)
+    // / descriptorBlockSize, colorModel, colorPrimaries (1, BT.709), transferFunction, flags 0,
+    // texelBlockDimension 4×4×1×1 (stored minus one), bytesPlane0 16, then the samples.
+    put32(b, dfdAt, static_cast<std::uint32_t>(dfdBytes));
+    put32(b, dfdAt + 8, 2u | static_cast<std::uint32_t>(blockBytes) << 16);
+    b[dfdAt + 12] = static_cast<std::uint8_t>(bc5 ? kModelBc5 : kModelBc7);
+    b[dfdAt + 13] = 1;
+    b[dfdAt + 14] = static_cast<std::uint8_t>(format == Ktx2Format::Bc7Srgb ? kTransferSrgb : kTransferLinear);
+    b[dfdAt + 16] = 3;
+    b[dfdAt + 17] = 3;
+    b[dfdAt + 20] = 16;
+    for (std::size_t s = 0; s < samples; ++s) {
+        // bitOffset (16 bits), bitLength − 1 (8), channelType (8: red 0, green 1; BC7's data 0);
+        // samplePosition 0; sampleLower 0, sampleUpper all ones.
+        const std::size_t at = dfdAt + 28 + 16 * s;
+        const std::uint32_t bitOffset = bc5 ? 64 * static_cast<std::uint32_t>(s) : 0, bitLength = bc5 ? 64 : 128;
+        put32(b, at, bitOffset | (bitLength - 1) << 16 | static_cast<std::uint32_t>(s) << 24);
+        put32(b, at + 12, 0xFFFFFFFFu);
+    }
+    for (std::size_t l = levels.size(); l-- > 0;) {  // smallest first in the file
+        while (b.size() % 16 != 0) b.push_back(0);
+        const std::size_t at = b.size();
+        b.insert(b.end(), levels[l].blocks.begin(), levels[l].blocks.end());
+        put64(b, kHeaderEnd + kLevelEntryBytes * l, at);
+        put64(b, kHeaderEnd + kLevelEntryBytes * l + 8, levels[l].blocks.size());
+        put64(b, kHeaderEnd + kLevelEntryBytes * l + 16, levels[l].blocks.size());
+    }
+    return b;
 }
 
 Ktx2Texture readKtx2(std::span<const std::uint8_t> b, const std::string& place, const Ktx2Limits& limits) {

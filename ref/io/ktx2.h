@@ -66,6 +66,15 @@ bool isKtx2(std::span<const std::uint8_t> bytes);
 // 141, supercompressionScheme 0 or 2, a 2D texture); the rest of the file is not checked.
 bool ktx2Decodable(std::span<const std::uint8_t> bytes);
 
+// Writes a KTX2 file that readKtx2 reads back as given: vkFormat 145, 146 or 141, typeSize 1,
+// a 2D texture of levels.size() levels (level 0 first here, stored smallest first in the file as
+// KTX2 lays them out, each at a multiple of 16 bytes), supercompressionScheme 0, no key/value or
+// supercompression global data, and a basic DFD (colour model 134 BC7 with one 128-bit sample,
+// or 132 BC5 with a 64-bit red and a 64-bit green sample; BT.709 primaries; transfer 2 sRGB for
+// 146, 1 linear otherwise; 4×4 blocks, bytesPlane0 16). Level l must be max(1, W >> l) ×
+// max(1, H >> l) and hold its block bytes (bcLevelBytes) — a programming error otherwise.
+std::vector<std::uint8_t> writeKtx2(Ktx2Format format, const std::vector<Ktx2Level>& levels);
+
 // Reads and checks a KTX2 file; `place` names it in errors (a path, or "<gltf>: image N").
 Ktx2Texture readKtx2(std::span<const std::uint8_t> bytes, const std::string& place, const Ktx2Limits& limits);
 
