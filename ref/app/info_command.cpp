@@ -31,7 +31,7 @@ int commandPose(const std::string& jobArg, const std::string& out) {
     return 0;
 }
 
-int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir) {
+int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir, bool ktx2) {
     Job job = jobFromArgument(jobArg, false);
     if (!sceneArg.empty()) job.scene = sceneArg;
     probeOutputFolder(dir);
@@ -47,7 +47,7 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
                                     ? std::string("studio")
                                     : std::filesystem::path(job.environment).stem().string();
     const std::filesystem::path folder(dir);
-    exportGlb(loaded.scene, (folder / (stem + ".glb")).string());
+    exportGlb(loaded.scene, (folder / (stem + ".glb")).string(), GlbExportOptions{ktx2});
     writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
     // The exported job names the exported files, relative to itself; a pose file is inlined
     // as the pose it gives, so the folder is self-contained.
@@ -134,12 +134,16 @@ class ExportSceneCommand final : public Command {
         exportCmd->add_option("scene", scene_, "builtin:human or a glTF file (default: the job's scene)");
         exportCmd->add_option("--job", job_, "Job whose environment, camera and settings go into job.json");
         exportCmd->add_option("-o,--output", dir_, "Output folder")->required();
+        exportCmd->add_flag("--ktx2", ktx2_,
+                            "Textures as KTX2 (BC7 base colour/emissive sRGB, metallic-roughness/occlusion "
+                            "linear, BC5 normals; full mip chains) instead of PNG");
         return exportCmd;
     }
-    int run() override { return commandExportScene(scene_, job_, dir_); }
+    int run() override { return commandExportScene(scene_, job_, dir_, ktx2_); }
 
   private:
     std::string scene_, job_, dir_;
+    bool ktx2_ = false;
 };
 
 class InfoCommand final : public Command {

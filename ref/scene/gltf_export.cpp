@@ -3,9 +3,11 @@
 #include "raster/check.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/scene/texture_file.h"
 
 #include <tiny_gltf.h>
 
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -157,15 +159,25 @@ void exportMeshes(ModelBuilder& b, const Scene& scene, const std::string& path) 
 }
 
 // glTF textures are (image, sampler) pairs; one per distinct pair the materials use.
+// The image written for (scene texture, slot format): the texture's own index for PNG, or the
+// KTX2 image of that format (exportTextures).
+using ImageTable = std::map<std::pair<int, Ktx2Format>, int>;
+
+// The KTX2 format of each material slot (GlbExportOptions::ktx2).
+constexpr Ktx2Format kBaseColorFormat = Ktx2Format::Bc7Srgb, kEmissiveFormat = Ktx2Format::Bc7Srgb,
+                     kMetallicRoughnessFormat = Ktx2Format::Bc7Unorm, kOcclusionFormat = Ktx2Format::Bc7Unorm,
+                     kNormalFormat = Ktx2Format::Bc5Unorm;
+
 class TextureTable {
   public:
-    explicit TextureTable(ModelBuilder& b) : b_(b) {}
+    TextureTable(ModelBuilder& b, const ImageTable* ktx2) : b_(b), ktx2_(ktx2) {}
 
     template <class Info>
-    void fill(const TextureRef& ref, Info& info) {
+    void fill(const TextureRef& ref, Info& info, Ktx2Format format) {
         if (!ref.valid()) return;
+        const int image = ktx2_ ? ktx2_->at({ref.texture, format}) : ref.texture;
         const auto key =
-            std::make_tuple(ref.texture, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
+            std::make_tuple(image, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
                             static_cast<int>(ref.sampler.magFilter), static_cast<int>(ref.sampler.minFilter));
         auto it = textures_.find(key);
         if (it == textures_.end()) {
@@ -176,7 +188,13 @@ class TextureTable {
             s.minFilter = static_cast<int>(ref.sampler.minFilter);
             b_.model.samplers.push_back(s);
             tinygltf::Texture t;
-            t.source = ref.texture;
+            if (ktx2_) {
+                t.extensions["KHR_texture_basisu"] =
+                    tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(image)}});
+                usedBasisu = true;
+            } else {
+                t.source = image;
+            }
             t.sampler = static_cast<int>(b_.model.samplers.size()) - 1;
             b_.model.textures.push_back(t);
             it = textures_.emplace(key, static_cast<int>(b_.model.textures.size()) - 1).first;
@@ -187,6 +205,7 @@ class TextureTable {
     }
 
     bool usedTransform = false;  // some textureInfo carries KHR_texture_transform
+    bool usedBasisu = false;     // some texture's image is a KTX2
 
   private:
     // KHR_texture_transform back as the loader read it: every value written, and the texCoord
@@ -210,11 +229,12 @@ class TextureTable {
     }
 
     ModelBuilder& b_;
+    const ImageTable* ktx2_;
     std::map<std::tuple<int, int, int, int, int>, int> textures_;
 };
 
-void exportMaterials(ModelBuilder& b, const Scene& scene) {
-    TextureTable table(b);
+void exportMaterials(ModelBuilder& b, const Scene& scene, const ImageTable* ktx2) {
+    TextureTable table(b, ktx2);
     bool strength = false;
     for (const Material& m : scene.materials) {
         tinygltf::Material out;
@@ -223,13 +243,13 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
         pbr.baseColorFactor = {m.baseColorFactor.r, m.baseColorFactor.g, m.baseColorFactor.b, m.baseColorFactor.a};
         pbr.metallicFactor = m.metallicFactor;
         pbr.roughnessFactor = m.roughnessFactor;
-        table.fill(m.baseColorTexture, pbr.baseColorTexture);
-        table.fill(m.metallicRoughnessTexture, pbr.metallicRoughnessTexture);
-        table.fill(m.normalTexture, out.normalTexture);
+        table.fill(m.baseColorTexture, pbr.baseColorTexture, kBaseColorFormat);
+        table.fill(m.metallicRoughnessTexture, pbr.metallicRoughnessTexture, kMetallicRoughnessFormat);
+        table.fill(m.normalTexture, out.normalTexture, kNormalFormat);
         out.normalTexture.scale = m.normalTexture.scale;
-        table.fill(m.occlusionTexture, out.occlusionTexture);
+        table.fill(m.occlusionTexture, out.occlusionTexture, kOcclusionFormat);
         out.occlusionTexture.strength = m.occlusionTexture.scale;
-        table.fill(m.emissiveTexture, out.emissiveTexture);
+        table.fill(m.emissiveTexture, out.emissiveTexture, kEmissiveFormat);
         out.emissiveFactor = {m.emissiveFactor.r, m.emissiveFactor.g, m.emissiveFactor.b};
         if (m.emissiveStrength != 1.0f) {
             tinygltf::Value::Object ext;
@@ -245,6 +265,7 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
     }
     if (strength) b.model.extensionsUsed.push_back("KHR_materials_emissive_strength");
     if (table.usedTransform) b.model.extensionsUsed.push_back("KHR_texture_transform");
+    if (table.usedBasisu) b.model.extensionsUsed.push_back("KHR_texture_basisu");
 }
 
 // The bytes of the base64 text from `from` on (RFC 4648 alphabet, '=' padding): what tinygltf's
@@ -275,31 +296,71 @@ std::string decodeBase64(const std::string& text, std::size_t from) {
 // Every image as a PNG in a bufferView of the BIN chunk (glTF 2.0 §3.8.3 image.bufferView with
 // mimeType; a data URI inside a GLB is the validator's DATA_URI_GLB). tinygltf encodes the PNG
 // (stb_image_write, RGBA8, lossless) into a data URI; its base64 payload is the file.
-void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+// One PNG image of texture i (the loop body of exportTextures).
+void exportPng(ModelBuilder& b, const Texture& t, std::size_t i, const std::string& path) {
     static const std::string kPngUri = "data:image/png;base64,";
+    tinygltf::Image img;
+    img.width = t.image.width;
+    img.height = t.image.height;
+    img.component = 4;
+    img.bits = 8;
+    img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
+    img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
+    const std::string file = "image.png";
+    std::string uri;
+    if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
+        uri.rfind(kPngUri, 0) != 0)
+        throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
+                         ") could not be encoded as PNG");
+    tinygltf::Image out;
+    out.name = t.name;
+    out.mimeType = "image/png";
+    out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
+    b.model.images.push_back(std::move(out));
+}
+
+void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        requireDecoded(scene.textures[i]);
+        exportPng(b, scene.textures[i], i, path);
+    }
+}
+
+// GlbExportOptions::ktx2: one KTX2 image per (texture, format) the materials use, in texture
+// order and then BC7_SRGB, BC7_UNORM, BC5_UNORM; a texture no material uses as PNG.
+ImageTable exportKtx2Textures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+    std::vector<std::array<bool, 3>> used(scene.textures.size(), {false, false, false});
+    const auto use = [&](const TextureRef& ref, Ktx2Format f) {
+        if (ref.valid()) used.at(ref.texture)[static_cast<int>(f)] = true;
+    };
+    for (const Material& m : scene.materials) {
+        use(m.baseColorTexture, kBaseColorFormat);
+        use(m.metallicRoughnessTexture, kMetallicRoughnessFormat);
+        use(m.normalTexture, kNormalFormat);
+        use(m.occlusionTexture, kOcclusionFormat);
+        use(m.emissiveTexture, kEmissiveFormat);
+    }
+    ImageTable table;
+    const Ktx2Format order[3] = {Ktx2Format::Bc7Srgb, Ktx2Format::Bc7Unorm, Ktx2Format::Bc5Unorm};
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture& t = scene.textures[i];
         requireDecoded(t);
-        tinygltf::Image img;
-        img.width = t.image.width;
-        img.height = t.image.height;
-        img.component = 4;
-        img.bits = 8;
-        img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-        const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
-        img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
-        const std::string file = "image.png";
-        std::string uri;
-        if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
-            uri.rfind(kPngUri, 0) != 0)
-            throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
-                             ") could not be encoded as PNG");
-        tinygltf::Image out;
-        out.name = t.name;
-        out.mimeType = "image/png";
-        out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
-        b.model.images.push_back(std::move(out));
+        bool any = false;
+        for (Ktx2Format f : order) {
+            if (!used[i][static_cast<int>(f)]) continue;
+            any = true;
+            const std::vector<std::uint8_t> file = encodeKtx2Texture(t.image, f);
+            tinygltf::Image out;
+            out.name = t.name;
+            out.mimeType = "image/ktx2";
+            out.bufferView = b.addBytes(std::string(file.begin(), file.end()));
+            table[{static_cast<int>(i), f}] = static_cast<int>(b.model.images.size());
+            b.model.images.push_back(std::move(out));
+        }
+        if (!any) exportPng(b, t, i, path);
     }
+    return table;
 }
 
 void exportNodes(ModelBuilder& b, const Scene& scene) {
@@ -537,14 +598,18 @@ bool sameGeometry(const Scene& a, const Scene& b, std::string* firstDifference) 
     return c.ok;
 }
 
-void exportGlb(const Scene& scene, const std::string& path) {
+void exportGlb(const Scene& scene, const std::string& path, const GlbExportOptions& options) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path + ": cannot write: folder " + parent.string() + " does not exist");
     ModelBuilder b;
-    exportTextures(b, scene, path);
-    exportMaterials(b, scene);
+    ImageTable ktx2;
+    if (options.ktx2)
+        ktx2 = exportKtx2Textures(b, scene, path);
+    else
+        exportTextures(b, scene, path);
+    exportMaterials(b, scene, options.ktx2 ? &ktx2 : nullptr);
     exportMeshes(b, scene, path);
     exportNodes(b, scene);
     exportSkins(b, scene);

@@ -22,9 +22,20 @@
 
 namespace ohref::ref {
 
+struct GlbExportOptions {
+    // Textures as KTX2 (ref/scene/texture_file.h encodeKtx2Texture) instead of PNG, by the slot
+    // that uses them: base colour and emissive BC7_SRGB, metallic-roughness and occlusion
+    // BC7_UNORM, normal maps BC5_UNORM, each with its full mip chain. An image is written per
+    // (texture, format) the materials use, so a texture used in slots of two formats becomes two
+    // images; a texture no material uses stays PNG. The KTX2 images are referenced through
+    // KHR_texture_basisu's `source` (in extensionsUsed, not extensionsRequired; texture.source is
+    // left out), which ohref's loader reads (docs/scene.md "KTX2 textures").
+    bool ktx2 = false;
+};
+
 // Throws InputError "<path>: cannot write: ..." when the file cannot be written, or when the
 // Scene cannot be expressed (a joint index above 65535).
-void exportGlb(const Scene& scene, const std::string& path);
+void exportGlb(const Scene& scene, const std::string& path, const GlbExportOptions& options = {});
 
 // True when `a` and `b` agree bit for bit on: the node tree (parents, children, TRS or matrix,
 // mesh, skin, background) and roots; every mesh's primitives (positions, normals, tangents,

@@ -133,8 +133,13 @@ Scene handMadeScene() {
 }
 
 // The written file as tinygltf parses it, to check the JSON the validator reads.
-tinygltf::Model parseGlb(const std::string& path) {
+// With `decodeImages` false the images' bytes are not decoded (a KTX2 is not stb_image's).
+tinygltf::Model parseGlb(const std::string& path, bool decodeImages = true) {
     tinygltf::TinyGLTF reader;
+    if (!decodeImages)
+        reader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
+                             int, void*) { return true; },
+                          nullptr);
     tinygltf::Model model;
     std::string err, warn;
     EXPECT_TRUE(reader.LoadBinaryFromFile(&model, &err, &warn, path)) << err;
@@ -303,6 +308,72 @@ TEST(GltfExport, BuiltinHumanPositionAccessorsHaveBounds) {
     const std::string path = dir.file("human.glb");
     exportGlb(builtinHuman(), path);
     EXPECT_EQ(expectEveryPositionBounded(parseGlb(path)), 52);
+}
+
+// GlbExportOptions::ktx2: every slot's texture loads back as a KTX2 of the slot's format with its
+// full mip chain, level 0 close to the scene's 8-bit image; the ORM texture, in two linear slots,
+// is one image, and once it is also the emissive texture (sRGB) it becomes two.
+TEST(GltfExport, Ktx2TexturesLoadBackInTheSlotsFormats) {
+    TempDir dir;
+    Scene scene = builtinHuman();
+    ASSERT_EQ(scene.textures.size(), 4u);
+    for (int pass = 0; pass < 2; ++pass) {
+        SCOPED_TRACE(pass);
+        if (pass == 1) scene.materials[0].emissiveTexture.texture = scene.materials[0].occlusionTexture.texture;
+        const std::string path = dir.file("human_ktx2.glb");
+        exportGlb(scene, path, GlbExportOptions{true});
+        const tinygltf::Model model = parseGlb(path, false);
+        ASSERT_EQ(model.images.size(), pass == 0 ? 4u : 5u);
+        for (const tinygltf::Image& img : model.images) EXPECT_EQ(img.mimeType, "image/ktx2");
+        for (const tinygltf::Texture& t : model.textures) {
+            EXPECT_EQ(t.source, -1);
+            EXPECT_EQ(t.extensions.count("KHR_texture_basisu"), 1u);
+        }
+        EXPECT_NE(std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), "KHR_texture_basisu"),
+                  model.extensionsUsed.end());
+        EXPECT_TRUE(model.extensionsRequired.empty());
+
+        const LoadResult back = loadGltf(path);
+        ASSERT_EQ(back.scene.materials.size(), scene.materials.size());
+        const auto expect = [&](const TextureRef& before, const TextureRef& after, const char* format) {
+            if (!before.valid()) {
+                EXPECT_FALSE(after.valid());
+                return;
+            }
+            ASSERT_TRUE(after.valid());
+            const Texture& src = scene.textures[before.texture];
+            const Texture& t = back.scene.textures[after.texture];
+            EXPECT_EQ(t.format, format);
+            ASSERT_TRUE(t.levels);
+            int chain = 1;
+            while ((std::max(src.image.width, src.image.height) >> chain) > 0) ++chain;
+            EXPECT_EQ(static_cast<int>(t.levels->levels.size()), chain);
+            EXPECT_EQ(t.image.width, src.image.width);
+            EXPECT_EQ(t.image.height, src.image.height);
+            EXPECT_EQ(after.sampler, before.sampler);
+            // Level 0 in 8 bits against the source: BC7 in all four channels, BC5 in R and G.
+            double sq = 0;
+            const bool bc5 = std::string(format) == "KTX2 BC5_UNORM";
+            for (std::size_t i = 0; i < t.image.pixels.size(); ++i) {
+                const raster::Rgba8 a = src.image.pixels[i], b = t.image.pixels[i];
+                sq += (a.r - b.r) * (a.r - b.r) + (a.g - b.g) * (a.g - b.g);
+                if (!bc5) sq += (a.b - b.b) * (a.b - b.b) + (a.a - b.a) * (a.a - b.a);
+            }
+            EXPECT_LT(std::sqrt(sq / ((bc5 ? 2.0 : 4.0) * t.image.pixels.size())), 4.0) << format;
+        };
+        for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+            const Material& a = scene.materials[m];
+            const Material& b = back.scene.materials[m];
+            expect(a.baseColorTexture, b.baseColorTexture, "KTX2 BC7_SRGB");
+            expect(a.emissiveTexture, b.emissiveTexture, "KTX2 BC7_SRGB");
+            expect(a.metallicRoughnessTexture, b.metallicRoughnessTexture, "KTX2 BC7_UNORM");
+            expect(a.occlusionTexture, b.occlusionTexture, "KTX2 BC7_UNORM");
+            expect(a.normalTexture, b.normalTexture, "KTX2 BC5_UNORM");
+        }
+        const Material& skin = back.scene.materials[0];
+        EXPECT_EQ(skin.metallicRoughnessTexture.texture, skin.occlusionTexture.texture);
+        if (pass == 1) EXPECT_NE(skin.emissiveTexture.texture, skin.occlusionTexture.texture);
+    }
 }
 
 // docs/architecture.md §5: a failed export is an InputError and leaves no file behind.

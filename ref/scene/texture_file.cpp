@@ -1,14 +1,17 @@
 #include "ref/scene/texture_file.h"
 
 #include "ref/io/bc_decode.h"
+#include "ref/io/bc_encode.h"
 #include "ref/io/error.h"
 #include "ref/io/input_file.h"
 #include "ref/io/ktx2.h"
 #include "ref/scene/limits.h"
+#include "shading/color.h"
 #include "shading/texture.h"
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <span>
@@ -123,6 +126,31 @@ Texture decodeTexture(const std::vector<unsigned char>& bytes, const std::string
     t.format = bytes.size() >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8 ? "JPEG" : "PNG";
     t.image = toRgba8(decoded, place);
     return t;
+}
+
+std::vector<std::uint8_t> encodeKtx2Texture(const raster::Image<raster::Rgba8>& image, Ktx2Format format) {
+    const bool srgb = format == Ktx2Format::Bc7Srgb;
+    const auto byte = [](float v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    std::vector<Ktx2Level> levels;
+    raster::Image<raster::Rgba32f> linear = shading::decodeTexels(image, srgb);
+    raster::Image<raster::Rgba8> texels = image;
+    for (;;) {
+        Ktx2Level level;
+        level.width = texels.width;
+        level.height = texels.height;
+        level.blocks = format == Ktx2Format::Bc5Unorm ? encodeBc5(texels) : encodeBc7(texels);
+        levels.push_back(std::move(level));
+        if (texels.width == 1 && texels.height == 1) break;
+        linear = shading::downsampleBox(linear);
+        texels = raster::Image<raster::Rgba8>(linear.width, linear.height);
+        for (std::size_t i = 0; i < linear.pixels.size(); ++i) {
+            const raster::Rgba32f& v = linear.pixels[i];
+            texels.pixels[i] = srgb ? raster::Rgba8{byte(shading::linearToSrgb(v.r)), byte(shading::linearToSrgb(v.g)),
+                                                    byte(shading::linearToSrgb(v.b)), byte(v.a)}
+                                    : raster::Rgba8{byte(v.r), byte(v.g), byte(v.b), byte(v.a)};
+        }
+    }
+    return writeKtx2(format, levels);
 }
 
 Texture readTextureFile(const std::string& path) {

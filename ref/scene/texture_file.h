@@ -11,6 +11,7 @@
 // header or the KTX2 header. Errors are InputError naming `place`.
 #pragma once
 
+#include "ref/io/ktx2.h"
 #include "ref/scene/scene.h"
 
 #include <cstdint>
@@ -21,6 +22,14 @@ namespace ohref::ref {
 
 // Decodes `bytes` (PNG, JPEG or KTX2, told apart by their first bytes) into a Texture named `name`.
 Texture decodeTexture(const std::vector<unsigned char>& bytes, const std::string& place, const std::string& name);
+
+// `image` as a KTX2 of `format` (145, 146 or 141, no supercompression) with the full mip chain
+// down to 1×1, for `ohref export-scene --ktx2`. Level 0 is `image` itself; each further level is
+// the frame's own 2×2 box filter (shading::downsampleBox) in linear float, as the frame builds a
+// PNG's chain: BC7_SRGB decodes rgb through the sRGB table first and encodes each level back to
+// 8-bit sRGB (rounded), the others filter byte / 255 and round back to 8 bits. Every level is then
+// encoded by ohref's own encoders (ref/io/bc_encode.h; BC5 keeps red and green).
+std::vector<std::uint8_t> encodeKtx2Texture(const raster::Image<raster::Rgba8>& image, Ktx2Format format);
 
 // The same from a file (a regular file within kMaxEncodedImageBytes; ref/io/input_file.h).
 Texture readTextureFile(const std::string& path);
