@@ -7,7 +7,6 @@
 
 #include <tiny_gltf.h>
 
-#include <array>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -159,23 +158,16 @@ void exportMeshes(ModelBuilder& b, const Scene& scene, const std::string& path) 
 }
 
 // glTF textures are (image, sampler) pairs; one per distinct pair the materials use.
-// The image written for (scene texture, slot format): the texture's own index for PNG, or the
-// KTX2 image of that format (exportTextures).
-using ImageTable = std::map<std::pair<int, Ktx2Format>, int>;
-
-// The KTX2 format of each material slot (GlbExportOptions::ktx2).
-constexpr Ktx2Format kBaseColorFormat = Ktx2Format::Bc7Srgb, kEmissiveFormat = Ktx2Format::Bc7Srgb,
-                     kMetallicRoughnessFormat = Ktx2Format::Bc7Unorm, kOcclusionFormat = Ktx2Format::Bc7Unorm,
-                     kNormalFormat = Ktx2Format::Bc5Unorm;
-
 class TextureTable {
   public:
-    TextureTable(ModelBuilder& b, const ImageTable* ktx2) : b_(b), ktx2_(ktx2) {}
+    // `ktx2`: the textures that are KTX2 are written as such (exportTextures) and referenced
+    // through KHR_texture_basisu.
+    TextureTable(ModelBuilder& b, const Scene& scene, bool ktx2) : b_(b), scene_(scene), ktx2_(ktx2) {}
 
     template <class Info>
-    void fill(const TextureRef& ref, Info& info, Ktx2Format format) {
+    void fill(const TextureRef& ref, Info& info) {
         if (!ref.valid()) return;
-        const int image = ktx2_ ? ktx2_->at({ref.texture, format}) : ref.texture;
+        const int image = ref.texture;
         const auto key =
             std::make_tuple(image, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
                             static_cast<int>(ref.sampler.magFilter), static_cast<int>(ref.sampler.minFilter));
@@ -188,7 +180,7 @@ class TextureTable {
             s.minFilter = static_cast<int>(ref.sampler.minFilter);
             b_.model.samplers.push_back(s);
             tinygltf::Texture t;
-            if (ktx2_) {
+            if (ktx2_ && scene_.textures.at(image).compressed) {
                 t.extensions["KHR_texture_basisu"] =
                     tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(image)}});
                 usedBasisu = true;
@@ -229,12 +221,13 @@ class TextureTable {
     }
 
     ModelBuilder& b_;
-    const ImageTable* ktx2_;
+    const Scene& scene_;
+    bool ktx2_;
     std::map<std::tuple<int, int, int, int, int>, int> textures_;
 };
 
-void exportMaterials(ModelBuilder& b, const Scene& scene, const ImageTable* ktx2) {
-    TextureTable table(b, ktx2);
+void exportMaterials(ModelBuilder& b, const Scene& scene, bool ktx2) {
+    TextureTable table(b, scene, ktx2);
     bool strength = false;
     for (const Material& m : scene.materials) {
         tinygltf::Material out;
@@ -243,13 +236,13 @@ void exportMaterials(ModelBuilder& b, const Scene& scene, const ImageTable* ktx2
         pbr.baseColorFactor = {m.baseColorFactor.r, m.baseColorFactor.g, m.baseColorFactor.b, m.baseColorFactor.a};
         pbr.metallicFactor = m.metallicFactor;
         pbr.roughnessFactor = m.roughnessFactor;
-        table.fill(m.baseColorTexture, pbr.baseColorTexture, kBaseColorFormat);
-        table.fill(m.metallicRoughnessTexture, pbr.metallicRoughnessTexture, kMetallicRoughnessFormat);
-        table.fill(m.normalTexture, out.normalTexture, kNormalFormat);
+        table.fill(m.baseColorTexture, pbr.baseColorTexture);
+        table.fill(m.metallicRoughnessTexture, pbr.metallicRoughnessTexture);
+        table.fill(m.normalTexture, out.normalTexture);
         out.normalTexture.scale = m.normalTexture.scale;
-        table.fill(m.occlusionTexture, out.occlusionTexture, kOcclusionFormat);
+        table.fill(m.occlusionTexture, out.occlusionTexture);
         out.occlusionTexture.strength = m.occlusionTexture.scale;
-        table.fill(m.emissiveTexture, out.emissiveTexture, kEmissiveFormat);
+        table.fill(m.emissiveTexture, out.emissiveTexture);
         out.emissiveFactor = {m.emissiveFactor.r, m.emissiveFactor.g, m.emissiveFactor.b};
         if (m.emissiveStrength != 1.0f) {
             tinygltf::Value::Object ext;
@@ -320,47 +313,23 @@ void exportPng(ModelBuilder& b, const Texture& t, std::size_t i, const std::stri
     b.model.images.push_back(std::move(out));
 }
 
-void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
-    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
-        requireDecoded(scene.textures[i]);
-        exportPng(b, scene.textures[i], i, path);
-    }
-}
-
-// GlbExportOptions::ktx2: one KTX2 image per (texture, format) the materials use, in texture
-// order and then BC7_SRGB, BC7_UNORM, BC5_UNORM; a texture no material uses as PNG.
-ImageTable exportKtx2Textures(ModelBuilder& b, const Scene& scene, const std::string& path) {
-    std::vector<std::array<bool, 3>> used(scene.textures.size(), {false, false, false});
-    const auto use = [&](const TextureRef& ref, Ktx2Format f) {
-        if (ref.valid()) used.at(ref.texture)[static_cast<int>(f)] = true;
-    };
-    for (const Material& m : scene.materials) {
-        use(m.baseColorTexture, kBaseColorFormat);
-        use(m.metallicRoughnessTexture, kMetallicRoughnessFormat);
-        use(m.normalTexture, kNormalFormat);
-        use(m.occlusionTexture, kOcclusionFormat);
-        use(m.emissiveTexture, kEmissiveFormat);
-    }
-    ImageTable table;
-    const Ktx2Format order[3] = {Ktx2Format::Bc7Srgb, Ktx2Format::Bc7Unorm, Ktx2Format::Bc5Unorm};
+// Every texture in order: with `ktx2`, one that is a KTX2 (Texture::compressed) as its KTX2
+// file (writeKtx2 of its blocks, mimeType image/ktx2), every other as PNG.
+void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path, bool ktx2) {
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture& t = scene.textures[i];
         requireDecoded(t);
-        bool any = false;
-        for (Ktx2Format f : order) {
-            if (!used[i][static_cast<int>(f)]) continue;
-            any = true;
-            const std::vector<std::uint8_t> file = encodeKtx2Texture(t.image, f);
-            tinygltf::Image out;
-            out.name = t.name;
-            out.mimeType = "image/ktx2";
-            out.bufferView = b.addBytes(std::string(file.begin(), file.end()));
-            table[{static_cast<int>(i), f}] = static_cast<int>(b.model.images.size());
-            b.model.images.push_back(std::move(out));
+        if (!ktx2 || !t.compressed) {
+            exportPng(b, t, i, path);
+            continue;
         }
-        if (!any) exportPng(b, t, i, path);
+        const std::vector<std::uint8_t> file = writeKtx2(t.compressed->format, t.compressed->levels);
+        tinygltf::Image out;
+        out.name = t.name;
+        out.mimeType = "image/ktx2";
+        out.bufferView = b.addBytes(std::string(file.begin(), file.end()));
+        b.model.images.push_back(std::move(out));
     }
-    return table;
 }
 
 void exportNodes(ModelBuilder& b, const Scene& scene) {
@@ -598,18 +567,20 @@ bool sameGeometry(const Scene& a, const Scene& b, std::string* firstDifference) 
     return c.ok;
 }
 
-void exportGlb(const Scene& scene, const std::string& path, const GlbExportOptions& options) {
+void exportGlb(const Scene& sceneIn, const std::string& path, const GlbExportOptions& options) {
+    Scene compressed;
+    if (options.ktx2) {
+        compressed = sceneIn;
+        compressSceneTextures(compressed);
+    }
+    const Scene& scene = options.ktx2 ? compressed : sceneIn;
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path + ": cannot write: folder " + parent.string() + " does not exist");
     ModelBuilder b;
-    ImageTable ktx2;
-    if (options.ktx2)
-        ktx2 = exportKtx2Textures(b, scene, path);
-    else
-        exportTextures(b, scene, path);
-    exportMaterials(b, scene, options.ktx2 ? &ktx2 : nullptr);
+    exportTextures(b, scene, path, options.ktx2);
+    exportMaterials(b, scene, options.ktx2);
     exportMeshes(b, scene, path);
     exportNodes(b, scene);
     exportSkins(b, scene);

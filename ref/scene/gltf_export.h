@@ -23,13 +23,14 @@
 namespace ohref::ref {
 
 struct GlbExportOptions {
-    // Textures as KTX2 (ref/scene/texture_file.h encodeKtx2Texture) instead of PNG, by the slot
-    // that uses them: base colour and emissive BC7_SRGB, metallic-roughness and occlusion
-    // BC7_UNORM, normal maps BC5_UNORM, each with its full mip chain. An image is written per
-    // (texture, format) the materials use, so a texture used in slots of two formats becomes two
-    // images; a texture no material uses stays PNG. The KTX2 images are referenced through
-    // KHR_texture_basisu's `source` (in extensionsUsed, not extensionsRequired; texture.source is
-    // left out), which ohref's loader reads (docs/scene.md "KTX2 textures").
+    // Textures as KTX2 instead of PNG, by the slot that uses them (ref/scene/texture_file.h
+    // compressSceneTextures): base colour and emissive BC7_SRGB, metallic-roughness and occlusion
+    // BC7_UNORM, normal maps BC5_UNORM, each with its full mip chain; a texture in slots of two
+    // formats becomes two images, and a texture no material uses stays PNG. The KTX2 images are
+    // referenced through KHR_texture_basisu's `source` (in extensionsUsed, not
+    // extensionsRequired; texture.source is left out), which ohref's loader reads (docs/scene.md
+    // "KTX2 textures"). Loading the file gives the Scene compressSceneTextures makes, bit for bit
+    // as sameGeometry counts it (tested).
     bool ktx2 = false;
 };
 

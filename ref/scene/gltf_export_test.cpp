@@ -4,6 +4,7 @@
 #include "ref/scene/builtin/builtin_human.h"
 #include "ref/scene/facs.h"
 #include "ref/scene/gltf_loader.h"
+#include "ref/scene/texture_file.h"
 #include "tests/support/gltf_test_util.h"
 
 #include <gtest/gtest.h>
@@ -335,6 +336,20 @@ TEST(GltfExport, Ktx2TexturesLoadBackInTheSlotsFormats) {
 
         const LoadResult back = loadGltf(path);
         ASSERT_EQ(back.scene.materials.size(), scene.materials.size());
+        // The file loads as the Scene compressSceneTextures makes, blocks included.
+        Scene compressed = scene;
+        compressSceneTextures(compressed);
+        std::string diff;
+        EXPECT_TRUE(sameGeometry(compressed, back.scene, &diff)) << diff;
+        ASSERT_EQ(compressed.textures.size(), back.scene.textures.size());
+        for (std::size_t i = 0; i < compressed.textures.size(); ++i) {
+            ASSERT_TRUE(compressed.textures[i].compressed && back.scene.textures[i].compressed);
+            EXPECT_EQ(compressed.textures[i].compressed->format, back.scene.textures[i].compressed->format);
+            ASSERT_EQ(compressed.textures[i].compressed->levels.size(), back.scene.textures[i].compressed->levels.size());
+            for (std::size_t l = 0; l < compressed.textures[i].compressed->levels.size(); ++l)
+                EXPECT_EQ(compressed.textures[i].compressed->levels[l].blocks,
+                          back.scene.textures[i].compressed->levels[l].blocks);
+        }
         const auto expect = [&](const TextureRef& before, const TextureRef& after, const char* format) {
             if (!before.valid()) {
                 EXPECT_FALSE(after.valid());

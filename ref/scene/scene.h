@@ -13,6 +13,7 @@
 #pragma once
 
 #include "raster/image.h"
+#include "ref/io/ktx2.h"
 #include "shading/texture.h"
 
 #include <glm/glm.hpp>
@@ -62,6 +63,10 @@ struct Texture {
     std::string name;
     raster::Image<raster::Rgba8> image;
     std::shared_ptr<const shading::Texture2D> levels;  // KTX2 BC7/BC5 only; null otherwise
+    // KTX2 BC7/BC5 only (null otherwise): the file's format and its levels' block bytes
+    // (decompressed when the file was Zstandard), for a GPU backend's compressed upload and
+    // `export-scene --ktx2`. `levels` above is their decode.
+    std::shared_ptr<const Ktx2Texture> compressed;
     std::string format = "RGBA8";  // made in code; "PNG", "JPEG", "KTX2 BC7_SRGB", "KTX2 BC7_UNORM", "KTX2 BC5_UNORM"
     std::string undecodable;       // empty: `image` holds the texels
 };

@@ -12,7 +12,9 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <cstring>
 #include <span>
 
@@ -82,7 +84,7 @@ Texture decodeKtx2(std::span<const std::uint8_t> bytes, const std::string& place
     t.format = std::string("KTX2 ") + ktx2FormatName(file.format);
     std::vector<raster::Image<raster::Rgba32f>> levels;
     for (std::size_t l = 0; l < file.levels.size(); ++l) {
-        Ktx2Level& level = file.levels[l];
+        const Ktx2Level& level = file.levels[l];
         const std::string lplace = place + ": level " + std::to_string(l);
         if (file.format == Ktx2Format::Bc5Unorm) {
             levels.push_back(decodeBc5(level.blocks, level.width, level.height));
@@ -97,9 +99,9 @@ Texture decodeKtx2(std::span<const std::uint8_t> bytes, const std::string& place
             levels.push_back(shading::decodeTexels(texels, file.format == Ktx2Format::Bc7Srgb));
             if (l == 0) t.image = std::move(texels);
         }
-        level.blocks = {};  // each level's blocks freed once decoded
     }
     t.levels = std::make_shared<const shading::Texture2D>(shading::makeTextureFromLevels(std::move(levels)));
+    t.compressed = std::make_shared<const Ktx2Texture>(std::move(file));
     return t;
 }
 
@@ -151,6 +153,44 @@ std::vector<std::uint8_t> encodeKtx2Texture(const raster::Image<raster::Rgba8>& 
         }
     }
     return writeKtx2(format, levels);
+}
+
+void compressSceneTextures(Scene& scene) {
+    const auto slots = [](Material& m) {
+        return std::array<std::pair<TextureRef*, Ktx2Format>, 5>{{{&m.baseColorTexture, Ktx2Format::Bc7Srgb},
+                                                                   {&m.emissiveTexture, Ktx2Format::Bc7Srgb},
+                                                                   {&m.metallicRoughnessTexture, Ktx2Format::Bc7Unorm},
+                                                                   {&m.occlusionTexture, Ktx2Format::Bc7Unorm},
+                                                                   {&m.normalTexture, Ktx2Format::Bc5Unorm}}};
+    };
+    std::vector<std::array<bool, 3>> used(scene.textures.size(), {false, false, false});
+    for (Material& m : scene.materials)
+        for (const auto& [ref, format] : slots(m))
+            if (ref->valid()) used.at(ref->texture)[static_cast<int>(format)] = true;
+    std::vector<Texture> textures;
+    std::map<std::pair<int, Ktx2Format>, int> index;
+    const Ktx2Format order[3] = {Ktx2Format::Bc7Srgb, Ktx2Format::Bc7Unorm, Ktx2Format::Bc5Unorm};
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
+        bool any = false;
+        for (Ktx2Format f : order) {
+            if (!used[i][static_cast<int>(f)]) continue;
+            any = true;
+            index[{static_cast<int>(i), f}] = static_cast<int>(textures.size());
+            if (!t.undecodable.empty() || (t.compressed && t.compressed->format == f)) {
+                textures.push_back(t);
+            } else {
+                const std::vector<std::uint8_t> file = encodeKtx2Texture(t.image, f);
+                textures.push_back(decodeTexture(std::vector<unsigned char>(file.begin(), file.end()),
+                                                 "texture " + std::to_string(i) + " as " + ktx2FormatName(f), t.name));
+            }
+        }
+        if (!any) textures.push_back(t);
+    }
+    for (Material& m : scene.materials)
+        for (const auto& [ref, format] : slots(m))
+            if (ref->valid()) ref->texture = index.at({ref->texture, format});
+    scene.textures = std::move(textures);
 }
 
 Texture readTextureFile(const std::string& path) {

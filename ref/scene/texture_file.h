@@ -31,6 +31,16 @@ Texture decodeTexture(const std::vector<unsigned char>& bytes, const std::string
 // encoded by ohref's own encoders (ref/io/bc_encode.h; BC5 keeps red and green).
 std::vector<std::uint8_t> encodeKtx2Texture(const raster::Image<raster::Rgba8>& image, Ktx2Format format);
 
+// The scene's textures as KTX2 by the slot that uses them, each decoded as a loaded KTX2 is
+// (what `export-scene --ktx2` writes and the job key "textures": "ktx2" renders): base colour and
+// emissive BC7_SRGB, metallic-roughness and occlusion BC7_UNORM, normal maps BC5_UNORM, every
+// one encoded by encodeKtx2Texture from the texture's 8-bit image. One texture per (texture,
+// format) the materials use, in texture order and then BC7_SRGB, BC7_UNORM, BC5_UNORM, and the
+// material slots renumbered: a texture in slots of two formats becomes two. A texture already a
+// KTX2 of the slot's format, one without texels (Texture::undecodable) and one no material uses
+// are kept as they are.
+void compressSceneTextures(Scene& scene);
+
 // The same from a file (a regular file within kMaxEncodedImageBytes; ref/io/input_file.h).
 Texture readTextureFile(const std::string& path);
 
