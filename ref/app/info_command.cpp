@@ -47,7 +47,9 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
                                     ? std::string("studio")
                                     : std::filesystem::path(job.environment).stem().string();
     const std::filesystem::path folder(dir);
-    exportGlb(loaded.scene, (folder / (stem + ".glb")).string(), GlbExportOptions{ktx2});
+    // A job that renders KTX2 textures exports them as such, so the GLB holds the very blocks.
+    exportGlb(loaded.scene, (folder / (stem + ".glb")).string(),
+              GlbExportOptions{ktx2 || job.textures == TextureEncoding::Ktx2});
     writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
     // The exported job names the exported files, relative to itself; a pose file is inlined
     // as the pose it gives, so the folder is self-contained.

@@ -3,6 +3,7 @@
 #include "ref/scene/builtin/builtin_human.h"
 #include "ref/io/error.h"
 #include "ref/pose/pose_file.h"
+#include "ref/scene/texture_file.h"
 
 namespace ohref::ref {
 
@@ -14,7 +15,11 @@ LoadResult loadScene(const std::string& sceneSpec, const GltfLoadOptions& option
 
 GltfLoadOptions loadOptionsFor(const Job& job) { return GltfLoadOptions{job.skinning.normalizeWeights}; }
 
-LoadResult loadScene(const Job& job) { return loadScene(job.scene, loadOptionsFor(job)); }
+LoadResult loadScene(const Job& job) {
+    LoadResult loaded = loadScene(job.scene, loadOptionsFor(job));
+    if (job.textures == TextureEncoding::Ktx2) compressSceneTextures(loaded.scene);
+    return loaded;
+}
 
 CpuPhase runCpuPhase(const Scene& scene, const Job& job) {
     CpuPhase cpu;

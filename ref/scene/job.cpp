@@ -330,7 +330,7 @@ Job defaultJob() {
 Job parseJob(const std::string& jsonText, const std::string& path) {
     const JsonReader r(path, jsonText);
     const Json& root = r.topObject({"scene", "environment", "camera", "output", "quality", "lighting", "sss", "bloom",
-                                    "dof", "pose", "morphOrder", "skinning", "background"});
+                                    "dof", "pose", "morphOrder", "skinning", "textures", "background"});
 
     Job job;
     job.path = path;
@@ -348,6 +348,8 @@ Job parseJob(const std::string& jsonText, const std::string& path) {
     if (const Json* x = jsonFind(root, "morphOrder"))
         job.morphOrder = static_cast<MorphOrder>(r.choice(*x, "/morphOrder", {"afterSkinning", "beforeSkinning"}));
     if (const Json* x = jsonFind(root, "skinning")) readSkinning(r, *x, "/skinning", job.skinning);
+    if (const Json* x = jsonFind(root, "textures"))
+        job.textures = static_cast<TextureEncoding>(r.choice(*x, "/textures", {"asLoaded", "ktx2"}));
     if (const Json* x = jsonFind(root, "background")) job.background = readBackground(r, *x, "/background");
     return job;
 }
@@ -402,6 +404,7 @@ std::string jobToJson(const Job& job) {
     j["pose"] = poseValue(job.pose);
     j["morphOrder"] = kMorphOrder[static_cast<int>(job.morphOrder)];
     j["skinning"] = {{"normalizeWeights", job.skinning.normalizeWeights}};
+    j["textures"] = job.textures == TextureEncoding::Ktx2 ? "ktx2" : "asLoaded";
     j["background"] = Json::array({floatValue(job.background.r), floatValue(job.background.g),
                                    floatValue(job.background.b), floatValue(job.background.a)});
     std::string out;

@@ -20,6 +20,11 @@ namespace ohref::ref {
 enum class Quality { High, Medium, Low };
 enum class MorphOrder { AfterSkinning, BeforeSkinning };
 
+// How the scene's textures are used (docs/job.md "textures"): as the file gives them, or each
+// re-encoded as a KTX2 of its slot's format, as `export-scene --ktx2` writes them
+// (ref/scene/texture_file.h compressSceneTextures).
+enum class TextureEncoding { AsLoaded, Ktx2 };
+
 struct LightDesc {
     glm::vec3 direction{0.0f, 0.0f, 1.0f};  // the direction the light travels
     std::string color = "#ffffff";          // sRGB hex, "#rrggbb"
@@ -114,6 +119,7 @@ struct Job {
     PoseDesc pose;
     MorphOrder morphOrder = MorphOrder::AfterSkinning;
     SkinningDesc skinning;
+    TextureEncoding textures = TextureEncoding::AsLoaded;
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
 };
 

@@ -79,6 +79,7 @@ void expectJobsEqual(const Job& a, const Job& b) {
     EXPECT_EQ(a.pose.morphWeights, b.pose.morphWeights);
     EXPECT_EQ(a.pose.file, b.pose.file);
     EXPECT_EQ(a.morphOrder, b.morphOrder);
+    EXPECT_EQ(a.textures, b.textures);
     EXPECT_EQ(a.skinning.normalizeWeights, b.skinning.normalizeWeights);
     EXPECT_EQ(a.background, b.background);
 }
@@ -115,6 +116,7 @@ const char* const kFullExample = R"({
   },
   "morphOrder": "beforeSkinning",
   "skinning": { "normalizeWeights": false },
+  "textures": "ktx2",
   "background": [0.1, 0.2, 0.3, 1]
 }
 )";
@@ -207,6 +209,7 @@ TEST(JobParse, FullExample) {
     EXPECT_TRUE(job.pose.file.empty());
     EXPECT_EQ(job.morphOrder, MorphOrder::BeforeSkinning);
     EXPECT_FALSE(job.skinning.normalizeWeights);
+    EXPECT_EQ(job.textures, TextureEncoding::Ktx2);
     EXPECT_EQ(job.background, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
 }
 
@@ -272,6 +275,7 @@ TEST(JobErrors, WrongTypeNamesPath) {
     expectError(R"({"bloom": [1]})", "job.json: /bloom: expected an object, got [1]");
     expectError(R"({"quality": "ultra"})", "job.json: /quality: expected one of \"high\", \"medium\", \"low\", got \"ultra\"");
     expectError(R"({"morphOrder": 0})", "job.json: /morphOrder: expected one of \"afterSkinning\", \"beforeSkinning\"");
+    expectError(R"({"textures": "png"})", "job.json: /textures: expected one of \"asLoaded\", \"ktx2\"");
     expectError(R"({"lighting": {"rim": {"color": "white"}}})",
                 "job.json: /lighting/rim/color: expected a colour \"#rrggbb\", got \"white\"");
     expectError(R"({"lighting": {"rim": {"color": "#ffffff80"}}})", "/lighting/rim/color: expected a colour \"#rrggbb\"");
@@ -507,7 +511,7 @@ TEST(JobRoundTrip, WrittenFormIsPrettyAndOrdered) {
     const std::string text = jobToJson(defaultJob());
     EXPECT_EQ(text.rfind("{\n  \"scene\": \"builtin:human\",\n  \"environment\": \"builtin:studio\",\n  \"camera\": {\n    \"position\": [0.0, 1.62, 0.75],\n", 0), 0u) << text;
     const char* order[] = {"\"scene\"", "\"environment\"", "\"camera\"", "\"output\"", "\"quality\"", "\"lighting\"",
-                           "\"sss\"", "\"bloom\"", "\"dof\"", "\"pose\"", "\"morphOrder\"", "\"background\""};
+                           "\"sss\"", "\"bloom\"", "\"dof\"", "\"pose\"", "\"morphOrder\"", "\"textures\"", "\"background\""};
     size_t at = 0;
     for (const char* key : order) {
         const size_t found = text.find(std::string("\n  ") + key, at);
