@@ -6,6 +6,8 @@
 # some job is out of tolerance, 2 on trouble. OHREF_GLES_FLAGS adds flags to every ohref-gles
 # run (e.g. "--snap-vertices --explicit-lod", the diagnostics of docs/gles.md);
 # OHREF_GLES_TOLERANCES another tolerance file (CI: tolerances-llvmpipe.json, docs/gles.md "CI gate").
+# A job NAME with a file of its own beside it, <tolerances without .json>.NAME.json, is diffed
+# with that one instead (tolerances-llvmpipe.human_ktx2.json: docs/gles.md, the KTX2 job).
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -21,8 +23,10 @@ for job in "$root"/golden/jobs/*.json; do
   # shellcheck disable=SC2086 # the flags are words
   "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet ${OHREF_GLES_FLAGS:-} || exit 2
   echo "== $name"
+  tolerances=${OHREF_GLES_TOLERANCES:-$here/tolerances.json}
+  if [[ -f ${tolerances%.json}.$name.json ]]; then tolerances=${tolerances%.json}.$name.json; fi
   "$build/ohref" diff "$out/$name.gles.exr" "$out/$name.ref.exr" --layer all \
-      --tolerances "${OHREF_GLES_TOLERANCES:-$here/tolerances.json}" --json "$out/$name.json"
+      --tolerances "$tolerances" --json "$out/$name.json"
   rc=$?
   if ((rc == 2)); then exit 2; fi
   if ((rc == 1)); then status=1; fi

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 namespace ohref::gles {
 namespace {
@@ -37,6 +38,38 @@ TEST(GlesIds, AgreesWithOhrefOnTheDefaultJob) {
     EXPECT_GT(report.coveredEither, 0u);
     EXPECT_GE(report.agreement(), 0.999) << report.summary();
     EXPECT_EQ(report.disagreeOffEdge, 0u) << report.summary();
+}
+
+// A "textures": "ktx2" job's textures go up as their BC7/BC5 blocks where the extensions exist
+// (llvmpipe has both), one upload per (texture, colour space) slot pair; a PNG scene's none.
+TEST(GlesTextures, Ktx2TexturesGoUpAsBlocks) {
+    std::string why;
+    if (!eglAvailable(&why)) GTEST_SKIP() << "no EGL display with OpenGL ES 3.0 here: " << why;
+    ref::Job job = ref::defaultJob();
+    job.width = 64;
+    job.height = 36;
+    ref::LoadResult png = ref::loadScene(job);
+    job.textures = ref::TextureEncoding::Ktx2;
+    const ref::LoadResult ktx2 = ref::loadScene(job);
+    ASSERT_EQ(ktx2.scene.textures.size(), 4u);  // albedo, normal, ORM, eye: one format each
+    EglContext context;
+    const auto has = [](const char* name) {
+        GLint n = 0;
+        glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+        for (GLint i = 0; i < n; ++i)
+            if (std::string(reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)))) == name)
+                return true;
+        return false;
+    };
+    if (!has("GL_EXT_texture_compression_bptc") || !has("GL_EXT_texture_compression_rgtc"))
+        GTEST_SKIP() << "no BPTC/RGTC texture compression in this GL";
+    {
+        const GpuScene gpu(ktx2.scene, ref::runCpuPhase(ktx2.scene, job), job, false);
+        EXPECT_EQ(gpu.compressedUploads(), 4);
+        EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+    }
+    const GpuScene gpu(png.scene, ref::runCpuPhase(png.scene, job), job, false);
+    EXPECT_EQ(gpu.compressedUploads(), 0);
 }
 
 // The largest |GPU − CPU| over every posed position, normal and tangent component of the job.

@@ -6,8 +6,10 @@
 #include "ref/pose/skinning.h"
 #include "shading/texture.h"
 
+#include <GLES2/gl2ext.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cstdio>
 #include <cstring>
 
 namespace ohref::gles {
@@ -70,6 +72,28 @@ Texture materialTexture(const ref::Texture& texture, bool srgb, bool floatLinear
     return t;
 }
 
+// A BC7/BC5 KTX2's blocks as they are, every stored level (immutable storage of that many
+// levels: a file of fewer levels than its chain samples as ohref's clamp to the last one).
+// Rows go up as the file stores them, block row 0 first: the image's top, as with the float
+// levels above.
+Texture compressedTexture(const ref::Ktx2Texture& file) {
+    const GLenum format = file.format == ref::Ktx2Format::Bc7Srgb    ? GL_COMPRESSED_SRGB_ALPHA_BPTC_UNORM_EXT
+                          : file.format == ref::Ktx2Format::Bc7Unorm ? GL_COMPRESSED_RGBA_BPTC_UNORM_EXT
+                                                                     : GL_COMPRESSED_RED_GREEN_RGTC2_EXT;
+    Texture t = makeTexture();
+    glBindTexture(GL_TEXTURE_2D, t.id());
+    glTexStorage2D(GL_TEXTURE_2D, static_cast<GLsizei>(file.levels.size()), format, file.levels[0].width,
+                   file.levels[0].height);
+    for (std::size_t l = 0; l < file.levels.size(); ++l) {
+        const ref::Ktx2Level& level = file.levels[l];
+        glCompressedTexSubImage2D(GL_TEXTURE_2D, static_cast<GLint>(l), 0, 0, level.width, level.height, format,
+                                  static_cast<GLsizei>(level.blocks.size()), level.blocks.data());
+    }
+    checkGl(file.format == ref::Ktx2Format::Bc5Unorm ? "uploading a compressed material texture (BC5)"
+                                                      : "uploading a compressed material texture (BC7)");
+    return t;
+}
+
 // The engine's way (--engine-textures, a diagnostic): the RGBA8 image as SRGB8_ALPHA8 (colour
 // slots) or RGBA8, its mips by glGenerateMipmap: the GPU decodes and filters 8-bit texels.
 Texture engineTexture(const raster::Image<raster::Rgba8>& image, bool srgb) {
@@ -105,7 +129,11 @@ void setAttribute(GLuint index, GLint size, GLsizei stride, std::size_t offset) 
 
 GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
                    bool engineTextures)
-    : scene_(scene), engineTextures_(engineTextures), floatLinear_(hasExtension("GL_OES_texture_float_linear")) {
+    : scene_(scene),
+      engineTextures_(engineTextures),
+      floatLinear_(hasExtension("GL_OES_texture_float_linear")),
+      bptc_(hasExtension("GL_EXT_texture_compression_bptc")),
+      rgtc_(hasExtension("GL_EXT_texture_compression_rgtc")) {
     skinProgram_ = Program("skin", shaders::kSkinVertex, shaders::kSkinFragment, {"v_position", "v_normal", "v_tangent"});
     GLuint tf = 0;
     glGenTransformFeedbacks(1, &tf);
@@ -139,10 +167,22 @@ void GpuScene::uploadMaterial(GpuDraw& d) {
         if (slot.texture < 0) continue;
         Texture& t = textures_[slot.texture * 2 + (slot.srgb ? 1 : 0)];
         ref::requireDecoded(scene_.textures[slot.texture]);
-        const raster::Image<raster::Rgba8>& image = scene_.textures[slot.texture].image;
-        if (!t.id())
-            t = engineTextures_ ? engineTexture(image, slot.srgb)
-                                : materialTexture(scene_.textures[slot.texture], slot.srgb, floatLinear_);
+        const ref::Texture& texture = scene_.textures[slot.texture];
+        if (!t.id()) {
+            const ref::Ktx2Texture* blocks = engineTextures_ ? nullptr : texture.compressed.get();
+            const bool supported = blocks && (blocks->format == ref::Ktx2Format::Bc5Unorm ? rgtc_ : bptc_);
+            if (blocks && !supported && !notedFallback_) {
+                std::fprintf(stderr, "ohref-gles: note: %s has no %s: KTX2 textures go up as ohref's decoded float levels\n",
+                             reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
+                             blocks->format == ref::Ktx2Format::Bc5Unorm ? "GL_EXT_texture_compression_rgtc"
+                                                                         : "GL_EXT_texture_compression_bptc");
+                notedFallback_ = true;
+            }
+            t = engineTextures_ ? engineTexture(texture.image, slot.srgb)
+                : supported     ? compressedTexture(*blocks)
+                                : materialTexture(texture, slot.srgb, floatLinear_);
+            if (!engineTextures_ && supported) ++compressedUploads_;
+        }
         d.slotTexture[s] = t.id();
         d.slotSampler[s] = makeSampler(slot.sampler);
         samplers_.push_back(d.slotSampler[s]);

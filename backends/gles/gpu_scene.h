@@ -14,7 +14,11 @@
 // from gl_VertexID / 3 names the triangle, WebGL 2 having no gl_PrimitiveID). Material textures
 // are ohref's own decoded, mipmapped levels (shading::makeTexture: sRGB decoded per texel, box
 // mips in linear space), uploaded as RGBA32F where OES_texture_float_linear allows filtering them,
-// else RGBA16F; the GPU then filters the very texels ohref filters (docs/gles.md).
+// else RGBA16F; the GPU then filters the very texels ohref filters (docs/gles.md). A texture
+// that came from a BC7/BC5 KTX2 (ref::Texture::compressed) is uploaded as its blocks instead,
+// level by level (glCompressedTexSubImage2D, GL_EXT_texture_compression_bptc / _rgtc), so the
+// GPU decodes and filters them itself; without the extension its decoded float levels go up,
+// with one note on stderr.
 #pragma once
 
 #include "backends/gles/draw_data.h"
@@ -53,6 +57,8 @@ class GpuScene {
 
     std::vector<GpuDraw>& draws() { return draws_; }
     std::uint32_t triangleCount() const { return triangleCount_; }
+    // Material textures uploaded as BC7/BC5 blocks (the rest went up as float levels).
+    int compressedUploads() const { return compressedUploads_; }
 
   private:
     void uploadMaterial(GpuDraw& d);
@@ -61,6 +67,9 @@ class GpuScene {
     const ref::Scene& scene_;
     bool engineTextures_ = false;
     bool floatLinear_ = false;  // OES_texture_float_linear: RGBA32F material textures can be filtered
+    bool bptc_ = false, rgtc_ = false;  // GL_EXT_texture_compression_bptc / _rgtc
+    bool notedFallback_ = false;        // the "no compressed upload" note was printed
+    int compressedUploads_ = 0;
     std::vector<GpuDraw> draws_;
     std::vector<Texture> textures_;  // per (scene texture, sRGB), or empty
     std::vector<GLuint> samplers_;
