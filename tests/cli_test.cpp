@@ -62,6 +62,24 @@ TEST(Cli, ExportSceneRoundTripsTheBuiltinHuman) {
     EXPECT_EQ(fs::path(job.environment), dir / "studio.exr");
 }
 
+// `export-scene --ktx2`: the GLB loads as the built-in human with its textures as the job key
+// "textures": "ktx2" makes them (ref/scene/texture_file.h compressSceneTextures), every one a
+// KTX2 of its slot's format.
+TEST(Cli, ExportSceneKtx2WritesTheSlotFormats) {
+    const fs::path dir = freshDir("export_ktx2");
+    const RunResult r = runOhref("export-scene builtin:human -o " + dir.string() + " --ktx2");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const ref::LoadResult loaded = ref::loadGltf((dir / "human.glb").string());
+    ref::Job job = ref::defaultJob();
+    job.textures = ref::TextureEncoding::Ktx2;
+    const ref::LoadResult expected = ref::loadScene(job);
+    std::string difference;
+    EXPECT_TRUE(ref::sameGeometry(expected.scene, loaded.scene, &difference)) << difference;
+    std::vector<std::string> formats;
+    for (const ref::Texture& t : loaded.scene.textures) formats.push_back(t.format);
+    EXPECT_EQ(formats, (std::vector<std::string>{"KTX2 BC7_SRGB", "KTX2 BC5_UNORM", "KTX2 BC7_UNORM", "KTX2 BC7_SRGB"}));
+}
+
 // The exported human skins to the same bits as the built-in one, though JOINTS_0 now has joint 0
 // in every zero-weight slot (ref/scene/gltf_export.h): every posed position, normal and tangent of
 // the CPU phase, mid-animation and with a jaw and a smile weight set.

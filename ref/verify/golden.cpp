@@ -17,7 +17,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
+#include <tuple>
 
 namespace ohref::ref {
 
@@ -118,8 +120,8 @@ std::string missingShared(const GoldenOptions& o, const Job& job) {
 class GoldenRenderer {
   public:
     Frame render(const Job& job) {
-        // One loaded scene per file and load setting (docs/job.md `skinning`).
-        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights}];
+        // One loaded scene per file and load setting (docs/job.md `skinning`, `textures`).
+        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights, job.textures}];
         if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
         auto& ibl = ibls_[job.environment];
         if (!ibl) ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
@@ -127,7 +129,7 @@ class GoldenRenderer {
     }
 
   private:
-    std::map<std::pair<std::string, bool>, std::unique_ptr<LoadResult>> scenes_;
+    std::map<std::tuple<std::string, bool, TextureEncoding>, std::unique_ptr<LoadResult>> scenes_;
     std::map<std::string, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
 

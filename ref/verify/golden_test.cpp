@@ -155,6 +155,29 @@ TEST(GoldenCheck, UpdateThenCheckMatches) {
     EXPECT_FALSE(fs::exists(g.dir / "report"));
 }
 
+// Two scenes on the same file, one with "textures": "ktx2", in one run: each gets its own loaded
+// scene (the renderer keeps one per file and load setting), so the KTX2 one has the hashes of its
+// own frame, not the PNG scene's.
+TEST(GoldenCheck, TheTexturesKeyGetsItsOwnLoadedScene) {
+    const TempGolden g;
+    const std::string ktx2Job =
+        R"({ "output": { "width": 96, "height": 54 }, "quality": "high", "pose": { "clips": [] }, "textures": "ktx2" })";
+    writeFileAtomic((g.dir / "jobs" / "small_ktx2.json").string(), ktx2Job);
+    GoldenManifest m;
+    m.scenes.push_back({"small", "jobs/small.json", false, {}});
+    m.scenes.push_back({"small_ktx2", "jobs/small_ktx2.json", false, {}});
+    writeFileAtomic((g.dir / "manifest.json").string(), goldenManifestToJson(m));
+    EXPECT_EQ(goldenUpdate(g.options()), 0);
+    const GoldenManifest written = parseGoldenManifest(readFile((g.dir / "manifest.json").string()), "manifest.json");
+    ASSERT_EQ(written.scenes.size(), 2u);
+    EXPECT_EQ(written.scenes[0].layers, frameLayerHashes(smallFrame()));
+    const Job job = parseJob(ktx2Job, "small_ktx2.json");
+    const LoadResult loaded = loadScene(job);
+    const auto ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
+    EXPECT_EQ(written.scenes[1].layers, frameLayerHashes(renderFrame(loaded.scene, job, ibl.get())));
+    EXPECT_NE(written.scenes[1].layers, written.scenes[0].layers);
+}
+
 // a one-ulp change in sss_blurred alone is found, and the first divergent pass is sss.
 TEST(GoldenCheck, OneUlpInSssBlurredNamesSss) {
     const TempGolden g;
