@@ -3,6 +3,7 @@
 #include "raster/check.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/scene/texture_file.h"
 
 #include <tiny_gltf.h>
 
@@ -159,13 +160,16 @@ void exportMeshes(ModelBuilder& b, const Scene& scene, const std::string& path) 
 // glTF textures are (image, sampler) pairs; one per distinct pair the materials use.
 class TextureTable {
   public:
-    explicit TextureTable(ModelBuilder& b) : b_(b) {}
+    // `ktx2`: the textures that are KTX2 are written as such (exportTextures) and referenced
+    // through KHR_texture_basisu.
+    TextureTable(ModelBuilder& b, const Scene& scene, bool ktx2) : b_(b), scene_(scene), ktx2_(ktx2) {}
 
     template <class Info>
     void fill(const TextureRef& ref, Info& info) {
         if (!ref.valid()) return;
+        const int image = ref.texture;
         const auto key =
-            std::make_tuple(ref.texture, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
+            std::make_tuple(image, static_cast<int>(ref.sampler.wrapS), static_cast<int>(ref.sampler.wrapT),
                             static_cast<int>(ref.sampler.magFilter), static_cast<int>(ref.sampler.minFilter));
         auto it = textures_.find(key);
         if (it == textures_.end()) {
@@ -176,7 +180,13 @@ class TextureTable {
             s.minFilter = static_cast<int>(ref.sampler.minFilter);
             b_.model.samplers.push_back(s);
             tinygltf::Texture t;
-            t.source = ref.texture;
+            if (ktx2_ && scene_.textures.at(image).compressed) {
+                t.extensions["KHR_texture_basisu"] =
+                    tinygltf::Value(tinygltf::Value::Object{{"source", tinygltf::Value(image)}});
+                usedBasisu = true;
+            } else {
+                t.source = image;
+            }
             t.sampler = static_cast<int>(b_.model.samplers.size()) - 1;
             b_.model.textures.push_back(t);
             it = textures_.emplace(key, static_cast<int>(b_.model.textures.size()) - 1).first;
@@ -187,6 +197,7 @@ class TextureTable {
     }
 
     bool usedTransform = false;  // some textureInfo carries KHR_texture_transform
+    bool usedBasisu = false;     // some texture's image is a KTX2
 
   private:
     // KHR_texture_transform back as the loader read it: every value written, and the texCoord
@@ -210,11 +221,13 @@ class TextureTable {
     }
 
     ModelBuilder& b_;
+    const Scene& scene_;
+    bool ktx2_;
     std::map<std::tuple<int, int, int, int, int>, int> textures_;
 };
 
-void exportMaterials(ModelBuilder& b, const Scene& scene) {
-    TextureTable table(b);
+void exportMaterials(ModelBuilder& b, const Scene& scene, bool ktx2) {
+    TextureTable table(b, scene, ktx2);
     bool strength = false;
     for (const Material& m : scene.materials) {
         tinygltf::Material out;
@@ -245,6 +258,7 @@ void exportMaterials(ModelBuilder& b, const Scene& scene) {
     }
     if (strength) b.model.extensionsUsed.push_back("KHR_materials_emissive_strength");
     if (table.usedTransform) b.model.extensionsUsed.push_back("KHR_texture_transform");
+    if (table.usedBasisu) b.model.extensionsUsed.push_back("KHR_texture_basisu");
 }
 
 // The bytes of the base64 text from `from` on (RFC 4648 alphabet, '=' padding): what tinygltf's
@@ -275,29 +289,45 @@ std::string decodeBase64(const std::string& text, std::size_t from) {
 // Every image as a PNG in a bufferView of the BIN chunk (glTF 2.0 §3.8.3 image.bufferView with
 // mimeType; a data URI inside a GLB is the validator's DATA_URI_GLB). tinygltf encodes the PNG
 // (stb_image_write, RGBA8, lossless) into a data URI; its base64 payload is the file.
-void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path) {
+// One PNG image of texture i (the loop body of exportTextures).
+void exportPng(ModelBuilder& b, const Texture& t, std::size_t i, const std::string& path) {
     static const std::string kPngUri = "data:image/png;base64,";
+    tinygltf::Image img;
+    img.width = t.image.width;
+    img.height = t.image.height;
+    img.component = 4;
+    img.bits = 8;
+    img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
+    img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
+    const std::string file = "image.png";
+    std::string uri;
+    if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
+        uri.rfind(kPngUri, 0) != 0)
+        throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
+                         ") could not be encoded as PNG");
+    tinygltf::Image out;
+    out.name = t.name;
+    out.mimeType = "image/png";
+    out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
+    b.model.images.push_back(std::move(out));
+}
+
+// Every texture in order: with `ktx2`, one that is a KTX2 (Texture::compressed) as its KTX2
+// file (writeKtx2 of its blocks, mimeType image/ktx2), every other as PNG.
+void exportTextures(ModelBuilder& b, const Scene& scene, const std::string& path, bool ktx2) {
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         const Texture& t = scene.textures[i];
         requireDecoded(t);
-        tinygltf::Image img;
-        img.width = t.image.width;
-        img.height = t.image.height;
-        img.component = 4;
-        img.bits = 8;
-        img.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-        const auto* p = reinterpret_cast<const unsigned char*>(t.image.pixels.data());
-        img.image.assign(p, p + t.image.pixels.size() * sizeof(raster::Rgba8));
-        const std::string file = "image.png";
-        std::string uri;
-        if (img.image.empty() || !tinygltf::WriteImageData(nullptr, &file, &img, true, &uri, nullptr) ||
-            uri.rfind(kPngUri, 0) != 0)
-            throw InputError(path + ": cannot write: texture " + std::to_string(i) + " (" + t.name +
-                             ") could not be encoded as PNG");
+        if (!ktx2 || !t.compressed) {
+            exportPng(b, t, i, path);
+            continue;
+        }
+        const std::vector<std::uint8_t> file = writeKtx2(t.compressed->format, t.compressed->levels);
         tinygltf::Image out;
         out.name = t.name;
-        out.mimeType = "image/png";
-        out.bufferView = b.addBytes(decodeBase64(uri, kPngUri.size()));
+        out.mimeType = "image/ktx2";
+        out.bufferView = b.addBytes(std::string(file.begin(), file.end()));
         b.model.images.push_back(std::move(out));
     }
 }
@@ -537,14 +567,20 @@ bool sameGeometry(const Scene& a, const Scene& b, std::string* firstDifference) 
     return c.ok;
 }
 
-void exportGlb(const Scene& scene, const std::string& path) {
+void exportGlb(const Scene& sceneIn, const std::string& path, const GlbExportOptions& options) {
+    Scene compressed;
+    if (options.ktx2) {
+        compressed = sceneIn;
+        compressSceneTextures(compressed);
+    }
+    const Scene& scene = options.ktx2 ? compressed : sceneIn;
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path + ": cannot write: folder " + parent.string() + " does not exist");
     ModelBuilder b;
-    exportTextures(b, scene, path);
-    exportMaterials(b, scene);
+    exportTextures(b, scene, path, options.ktx2);
+    exportMaterials(b, scene, options.ktx2);
     exportMeshes(b, scene, path);
     exportNodes(b, scene);
     exportSkins(b, scene);
