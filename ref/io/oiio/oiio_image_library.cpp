@@ -73,6 +73,9 @@ std::string decodeDds(std::span<const std::uint8_t> dds, int width, int height, 
         OIIO::Filesystem::IOMemReader proxy(const_cast<std::uint8_t*>(dds.data()), dds.size());
         std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create("dds");
         if (!in) return "OpenImageIO has no DDS reader";
+        // One thread: the reader's own pool would decode blocks on threads of OpenImageIO's, which
+        // the frame's fixed partition knows nothing of (and ThreadSanitizer cannot see into).
+        in->threads(1);
         in->set_ioproxy(&proxy);
         OIIO::ImageSpec spec;
         if (!in->open("bc7.dds", spec)) return "OpenImageIO's DDS reader refused the blocks: " + in->geterror();
@@ -110,5 +113,10 @@ const ImageLibraryTable kTable{kImageLibraryVersion, &readImage, &decodeDds, &dr
 }  // namespace ohref::ref
 
 extern "C" __attribute__((visibility("default"))) const ohref::ref::ImageLibraryTable* ohref_image_library_v1() {
+    // OpenImageIO's own thread pool stays at one thread: ohref's work is partitioned by ohref
+    // (raster/parallel.h), and a decode on OpenImageIO's threads is invisible to that and to
+    // ThreadSanitizer. Set once, before the first image call.
+    static const bool singleThreaded = OIIO::attribute("threads", 1);
+    (void)singleThreaded;
     return &ohref::ref::kTable;
 }
