@@ -4,6 +4,7 @@
 #include "ref/io/error.h"
 #include "ref/pose/pose.h"
 #include "ref/pose/skinning.h"
+#include "ref/scene/texture_file.h"
 #include "shading/texture.h"
 
 #include <GLES2/gl2ext.h>
@@ -46,16 +47,10 @@ Texture uploadFloatTexture(const TexelData& data, const char* what) {
     return t;
 }
 
-// ohref's decoded mip chain (shading/texture.h) as a GL texture: RGBA32F when float textures
+// ohref's decoded mip chain (ref::referenceLevels) as a GL texture: RGBA32F when float textures
 // can be filtered (OES_texture_float_linear), else RGBA16F.
-// ohref's own levels of a texture: a KTX2's decoded levels as they are (its format decides the
-// decode), else the mip chain ohref builds from the 8-bit image (ref/frame/materials.cpp does the same).
-shading::Texture2D referenceLevels(const ref::Texture& texture, bool srgb) {
-    return texture.levels ? *texture.levels : shading::makeTexture(texture.image, srgb);
-}
-
 Texture materialTexture(const ref::Texture& texture, bool srgb, bool floatLinear) {
-    const shading::Texture2D tex = referenceLevels(texture, srgb);
+    const shading::Texture2D tex = ref::referenceLevels(texture, srgb);
     Texture t = makeTexture();
     glBindTexture(GL_TEXTURE_2D, t.id());
     glTexStorage2D(GL_TEXTURE_2D, static_cast<GLsizei>(tex.levels.size()), floatLinear ? GL_RGBA32F : GL_RGBA16F,

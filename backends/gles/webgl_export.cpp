@@ -12,6 +12,7 @@
 #include "ref/pose/cpu_phase.h"
 #include "ref/pose/skinning.h"
 #include "ref/scene/environment.h"
+#include "ref/scene/texture_file.h"
 #include "shading/shadow.h"
 #include "shading/texture.h"
 
@@ -114,10 +115,7 @@ json drawJson(Blob& blob, const DrawData& d, std::vector<int>& textureIndex, std
 
 // ohref's decoded mip chain (shading/texture.h), every level float32 RGBA, row 0 first (GL's t = v).
 json textureJson(Blob& blob, const ref::Scene& scene, int texture, bool srgb) {
-    const ref::Texture& source = scene.textures[texture];
-    ref::requireDecoded(source);
-    // A KTX2's decoded levels as they are; else the chain ohref builds (ref/frame/materials.cpp).
-    const shading::Texture2D tex = source.levels ? *source.levels : shading::makeTexture(source.image, srgb);
+    const shading::Texture2D tex = ref::referenceLevels(scene.textures[texture], srgb);
     json levels = json::array();
     for (const raster::Image<raster::Rgba32f>& level : tex.levels)
         levels.push_back({{"width", level.width}, {"height", level.height}, {"data", blob.add(&level.pixels[0].r, level.pixels.size() * 4)}});

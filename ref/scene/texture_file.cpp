@@ -198,4 +198,9 @@ Texture readTextureFile(const std::string& path) {
     return decodeTexture(std::vector<unsigned char>(bytes.begin(), bytes.end()), path, path);
 }
 
+shading::Texture2D referenceLevels(const Texture& texture, bool srgb) {
+    requireDecoded(texture);
+    return texture.levels ? *texture.levels : shading::makeTexture(texture.image, srgb);
+}
+
 }  // namespace ohref::ref

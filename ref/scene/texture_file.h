@@ -13,6 +13,7 @@
 
 #include "ref/io/ktx2.h"
 #include "ref/scene/scene.h"
+#include "shading/texture.h"
 
 #include <cstdint>
 #include <string>
@@ -40,6 +41,12 @@ std::vector<std::uint8_t> encodeKtx2Texture(const raster::Image<raster::Rgba8>& 
 // KTX2 of the slot's format, one without texels (Texture::undecodable) and one no material uses
 // are kept as they are.
 void compressSceneTextures(Scene& scene);
+
+// The levels the frame samples of `texture`: a KTX2's decoded levels as they are (its format
+// decides the decode), else the mip chain shading::makeTexture builds from the 8-bit image
+// (sRGB-decoded per texel when `srgb`). Throws InputError for a texture without texels
+// (requireDecoded). What a GPU backend uploads so that it filters ohref's own texels.
+shading::Texture2D referenceLevels(const Texture& texture, bool srgb);
 
 // The same from a file (a regular file within kMaxEncodedImageBytes; ref/io/input_file.h).
 Texture readTextureFile(const std::string& path);

@@ -89,7 +89,7 @@ TEST(Flip, AMovedEdgeGivesErrorsNearTheEdgeOnly) {
 // Sharp edges and points at the border, against NVIDIA's own implementation (NVlabs/flip v1.6,
 // its C++ tool on PNGs of exactly these 8-bit images, default pixels per degree, mean printed to
 // 9 decimals). Its feature filters clamp to the edge like its colour filters; mirrored feature
-// borders were 1.4e-3 off on the shifted checkerboard. The remaining difference is float (NVIDIA)
+// borders were 5.1e-4 to 4.1e-3 off on these pairs (3.0e-3 on the shifted checkerboard). The remaining difference is float (NVIDIA)
 // against double (ohref) arithmetic.
 struct NvidiaCase {
     const char* name;
