@@ -337,9 +337,16 @@ std::string ownTargetNames(const Scene& scene) {
 // a CUBICSPLINE clip may overshoot its keys.
 void applyJobMorphWeights(const Scene& scene, const std::vector<MorphWeightDesc>& weights, const std::string& jobPath,
                           PoseFrame& pose) {
+    bool facsChanged = false;
     for (const MorphWeightDesc& m : weights)
-        if (m.facs >= 0) pose.morphWeights[m.facs] = std::clamp(m.weight, 0.0f, 1.0f);
-    syncTargetWeights(scene, pose);
+        if (m.facs >= 0) {
+            pose.morphWeights[m.facs] = std::clamp(m.weight, 0.0f, 1.0f);
+            facsChanged = true;
+        }
+    // The carriers' entries follow the FACS weights; every node already has its entries (the
+    // pose came from poseFromLocals or a pose file, both synced), so this is needed only after a
+    // FACS weight changed.
+    if (facsChanged || pose.targetWeights.size() != scene.nodes.size()) syncTargetWeights(scene, pose);
     for (const MorphWeightDesc& m : weights) {
         if (m.facs >= 0) continue;
         bool found = false;
