@@ -2,8 +2,8 @@
 //
 // docs/algorithms.md §7.7, §7.8 and §9.5: a store into RGBA16F/RGB16F rounds float32 to binary16
 // toward zero and saturates finite overflow to ±65504 (D3D's conversion rules, the measured
-// behaviour of render targets; INF and NaN are kept), unless the one switch kHalfRounding says
-// NearestEven; a store into RGBA8 rounds round(clamp(x, 0, 1)·255); DEPTH_COMPONENT24 stores
+// behaviour of render targets; INF and NaN are kept), unless the active implementation profile
+// says otherwise (HalfStore, docs/profiles.md); a store into RGBA8 rounds round(clamp(x, 0, 1)·255); DEPTH_COMPONENT24 stores
 // round(z·(2²⁴ − 1)) and reads back code/(2²⁴ − 1). Each format is a distinct type, so a buffer
 // cannot be written with another format's rounding. Reads are exact (every half and every unorm
 // code is a float32).
@@ -18,10 +18,23 @@ namespace ohref::raster {
 
 enum class HalfRounding { TowardZero, NearestEven };
 
-// docs/algorithms.md §9.5: the one place the fp16 store rounding is chosen.
-inline constexpr HalfRounding kHalfRounding = HalfRounding::TowardZero;
+// What a store does with a finite value beyond the largest half after rounding, and with ±INF.
+enum class HalfOverflow { Saturate, Infinity, NaN };
 
-// float32 → binary16 bits with the given rounding (NearestEven also overflows to ±INF, as IEEE does).
+// The rules of an RGBA16F/RGB16F store: GL leaves them to the implementation, so they are part of
+// an implementation profile (raster/profile.h, docs/profiles.md). The default is the reference's
+// (docs/algorithms.md §9.5): toward zero, finite overflow saturated to ±65504, ±INF kept,
+// subnormals kept.
+struct HalfStore {
+    HalfRounding rounding = HalfRounding::TowardZero;
+    HalfOverflow overflow = HalfOverflow::Saturate;  // finite values that round past ±65504
+    HalfOverflow infinity = HalfOverflow::Infinity;  // ±INF itself
+    bool flushSubnormals = false;                    // results below 2⁻¹⁴ stored as ±0
+    friend bool operator==(const HalfStore&, const HalfStore&) = default;
+};
+
+// float32 → binary16 bits, rounded toward zero or to nearest even, with IEEE's overflow (toward
+// zero: saturate to ±65504; nearest even: ±INF) and subnormals. NaN stays a quiet NaN.
 // Inline: every fp16 render-target load and store of the post passes goes through these.
 inline std::uint16_t floatToHalfBits(float value, HalfRounding rounding) {
     if (rounding == HalfRounding::NearestEven) return Imath::half(value).bits();  // Imath rounds to nearest even
@@ -43,16 +56,31 @@ inline std::uint16_t floatToHalfBits(float value, HalfRounding rounding) {
     return sign | static_cast<std::uint16_t>((exponent << 10) | mantissa);
 }
 
+// float32 → binary16 bits under a store's full rules.
+std::uint16_t floatToHalfBits(float value, const HalfStore& store);
+
+// The store rules of this process's render targets: the active implementation profile's, set
+// once before any frame work starts (ref::applyProfile) and only read while frames render.
+const HalfStore& halfStore();
+void setHalfStore(const HalfStore& store);
+namespace detail {
+extern HalfStore activeHalfStore;
+extern bool halfStoreIsDefault;
+}  // namespace detail
+
 inline float halfBitsToFloat(std::uint16_t bits) {
     Imath::half h;
     h.setBits(bits);
     return static_cast<float>(h);
 }
 
-// A half as a render target stores it: rounded by kHalfRounding on store.
+// A half as a render target stores it: by the active store rules (halfStore()).
 struct Half {
     std::uint16_t bits;  // trivial, as raster/image.h's pixel types; Half{} is 0
-    static Half fromFloat(float v) { return Half{floatToHalfBits(v, kHalfRounding)}; }
+    static Half fromFloat(float v) {
+        if (detail::halfStoreIsDefault) return Half{floatToHalfBits(v, HalfRounding::TowardZero)};
+        return Half{floatToHalfBits(v, detail::activeHalfStore)};
+    }
     float toFloat() const { return halfBitsToFloat(bits); }
     Imath::half imath() const {
         Imath::half h;

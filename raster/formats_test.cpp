@@ -50,6 +50,53 @@ TEST(Formats, HalfStoreIsIdentityOnHalfValues) {
     }
 }
 
+// The full store rules: each field of HalfStore changes exactly the values it names.
+TEST(Formats, HalfStoreRules) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const HalfStore reference{};
+    for (float v : {0.7269474f, -0.7269474f, 1e-5f, 65519.0f, 70000.0f, -70000.0f, inf, -inf, 0.0f, -0.0f})
+        EXPECT_EQ(floatToHalfBits(v, reference), floatToHalfBits(v, HalfRounding::TowardZero)) << v;
+
+    HalfStore nearest{HalfRounding::NearestEven, HalfOverflow::Infinity, HalfOverflow::Infinity, false};
+    for (float v : {0.7269474f, -0.7269474f, 1e-5f, 65519.0f, 65520.0f, 70000.0f, inf, -inf})
+        EXPECT_EQ(floatToHalfBits(v, nearest), floatToHalfBits(v, HalfRounding::NearestEven)) << v;
+
+    // Overflow is decided after rounding: to nearest even 65519 is 65504, 65520 overflows; toward
+    // zero everything below 65536 is 65504.
+    HalfStore nanOverflow{HalfRounding::NearestEven, HalfOverflow::NaN, HalfOverflow::NaN, false};
+    EXPECT_EQ(floatToHalfBits(65519.0f, nanOverflow), 0x7BFF);
+    EXPECT_EQ(floatToHalfBits(65520.0f, nanOverflow), 0x7E00);
+    EXPECT_EQ(floatToHalfBits(-inf, nanOverflow), 0x7E00);
+    HalfStore rtzInf{HalfRounding::TowardZero, HalfOverflow::Infinity, HalfOverflow::Saturate, false};
+    EXPECT_EQ(floatToHalfBits(65535.0f, rtzInf), 0x7BFF);
+    EXPECT_EQ(floatToHalfBits(65536.0f, rtzInf), 0x7C00);
+    EXPECT_EQ(floatToHalfBits(-65536.0f, rtzInf), 0xFC00);
+    EXPECT_EQ(floatToHalfBits(inf, rtzInf), 0x7BFF);
+    EXPECT_EQ(floatToHalfBits(-inf, rtzInf), 0xFBFF);
+    HalfStore saturateNearest{HalfRounding::NearestEven, HalfOverflow::Saturate, HalfOverflow::Infinity, false};
+    EXPECT_EQ(floatToHalfBits(65520.0f, saturateNearest), 0x7BFF);
+    EXPECT_EQ(floatToHalfBits(inf, saturateNearest), 0x7C00);
+
+    // Flushing: a subnormal result becomes a signed zero, the smallest normal stays.
+    HalfStore flush{};
+    flush.flushSubnormals = true;
+    EXPECT_EQ(floatToHalfBits(1e-5f, flush), 0x0000);
+    EXPECT_EQ(floatToHalfBits(-1e-5f, flush), 0x8000);
+    EXPECT_EQ(floatToHalfBits(6.103515625e-05f, flush), 0x0400);
+    EXPECT_TRUE(std::isnan(halfBitsToFloat(floatToHalfBits(std::numeric_limits<float>::quiet_NaN(), flush))));
+}
+
+// Half::fromFloat follows the active rules, and the reference's come back with setHalfStore({}).
+TEST(Formats, HalfFromFloatFollowsTheActiveStore) {
+    ASSERT_EQ(halfStore(), HalfStore{});
+    setHalfStore({HalfRounding::NearestEven, HalfOverflow::NaN, HalfOverflow::NaN, false});
+    EXPECT_EQ(Half::fromFloat(0.7269474f).bits, 0x39D1);
+    EXPECT_EQ(Half::fromFloat(70000.0f).bits, 0x7E00);
+    setHalfStore({});
+    EXPECT_EQ(Half::fromFloat(0.7269474f).bits, 0x39D0);
+    EXPECT_EQ(Half::fromFloat(70000.0f).bits, 0x7BFF);
+}
+
 // docs/algorithms.md §7.7: UNORM8 stores round(clamp(x, 0, 1)·255).
 TEST(Formats, Unorm8RoundsToNearest) {
     EXPECT_EQ(toUnorm8(0.5f), 128);  // 127.5 rounds away from zero

@@ -1,5 +1,7 @@
 #include "raster/setup.h"
 
+#include "raster/check.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,14 +9,26 @@ namespace ohref::raster {
 
 namespace {
 
+int activeSubPixelBits = kSubPixelBits;
+
+// Round to 1/2^bits pixel (in double: exact for any float window coordinate), held in 1/256 pixel.
 std::int64_t snap(float windowCoord) {
-    return static_cast<std::int64_t>(std::llround(static_cast<double>(windowCoord) * kSubPixelScale));
+    const int bits = activeSubPixelBits;
+    return static_cast<std::int64_t>(std::llround(static_cast<double>(windowCoord) * (1 << bits)))
+           * (std::int64_t{1} << (kSubPixelBits - bits));
 }
 
 // Floor of a / b for b > 0 (C++ division truncates toward zero).
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 }  // namespace
+
+int subPixelBits() { return activeSubPixelBits; }
+
+void setSubPixelBits(int bits) {
+    OHREF_CHECK(bits >= 4 && bits <= kSubPixelBits, "sub-pixel bits are 4 to 8");
+    activeSubPixelBits = bits;
+}
 
 bool setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int width, int height,
                    CullMode cull, TriangleSetup& t) {

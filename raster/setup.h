@@ -1,7 +1,8 @@
 // raster/setup.h: triangle setup, from clip space to fixed-point edges (docs/algorithms.md §7.1–7.3).
 //
 // Perspective divide and viewport transform, then window x and y snapped to 1/256 pixel
-// (8 sub-pixel bits, as D3D10+ hardware and ANGLE do), in IMAGE orientation: row 0 is the top
+// (8 sub-pixel bits, as D3D10+ hardware and ANGLE do; an implementation profile may ask for fewer,
+// down to GL ES's minimum of 4, see subPixelBits()), in IMAGE orientation: row 0 is the top
 // row, so a GL window y becomes height − y. Edge functions are exact int64 in 1/256 pixel units,
 // normalised so that the inside is E >= 0; the top-left fill rule of docs/algorithms.md §9.9 (in image
 // orientation) is applied once as a bias of −1 on the edges that are neither top nor left.
@@ -20,8 +21,16 @@
 
 namespace ohref::raster {
 
+// Fixed-point positions are always held in 1/256 pixel (kSubPixelScale units).
 inline constexpr int kSubPixelBits = 8;
 inline constexpr std::int64_t kSubPixelScale = 1 << kSubPixelBits;
+
+// The sub-pixel precision positions are snapped to, 4…8 bits (GL's SUBPIXEL_BITS): with b bits a
+// window coordinate is rounded to 1/2^b pixel and then held in 1/256 pixel units, exactly, so a
+// rasterizer with b bits and pixel centres at +0.5 covers the same pixels. Process-wide, set with
+// the implementation profile before any frame work starts (ref::applyProfile); 8 by default.
+int subPixelBits();
+void setSubPixelBits(int bits);
 
 enum class CullMode { None, Back };
 

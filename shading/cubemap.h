@@ -110,7 +110,7 @@ CubeMap equirectToCube(const raster::Image<raster::Rgb32f>& equirect, int size);
 // every level after 0.
 void generateBoxMips(CubeMap& cube);
 
-// Rounds a float through RGB16F storage (kHalfRounding).
+// Rounds a float through RGB16F storage (raster::halfStore()).
 raster::Rgb32f roundToRgb16f(glm::vec3 v);
 
 

@@ -9,7 +9,7 @@
 //                filtered importance sampling against saTexel of the 512² source;
 //   brdfLut      512² RG16F: texel (x, y) = IntegrateBRDF((x + 0.5)/512, (y + 0.5)/512), so
 //                row 0 is roughness ≈ 0 — GL's v = 0 (the bottom row of the GL texture).
-// Every stored value is rounded through fp16 (raster::Half, kHalfRounding) as the GPU stores it.
+// Every stored value is rounded through fp16 (raster::Half, halfStore()) as the GPU stores it.
 // The shaders' π is 3.14159265359.
 //
 // One departure, documented in docs/ibl.md: the irradiance shader's texture() picks its level

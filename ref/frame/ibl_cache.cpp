@@ -188,13 +188,22 @@ std::optional<shading::IblMaps> loadFromDisk(const std::string& file, const std:
     }
 }
 
+// The active fp16 store rules as one number for the keys: 0 for the reference's rules (the keys
+// written before profiles existed), else one code per combination.
+int halfStoreCode() {
+    const raster::HalfStore& store = raster::halfStore();
+    if (store == raster::HalfStore{}) return 0;
+    return 1 + static_cast<int>(store.rounding) + 2 * static_cast<int>(store.overflow) +
+           8 * static_cast<int>(store.infinity) + 32 * static_cast<int>(store.flushSubnormals);
+}
+
 }  // namespace
 
 std::string iblCacheKey(const EnvironmentImage& image, const shading::IblSizes& sizes) {
     CacheKey key;
     const int header[8] = {image.width,    image.height,  sizes.environment,       sizes.irradiance,
                            sizes.prefiltered, sizes.prefilteredLevels, sizes.brdfLut, sizes.sampleCount};
-    const int rounding = static_cast<int>(raster::kHalfRounding);
+    const int rounding = halfStoreCode();
     key.add(kIblVersion, std::strlen(kIblVersion));
     key.add(header, sizeof header);
     key.add(&rounding, sizeof rounding);
@@ -205,7 +214,7 @@ std::string iblCacheKey(const EnvironmentImage& image, const shading::IblSizes& 
 std::string brdfLutCacheKey(const shading::IblSizes& sizes) {
     CacheKey key;
     const std::string tag = std::string("brdf-lut;") + kIblVersion;
-    const int header[3] = {sizes.brdfLut, sizes.sampleCount, static_cast<int>(raster::kHalfRounding)};
+    const int header[3] = {sizes.brdfLut, sizes.sampleCount, halfStoreCode()};
     key.add(tag.data(), tag.size());
     key.add(header, sizeof header);
     return key.hex();

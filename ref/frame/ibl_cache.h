@@ -30,7 +30,7 @@ namespace ohref::ref {
 // Changes whenever an IBL parameter or algorithm changes, so old cache files stop matching.
 inline constexpr const char* kIblVersion =
     "ohref-ibl-1: docs/algorithms.md §4 + §9.4 + §9.8; env box mips; irradiance step 0.025 at LOD "
-    "log2(env/irr); prefilter saTexel of env size; fp16 store per raster::kHalfRounding";
+    "log2(env/irr); prefilter saTexel of env size; fp16 store per raster::halfStore()";
 
 enum class IblSource { Memory, Disk, Built };
 
