@@ -47,12 +47,13 @@ namespace {
 
 struct GammaTable {
     float gamma[65536];
-    std::uint8_t code[65536];
+    std::uint8_t code[2][65536];  // per raster::Unorm8Rounding
     GammaTable() {
         for (std::uint32_t bits = 0; bits < 65536; ++bits) {
             const float x = raster::halfBitsToFloat(static_cast<std::uint16_t>(bits));
             gamma[bits] = gammaChannel(x);
-            code[bits] = raster::toUnorm8(gamma[bits]);
+            code[0][bits] = raster::toUnorm8(gamma[bits], raster::Unorm8Rounding::NearestTiesUp);
+            code[1][bits] = raster::toUnorm8(gamma[bits], raster::Unorm8Rounding::NearestTiesEven);
         }
     }
 };
@@ -69,6 +70,7 @@ void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rg
     OHREF_CHECK(hdrIn.width == ldrOut.width && hdrIn.height == ldrOut.height,
                 "tonemap: the LDR target has HDR_COLOR's size");
     const GammaTable& table = gammaTable();
+    const std::uint8_t* code = table.code[raster::unorm8Rounding() == raster::Unorm8Rounding::NearestTiesEven ? 1 : 0];
     // Tone-map each row (fixed chunks of kRowsPerTask rows); every pixel has one writer. Equal to
     // tonemapPixel per pixel (tonemap_test.cpp checks every half of each channel and the luma).
     ohref::parallelRows(hdrIn.height, [&](int y) {
@@ -77,7 +79,7 @@ void tonemap(const TonemapParams& /*params*/, raster::ImageView<const raster::Rg
         for (int x = 0; x < hdrIn.width; ++x) {
             const std::uint16_t r = in[x].r.bits, g = in[x].g.bits, b = in[x].b.bits;
             const float luma = ((table.gamma[r] * 0.299f) + (table.gamma[g] * 0.587f)) + (table.gamma[b] * 0.114f);
-            out[x] = {table.code[r], table.code[g], table.code[b], raster::toUnorm8(luma)};
+            out[x] = {code[r], code[g], code[b], raster::toUnorm8(luma)};
         }
     });
 }

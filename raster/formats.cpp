@@ -5,17 +5,47 @@
 
 namespace ohref::raster {
 
-std::uint8_t toUnorm8(float value) {
+namespace {
+Unorm8Rounding activeUnorm8Rounding = Unorm8Rounding::NearestTiesUp;
+}  // namespace
+
+std::uint8_t toUnorm8(float value, Unorm8Rounding rounding) {
     if (!(value > 0.0f)) return 0;  // also NaN
     if (value >= 1.0f) return 255;
+    if (rounding == Unorm8Rounding::NearestTiesEven) return static_cast<std::uint8_t>(std::nearbyint(value * 255.0f));
     return static_cast<std::uint8_t>(std::lround(value * 255.0f));
 }
+
+std::uint8_t toUnorm8(float value) { return toUnorm8(value, activeUnorm8Rounding); }
+Unorm8Rounding unorm8Rounding() { return activeUnorm8Rounding; }
+void setUnorm8Rounding(Unorm8Rounding rounding) { activeUnorm8Rounding = rounding; }
 
 std::uint32_t toDepth24(float windowZ) {
     if (!(windowZ > 0.0f)) return 0;
     if (windowZ >= 1.0f) return kDepth24Max;
     // Double: z·(2²⁴ − 1) needs 24 bits of integer and the rounding bit below them.
     return static_cast<std::uint32_t>(std::llround(static_cast<double>(windowZ) * kDepth24Max));
+}
+
+namespace {
+DepthStorage activeDepthStorage = DepthStorage::Unorm24;
+}  // namespace
+
+DepthStorage depthStorage() { return activeDepthStorage; }
+void setDepthStorage(DepthStorage storage) { activeDepthStorage = storage; }
+
+std::uint32_t toDepthCode(float windowZ) {
+    if (activeDepthStorage == DepthStorage::Unorm24) return toDepth24(windowZ);
+    if (!(windowZ > 0.0f)) return 0;
+    return std::bit_cast<std::uint32_t>(windowZ >= 1.0f ? 1.0f : windowZ);
+}
+
+float fromDepthCode(std::uint32_t code) {
+    return activeDepthStorage == DepthStorage::Unorm24 ? fromDepth24(code) : std::bit_cast<float>(code);
+}
+
+float depthLayerValue(std::uint32_t code) {
+    return activeDepthStorage == DepthStorage::Unorm24 ? fromDepth24(code) : fromDepth24(toDepth24(std::bit_cast<float>(code)));
 }
 
 namespace detail {
@@ -33,10 +63,21 @@ void setHalfStore(const HalfStore& store) {
 std::uint16_t floatToHalfBits(float value, const HalfStore& store) {
     const std::uint32_t f = std::bit_cast<std::uint32_t>(value);
     const std::uint16_t sign = static_cast<std::uint16_t>((f >> 16) & 0x8000u);
-    const auto overflowed = [sign](HalfOverflow rule) -> std::uint16_t {
+    const auto overflowed = [sign, value, &store](HalfOverflow rule) -> std::uint16_t {
         switch (rule) {
             case HalfOverflow::Saturate: return sign | 0x7BFFu;
             case HalfOverflow::Infinity: return sign | 0x7C00u;
+            case HalfOverflow::InfinityOrNaN: {
+                if (std::isinf(value)) break;
+                // The value rounded to 11 significant bits (in double: exact), in the store's rounding.
+                int exponent = 0;
+                std::frexp(static_cast<double>(value), &exponent);
+                const double ulp = std::ldexp(1.0, exponent - 11);
+                const double q = std::fabs(static_cast<double>(value)) / ulp;
+                const double rounded = (store.rounding == HalfRounding::NearestEven ? std::nearbyint(q) : std::trunc(q)) * ulp;
+                if (rounded == 65536.0) return sign | 0x7C00u;
+                break;
+            }
             case HalfOverflow::NaN: break;
         }
         return 0x7E00u;  // the canonical quiet NaN

@@ -18,8 +18,10 @@ namespace ohref::raster {
 
 enum class HalfRounding { TowardZero, NearestEven };
 
-// What a store does with a finite value beyond the largest half after rounding, and with ±INF.
-enum class HalfOverflow { Saturate, Infinity, NaN };
+// What a store does with a finite value beyond the largest half after rounding, and with ±INF:
+// ±65504, ±INF, NaN, or (InfinityOrNaN, measured on SwiftShader) ±INF where the value rounds to
+// exactly 2¹⁶ at half precision and NaN beyond.
+enum class HalfOverflow { Saturate, Infinity, NaN, InfinityOrNaN };
 
 // The rules of an RGBA16F/RGB16F store: GL leaves them to the implementation, so they are part of
 // an implementation profile (raster/profile.h, docs/profiles.md). The default is the reference's
@@ -100,13 +102,33 @@ struct Rgb16f {
     friend bool operator==(const Rgb16f&, const Rgb16f&) = default;
 };
 
-// UNORM8 store: round(clamp(x, 0, 1)·255), NaN stores 0.
+// UNORM8 store: the float product clamp(x, 0, 1)·255 rounded to nearest, ties up (the
+// reference's) or to even (an implementation profile's, docs/profiles.md); NaN stores 0.
+enum class Unorm8Rounding { NearestTiesUp, NearestTiesEven };
+std::uint8_t toUnorm8(float value, Unorm8Rounding rounding);
+// With the active rounding, process-wide like the fp16 store rules (set before any frame work).
 std::uint8_t toUnorm8(float value);
+Unorm8Rounding unorm8Rounding();
+void setUnorm8Rounding(Unorm8Rounding rounding);
 inline float fromUnorm8(std::uint8_t code) { return static_cast<float>(code) / 255.0f; }
 
 // DEPTH_COMPONENT24: code = round(clamp(z, 0, 1)·(2²⁴ − 1)).
 inline constexpr std::uint32_t kDepth24Max = (1u << 24) - 1u;
 std::uint32_t toDepth24(float windowZ);
 float fromDepth24(std::uint32_t code);
+
+// What a DEPTH_COMPONENT24 attachment really holds: 24-bit codes (the reference's, GL's minimum)
+// or float32 (measured on SwiftShader; an implementation profile's, docs/profiles.md). The depth
+// and shadow buffers hold a depth code either way, ordered as the depth: the 24-bit code, or the
+// bits of the float32 (for z in [0, 1] the bits order as the values). Process-wide, set before any
+// frame work starts.
+enum class DepthStorage { Unorm24, Float32 };
+DepthStorage depthStorage();
+void setDepthStorage(DepthStorage storage);
+std::uint32_t toDepthCode(float windowZ);   // clamped to [0, 1]; NaN is 0
+float fromDepthCode(std::uint32_t code);    // the depth the test and the shadow lookup compare
+// The `depth`/`shadow_depth` layer's value of a code: the depth as a 24-bit buffer would hold it,
+// code/(2²⁴ − 1), whatever the storage (a capture rounds a float32 buffer's depths the same way).
+float depthLayerValue(std::uint32_t code);
 
 }  // namespace ohref::raster

@@ -77,6 +77,18 @@ TEST(Formats, HalfStoreRules) {
     EXPECT_EQ(floatToHalfBits(65520.0f, saturateNearest), 0x7BFF);
     EXPECT_EQ(floatToHalfBits(inf, saturateNearest), 0x7C00);
 
+    // SwiftShader's: ±INF where the value rounds to 2¹⁶, NaN beyond (and for ±INF itself).
+    HalfStore wrap{HalfRounding::NearestEven, HalfOverflow::InfinityOrNaN, HalfOverflow::NaN, false};
+    EXPECT_EQ(floatToHalfBits(65519.0f, wrap), 0x7BFF);
+    EXPECT_EQ(floatToHalfBits(65520.0f, wrap), 0x7C00);
+    EXPECT_EQ(floatToHalfBits(65536.0f, wrap), 0x7C00);
+    EXPECT_EQ(floatToHalfBits(65567.0f, wrap), 0x7C00);  // below 2¹⁶ + 32: rounds to 2¹⁶
+    EXPECT_EQ(floatToHalfBits(-65540.0f, wrap), 0xFC00);
+    EXPECT_EQ(floatToHalfBits(65600.0f, wrap), 0x7E00);  // 2¹⁶ + 64: one half ulp past 2¹⁶
+    EXPECT_EQ(floatToHalfBits(131072.0f, wrap), 0x7E00);
+    EXPECT_EQ(floatToHalfBits(1e6f, wrap), 0x7E00);
+    EXPECT_EQ(floatToHalfBits(inf, wrap), 0x7E00);
+
     // Flushing: a subnormal result becomes a signed zero, the smallest normal stays.
     HalfStore flush{};
     flush.flushSubnormals = true;
@@ -95,6 +107,47 @@ TEST(Formats, HalfFromFloatFollowsTheActiveStore) {
     setHalfStore({});
     EXPECT_EQ(Half::fromFloat(0.7269474f).bits, 0x39D0);
     EXPECT_EQ(Half::fromFloat(70000.0f).bits, 0x7BFF);
+}
+
+// The two unorm8 roundings differ only where the float product x·255 is a tie.
+TEST(Formats, Unorm8TiesUpOrToEven) {
+    const float tie = 7.5f / 255.0f;  // 7.5/255 as a float: the product rounds back to 7.5
+    ASSERT_EQ(tie * 255.0f, 7.5f);
+    EXPECT_EQ(toUnorm8(tie, Unorm8Rounding::NearestTiesUp), 8);
+    EXPECT_EQ(toUnorm8(tie, Unorm8Rounding::NearestTiesEven), 8);
+    const float tie2 = 200.5f / 255.0f;
+    ASSERT_EQ(tie2 * 255.0f, 200.5f);
+    EXPECT_EQ(toUnorm8(tie2, Unorm8Rounding::NearestTiesUp), 201);
+    EXPECT_EQ(toUnorm8(tie2, Unorm8Rounding::NearestTiesEven), 200);
+    EXPECT_EQ(toUnorm8(0.2f, Unorm8Rounding::NearestTiesEven), 51);
+    EXPECT_EQ(toUnorm8(-1.0f, Unorm8Rounding::NearestTiesEven), 0);
+    EXPECT_EQ(toUnorm8(std::numeric_limits<float>::quiet_NaN(), Unorm8Rounding::NearestTiesEven), 0);
+    ASSERT_EQ(unorm8Rounding(), Unorm8Rounding::NearestTiesUp);
+    EXPECT_EQ(toUnorm8(tie2), 201);
+    setUnorm8Rounding(Unorm8Rounding::NearestTiesEven);
+    EXPECT_EQ(toUnorm8(tie2), 200);
+    setUnorm8Rounding(Unorm8Rounding::NearestTiesUp);
+}
+
+// Depth codes: 24-bit codes by default; float32's bits under a float32 storage, ordered as the
+// depths, and the depth layer rounded to the 24-bit code either way.
+TEST(Formats, DepthCodesOfBothStorages) {
+    ASSERT_EQ(depthStorage(), DepthStorage::Unorm24);
+    const float a = 0.03125f, b = 0.03125f - 0x1p-27f;
+    EXPECT_EQ(toDepthCode(0.5f), toDepth24(0.5f));
+    EXPECT_EQ(toDepthCode(a), toDepthCode(b));  // one 24-bit code
+    EXPECT_EQ(fromDepthCode(toDepthCode(0.75f)), fromDepth24(toDepth24(0.75f)));
+    EXPECT_EQ(depthLayerValue(12345u), fromDepth24(12345u));
+    setDepthStorage(DepthStorage::Float32);
+    EXPECT_EQ(toDepthCode(0.25f), 0x3E800000u);
+    EXPECT_EQ(toDepthCode(1.0f), 0x3F800000u);
+    EXPECT_EQ(toDepthCode(2.0f), 0x3F800000u);
+    EXPECT_EQ(toDepthCode(-0.5f), 0u);
+    EXPECT_EQ(toDepthCode(std::numeric_limits<float>::quiet_NaN()), 0u);
+    EXPECT_LT(toDepthCode(b), toDepthCode(a));  // apart, in order
+    EXPECT_EQ(fromDepthCode(toDepthCode(b)), b);
+    EXPECT_EQ(depthLayerValue(toDepthCode(0.3f)), fromDepth24(toDepth24(0.3f)));
+    setDepthStorage(DepthStorage::Unorm24);
 }
 
 // docs/algorithms.md §7.7: UNORM8 stores round(clamp(x, 0, 1)·255).

@@ -16,7 +16,7 @@ VisibilityBuffer::VisibilityBuffer(int w, int h)
 }
 
 void VisibilityBuffer::clear() {
-    parallelFill(depth.data(), depth.size(), kDepth24Max);
+    parallelFill(depth.data(), depth.size(), toDepthCode(1.0f));
     parallelFill(triangle.data(), triangle.size(), kNoTriangle);
 }
 
@@ -72,7 +72,7 @@ void rasterizeVisibility(std::span<const TriangleSetup> triangles, VisibilityBuf
                             const double z = (static_cast<double>(e0) * inv * t.z[0] +
                                               static_cast<double>(e1) * inv * t.z[1]) +
                                              static_cast<double>(e2) * inv * t.z[2];
-                            const std::uint32_t code = toDepth24(static_cast<float>(z));
+                            const std::uint32_t code = toDepthCode(static_cast<float>(z));
                             if (code < depthRow[x] &&  // GL_LESS, after the fragment's discard
                                 (!t.alphaTested || !coverage.covered || coverage.covered(coverage.context, index, x, y))) {
                                 depthRow[x] = code;

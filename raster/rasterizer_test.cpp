@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <vector>
 
 namespace ohref::raster {
@@ -35,6 +36,40 @@ TEST(Rasterizer, SharedDiagonalCoversEachPixelOnce) {
     const std::vector<int> hits = coverage(tris, kSize, kSize);
     for (int y = 0; y < kSize; ++y)
         for (int x = 0; x < kSize; ++x) EXPECT_EQ(hits[y * kSize + x], 1) << "pixel (" << x << ", " << y << ")";
+}
+
+// Fewer sub-pixel bits (an implementation profile's): positions snap to 1/2^b pixel, held in
+// 1/256 units, and a left edge 0.75·2^−j pixel right of a pixel centre covers it exactly when
+// b < j (the probe's coverage test, backends/gles/probe.h).
+TEST(Rasterizer, SubPixelBitsSnapPositionsAndMoveEdges) {
+    constexpr int kSize = 8;
+    for (int bits = 4; bits <= 8; ++bits) {
+        setSubPixelBits(bits);
+        for (int j = 4; j <= 9; ++j) {
+            const float x0 = 0.5f + 0.75f * std::ldexp(1.0f, -j);
+            std::vector<TriangleSetup> tris;
+            assembleTriangle(px(x0, 0, kSize, kSize), px(x0, 1, kSize, kSize), px(7.5f, 0, kSize, kSize), 0, kSize, kSize,
+                             CullMode::None, tris);
+            assembleTriangle(px(x0, 1, kSize, kSize), px(7.5f, 1, kSize, kSize), px(7.5f, 0, kSize, kSize), 1, kSize, kSize,
+                             CullMode::None, tris);
+            ASSERT_EQ(tris.size(), 2u);
+            for (const TriangleSetup& t : tris)
+                for (int i = 0; i < 3; ++i) {
+                    EXPECT_EQ(t.x[i] % (std::int64_t{1} << (8 - bits)), 0);
+                    EXPECT_EQ(t.y[i] % (std::int64_t{1} << (8 - bits)), 0);
+                }
+            EXPECT_EQ(coverage(tris, kSize, kSize)[0], bits < j ? 1 : 0) << "bits " << bits << ", j " << j;
+        }
+    }
+    setSubPixelBits(8);
+    std::vector<TriangleSetup> tris;
+    assembleTriangle(px(10.03f, 0, 64, 64), px(10.03f, 8, 64, 64), px(20, 0, 64, 64), 0, 64, 64, CullMode::None, tris);
+    EXPECT_EQ(tris.at(0).x[0], 2568);  // round(10.03·256)
+    setSubPixelBits(4);
+    tris.clear();
+    assembleTriangle(px(10.03f, 0, 64, 64), px(10.03f, 8, 64, 64), px(20, 0, 64, 64), 0, 64, 64, CullMode::None, tris);
+    EXPECT_EQ(tris.at(0).x[0], 2560);  // round(10.03·16)·16
+    setSubPixelBits(8);
 }
 
 // A fan of triangles around an interior point at an odd sub-pixel position covers every pixel once.

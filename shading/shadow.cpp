@@ -130,7 +130,7 @@ float pcfShadow(const ShadowMap& map, const glm::mat4& lightViewProjection, glm:
     Taps<K>::along(p.y, map.size, t);  // t counted from the bottom row: GL texture coordinates
     int shadowed = 0;
     for (int i = 0; i < kN; ++i)
-        for (int j = 0; j < kN; ++j) shadowed += currentDepth - bias > raster::fromDepth24(map.texel(s[i], t[j])) ? 1 : 0;
+        for (int j = 0; j < kN; ++j) shadowed += currentDepth - bias > raster::fromDepthCode(map.texel(s[i], t[j])) ? 1 : 0;
     // The tutorial sums 0.0/1.0 in float and divides by 9.0: the same float as count/n.
     return static_cast<float>(shadowed) / static_cast<float>(kN * kN);
 }

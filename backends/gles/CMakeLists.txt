@@ -7,7 +7,7 @@ include(${CMAKE_SOURCE_DIR}/backends/shaders/shaders.cmake)
 ohref_embed_shaders(${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp)
 
 add_library(ohref_gles STATIC
-  draw_data.cpp egl_context.cpp gl_util.cpp gpu_scene.cpp gpu_ibl.cpp gles_frame.cpp ids_check.cpp webgl_export.cpp
+  draw_data.cpp egl_context.cpp gl_util.cpp gpu_scene.cpp gpu_ibl.cpp gles_frame.cpp ids_check.cpp probe.cpp webgl_export.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders_embedded.cpp)
 target_include_directories(ohref_gles PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(ohref_gles PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})

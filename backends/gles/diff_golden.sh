@@ -8,6 +8,8 @@
 # OHREF_GLES_TOLERANCES another tolerance file (CI: tolerances-llvmpipe.json, docs/gles.md "CI gate").
 # A job NAME with a file of its own beside it, <tolerances without .json>.NAME.json, is diffed
 # with that one instead (tolerances-llvmpipe.human_ktx2.json: docs/gles.md, the KTX2 job).
+# OHREF_GLES_PROFILE: the implementation profile both sides render with (docs/profiles.md;
+# default llvmpipe, measured by `ohref-gles --probe`; "reference" for ohref's own frame).
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -19,9 +21,10 @@ for job in "$root"/golden/jobs/*.json; do
   name=$(basename "$job" .json)
   # Only the jobs on builtin:human in builtin:studio (the others need ../shared assets).
   if grep -q '"\.\./' "$job"; then echo "skip $name (needs ../shared)"; continue; fi
-  "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet || exit 2
+  profile=${OHREF_GLES_PROFILE:-llvmpipe}
+  "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet --profile "$profile" || exit 2
   # shellcheck disable=SC2086 # the flags are words
-  "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet ${OHREF_GLES_FLAGS:-} || exit 2
+  "$build/backends/gles/ohref-gles" "$job" -o "$out/$name.gles.exr" --quiet --profile "$profile" ${OHREF_GLES_FLAGS:-} || exit 2
   echo "== $name"
   tolerances=${OHREF_GLES_TOLERANCES:-$here/tolerances.json}
   if [[ -f ${tolerances%.json}.$name.json ]]; then tolerances=${tolerances%.json}.$name.json; fi

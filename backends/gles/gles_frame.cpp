@@ -238,11 +238,11 @@ void readBack(const Targets& t, const shading::ShadowFit* fit, Frame& frame) {
         const raster::Image<float> depth = readR32f(t.shadowCopy);
         fb.shadowMap.size = depth.width;
         fb.shadowMap.depth.resize(depth.pixels.size());
-        for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.shadowMap.depth[i] = raster::toDepth24(depth.pixels[i]);
+        for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.shadowMap.depth[i] = raster::toDepthCode(depth.pixels[i]);
     }
     fb.visibility = raster::VisibilityBuffer(w, h);
     const raster::Image<float> depth = readR32f(t.depthCopy);
-    for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
+    for (std::size_t i = 0; i < depth.pixels.size(); ++i) fb.visibility.depth[i] = raster::toDepthCode(depth.pixels[i]);
     fb.hdrColor = readRgba16f(t.hdrColor);
     fb.sssAccum = readRgb16f(t.sssAccum);
     const raster::Image<raster::Rgba32f> surface = readRgba32f(t.surface);
@@ -439,7 +439,7 @@ Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
     const raster::Image<float> depth = readR32f(depthCopy);
     for (std::size_t i = 0; i < id.pixels.size(); ++i) {
         frame.buffers.visibility.triangle[i] = id.pixels[i];
-        frame.buffers.visibility.depth[i] = raster::toDepth24(depth.pixels[i]);
+        frame.buffers.visibility.depth[i] = raster::toDepthCode(depth.pixels[i]);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     return frame;

@@ -11,18 +11,27 @@
 // passes), writing nothing. --snap-vertices, --explicit-lod and --engine-textures are
 // diagnostics (gles_frame.h GlesOptions). --export-webgl DIR writes what backends/webgl draws
 // (webgl_export.h; with --mode ids the de-indexed streams) and creates no GL context;
-// --check-ids CAPTURE.exr compares another renderer's triangle_id layer with ohref as --check does. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
+// --check-ids CAPTURE.exr compares another renderer's triangle_id layer with ohref as --check does.
+// --profile NAME|FILE makes ohref's side (the IBL maps it uploads, the rasterizer --check and
+// --check-ids compare with) decide as that implementation does (docs/profiles.md); --probe OUT.json
+// measures this GL's implementation profile and writes it (probe.h), or with --probe-from
+// READBACK.json classifies another backend's probe read-backs (backends/webgl run.mjs --probe),
+// creating no GL context. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
 #include "backends/gles/gles_frame.h"
 #include "backends/gles/gpu_ibl.h"
 #include "backends/gles/ids_check.h"
+#include "backends/gles/probe.h"
 #include "backends/gles/webgl_export.h"
 #include "ref/pose/cpu_phase.h"
 #include "ref/scene/environment.h"
 #include "ref/io/error.h"
 #include "ref/frame/frame_output.h"
 #include "ref/frame/ibl_cache.h"
+#include "ref/frame/profile.h"
+#include "ref/io/atomic_file.h"
+#include "ref/io/input_file.h"
 #include "ref/scene/job.h"
 #include "ref/io/output.h"
 #include "ref/verify/id_agreement.h"
@@ -41,6 +50,7 @@ using namespace ohref;
 
 struct Options {
     std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl, checkIds;
+    std::string profile, probe, probeFrom, probeName = "probed";
     int width = 0, height = 0, bench = 0;
     double minAgreement = ref::kVisibilityMinAgreement;
     bool check = false, quiet = false;
@@ -51,7 +61,35 @@ ref::Job loadJobOption(const Options& o) {
     ref::Job job = o.job.empty() ? ref::defaultJob() : ref::loadJob(o.job);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
+    if (!o.profile.empty()) {
+        try {
+            ref::loadProfile(o.profile);
+        } catch (const InputError& e) {
+            throw InputError(std::string("--profile: ") + e.what());
+        }
+        job.profile = o.profile;
+    }
+    ref::applyProfile(ref::jobProfile(job));
     return job;
+}
+
+// --probe: measure (or, with --probe-from, classify another backend's read-backs) and write the profile.
+int probe(const Options& o) {
+    ref::probeOutput(o.probe);
+    gles::ProbeReadback readback;
+    std::string how;
+    if (!o.probeFrom.empty()) {
+        readback = gles::parseProbe(ref::readInputFile(o.probeFrom, ref::kMaxJsonFileBytes, "a JSON file"), o.probeFrom);
+        how = "the WebGL runner's probe (backends/webgl/run.mjs --probe)";
+    } else {
+        gles::EglContext context;
+        readback = gles::runProbe();
+        how = "ohref-gles --probe";
+    }
+    const ref::Profile profile = gles::classifyProbe(readback, o.probeName, how);
+    ref::writeFileAtomic(o.probe, ref::profileToJson(profile));
+    if (!o.quiet) std::printf("%sohref-gles: wrote %s\n", gles::describeProbe(readback, profile).c_str(), o.probe.c_str());
+    return 0;
 }
 
 double median(std::vector<double> v) {
@@ -85,6 +123,8 @@ int bench(const Options& o, const ref::Job& job, const ref::Scene& scene, gles::
 int run(const Options& o) {
     if (o.mode != "frame" && o.mode != "ids") throw InputError("--mode: " + o.mode + ": expected frame or ids");
     if (o.check && o.mode != "ids") throw InputError("--check: compares triangle IDs, so it needs --mode ids");
+    if (!o.probeFrom.empty() && o.probe.empty()) throw InputError("--probe-from: needs --probe OUT.json to write the profile to");
+    if (!o.probe.empty()) return probe(o);
     const ref::Job job = loadJobOption(o);
     const ref::LoadResult loaded = ref::loadScene(job);
     if (!o.quiet)
@@ -172,6 +212,11 @@ int main(int argc, char** argv) {
                  "diagnostic: sample material textures at docs/algorithms.md 7.4's LOD from dFdx/dFdy (textureLod)");
     app.add_flag("--engine-textures", o.diagnostics.engineTextures,
                  "diagnostic: material textures as SRGB8/RGBA8 with glGenerateMipmap instead of ohref's float mips");
+    app.add_option("--profile", o.profile,
+                   "ohref's side decides as this implementation does: a built-in profile (reference, llvmpipe, swiftshader) or a profile file");
+    app.add_option("--probe", o.probe, "measure this GL's implementation profile and write it to FILE.json, then exit");
+    app.add_option("--probe-from", o.probeFrom, "with --probe: classify these probe read-backs (backends/webgl run.mjs --probe) instead; no GL");
+    app.add_option("--probe-name", o.probeName, "with --probe: the profile's name (default: probed)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -41,4 +41,11 @@ extern const char* const kTonemapFragment;      // post/tonemap.h
 extern const char* const kFxaaFragment;         // post/fxaa.h
 extern const char* const kBlitFragment;         // post/upscale.h
 
+// The implementation probe (backends/gles/probe.h, docs/profiles.md).
+extern const char* const kProbeStoreFragment;
+extern const char* const kProbeSampleFragment;
+extern const char* const kProbeGeometryVertex;
+extern const char* const kProbeGeometryFragment;
+extern const char* const kProbeDepthFragment;
+
 }  // namespace ohref::gles::shaders

@@ -15,7 +15,10 @@ set(OHREF_SHADERS
   kSssCompositeFragment=sss_composite.frag kBloomBrightFragment=bloom_bright.frag
   kKawaseDownFragment=kawase_down.frag kKawaseUpFragment=kawase_up.frag
   kBloomCompositeFragment=bloom_composite.frag kDofFragment=dof.frag kTonemapFragment=tonemap.frag
-  kFxaaFragment=fxaa.frag kBlitFragment=blit.frag)
+  kFxaaFragment=fxaa.frag kBlitFragment=blit.frag
+  kProbeStoreFragment=probe_store.frag kProbeSampleFragment=probe_sample.frag
+  kProbeGeometryVertex=probe_geometry.vert kProbeGeometryFragment=probe_geometry.frag
+  kProbeDepthFragment=probe_depth.frag)
 
 function(ohref_embed_shaders out)
   set(body "")

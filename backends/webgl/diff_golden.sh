@@ -10,9 +10,11 @@
 # Writes OUT_DIR/<job>.{ref,webgl,post}.exr and the JSON; prints each summary. Exit 1 when a layer
 # of some job is out of tolerance, 2 on trouble; 0, saying so on stderr, when Chromium, node or
 # backends/webgl/node_modules is missing (the port is optional).
-# OHREF_WEBGL_JOBS: the job names to run (default: all builtin ones); OHREF_WEBGL_DIAG: run.mjs
-# --diag, default half-toward-zero (ohref's fp16 store rounding, docs/backends.md §5c; "none":
-# the engine's frame as it is); OHREF_WEBGL_TOLERANCES: another tolerance file for whole frames.
+# OHREF_WEBGL_JOBS: the job names to run (default: all builtin ones); OHREF_WEBGL_PROFILE: the
+# implementation profile ohref renders with and exports the IBL maps with (docs/profiles.md;
+# default swiftshader, measured by run.mjs --page probe.html; "reference": ohref's own frame, then
+# with OHREF_WEBGL_DIAG=half-toward-zero); OHREF_WEBGL_DIAG: run.mjs --diag (default none: the
+# engine's frame as it is); OHREF_WEBGL_TOLERANCES: another tolerance file for whole frames.
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -30,9 +32,10 @@ for job in "$root"/golden/jobs/*.json; do
   # Only the jobs on builtin:human in builtin:studio (the others need ../shared assets).
   if grep -q '"\.\./' "$job"; then echo "skip $name (needs ../shared)"; continue; fi
   if [[ -n ${OHREF_WEBGL_JOBS:-} && " $OHREF_WEBGL_JOBS " != *" $name "* ]]; then continue; fi
-  "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet || exit 2
-  "$build/backends/gles/ohref-gles" "$job" --export-webgl "$out/$name.export" --quiet || exit 2
-  diag=${OHREF_WEBGL_DIAG:-half-toward-zero}
+  profile=${OHREF_WEBGL_PROFILE:-swiftshader}
+  "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet --profile "$profile" || exit 2
+  "$build/backends/gles/ohref-gles" "$job" --export-webgl "$out/$name.export" --quiet --profile "$profile" || exit 2
+  diag=${OHREF_WEBGL_DIAG:-none}
   [[ $diag == none ]] && diag=
   node "$here/run.mjs" "$out/$name.export" -o "$out/$name.webgl.exr" --quiet --diag "$diag" 2> "$out/$name.log" || { cat "$out/$name.log" >&2; exit 2; }
   rm -rf "$out/$name.export"
@@ -47,7 +50,7 @@ for job in "$root"/golden/jobs/*.json; do
   # DoF's mask pass reads triangle_id, which a forward renderer has not: from dof there (the SSS
   # and bloom passes are isolated in the other high jobs).
   grep -q '"dof"' "$job" && first=dof
-  "$build/ohref" render "$job" --from $first --inputs "$out/$name.webgl.exr" -o "$out/$name.post.exr" --quiet || exit 2
+  "$build/ohref" render "$job" --from $first --inputs "$out/$name.webgl.exr" -o "$out/$name.post.exr" --quiet --profile "$profile" || exit 2
   echo "-- $name: post passes from $first on the port's own inputs"
   "$build/ohref" diff "$out/$name.webgl.exr" "$out/$name.post.exr" --layer all \
       --tolerances "$here/tolerances-swiftshader-post.json" --json "$out/$name.post.json" | grep -v -E '^[a-z_0-9]+: (PASS [0-9]|only in the test)'

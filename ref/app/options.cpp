@@ -1,6 +1,7 @@
 #include "ref/app/options.h"
 
 #include "ref/frame/ibl_cache.h"
+#include "ref/frame/profile.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/scene/environment.h"
@@ -33,6 +34,8 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--quality", o.quality, "Quality preset, overriding the job's")->check(CLI::IsMember({"high", "medium", "low"}));
     cmd.add_option("--supersample", o.supersample, "K: forward pass and SSS at K x the size per axis, box-filtered down (1-8)")
         ->check(CLI::Range(1, 8));
+    cmd.add_option("--profile", o.profile,
+                   "Render as this implementation does: a built-in profile (reference, llvmpipe, swiftshader) or a profile file");
 }
 
 Job jobFromArgument(const std::string& arg, bool sceneAllowed) {
@@ -51,6 +54,15 @@ Job jobWithSize(const RenderOptions& o) {
     if (o.height > 0) job.height = o.height;
     if (o.supersample > 0) job.supersample = o.supersample;
     if (!o.quality.empty()) job.quality = o.quality == "high" ? Quality::High : o.quality == "medium" ? Quality::Medium : Quality::Low;
+    if (!o.profile.empty()) {
+        try {
+            loadProfile(o.profile);
+        } catch (const InputError& e) {
+            throw InputError(std::string("--profile: ") + e.what());
+        }
+        job.profile = o.profile;
+    }
+    applyProfile(jobProfile(job));
     return job;
 }
 

@@ -31,6 +31,7 @@ struct RenderOptions {
     std::string passesSheet;
     std::string quality;  // "": the job's
     int supersample = 0;  // 0: the job's
+    std::string profile;  // --profile NAME|FILE; "": the job's (docs/profiles.md)
     std::string from, inputsFile;          // render --from PASS --inputs FILE
     std::vector<std::string> inputSpecs;   // --input BUFFER=FILE[:LAYER]
     std::string maxMemory;                 // --max-memory; "": three quarters of the machine's RAM
@@ -42,13 +43,15 @@ struct RenderOptions {
 };
 
 // The options every rendering command takes: the JOB argument, --threads, --width, --height,
-// --quality and --supersample, bound to `o`.
+// --quality, --supersample and --profile, bound to `o`.
 void addRenderOptions(CLI::App& cmd, RenderOptions& o);
 
 // A JOB argument: a job file, nothing (the default job), or (for `info`) a scene file.
 Job jobFromArgument(const std::string& arg, bool sceneAllowed);
 
-// The job of `o.job` with the overrides of --width, --height, --supersample and --quality.
+// The job of `o.job` with the overrides of --width, --height, --supersample, --quality and
+// --profile; the job's implementation profile (ref/frame/profile.h) is then applied to the process,
+// before anything of the frame (the IBL maps included) is computed.
 Job jobWithSize(const RenderOptions& o);
 
 // loadScene, printing each warning as "ohref: warning: ..." on stderr.

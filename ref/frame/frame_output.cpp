@@ -41,7 +41,7 @@ const Image<float>* asFloat(const Frame& frame, BufferId id, Converted& c) {
     if (const CodePlane plane = codePlane(frame.buffers, id); plane.codes) {
         if (plane.codes->empty() || plane.width <= 0) return nullptr;
         out = Image<float>(plane.width, plane.height);
-        for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = raster::fromDepth24((*plane.codes)[i]);
+        for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = raster::depthLayerValue((*plane.codes)[i]);
         return &out;
     }
     const ConstImageSlot slot = imageSlot(frame.buffers, id);

@@ -182,7 +182,7 @@ BufferData convert(const RawLayer& l, const BufferDesc& d, const std::string& so
             for (std::size_t i = 0; i < n; ++i) {
                 const float v = floatAt(l, at[0], i);
                 if (!(v >= 0.0f && v <= 1.0f)) badValue(source, d, i, l.width, v, "a depth buffer holds window z in [0, 1]");
-                img.pixels[i] = raster::toDepth24(v);
+                img.pixels[i] = raster::toDepthCode(v);
             }
             return img;
         }

@@ -330,7 +330,7 @@ Job defaultJob() {
 Job parseJob(const std::string& jsonText, const std::string& path) {
     const JsonReader r(path, jsonText);
     const Json& root = r.topObject({"scene", "environment", "camera", "output", "quality", "lighting", "sss", "bloom",
-                                    "dof", "pose", "morphOrder", "skinning", "textures", "background"});
+                                    "dof", "pose", "morphOrder", "skinning", "textures", "background", "profile"});
 
     Job job;
     job.path = path;
@@ -351,6 +351,13 @@ Job parseJob(const std::string& jsonText, const std::string& path) {
     if (const Json* x = jsonFind(root, "textures"))
         job.textures = static_cast<TextureEncoding>(r.choice(*x, "/textures", {"asLoaded", "ktx2"}));
     if (const Json* x = jsonFind(root, "background")) job.background = readBackground(r, *x, "/background");
+    if (const Json* x = jsonFind(root, "profile")) {
+        // A name without '/' that does not end in .json is a built-in profile; anything else a file.
+        const std::string value = r.nonEmptyString(*x, "/profile");
+        const bool file = value.find('/') != std::string::npos ||
+                          (value.size() > 5 && value.compare(value.size() - 5, 5, ".json") == 0);
+        job.profile = file ? readPath(r, *x, "/profile", {}) : value;
+    }
     return job;
 }
 
@@ -407,6 +414,7 @@ std::string jobToJson(const Job& job) {
     j["textures"] = job.textures == TextureEncoding::Ktx2 ? "ktx2" : "asLoaded";
     j["background"] = Json::array({floatValue(job.background.r), floatValue(job.background.g),
                                    floatValue(job.background.b), floatValue(job.background.a)});
+    if (!job.profile.empty()) j["profile"] = job.profile;
     std::string out;
     writePretty(j, 0, out);
     return out + "\n";

@@ -121,6 +121,9 @@ struct Job {
     SkinningDesc skinning;
     TextureEncoding textures = TextureEncoding::AsLoaded;
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
+    // The implementation profile to render as (docs/profiles.md): "" (the reference), a built-in
+    // name, or a profile file's path (resolved against the job's folder).
+    std::string profile;
 };
 
 // The smallest camera near plane: below it the depth buffer cannot resolve depth (docs/job.md).

@@ -6,6 +6,7 @@
 #include "ref/io/error.h"
 #include "ref/frame/frame_output.h"
 #include "ref/frame/ibl_cache.h"
+#include "ref/frame/profile.h"
 #include "ref/scene/job.h"
 #include "ref/io/json_reader.h"
 #include "ref/io/output.h"
@@ -120,17 +121,19 @@ std::string missingShared(const GoldenOptions& o, const Job& job) {
 class GoldenRenderer {
   public:
     Frame render(const Job& job) {
+        // The scene's implementation profile for its IBL maps and its frame (docs/profiles.md).
+        const ProfileScope profile(jobProfile(job));
         // One loaded scene per file and load setting (docs/job.md `skinning`, `textures`).
         auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights, job.textures}];
         if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
-        auto& ibl = ibls_[job.environment];
+        auto& ibl = ibls_[{job.environment, job.profile}];  // the maps depend on the fp16 store rules
         if (!ibl) ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
         return renderFrame(scene->scene, job, ibl.get());
     }
 
   private:
     std::map<std::tuple<std::string, bool, TextureEncoding>, std::unique_ptr<LoadResult>> scenes_;
-    std::map<std::string, std::shared_ptr<const shading::IblMaps>> ibls_;
+    std::map<std::pair<std::string, std::string>, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
 
 // On a mismatch: the render's EXR and a JSON of the differing hashes, for inspection.
