@@ -5,6 +5,7 @@
 #include "raster/formats.h"
 #include "ref/io/output.h"
 #include "ref/verify/diff.h"
+#include "tests/support/chromium.h"
 #include "tests/support/test_temp_dir.h"
 
 #include <gtest/gtest.h>
@@ -20,17 +21,7 @@ namespace {
 using raster::Half;
 using raster::Image;
 
-const std::string kWebgl = std::string(OHREF_SOURCE_DIR) + "/backends/webgl";
-
-// Why the WebGL tests cannot run here, or "" when they can.
-std::string webglMissing() {
-    const char* env = std::getenv("OHREF_CHROMIUM");
-    const std::string chromium = env ? env : "/usr/lib/chromium/chromium";
-    if (!std::filesystem::exists(chromium)) return chromium + " is not installed (apt-get install chromium)";
-    if (std::system("command -v node > /dev/null 2>&1") != 0) return "node is not installed";
-    if (!std::filesystem::exists(kWebgl + "/node_modules/playwright-core")) return "backends/webgl/node_modules is missing (npm ci there)";
-    return "";
-}
+const std::string& kWebgl = testing::kWebglDir;
 
 Half h(float v) { return Half{raster::floatToHalfBits(v, raster::HalfRounding::NearestEven)}; }
 
@@ -73,7 +64,7 @@ DiffReport exactDiff(const std::string& test, const std::string& reference) {
 }
 
 TEST(WebglCapture, EveryFormatReadsBackAsOhrefWritesIt) {
-    const std::string missing = webglMissing();
+    const std::string missing = testing::chromiumMissing();
     if (!missing.empty()) {
         std::fprintf(stderr, "WebglCapture: skipped: %s\n", missing.c_str());
         GTEST_SKIP() << missing;

@@ -17,6 +17,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { kChromiumArgs, chromiumPath } from './chromium.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const shaders = path.join(here, '..', 'shaders');
@@ -69,14 +70,10 @@ function readBody(req) {
   });
 }
 
-export const kChromiumArgs = [
-  '--headless=new', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
-];
+export { kChromiumArgs } from './chromium.mjs';
 
 async function main() {
   const o = parse(process.argv.slice(2));
-  const chromiumPath = process.env.OHREF_CHROMIUM ?? '/usr/lib/chromium/chromium';
   if (!fs.existsSync(chromiumPath)) {
     process.stderr.write(`run.mjs: ${chromiumPath} is not installed (Debian: apt-get install chromium; or set OHREF_CHROMIUM)\n`);
     process.exit(4);
