@@ -138,6 +138,13 @@ ohref_folder_library(scene DIRS ref/scene ref/scene/builtin DEPS ohref_io ohref_
 ohref_folder_library(pose DIRS ref/pose DEPS ohref_scene TBB::tbb TEST_DEPS ohref_verify)
 ohref_folder_library(frame DIRS ref/frame DEPS ohref_pose ohref_post TEST_DEPS ohref_verify)
 ohref_folder_library(verify DIRS ref/verify DEPS ohref_frame)
+# The diff report's web page (ref/verify/report_page/: index.html, report.css, report.js), compiled
+# into ohref_verify, so that an installed ohref writes reports without the source tree.
+include(cmake/embed_text.cmake)
+ohref_embed_text(${CMAKE_BINARY_DIR}/report_page_embedded.cpp ref/verify/html_report.h ohref::ref
+  ${CMAKE_CURRENT_SOURCE_DIR}/ref/verify/report_page ohref_page
+  kReportPageHtml=index.html kReportPageCss=report.css kReportPageJs=report.js)
+target_sources(ohref_verify PRIVATE ${CMAKE_BINARY_DIR}/report_page_embedded.cpp)
 ohref_folder_library(verify_embree DIRS ref/verify/embree DEPS ohref_verify embree)
 ohref_folder_library(app DIRS ref/app DEPS ohref_verify_embree CLI11::CLI11)
 

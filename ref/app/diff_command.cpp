@@ -6,6 +6,7 @@
 #include "ref/io/error.h"
 #include "ref/pose/posed_vertices.h"
 #include "ref/verify/diff.h"
+#include "ref/verify/html_report.h"
 #include "ref/verify/posed_diff.h"
 
 #include <CLI/CLI.hpp>
@@ -33,6 +34,8 @@ class DiffCommand final : public Command {
         diff->add_option("--tolerances", diffOptions.tolerancesFile, "Tolerance file (JSON, per layer; docs/diff.md)");
         diff->add_option("--heatmap", diffOptions.heatmapPng, "Write a heatmap PNG of the error");
         diff->add_option("--json", diffOptions.jsonOut, "Write every metric as JSON");
+        diff->add_option("--html", diffOptions.htmlDir,
+                         "Write the web page report into DIR (index.html, images, pixel data; opens from file://)");
         diff->add_option("--flip-ppd", diffOptions.flipPpd, "FLIP pixels per degree (default 67.0206, NVIDIA's)");
         return diff;
     }
@@ -42,6 +45,7 @@ class DiffCommand final : public Command {
         // several layers the heatmaps are "<stem>.<layer><ext>" beside --heatmap's path.
         checkOutputs({{"--heatmap", diffOptions.heatmapPng}, {"--json", diffOptions.jsonOut}},
                      {{"test", diffOptions.test}, {"reference", diffOptions.reference}});
+        if (!diffOptions.htmlDir.empty()) checkHtmlReportDir("--html", diffOptions.htmlDir);
         const bool testPosed = isPosedVertexFile(diffOptions.test), refPosed = isPosedVertexFile(diffOptions.reference);
         if (testPosed != refPosed)
             throw InputError((testPosed ? diffOptions.reference : diffOptions.test) +

@@ -6,6 +6,7 @@
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
 #include "ref/verify/golden.h"
+#include "ref/verify/html_report.h"
 #include "ref/verify/shard.h"
 
 #include <CLI/CLI.hpp>
@@ -54,15 +55,23 @@ class GoldenCommand final : public Command {
             ->needs(shard);
         merge_ = golden->add_subcommand("merge", "Combine the JSON reports of `golden check --shard` into one verdict");
         merge_->add_option("reports", mergeFiles_, "The shards' reports (shard-*.json)")->required();
+        for (CLI::App* cmd : {check_, merge_})
+            cmd->add_option("--html", options_.htmlDir,
+                            "Write the web page report into DIR (index.html, images, pixel data; opens from file://)");
+        merge_->add_option("--golden", options_.goldenDir, "Golden folder of the references for --html (default: golden)");
         return golden;
     }
     int run() override {
         if (*check_) {
             if (!shard_.empty()) options_.shard = parseShard(shard_, shardCount_);
             checkReportOutputs(options_.reportDir);
+            checkHtmlOutput();
             return goldenCheck(options_);
         }
-        if (*merge_) return goldenMerge(mergeFiles_);
+        if (*merge_) {
+            checkHtmlOutput();
+            return goldenMerge(mergeFiles_, options_);
+        }
         if (*update_) {
             // The manifest and the references are rewritten after every scene has rendered:
             // check first that they can be (a missing golden folder is left to the manifest's read).
@@ -78,6 +87,18 @@ class GoldenCommand final : public Command {
     }
 
   private:
+    // --html DIR before any scene renders; it is replaced whole, so it must not be --report's folder.
+    void checkHtmlOutput() const {
+        if (options_.htmlDir.empty()) return;
+        checkHtmlReportDir("--html", options_.htmlDir);
+        const auto normal = [](const std::string& p) {
+            const std::filesystem::path n = std::filesystem::absolute(p).lexically_normal();
+            return (n.has_filename() ? n : n.parent_path()).string();
+        };
+        if (!options_.reportDir.empty() && normal(options_.htmlDir) == normal(options_.reportDir))
+            throw InputError("--html " + options_.htmlDir + ": is also --report's folder; give the web page report a folder of its own");
+    }
+
     GoldenOptions options_;
     CLI::App* check_ = nullptr;
     CLI::App* update_ = nullptr;

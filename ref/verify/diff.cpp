@@ -38,25 +38,6 @@ namespace ohref::ref {
 
 namespace {
 
-// One layer as loaded: `channels.size()` values per pixel, interleaved, row 0 on top. HALF
-// channels also keep their bits (0 elsewhere) for the ulp test.
-struct LoadedLayer {
-    std::string name;
-    int width = 0, height = 0;
-    std::vector<std::string> channels;
-    std::vector<bool> isHalf;
-    std::vector<double> values;
-    std::vector<std::uint16_t> halfBits;
-    bool eightBit = false;  // read from an 8-bit file (PNG, JPEG): values are code/255
-    bool allHalf() const { return std::all_of(isHalf.begin(), isHalf.end(), [](bool h) { return h; }); }
-};
-
-struct LoadedImage {
-    std::string path;
-    bool isExr = false;
-    std::vector<LoadedLayer> layers;  // EXR: part order, then channel-name order
-};
-
 // R G B A Y first, then any other channel in name order.
 int channelRank(const std::string& c) {
     static const std::array<const char*, 5> order{"R", "G", "B", "A", "Y"};
@@ -66,7 +47,7 @@ int channelRank(const std::string& c) {
 }
 
 // Reads every channel of one part into layers grouped by the prefix before the last '.'.
-void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int partIndex, LoadedImage& out) {
+void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int partIndex, ImageFile& out) {
     Imf::InputPart part(file, partIndex);
     const Imath::Box2i window = part.header().dataWindow();
     const int width = window.max.x - window.min.x + 1, height = window.max.y - window.min.y + 1;
@@ -100,7 +81,7 @@ void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int par
         } catch (const std::exception& e) {
             throw InputError(path + ": cannot read layer " + name + ": " + e.what());
         }
-        LoadedLayer layer{name, width, height, {}, {}, std::vector<double>(n * chans.size()),
+        ImageLayer layer{name, width, height, {}, {}, std::vector<double>(n * chans.size()),
                           std::vector<std::uint16_t>(n * chans.size(), 0)};
         for (std::size_t c = 0; c < chans.size(); ++c) {
             layer.channels.push_back(std::get<0>(chans[c]));
@@ -123,8 +104,8 @@ void readExrPart(const std::string& path, Imf::MultiPartInputFile& file, int par
     }
 }
 
-LoadedImage loadExr(const std::string& path) {
-    LoadedImage image{path, true, {}};
+ImageFile loadExr(const std::string& path) {
+    ImageFile image{path, true, {}};
     checkExrHeaders(path);
     try {
         Imf::MultiPartInputFile file(path.c_str());
@@ -139,22 +120,32 @@ LoadedImage loadExr(const std::string& path) {
 
 // PNG, JPEG, ...: one layer "image", values as OpenImageIO normalises them (code/max), read
 // through the image plugin (ref/io/image_library.h).
-LoadedImage loadOther(const std::string& path) {
+ImageFile loadOther(const std::string& path) {
     const ImageReadResult read = imageLibrary().readImage(path, ImageReadRequest{});
     if (read.status != ImageReadStatus::Ok) throw InputError(path + ": cannot read: " + read.error);
     const ImageFileInfo& spec = read.info;
     const std::vector<float>& data = read.floats;
-    LoadedLayer layer{"image", spec.width, spec.height, {}, {}, std::vector<double>(data.begin(), data.end()),
+    ImageLayer layer{"image", spec.width, spec.height, {}, {}, std::vector<double>(data.begin(), data.end()),
                       std::vector<std::uint16_t>(data.size(), 0)};
     for (int c = 0; c < spec.channels; ++c) {
         layer.channels.push_back(spec.channels == 1 ? "Y" : spec.channelNames[c]);
         layer.isHalf.push_back(false);
     }
     layer.eightBit = spec.eightBit;
-    return LoadedImage{path, false, {std::move(layer)}};
+    return ImageFile{path, false, {std::move(layer)}};
 }
 
-LoadedImage loadImage(const std::string& path) {
+}  // namespace
+
+std::array<int, 3> rgbIndices(const ImageLayer& l) {
+    std::array<int, 3> idx{-1, -1, -1};
+    for (std::size_t c = 0; c < l.channels.size(); ++c)
+        for (int k = 0; k < 3; ++k)
+            if (l.channels[c] == std::array<const char*, 3>{"R", "G", "B"}[k]) idx[k] = static_cast<int>(c);
+    return idx;
+}
+
+ImageFile loadImageFile(const std::string& path) {
     // A regular file (not a FIFO, device or folder) within its limit, before it is opened.
     checkInputFile(path, kMaxExrInputBytes, "an EXR input");
     if (isExrFile(path)) return loadExr(path);
@@ -162,13 +153,9 @@ LoadedImage loadImage(const std::string& path) {
     return loadOther(path);
 }
 
-// What one layer is compared with; the tolerance file's keys override the options' values.
-struct Tolerance {
-    double fail, warn, allowedFailShare;
-    int ulp, shift;
-    bool raw;
-    bool allowMissing;  // the test may lack the layer: then it is skipped, not failed
-};
+namespace {
+
+using Tolerance = LayerTolerance;
 
 // Applies the keys of one tolerance object (at `pointer`) over `t`.
 void applyTolerance(const JsonReader& r, const std::string& pointer, const JsonReader::Json& j, Tolerance& t) {
@@ -234,15 +221,15 @@ void checkOptions(const DiffOptions& o) {
     if (!(o.flipPpd > 0)) throw InputError("--flip-ppd: expected a number > 0");
 }
 
-std::string listNames(const LoadedImage& image) {
+std::string listNames(const ImageFile& image) {
     std::vector<std::string> names;
-    for (const LoadedLayer& l : image.layers) names.push_back(l.name);
+    for (const ImageLayer& l : image.layers) names.push_back(l.name);
     return joinNames(names);
 }
 
-const LoadedLayer* findLayer(const LoadedImage& image, const std::string& name) {
+const ImageLayer* findLayer(const ImageFile& image, const std::string& name) {
     if (!image.isExr) return &image.layers.front();  // a PNG's one layer answers to any name
-    for (const LoadedLayer& l : image.layers)
+    for (const ImageLayer& l : image.layers)
         if (l.name == name) return &l;
     return nullptr;
 }
@@ -255,7 +242,7 @@ struct LayerPlan {
     std::vector<std::string> testOnly;  // in the test only
 };
 
-LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const LoadedImage& ref) {
+LayerPlan planLayers(const DiffOptions& o, const ImageFile& test, const ImageFile& ref) {
     if (ref.layers.empty()) throw InputError(ref.path + ": the reference has no layer to compare with");
     const bool all = o.layers.empty() || std::find(o.layers.begin(), o.layers.end(), "all") != o.layers.end();
     LayerPlan plan;
@@ -270,7 +257,7 @@ LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const Loaded
         return plan;
     }
     if (!test.isExr && !ref.isExr) return {{"image"}, {}, {}};
-    const LoadedImage& exr = test.isExr ? test : ref;
+    const ImageFile& exr = test.isExr ? test : ref;
     if (!test.isExr || !ref.isExr) {
         // One side is a plain image: it stands for the EXR's final image (or its only layer).
         const std::string final(bufferName(BufferId::Final));
@@ -280,8 +267,8 @@ LayerPlan planLayers(const DiffOptions& o, const LoadedImage& test, const Loaded
         throw InputError(exr.path + ": has no layer '" + final + "'; name the layer to compare with --layer (available: " +
                          listNames(exr) + ")");
     }
-    for (const LoadedLayer& l : test.layers) (findLayer(ref, l.name) ? plan.compared : plan.testOnly).push_back(l.name);
-    for (const LoadedLayer& l : ref.layers)
+    for (const ImageLayer& l : test.layers) (findLayer(ref, l.name) ? plan.compared : plan.testOnly).push_back(l.name);
+    for (const ImageLayer& l : ref.layers)
         if (!findLayer(test, l.name)) plan.missing.push_back(l.name);
     return plan;
 }
@@ -292,21 +279,13 @@ bool isLdrName(const std::string& name) {
     return id && bufferRow(*id).format == BufferFormat::Rgba8;
 }
 
-// Colour channels R, G, B at these indices, or −1.
-std::array<int, 3> rgbIndices(const LoadedLayer& l) {
-    std::array<int, 3> idx{-1, -1, -1};
-    for (std::size_t c = 0; c < l.channels.size(); ++c)
-        for (int k = 0; k < 3; ++k)
-            if (l.channels[c] == std::array<const char*, 3>{"R", "G", "B"}[k]) idx[k] = static_cast<int>(c);
-    return idx;
-}
 
 // The values compared: HDR colour through post/tonemap's ACESFilm and gamma in float32, as the
 // pipeline computes them before the unorm8 store (which is left out: it would hide small errors).
 // LDR buffers of an EXR (HALF of code/255, ref/io/output.h) are compared as their codes, and a
 // difference is |code − code'|/255, so one code is exactly 1.0/255 apart (the halfs' own rounding
 // would add up to 2⁻¹¹, and code/255 − code'/255 in double is not exactly 1.0/255 either).
-std::vector<double> comparedValues(const LoadedLayer& l, bool tonemapped, bool ldrCodes) {
+std::vector<double> comparedValues(const ImageLayer& l, bool tonemapped, bool ldrCodes) {
     if (ldrCodes) {
         std::vector<double> v = l.values;
         for (double& x : v)
@@ -337,8 +316,8 @@ double absDiff(double a, double b) {
 
 // One layer pair with its compared values and thresholds.
 struct Comparison {
-    const LoadedLayer& test;
-    const LoadedLayer& ref;
+    const ImageLayer& test;
+    const ImageLayer& ref;
     std::vector<double> tv, rv;
     Tolerance tol;
     double unit;  // 255 for LDR codes, else 1: a difference is |a − b|/unit
@@ -348,8 +327,8 @@ struct Comparison {
         const std::size_t nc = test.channels.size();
         const std::vector<double>& a = testIsA ? tv : rv;
         const std::vector<double>& b = testIsA ? rv : tv;
-        const LoadedLayer& la = testIsA ? test : ref;
-        const LoadedLayer& lb = testIsA ? ref : test;
+        const ImageLayer& la = testIsA ? test : ref;
+        const ImageLayer& lb = testIsA ? ref : test;
         for (std::size_t c = 0; c < nc; ++c) {
             if (!(absDiff(a[p * nc + c], b[q * nc + c]) / unit > threshold)) continue;
             if (la.isHalf[c] && lb.isHalf[c]) {
@@ -448,13 +427,14 @@ std::string summaryLine(const LayerReport& r, const Tolerance& tol) {
     return s;
 }
 
-LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const LoadedLayer& r, const Tolerance& tol,
+LayerReport compareLayer(const std::string& name, const ImageLayer& t, const ImageLayer& r, const Tolerance& tol,
                          double ppd) {
     LayerReport report;
     report.layer = name;
     report.width = t.width;
     report.height = t.height;
     report.warnShare = std::numeric_limits<double>::quiet_NaN();
+    report.tolerance = tol;
     if (t.width != r.width || t.height != r.height) {
         report.sizeMismatch = true;
         report.summary = "size differs: test " + std::to_string(t.width) + "x" + std::to_string(t.height) + ", reference " +
@@ -473,7 +453,7 @@ LayerReport compareLayer(const std::string& name, const LoadedLayer& t, const Lo
     const bool hdr = colour && t.allHalf() && r.allHalf() && !isLdrName(name) && t.name != "image";
     const bool tonemapped = hdr && !tol.raw;
     // 8-bit data on both sides (an EXR's LDR buffer or an 8-bit file) compares as codes.
-    const auto eightBitData = [&](const LoadedLayer& l) { return l.eightBit || (isLdrName(name) && l.allHalf()); };
+    const auto eightBitData = [&](const ImageLayer& l) { return l.eightBit || (isLdrName(name) && l.allHalf()); };
     const bool ldrCodes = eightBitData(t) && eightBitData(r);
     Comparison cmp{t, r, comparedValues(t, tonemapped, ldrCodes), comparedValues(r, tonemapped, ldrCodes), tol,
                    ldrCodes ? 255.0 : 1.0};
@@ -523,10 +503,10 @@ std::string verdictLine(const DiffReport& r) {
 
 // The tolerance file's layer entries that name a layer of neither file (a typo, or a layer this
 // job does not write): reported, not failed, since one file serves many jobs and presets.
-std::vector<std::string> unusedTolerances(const Tolerances& t, const LoadedImage& test, const LoadedImage& ref) {
+std::vector<std::string> unusedTolerances(const Tolerances& t, const ImageFile& test, const ImageFile& ref) {
     std::vector<std::string> unused;
-    const auto has = [](const LoadedImage& image, const std::string& name) {
-        return std::any_of(image.layers.begin(), image.layers.end(), [&](const LoadedLayer& l) { return l.name == name; });
+    const auto has = [](const ImageFile& image, const std::string& name) {
+        return std::any_of(image.layers.begin(), image.layers.end(), [&](const ImageLayer& l) { return l.name == name; });
     };
     for (const std::string& name : t.layerNames())
         if (!has(test, name) && !has(ref, name)) unused.push_back(name);
@@ -538,8 +518,8 @@ std::vector<std::string> unusedTolerances(const Tolerances& t, const LoadedImage
 DiffReport diffImages(const DiffOptions& options) {
     checkOptions(options);
     const Tolerances tolerances(options);
-    const LoadedImage test = loadImage(options.test);
-    const LoadedImage ref = loadImage(options.reference);
+    const ImageFile test = loadImageFile(options.test);
+    const ImageFile ref = loadImageFile(options.reference);
     const LayerPlan plan = planLayers(options, test, ref);
     DiffReport report;
     report.missingLayers = plan.missing;

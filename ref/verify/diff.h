@@ -26,11 +26,42 @@
 
 #include "ref/verify/flip.h"
 
+#include "raster/formats.h"
+#include "raster/image.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace ohref::ref {
+
+// One layer of an image file as the diff reads it: `channels.size()` values per pixel,
+// interleaved, row 0 on top. HALF channels also keep their bits (0 elsewhere) for the ulp test.
+struct ImageLayer {
+    std::string name;
+    int width = 0, height = 0;
+    std::vector<std::string> channels;
+    std::vector<bool> isHalf;
+    std::vector<double> values;
+    std::vector<std::uint16_t> halfBits;
+    bool eightBit = false;  // read from an 8-bit file (PNG, JPEG): values are code/255
+    bool allHalf() const { return std::all_of(isHalf.begin(), isHalf.end(), [](bool h) { return h; }); }
+};
+
+struct ImageFile {
+    std::string path;
+    bool isExr = false;
+    std::vector<ImageLayer> layers;  // EXR: part order, then channel-name order
+};
+
+// Reads every layer of an EXR (every part), or the one layer "image" of a PNG, JPEG or any
+// other file the image plugin reads. Throws InputError naming the file.
+ImageFile loadImageFile(const std::string& path);
+// The indices of the layer's R, G and B channels, −1 for each it lacks.
+std::array<int, 3> rgbIndices(const ImageLayer& layer);
 
 struct DiffOptions {
     std::string test, reference;      // the two files
@@ -44,12 +75,21 @@ struct DiffOptions {
     double allowedFailShare = 0.0;    // a layer passes when at most this share of pixels fails
     std::string tolerancesFile;       // JSON, per layer; its keys override the values above
     std::string heatmapPng, jsonOut;  // optional outputs of runDiff
+    std::string htmlDir;              // optional output of runDiff: the web page report (ref/verify/html_report.h)
     double flipPpd = FlipParams{}.ppd;  // ꟻLIP pixels per degree (NVIDIA's default, ref/verify/flip.h)
 };
 
 struct ChannelMetrics {
     std::string name;  // "R", "G", "B", "A" or "Y"
     double maxAbs = 0, meanAbs = 0, rmse = 0, psnr = 0;  // psnr: +inf when identical
+};
+
+// What one layer is compared with: the options, then the tolerance file's "default", then its entry.
+struct LayerTolerance {
+    double fail = 0, warn = std::numeric_limits<double>::quiet_NaN(), allowedFailShare = 0;
+    int ulp = 0, shift = 0;
+    bool raw = false;
+    bool allowMissing = false;  // the test may lack the layer: then it is skipped, not failed
 };
 
 struct LayerReport {
@@ -62,6 +102,7 @@ struct LayerReport {
     double flipMean = std::numeric_limits<double>::quiet_NaN();  // NaN when not computed
     bool pass = false;
     std::string summary;  // one line for stdout
+    LayerTolerance tolerance;  // what decided `pass`
     std::vector<float> errorMap;  // per pixel: ꟻLIP if computed, else max abs error (for the heatmap)
 };
 
@@ -88,5 +129,8 @@ int runDiff(const DiffOptions& options);
 // The heatmap of one layer's error map: magma-like colours for error/scale (scale: 1 for ꟻLIP,
 // the worst error otherwise) and a 12-pixel legend bar below, 0 on the left to the scale on the right.
 void writeHeatmap(const std::string& pngPath, const LayerReport& layer);
+// The heatmap's pixels, with the legend bar or without it (the web page's overlay); `scale`, when
+// given, receives the error that maps to the ramp's top.
+raster::Image<raster::Rgba8> heatmapImage(const LayerReport& layer, bool legend, double* scale = nullptr);
 
 }  // namespace ohref::ref

@@ -7,6 +7,7 @@
 #include "ref/io/atomic_file.h"
 #include "ref/io/output.h"
 #include "ref/io/text.h"
+#include "ref/verify/html_report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -57,8 +58,8 @@ nlohmann::json toJson(const DiffOptions& o, const DiffReport& report) {
 
 }  // namespace
 
-void writeHeatmap(const std::string& pngPath, const LayerReport& layer) {
-    constexpr int kLegendRows = 12;
+raster::Image<raster::Rgba8> heatmapImage(const LayerReport& layer, bool legend, double* scaleOut) {
+    const int legendRows = legend ? 12 : 0;
     const int w = layer.width, h = layer.height;
     OHREF_CHECK(layer.errorMap.size() == static_cast<std::size_t>(w) * h, "heatmap: an error map of the layer's size");
     double scale = 1.0;  // ꟻLIP is in [0, 1]; an abs error map is scaled by its worst finite value
@@ -68,16 +69,19 @@ void writeHeatmap(const std::string& pngPath, const LayerReport& layer) {
             if (std::isfinite(e)) scale = std::max(scale, static_cast<double>(e));
         if (scale == 0.0) scale = 1.0;
     }
-    raster::Image<raster::Rgba8> image(w, h + kLegendRows);
-    for (int y = 0; y < h + kLegendRows; ++y)
+    if (scaleOut) *scaleOut = scale;
+    raster::Image<raster::Rgba8> image(w, h + legendRows);
+    for (int y = 0; y < h + legendRows; ++y)
         for (int x = 0; x < w; ++x) {
             const double t = y < h ? layer.errorMap[static_cast<std::size_t>(y) * w + x] / scale
                                    : (w > 1 ? static_cast<double>(x) / (w - 1) : 0.0);
             const auto c = y == h ? std::array<std::uint8_t, 3>{255, 255, 255} : rampColour(t);  // a white rule above the bar
             image(x, y) = raster::Rgba8{c[0], c[1], c[2], 255};
         }
-    writePng(pngPath, image);
+    return image;
 }
+
+void writeHeatmap(const std::string& pngPath, const LayerReport& layer) { writePng(pngPath, heatmapImage(layer, true)); }
 
 int runDiff(const DiffOptions& options) {
     const DiffReport report = diffImages(options);
@@ -103,6 +107,7 @@ int runDiff(const DiffOptions& options) {
         }
     }
     if (!options.jsonOut.empty()) writeFileAtomic(options.jsonOut, toJson(options, report).dump(2) + "\n");
+    if (!options.htmlDir.empty()) writeDiffHtml(options, report);
     std::fflush(stdout);
     return report.pass ? 0 : 1;
 }

@@ -12,6 +12,7 @@
 #include "ref/io/sha256.h"
 #include "ref/io/stopwatch.h"
 #include "ref/io/text.h"
+#include "ref/verify/golden_html.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -136,10 +137,12 @@ class GoldenRenderer {
 // On a mismatch: the render's EXR and a JSON of the differing hashes, for inspection.
 std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const Job& job, const Frame& frame,
                         const LayerHashes& actual, const GoldenDivergence& d) {
-    if (o.reportDir.empty()) return {};
-    createFolder(reportFolder(o));
-    const std::string exr = (fs::path(reportFolder(o)) / (scene.name + ".exr")).string();
+    const std::string folder = o.reportDir.empty() ? o.exrFolder : reportFolder(o);
+    if (folder.empty()) return {};
+    createFolder(folder);
+    const std::string exr = (fs::path(folder) / (scene.name + ".exr")).string();
     writeFrameExr(frame, job, exr, {});
+    if (o.reportDir.empty()) return exr;  // only the web page report's copy
     Json report = Json::object();
     report["scene"] = scene.name;
     report["firstPass"] = d.firstPass;
@@ -260,7 +263,7 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
     for (std::size_t position = 0; position < selected.size(); ++position) {
         if (!inShard(position, o.shard)) continue;
         const GoldenScene& scene = m.scenes[selected[position]];
-        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position, {}};
+        GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position, {}, {}};
         const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
         const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
         if (!missing.empty()) {
@@ -285,7 +288,8 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
             r.status = GoldenStatus::Mismatch;
             r.message = "golden: " + scene.name + ": MISMATCH: first divergent pass: " + r.divergence.firstPass +
                         " (layers changed: " + joinNames(r.divergence.changedLayers) + ")";
-            const std::string exr = writeReport(o, scene, job, frame, actual, r.divergence);
+            r.exr = writeReport(o, scene, job, frame, actual, r.divergence);
+            const std::string exr = o.reportDir.empty() ? std::string() : r.exr;
             if (!exr.empty()) r.message += "; wrote " + exr;
             const fs::path ref = fs::path(o.goldenDir) / "refs" / (scene.name + ".exr");
             std::error_code ec;
@@ -316,7 +320,7 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
     const fs::path refs = fs::path(o.goldenDir) / "refs";
     for (std::size_t i : selectedScenes(m, o)) {
         GoldenScene& scene = m.scenes[i];
-        GoldenSceneResult r{scene.name, GoldenStatus::Unchanged, {}, {}, 0, {}};
+        GoldenSceneResult r{scene.name, GoldenStatus::Unchanged, {}, {}, 0, {}, {}};
         const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
         const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
         if (!missing.empty()) {
@@ -372,7 +376,7 @@ std::string goldenSummary(const std::vector<GoldenSceneResult>& results) {
 
 int goldenCheck(const GoldenOptions& o) {
     const Stopwatch watch;
-    const std::vector<GoldenSceneResult> results = goldenCheckScenes(o);
+    const std::vector<GoldenSceneResult> results = o.htmlDir.empty() ? goldenCheckScenes(o) : goldenCheckScenesWithHtml(o);
     char took[32];
     std::snprintf(took, sizeof took, " (%.1f s)", watch.seconds());
     printLine(o, goldenSummary(results) + took);
@@ -431,7 +435,7 @@ std::vector<std::string> stringsAt(const JsonReader& r, const Json& object, cons
 }
 
 GoldenSceneResult parseReportScene(const JsonReader& reader, const Json& j, const std::string& where) {
-    reader.object(j, where, {"name", "position", "status", "firstPass", "changedLayers", "message", "skipReason"});
+    reader.object(j, where, {"name", "position", "status", "firstPass", "changedLayers", "message", "skipReason", "exr"});
     GoldenSceneResult r;
     r.name = stringAt(reader, j, where, "name");
     r.position = countAt(reader, j, where, "position");
@@ -444,6 +448,10 @@ GoldenSceneResult parseReportScene(const JsonReader& reader, const Json& j, cons
     r.divergence.changedLayers = stringsAt(reader, j, where, "changedLayers");
     r.message = stringAt(reader, j, where, "message");
     if (jsonFind(j, "skipReason")) r.skipReason = stringAt(reader, j, where, "skipReason");
+    // The EXR's file name, beside the report: found from the report's folder.
+    if (const std::string exr = jsonFind(j, "exr") ? stringAt(reader, j, where, "exr") : ""; !exr.empty())
+        r.exr = fs::path(exr).filename() == exr ? (fs::path(reader.file()).parent_path() / exr).string()
+                                                : (reader.fail(where + "/exr", "\"" + exr + "\": expected a file name beside the report"), "");
     return r;
 }
 
@@ -466,6 +474,7 @@ std::string goldenReportToJson(const GoldenReport& report) {
         scene["changedLayers"] = r.divergence.changedLayers;
         scene["message"] = r.message;
         if (r.status == GoldenStatus::Skipped) scene["skipReason"] = r.skipReason;
+        if (!r.exr.empty()) scene["exr"] = fs::path(r.exr).filename().string();
         scenes.push_back(scene);
     }
     Json root = Json::object();
@@ -567,9 +576,17 @@ GoldenReport mergeGoldenReports(const std::vector<GoldenReport>& reports, const 
 }
 
 int goldenMerge(const std::vector<std::string>& reportFiles, std::function<void(const std::string&)> print) {
+    GoldenOptions options;
+    options.print = std::move(print);
+    return goldenMerge(reportFiles, options);
+}
+
+int goldenMerge(const std::vector<std::string>& reportFiles, const GoldenOptions& options) {
+    const auto& print = options.print;
     std::vector<GoldenReport> reports;
     for (const std::string& path : reportFiles) reports.push_back(parseGoldenReport(readFile(path), path));
     const GoldenReport merged = mergeGoldenReports(reports, reportFiles);
+    if (!options.htmlDir.empty()) writeGoldenHtml(options, merged.scenes, "ohref golden merge");
     for (const GoldenSceneResult& r : merged.scenes) printLine(print, r.message);
     printLine(print, goldenSummary(merged.scenes));
     if (anyMismatch(merged.scenes)) return 1;

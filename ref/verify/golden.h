@@ -47,6 +47,11 @@ struct GoldenOptions {
     std::string reportDir;
     std::string sharedDir;  // the ../shared folder; empty: <goldenDir>/../../shared
     Shard shard;            // goldenCheck only: this share of the selected scenes; 0/1: all of them
+    // goldenCheck and goldenMerge: the web page report's folder (ref/verify/golden_html.h); "": none.
+    std::string htmlDir;
+    // Where a mismatching scene's EXR goes when reportDir is "" (the web page report's folder
+    // being written); "": not written. Not named in the messages.
+    std::string exrFolder;
     std::function<void(const std::string&)> print;  // one message per call (a mismatch adds a second line); empty: stdout
 };
 
@@ -92,6 +97,7 @@ struct GoldenSceneResult {
     std::string message;       // the line printed for the scene, less the render time printed after "ok"
     std::size_t position = 0;  // among the selected scenes (manifest order), before sharding
     std::string skipReason;    // Skipped: why ("needs ../shared: … is absent"); "" otherwise
+    std::string exr;           // Mismatch: the render's EXR as written (the report's "exr", its file name), or ""
 };
 
 // The work of goldenCheck / goldenUpdate, scene by scene, for tests and callers that want details.
@@ -135,5 +141,8 @@ std::string goldenSummary(const std::vector<GoldenSceneResult>& results);
 // shards together rendered no scene. Throws
 // InputError for an unreadable or malformed report or an incomplete or inconsistent set.
 int goldenMerge(const std::vector<std::string>& reportFiles, std::function<void(const std::string&)> print = {});
+// The same with options.print, and the web page report of all the shards when options.htmlDir is
+// set (references from options.goldenDir's refs/, each shard's EXRs from its report's folder).
+int goldenMerge(const std::vector<std::string>& reportFiles, const GoldenOptions& options);
 
 }  // namespace ohref::ref

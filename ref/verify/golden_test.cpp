@@ -511,7 +511,7 @@ TEST(GoldenShard, MergeRejectsMissingRepeatedAndForeignReports) {
 TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
     const std::string sha(64, 'f');
     GoldenReport r0{"golden/manifest.json", sha, Shard{0, 2}, 3, {}};
-    r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0, {}});
+    r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0, {}, {}});
     r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2, {}});
     const std::string text = goldenReportToJson(r0);
     const GoldenReport back = parseGoldenReport(text, "r0.json");
@@ -529,7 +529,7 @@ TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
     EXPECT_THROW(parseGoldenReport("[]", "r0.json"), InputError);
 
     GoldenReport r1{"golden/manifest.json", sha, Shard{1, 2}, 3, {}};
-    r1.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 1, {}});
+    r1.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 1, {}, {}});
     try {
         mergeGoldenReports({r0, r1}, {"r0.json", "r1.json"});
         ADD_FAILURE() << "a scene in two shards merged";
