@@ -1,4 +1,5 @@
 #include "post/dof.h"
+#include "post/dof_simd.h"
 #include "post/gpu_math.h"
 #include "raster/check.h"
 #include "raster/parallel.h"
@@ -112,16 +113,33 @@ glm::vec2 goldenSpiralTap(int i, int n, float radiusPx) {
     return {r * std::cos(theta), r * std::sin(theta)};
 }
 
-void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
-         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
+namespace {
+
+// The pass's checks; false when there is nothing to do (an empty image).
+bool checkDof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
+              ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
     OHREF_CHECK(sameSize(hdrIn, backgroundMask) && sameSize(hdrIn, viewDepth) && sameSize(hdrIn, hdrOut),
                 "dof: hdrIn, backgroundMask, viewDepth and hdrOut of one size");
-    if (hdrIn.width == 0 || hdrIn.height == 0) return;
+    if (hdrIn.width == 0 || hdrIn.height == 0) return false;
     OHREF_CHECK(static_cast<const void*>(hdrIn.data) != static_cast<const void*>(hdrOut.data),
                 "dof: hdrOut is not hdrIn (the gather reads neighbours)");
     OHREF_CHECK(std::isfinite(params.focalDistance) && std::isfinite(params.focalRange) && std::isfinite(params.maxBlur) &&
                     params.focalRange > 0.0f && params.maxBlur >= 0.0f && std::isfinite(clearDepthMetres),
                 "dof: parameters finite with focalRange > 0 and maxBlur >= 0");
+    return true;
+}
+
+// A background pixel's CoC; a depth that is not a finite positive number is the far plane.
+float pixelCoc(const DofParams& params, float clearDepthMetres, float d) {
+    const bool drawn = std::isfinite(d) && d > 0.0f;
+    return circleOfConfusion(params, drawn ? d : clearDepthMetres);
+}
+
+}  // namespace
+
+void dofReference(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
+         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
+    if (!checkDof(params, clearDepthMetres, hdrIn, backgroundMask, viewDepth, hdrOut)) return;
 
     // One float32 copy of hdrIn (exact: every half is a float), so the 33·4 fetches per pixel do
     // not convert halves.
@@ -140,13 +158,45 @@ void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16
         for (int x = 0; x < hdrIn.width; ++x) {
             hdrOut(x, y) = hdrIn(x, y);
             if (backgroundMask(x, y) == 0) continue;
-            const float d = viewDepth(x, y);
-            const bool drawn = std::isfinite(d) && d > 0.0f;
-            const float coc = circleOfConfusion(params, drawn ? d : clearDepthMetres);
+            const float coc = pixelCoc(params, clearDepthMetres, viewDepth(x, y));
             if (!(coc > 0.0f)) continue;
             hdrOut(x, y) = store(gather(spiral, hdrView, backgroundMask, x, y, coc));
         }
     });
+}
+
+void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
+         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
+    if (!checkDof(params, clearDepthMetres, hdrIn, backgroundMask, viewDepth, hdrOut)) return;
+
+    // hdrIn as float32 planes (exact), the mask as 0/1 ints and each pixel's CoC (0 on character
+    // pixels), so the vector gather reads plain arrays (post/dof_simd.h).
+    const int w = hdrIn.width, h = hdrIn.height;
+    const std::size_t n = static_cast<std::size_t>(w) * h;
+    raster::PixelVector<float> planes(5 * n + kDofPlanePadding);
+    raster::PixelVector<std::int32_t> background(n + kDofPlanePadding);
+    float *r = planes.data(), *g = r + n, *b = g + n, *a = b + n, *coc = a + n;
+    std::fill(coc + n, coc + n + kDofPlanePadding, 0.0f);
+    std::fill(background.data() + n, background.data() + n + kDofPlanePadding, 0);
+    ohref::parallelRows(h, [&](int y) {
+        const std::size_t row = static_cast<std::size_t>(y) * w;
+        for (int x = 0; x < w; ++x) {
+            const Rgba16f& c = hdrIn(x, y);
+            r[row + x] = c.r.toFloat();
+            g[row + x] = c.g.toFloat();
+            b[row + x] = c.b.toFloat();
+            a[row + x] = c.a.toFloat();
+            const bool isBackground = backgroundMask(x, y) != 0;
+            background[row + x] = isBackground ? 1 : 0;
+            coc[row + x] = isBackground ? pixelCoc(params, clearDepthMetres, viewDepth(x, y)) : 0.0f;
+        }
+    });
+
+    // Gather each background pixel whose CoC is > 0; copy the others. One writer per pixel.
+    const UnitSpiral spiral = unitSpiral();
+    const DofRowArgs args{r, g, b, a, background.data(), coc, w, h, spiral.radius.data(), spiral.cosTheta.data(),
+                          spiral.sinTheta.data(), hdrIn.data, hdrIn.stride, hdrOut.data, hdrOut.stride};
+    ohref::parallelRows(h, [&](int y) { dofRowSimd(args, y); });
 }
 
 }  // namespace ohref::post

@@ -69,8 +69,14 @@ glm::vec2 goldenSpiralTap(int i, int n, float radiusPx);
 // The pass. All views must have the same size (checked; abort on mismatch), hdrOut must not be
 // hdrIn, params must be finite with focalRange > 0 and maxBlur ≥ 0 (checked).
 // backgroundMask: 1 = background (the clear colour or a background mesh), 0 = character.
+// The gather runs in the best vector form the CPU has (post/dof_simd.h), with dofReference's bits.
 void dof(const DofParams& params, float clearDepthMetres, raster::ImageView<const raster::Rgba16f> hdrIn,
          raster::ImageView<const std::uint8_t> backgroundMask, raster::ImageView<const float> viewDepth,
          raster::ImageView<raster::Rgba16f> hdrOut);
+
+// The scalar pass, one pixel at a time: the reference the vector form is tested against.
+void dofReference(const DofParams& params, float clearDepthMetres, raster::ImageView<const raster::Rgba16f> hdrIn,
+                  raster::ImageView<const std::uint8_t> backgroundMask, raster::ImageView<const float> viewDepth,
+                  raster::ImageView<raster::Rgba16f> hdrOut);
 
 }  // namespace ohref::post

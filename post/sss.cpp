@@ -1,5 +1,6 @@
 #include "post/sss.h"
 #include "post/gpu_math.h"
+#include "post/sss_simd.h"
 #include "raster/check.h"
 #include "raster/parallel.h"
 
@@ -224,19 +225,82 @@ float sssFollowSurface(float distanceToProjectionWindow, float sssWidth, float d
     return saturate(((kSssFollowSurfaceScale * distanceToProjectionWindow) * sssWidth) * std::fabs(depthM - depth));
 }
 
-void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,
-                 ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth,
-                 raster::Image<raster::Rgb32f>& decoded, ImageView<Rgb16f> out) {
+namespace {
+
+// The checks and constants both forms of a pass share.
+BlurConstants blurConstants(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,
+                            ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth,
+                            ImageView<Rgb16f> out, const std::vector<glm::vec4>& kernel) {
     const int w = in.width, h = in.height;
     const char* pass = direction == SssDirection::Horizontal ? "sss horizontal" : "sss vertical";
     checkSize(pass, "skinMask", skinMask.width, skinMask.height, w, h);
     checkSize(pass, "viewDepth", viewDepth.width, viewDepth.height, w, h);
     checkSize(pass, "output", out.width, out.height, w, h);
+    return {&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees), params.followSurface,
+            direction == SssDirection::Vertical};
+}
+
+// The pass's input as float planes (post/sss_simd.h), each skin pixel's depth checked as
+// ssssBlurPixel checks it.
+void decodePlanes(ImageView<const Rgb16f> in, ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth,
+                  SssPlanes& planes) {
+    const std::size_t n = static_cast<std::size_t>(in.width) * in.height;
+    const std::size_t size = 4 * n + kSssPlanePadding;
+    if (planes.values.size() != size) planes.values = raster::PixelVector<float>(size);
+    planes.width = in.width;
+    planes.height = in.height;
+    float* r = planes.values.data();
+    float *g = r + n, *b = g + n, *depth = b + n;
+    std::fill(depth + n, depth + n + kSssPlanePadding, kSssNotSkin);
+    ohref::parallelRows(in.height, [&](int y) {
+        const std::size_t row = static_cast<std::size_t>(y) * in.width;
+        for (int x = 0; x < in.width; ++x) {
+            const Rgb16f p = in(x, y);
+            r[row + x] = p.r.toFloat();
+            g[row + x] = p.g.toFloat();
+            b[row + x] = p.b.toFloat();
+            const bool skin = skinMask(x, y) != 0;
+            const float d = viewDepth(x, y);
+            if (skin) OHREF_CHECK(d > 0.0f && std::isfinite(d), "sss: every skin pixel has a finite view depth > 0");
+            depth[row + x] = skin ? d : kSssNotSkin;
+        }
+    });
+}
+
+}  // namespace
+
+void sssBlurPassReference(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,
+                          ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth, ImageView<Rgb16f> out) {
     const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
-    const BlurConstants k{&kernel, params.widthMetres, sssDistanceToProjectionWindow(params.fovYDegrees),
-                          params.followSurface, direction == SssDirection::Vertical};
+    const BlurConstants k = blurConstants(params, direction, in, skinMask, viewDepth, out, kernel);
+    raster::Image<raster::Rgb32f> decoded;
     decode(in, decoded);
     ssssBlurPass(k, in, {std::as_const(decoded).view(), skinMask, viewDepth}, out);
+}
+
+void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,
+                 ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth, SssPlanes& decoded,
+                 ImageView<Rgb16f> out) {
+    const std::vector<glm::vec4> kernel = sssKernel(params.taps, params.falloff, params.kernelStrength);
+    const BlurConstants k = blurConstants(params, direction, in, skinMask, viewDepth, out, kernel);
+    decodePlanes(in, skinMask, viewDepth, decoded);
+
+    // The kernel as plain arrays, and sssFollowSurface's constant products in its order
+    std::vector<float> weights(4 * kernel.size());
+    const std::size_t taps = kernel.size();
+    for (std::size_t i = 0; i < taps; ++i) {
+        weights[i] = kernel[i].r;
+        weights[taps + i] = kernel[i].g;
+        weights[2 * taps + i] = kernel[i].b;
+        weights[3 * taps + i] = kernel[i].a;
+    }
+    const std::size_t n = static_cast<std::size_t>(in.width) * in.height;
+    const float* planes = decoded.values.data();
+    const SssRowArgs args{planes, planes + n, planes + 2 * n, planes + 3 * n, in.width, in.height,
+                          weights.data(), weights.data() + taps, weights.data() + 2 * taps, weights.data() + 3 * taps,
+                          static_cast<int>(taps), k.sssWidth, k.d2pw, (kSssFollowSurfaceScale * k.d2pw) * k.sssWidth,
+                          k.followSurface, k.vertical, in.data, in.stride, out.data, out.stride};
+    ohref::parallelRows(in.height, [&](int y) { sssBlurRowSimd(args, y); });
 }
 
 void sssBlur(const SssParams& params, ImageView<const Rgb16f> sssAccum, ImageView<const std::uint8_t> skinMask,

@@ -68,9 +68,17 @@ struct SssParams {
     bool followSurface = true;      // SSSS_FOLLOW_SURFACE (§9.7: on)
 };
 
+// A pass's input as planes of float32 (exact: every half is a float), r, g, b and the skin depth
+// (the view depth on skin pixels, kSssNotSkin elsewhere), each width × height, then padding
+// (post/sss_simd.h). Scratch: sssBlurPass (re)fills it.
+struct SssPlanes {
+    raster::PixelVector<float> values;
+    int width = 0, height = 0;
+};
+
 struct SssScratch {
     raster::Image<raster::Rgb16f> horizontal;  // the temp RT; (re)sized by sssBlur
-    raster::Image<raster::Rgb32f> decoded;     // each pass's input decoded to float32 (exact)
+    SssPlanes decoded;                         // each pass's input decoded to float32 planes
 };
 
 // docs/algorithms.md §2.3: distanceToProjectionWindow = 1/tan(0.5·radians(fovY)), float32.
@@ -90,10 +98,16 @@ enum class SssDirection { Horizontal, Vertical };
 
 // One SSSSBlurPS pass (§2.3: dir = (1, 0), then (0, 1)): every skin pixel of `in` blurred along
 // `direction`, every other pixel copied from `in`. `decoded` is scratch (resized as needed). All
-// views have the same size (checked; abort on mismatch); out must not overlap in.
+// views have the same size (checked; abort on mismatch); out must not overlap in. The rows run
+// in the best vector form the CPU has (post/sss_simd.h), with the bits of sssBlurPassReference.
 void sssBlurPass(const SssParams& params, SssDirection direction, raster::ImageView<const raster::Rgb16f> in,
                  raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
-                 raster::Image<raster::Rgb32f>& decoded, raster::ImageView<raster::Rgb16f> out);
+                 SssPlanes& decoded, raster::ImageView<raster::Rgb16f> out);
+
+// The scalar pass, one pixel at a time: the reference the vector form is tested against.
+void sssBlurPassReference(const SssParams& params, SssDirection direction, raster::ImageView<const raster::Rgb16f> in,
+                          raster::ImageView<const std::uint8_t> skinMask, raster::ImageView<const float> viewDepth,
+                          raster::ImageView<raster::Rgb16f> out);
 
 // The blur: horizontal pass into scratch.horizontal, vertical pass into sssBlurred. All views
 // have the same size (checked; abort on mismatch). sssBlurred may be sssAccum's buffer: the

@@ -16,6 +16,7 @@ packages=(
   libmeshoptimizer-dev                   # EXT_meshopt_compression (docs/scene.md)
   libssl-dev                             # SHA-256 (libcrypto's EVP digests)
   libzstd-dev                            # KTX2 textures with Zstandard supercompression
+  libhwy-dev                             # Highway: the post passes' vector forms
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core                      # the labels of `ohref render --passes-sheet`
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # ohref-gles on Mesa llvmpipe (optional)

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "ref/frame/frame.h"
+#include "post/sss.h"
 #include "raster/check.h"
 #include "ref/frame/materials.h"
 #include "shading/forward.h"
@@ -29,7 +30,7 @@ struct FrameContext {
     bool drawsBuilt = false, forwardDrawsBuilt = false, assembled = false;
     std::vector<raster::DrawCall> draws;
     std::vector<shading::ForwardDraw> forwardDraws;
-    raster::Image<raster::Rgb32f> sssDecoded;  // the SSS blur's float copy, shared by both directions
+    post::SssPlanes sssDecoded;  // the SSS blur's float planes, shared by both directions
 
     FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f)
         : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)) {}

@@ -126,7 +126,8 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
     const BufferDesc* shaded = findBuffer(buffers, bufferName(BufferId::HdrColor));
     const bool sss = anyRuns([](const PassRow& p) { return p.group == GroupId::Sss; });
     const std::uint64_t shadowScratch = static_cast<std::uint64_t>(shadow->width) * shadow->height * 8;
-    const std::uint64_t sssScratch = sss ? static_cast<std::uint64_t>(shaded->width) * shaded->height * sizeof(raster::Rgb32f) : 0;
+    // r, g, b and the skin depth as float planes (post::SssPlanes)
+    const std::uint64_t sssScratch = sss ? static_cast<std::uint64_t>(shaded->width) * shaded->height * 4 * sizeof(float) : 0;
     const std::uint64_t transient = std::max({shadowScratch, sssScratch, written});
     plan.items.push_back({transient == written ? "writing the EXR (conversions)"
                           : transient == sssScratch ? "the SSS blur's float copy"

@@ -1,0 +1,223 @@
+// post/simd_targets_test.cpp: the post passes' vector forms give the scalar reference's bits on
+// every Highway target this build compiled (post/simd_targets.h), forced one at a time with
+// hwy::SetSupportedTargetsForTest, the one-lane scalar fallback included (HWY_BASELINE_SCALAR), and for every fp16
+// store rule (raster::HalfStore).
+#include "post/simd_targets.h"  // before Highway: the same target list as the passes
+
+#include "post/dof.h"
+#include "post/half_simd.h"
+#include "post/sss.h"
+
+#include <gtest/gtest.h>
+#include <hwy/highway.h>
+#include <hwy/targets.h>
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ohref::post {
+namespace {
+
+using raster::HalfOverflow;
+using raster::HalfRounding;
+using raster::HalfStore;
+using raster::Image;
+using raster::Rgb16f;
+using raster::Rgba16f;
+
+// Runs fn(targetName) once per compiled target the CPU supports, with that target forced.
+template <class Fn>
+void forEachTarget(const Fn& fn) {
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+    // the one-lane scalar fallback and at least one x86 target (SSE4, AVX2, AVX-512)
+    ASSERT_GE(targets.size(), 2u);
+    ASSERT_EQ(targets.back(), HWY_BASELINE_SCALAR);
+    for (std::int64_t target : targets) {
+        hwy::SetSupportedTargetsForTest(target);
+        fn(std::string(hwy::TargetName(target)));
+    }
+    hwy::SetSupportedTargetsForTest(0);
+}
+
+// Every store rule a profile can choose, the default first.
+std::vector<HalfStore> allHalfStores() {
+    std::vector<HalfStore> stores;
+    for (HalfRounding rounding : {HalfRounding::TowardZero, HalfRounding::NearestEven})
+        for (HalfOverflow overflow : {HalfOverflow::Saturate, HalfOverflow::Infinity, HalfOverflow::NaN})
+            for (HalfOverflow infinity : {HalfOverflow::Infinity, HalfOverflow::Saturate, HalfOverflow::NaN})
+                for (bool flush : {false, true}) stores.push_back({rounding, overflow, infinity, flush});
+    return stores;
+}
+
+// Sets a store rule for the scope, then the default again.
+struct ScopedHalfStore {
+    explicit ScopedHalfStore(const HalfStore& s) { raster::setHalfStore(s); }
+    ~ScopedHalfStore() { raster::setHalfStore(HalfStore{}); }
+};
+
+// A fixed integer hash (splitmix32), so the inputs are the same on every machine.
+std::uint32_t hash(std::uint32_t x) {
+    x += 0x9E3779B9u;
+    x = (x ^ (x >> 16)) * 0x85EBCA6Bu;
+    x = (x ^ (x >> 13)) * 0xC2B2AE35u;
+    return x ^ (x >> 16);
+}
+
+float unit(std::uint32_t key) { return static_cast<float>(hash(key) >> 8) * (1.0f / 16777216.0f); }
+
+// Floats that probe every branch of a store: each half's value and its float neighbours, the
+// boundaries (2⁻¹⁴, 65504, 65520, 65536, INF, NaN), both signs, and hashed bit patterns.
+std::vector<float> storeProbes() {
+    std::vector<float> v;
+    for (std::uint32_t h = 0; h < 0x10000u; ++h) {
+        const std::uint32_t f = std::bit_cast<std::uint32_t>(raster::halfBitsToFloat(static_cast<std::uint16_t>(h)));
+        for (std::uint32_t d : {0u, 1u, 0xFFFu, 0x1000u, 0x1001u}) {
+            v.push_back(std::bit_cast<float>(f + d));
+            v.push_back(std::bit_cast<float>(f - d));
+        }
+    }
+    for (float f : {6.103515625e-05f, 65504.0f, 65519.99f, 65520.0f, 65535.99f, 65536.0f, 1e30f, 1e-30f, 1e-45f})
+        for (float s : {1.0f, -1.0f}) v.push_back(s * f);
+    for (std::uint32_t i = 0; i < 200000; ++i) v.push_back(std::bit_cast<float>(hash(i)));
+    v.resize(v.size() / 64 * 64 + 13);  // a tail shorter than a vector
+    return v;
+}
+
+// raster/formats.h: a vector store is raster::Half::fromFloat, lane for lane, on every target
+// and for every store rule (the default's vector path, every other rule's scalar fallback).
+TEST(SimdTargets, HalfStoreMatchesScalarForEveryRuleAndTarget) {
+    const std::vector<float> values = storeProbes();
+    for (const HalfStore& store : allHalfStores()) {
+        const ScopedHalfStore scoped(store);
+        std::vector<std::uint16_t> expected(values.size());
+        for (std::size_t i = 0; i < values.size(); ++i) expected[i] = raster::Half::fromFloat(values[i]).bits;
+        forEachTarget([&](const std::string& target) {
+            std::vector<std::uint16_t> got(values.size(), 0x1234u);
+            storeHalfRow(values.data(), got.data(), values.size());
+            for (std::size_t i = 0; i < values.size(); ++i)
+                ASSERT_EQ(got[i], expected[i]) << target << ": value " << values[i] << " (bits 0x" << std::hex
+                                               << std::bit_cast<std::uint32_t>(values[i]) << "), rounding "
+                                               << static_cast<int>(store.rounding) << ", overflow "
+                                               << static_cast<int>(store.overflow) << ", infinity "
+                                               << static_cast<int>(store.infinity) << ", flush " << store.flushSubnormals;
+        });
+    }
+}
+
+// A load is exact: every one of the 65536 halves reads back as raster::Half::toFloat's bits
+// (NaN payloads included), on every target.
+TEST(SimdTargets, HalfLoadIsExactForEveryHalfAndTarget) {
+    std::vector<std::uint16_t> halves(0x10000u + 7);
+    for (std::size_t i = 0; i < halves.size(); ++i) halves[i] = static_cast<std::uint16_t>(i);
+    forEachTarget([&](const std::string& target) {
+        std::vector<float> got(halves.size());
+        loadHalfRow(halves.data(), got.data(), halves.size());
+        for (std::size_t i = 0; i < halves.size(); ++i)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(got[i]), std::bit_cast<std::uint32_t>(raster::halfBitsToFloat(halves[i])))
+                << target << ": half 0x" << std::hex << halves[i];
+    });
+}
+
+// The SSS inputs of a small frame-like image: skin blobs with smooth depth and colour, holes
+// and edges, and odd sizes (a row is not a whole number of vectors).
+struct SssInputs {
+    Image<Rgb16f> colour;
+    Image<std::uint8_t> skin;
+    Image<float> depth;
+};
+
+SssInputs sssInputs(int w, int h) {
+    SssInputs in{Image<Rgb16f>(w, h), Image<std::uint8_t>(w, h), Image<float>(w, h)};
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t key = static_cast<std::uint32_t>(y * w + x) * 4u;
+            const float dx = (x - 0.45f * w) / w, dy = (y - 0.5f * h) / h;
+            const bool blob = dx * dx + dy * dy < 0.09f;
+            const bool skin = blob ? unit(key) > 0.05f : unit(key) > 0.97f;
+            in.skin(x, y) = skin ? 1 : 0;
+            in.depth(x, y) = skin ? 0.4f + 0.3f * (dx * dx) + 0.002f * unit(key + 1) : (unit(key + 2) > 0.5f ? 0.0f : 7.0f);
+            const float base = skin ? 0.6f : 0.0f;
+            in.colour(x, y) = {raster::Half::fromFloat(base + 0.3f * unit(key + 1)),
+                               raster::Half::fromFloat(base * 0.5f + 0.2f * unit(key + 2)),
+                               raster::Half::fromFloat(base * 0.4f + 0.1f * unit(key + 3))};
+        }
+    return in;
+}
+
+template <class T>
+void expectSameImage(const Image<T>& got, const Image<T>& expected, const std::string& what) {
+    ASSERT_EQ(got.width, expected.width);
+    ASSERT_EQ(got.height, expected.height);
+    for (int y = 0; y < got.height; ++y)
+        for (int x = 0; x < got.width; ++x)
+            ASSERT_EQ(std::memcmp(&got(x, y), &expected(x, y), sizeof(T)), 0) << what << ": pixel (" << x << ", " << y << ")";
+}
+
+// post/sss_simd.h: both directions of the SSS blur, with and without follow-surface, at 25 and
+// 17 taps, under the default and a nearest-even store: the reference's bits on every target.
+TEST(SimdTargets, SssBlurPassMatchesReferenceOnEveryTarget) {
+    const SssInputs in = sssInputs(83, 47);
+    for (const HalfStore& store : {HalfStore{}, HalfStore{HalfRounding::NearestEven, HalfOverflow::Infinity}}) {
+        const ScopedHalfStore scoped(store);
+        for (int taps : {25, 17})
+            for (bool follow : {true, false})
+                for (SssDirection direction : {SssDirection::Horizontal, SssDirection::Vertical}) {
+                    SssParams params;
+                    params.taps = taps;
+                    params.followSurface = follow;
+                    params.widthMetres = 0.05f;  // a wide step: taps reach past the image's edges
+                    Image<Rgb16f> expected(in.colour.width, in.colour.height);
+                    sssBlurPassReference(params, direction, in.colour.view(), in.skin.view(), in.depth.view(), expected.view());
+                    forEachTarget([&](const std::string& target) {
+                        Image<Rgb16f> got(in.colour.width, in.colour.height);
+                        SssPlanes planes;
+                        sssBlurPass(params, direction, in.colour.view(), in.skin.view(), in.depth.view(), planes, got.view());
+                        expectSameImage(got, expected,
+                                        target + (direction == SssDirection::Vertical ? " vertical" : " horizontal") +
+                                            ", taps " + std::to_string(taps) + (follow ? ", follow" : "") +
+                                            (store == HalfStore{} ? "" : ", nearest-even store"));
+                    });
+                }
+    }
+}
+
+
+// post/dof_simd.h: the DoF gather on an image with a character blob (copied), background with
+// depths in and out of focus, clear pixels (depth 0 and INF) and −0 colours: the reference's
+// bits on every target, under the default and a nearest-even store.
+TEST(SimdTargets, DofMatchesReferenceOnEveryTarget) {
+    const int w = 77, h = 41;
+    Image<Rgba16f> hdr(w, h);
+    Image<std::uint8_t> background(w, h);
+    Image<float> depth(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t key = static_cast<std::uint32_t>(y * w + x) * 8u + 1u;
+            const float dx = (x - 0.5f * w) / w, dy = (y - 0.5f * h) / h;
+            background(x, y) = dx * dx + dy * dy < 0.05f ? 0 : 1;
+            const float u = unit(key);
+            depth(x, y) = u < 0.1f ? 0.0f : u < 0.15f ? std::bit_cast<float>(0x7F800000u) : 0.5f + 6.0f * unit(key + 1);
+            const float sign = unit(key + 2) < 0.1f ? -0.0f : 1.0f;
+            hdr(x, y) = {raster::Half::fromFloat(sign * 4.0f * unit(key + 3)), raster::Half::fromFloat(sign * unit(key + 4)),
+                         raster::Half::fromFloat(0.3f * unit(key + 5)), raster::Half::fromFloat(1.0f)};
+        }
+    DofParams params;
+    params.maxBlur = 9.5f;  // taps reach past the image's edges
+    for (const HalfStore& store : {HalfStore{}, HalfStore{HalfRounding::NearestEven, HalfOverflow::Infinity}}) {
+        const ScopedHalfStore scoped(store);
+        Image<Rgba16f> expected(w, h);
+        dofReference(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), expected.view());
+        forEachTarget([&](const std::string& target) {
+            Image<Rgba16f> got(w, h);
+            dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), got.view());
+            expectSameImage(got, expected, target + (store == HalfStore{} ? "" : ", nearest-even store"));
+        });
+    }
+}
+
+}  // namespace
+}  // namespace ohref::post

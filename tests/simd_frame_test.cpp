@@ -1,0 +1,57 @@
+// tests/simd_frame_test.cpp: a whole frame (the built-in human at high, DoF on) with every
+// Highway target this build compiled forced in turn (post/simd_targets.h), the one-lane scalar fallback included: the
+// post passes' buffers and the final image are the same bytes on each.
+#include "post/simd_targets.h"  // before Highway: the same target list as the passes
+
+#include "ref/frame/frame.h"
+#include "ref/scene/builtin/builtin_human.h"
+#include "ref/scene/job.h"
+
+#include <gtest/gtest.h>
+#include <hwy/highway.h>
+#include <hwy/targets.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace ohref::ref {
+namespace {
+
+template <class T>
+bool sameBytes(const raster::Image<T>& a, const raster::Image<T>& b) {
+    return a.width == b.width && a.height == b.height &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(T)) == 0;
+}
+
+// docs/post.md "Vector forms": the same frame bytes whatever target the dispatch picks.
+TEST(SimdFrame, SameBitsOnEveryCompiledTarget) {
+    const Scene scene = builtinHuman();
+    Job job = defaultJob();
+    job.width = 192;
+    job.height = 108;
+    job.dof.enabled = true;
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+    ASSERT_GE(targets.size(), 2u) << "the scalar fallback and at least one x86 target";
+    hwy::SetSupportedTargetsForTest(targets.back());  // the lowest: the scalar fallback
+    const Frame reference = renderFrame(scene, job);
+    ASSERT_FALSE(reference.buffers.hdrDof.empty()) << "DoF ran";
+    for (std::int64_t target : targets) {
+        hwy::SetSupportedTargetsForTest(target);
+        const Frame frame = renderFrame(scene, job);
+        const FrameBuffers &a = frame.buffers, &b = reference.buffers;
+        const std::string name = hwy::TargetName(target);
+        EXPECT_TRUE(sameBytes(a.sssHorizontal, b.sssHorizontal)) << name;
+        EXPECT_TRUE(sameBytes(a.sssBlurred, b.sssBlurred)) << name;
+        EXPECT_TRUE(sameBytes(a.hdrSss, b.hdrSss)) << name;
+        EXPECT_TRUE(sameBytes(a.hdrBloom, b.hdrBloom)) << name;
+        EXPECT_TRUE(sameBytes(a.hdrDof, b.hdrDof)) << name;
+        EXPECT_TRUE(sameBytes(a.ldrTonemap, b.ldrTonemap)) << name;
+        EXPECT_TRUE(sameBytes(a.ldrFxaa, b.ldrFxaa)) << name;
+        EXPECT_TRUE(sameBytes(a.finalImage, b.finalImage)) << name;
+    }
+    hwy::SetSupportedTargetsForTest(0);
+}
+
+}  // namespace
+}  // namespace ohref::ref
