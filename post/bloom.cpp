@@ -1,5 +1,6 @@
 #include "post/bloom.h"
 
+#include "post/half_simd.h"
 #include "shading/color.h"
 #include "raster/check.h"
 #include "raster/parallel.h"
@@ -57,9 +58,10 @@ Float4 load4(const Rgba16f& p) {
     return Float4{p.r.toFloat(), p.g.toFloat(), p.b.toFloat(), p.a.toFloat()};
 }
 
-// An RGBA16F render-target store (docs/algorithms.md §7.7, §9.5: raster::Half rounds as the GPU does).
-Rgba16f store4(Float4 c) {
-    return {Half::fromFloat(c[0]), Half::fromFloat(c[1]), Half::fromFloat(c[2]), Half::fromFloat(c[3])};
+// A row of RGBA16F render-target stores (docs/algorithms.md §7.7, §9.5): the float32 results of a
+// row, narrowed by the vector store (post/half_simd.h: raster::Half::fromFloat's bits, every rule).
+void storeRow(const std::vector<Float4>& row, Rgba16f* out) {
+    storeHalfRow(reinterpret_cast<const float*>(row.data()), &out[0].r.bits, 4 * row.size());
 }
 
 // A level being read, widened to float32 once per pass: every half is a float32, so the taps read
@@ -73,10 +75,11 @@ struct FloatTexture {
 
     explicit FloatTexture(ImageView<const Rgba16f> src)
         : texels(static_cast<std::size_t>(src.width) * src.height), width(src.width), height(src.height) {
+        static_assert(sizeof(Float4) == 4 * sizeof(float) && sizeof(Rgba16f) == 4 * sizeof(std::uint16_t));
         forEachRow(height, [&](int y) {
             const Rgba16f* in = src.row(y).data();
             Float4* out = texels.data() + static_cast<std::size_t>(y) * width;
-            for (int x = 0; x < width; ++x) out[x] = load4(in[x]);
+            loadHalfRow(&in[0].r.bits, reinterpret_cast<float*>(out), 4 * static_cast<std::size_t>(width));
         });
     }
     const Float4* row(int y) const { return texels.data() + static_cast<std::size_t>(y) * width; }
@@ -192,7 +195,7 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
     const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
     forEachRow(dst.height, [&](int y) {
         const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
-        Rgba16f* out = dst.row(y).data();
+        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
         for (int x = 0; x < dst.width; ++x) {
             const AxisTaps& tx = columns[static_cast<std::size_t>(x)];
             Float4 sum = bilinear(texture, tx.at[kCentre], ty.at[kCentre]) * 4.0f;
@@ -200,8 +203,9 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
             sum += bilinear(texture, tx.at[kPlus1], ty.at[kPlus1]);
             sum += bilinear(texture, tx.at[kPlus1], ty.at[kMinus1]);
             sum += bilinear(texture, tx.at[kMinus1], ty.at[kPlus1]);
-            out[x] = store4(sum / 8.0f);
+            row[static_cast<std::size_t>(x)] = sum / 8.0f;
         }
+        storeRow(row, dst.row(y).data());
     });
 }
 
@@ -213,8 +217,9 @@ void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst
     const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
     forEachRow(dst.height, [&](int y) {
         const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
-        Rgba16f* out = dst.row(y).data();
-        for (int x = 0; x < dst.width; ++x) out[x] = store4(kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty));
+        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
+        for (int x = 0; x < dst.width; ++x) row[static_cast<std::size_t>(x)] = kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty);
+        storeRow(row, dst.row(y).data());
     });
 }
 
@@ -230,9 +235,10 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
     forEachRow(dst.height, [&](int y) {
         const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
         const Rgba16f* level = add.row(y).data();
-        Rgba16f* out = dst.row(y).data();
+        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
         for (int x = 0; x < dst.width; ++x)
-            out[x] = store4(kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty) + load4(level[x]));
+            row[static_cast<std::size_t>(x)] = kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty) + load4(level[x]);
+        storeRow(row, dst.row(y).data());
     });
 }
 
@@ -246,12 +252,17 @@ void bloomComposite(float intensity, ImageView<const Rgba16f> hdrIn, ImageView<c
         const Rgba16f* in = hdrIn.row(y).data();
         const Rgba16f* glow = glowIn.row(y).data();
         Rgba16f* out = hdrOut.row(y).data();
+        std::vector<Float4> row(static_cast<std::size_t>(hdrIn.width));
         for (int x = 0; x < hdrIn.width; ++x) {
             const Float4 c = load4(in[x]), b = load4(glow[x]);
-            const Half a = in[x].a;
-            out[x] = {Half::fromFloat(c[0] + (intensity * b[0])), Half::fromFloat(c[1] + (intensity * b[1])),
-                      Half::fromFloat(c[2] + (intensity * b[2])), a};
+            row[static_cast<std::size_t>(x)] = Float4{c[0] + (intensity * b[0]), c[1] + (intensity * b[1]),
+                                                      c[2] + (intensity * b[2]), 0.0f};
         }
+        // alpha is hdrIn's bits, not a store of them (a flushing store rule would change a subnormal)
+        std::vector<Half> alpha(static_cast<std::size_t>(hdrIn.width));
+        for (int x = 0; x < hdrIn.width; ++x) alpha[static_cast<std::size_t>(x)] = in[x].a;
+        storeRow(row, out);
+        for (int x = 0; x < hdrIn.width; ++x) out[x].a = alpha[static_cast<std::size_t>(x)];
     });
 }
 

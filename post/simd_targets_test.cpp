@@ -4,6 +4,7 @@
 // store rule (raster::HalfStore).
 #include "post/simd_targets.h"  // before Highway: the same target list as the passes
 
+#include "post/bloom.h"
 #include "post/dof.h"
 #include "post/half_simd.h"
 #include "post/sss.h"
@@ -12,6 +13,7 @@
 #include <hwy/highway.h>
 #include <hwy/targets.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -216,6 +218,40 @@ TEST(SimdTargets, DofMatchesReferenceOnEveryTarget) {
             dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), got.view());
             expectSameImage(got, expected, target + (store == HalfStore{} ? "" : ", nearest-even store"));
         });
+    }
+}
+
+// post/bloom.cpp: the whole bloom chain, whose level loads and stores are the vector row forms,
+// gives the same bytes on every target (the scalar fallback's first), under the default store and
+// under a flushing nearest-even one (alpha, copied as bits, keeps its subnormals).
+TEST(SimdTargets, BloomSameBitsOnEveryTarget) {
+    const int w = 93, h = 57;
+    Image<Rgba16f> hdr(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t key = static_cast<std::uint32_t>(y * w + x) * 4u + 3u;
+            const float lamp = (x - 30) * (x - 30) + (y - 20) * (y - 20) < 40 ? 20.0f : 1.0f;
+            hdr(x, y) = {raster::Half::fromFloat(lamp * unit(key)), raster::Half::fromFloat(lamp * unit(key + 1)),
+                         raster::Half::fromFloat(unit(key + 2)), raster::Half{static_cast<std::uint16_t>(x % 3 == 0 ? 0x0003u : 0x3C00u)}};
+        }
+    for (const HalfStore& store : {HalfStore{}, HalfStore{HalfRounding::NearestEven, HalfOverflow::Infinity,
+                                                          HalfOverflow::Infinity, true}}) {
+        const ScopedHalfStore scoped(store);
+        std::vector<Image<Rgba16f>> outputs;
+        std::vector<std::string> names;
+        std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+        std::reverse(targets.begin(), targets.end());  // the scalar fallback first
+        for (std::int64_t target : targets) {
+            hwy::SetSupportedTargetsForTest(target);
+            BloomScratch scratch;
+            outputs.emplace_back(w, h);
+            bloom(BloomParams{}, std::as_const(hdr).view(), scratch, outputs.back().view());
+            names.push_back(hwy::TargetName(target));
+        }
+        hwy::SetSupportedTargetsForTest(0);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) ASSERT_EQ(outputs[0](x, y).a, hdr(x, y).a) << "alpha copied at (" << x << ", " << y << ")";
+        for (std::size_t i = 1; i < outputs.size(); ++i) expectSameImage(outputs[i], outputs[0], names[i] + " vs " + names[0]);
     }
 }
 
