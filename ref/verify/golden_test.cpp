@@ -512,7 +512,7 @@ TEST(GoldenShard, ReportRoundTripsAndIsChecked) {
     const std::string sha(64, 'f');
     GoldenReport r0{"golden/manifest.json", sha, Shard{0, 2}, 3, {}};
     r0.scenes.push_back({"a", GoldenStatus::Match, {}, "golden: a: ok, 31 layers", 0, {}, {}});
-    r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2, {}});
+    r0.scenes.push_back({"c", GoldenStatus::Mismatch, {"sss", {"sss_blurred", "final"}}, "golden: c: MISMATCH", 2, {}, {}});
     const std::string text = goldenReportToJson(r0);
     const GoldenReport back = parseGoldenReport(text, "r0.json");
     EXPECT_EQ(goldenReportToJson(back), text);
