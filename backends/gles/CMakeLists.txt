@@ -17,7 +17,7 @@ add_executable(ohref-gles main.cpp)
 target_compile_options(ohref-gles PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
 target_link_libraries(ohref-gles PRIVATE ohref_gles CLI11::CLI11)
 
-add_executable(gles_tests gles_test.cpp gles_flat_test.cpp)
+add_executable(gles_tests gles_test.cpp gles_flat_test.cpp probe_test.cpp)
 target_compile_options(gles_tests PRIVATE ${OHREF_WARNINGS} ${OHREF_FP_FLAGS})
 target_link_libraries(gles_tests PRIVATE ohref_gles GTest::gtest_main)
 target_compile_definitions(gles_tests PRIVATE OHREF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -15,7 +15,7 @@
 // --profile NAME|FILE makes ohref's side (the IBL maps it uploads, the rasterizer --check and
 // --check-ids compare with) decide as that implementation does (docs/profiles.md); --probe OUT.json
 // measures this GL's implementation profile and writes it (probe.h), or with --probe-from
-// READBACK.json classifies another backend's probe read-backs (backends/webgl run.mjs --probe),
+// READBACK.json classifies another backend's probe read-backs (backends/webgl run.mjs --page probe.html),
 // creating no GL context. Exit codes as ohref's: 2 bad input (ref::InputError), 3 a GL or EGL
 // failure (GlError, the message names the call and the GL error) or any other internal error.
 #include "backends/gles/egl_context.h"
@@ -80,7 +80,7 @@ int probe(const Options& o) {
     std::string how;
     if (!o.probeFrom.empty()) {
         readback = gles::parseProbe(ref::readInputFile(o.probeFrom, ref::kMaxJsonFileBytes, "a JSON file"), o.probeFrom);
-        how = "the WebGL runner's probe (backends/webgl/run.mjs --probe)";
+        how = "the WebGL runner's probe (backends/webgl/run.mjs --page probe.html)";
     } else {
         gles::EglContext context;
         readback = gles::runProbe();
@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
     app.add_option("--profile", o.profile,
                    "ohref's side decides as this implementation does: a built-in profile (reference, llvmpipe, swiftshader) or a profile file");
     app.add_option("--probe", o.probe, "measure this GL's implementation profile and write it to FILE.json, then exit");
-    app.add_option("--probe-from", o.probeFrom, "with --probe: classify these probe read-backs (backends/webgl run.mjs --probe) instead; no GL");
+    app.add_option("--probe-from", o.probeFrom, "with --probe: classify these probe read-backs (backends/webgl run.mjs --page probe.html) instead; no GL");
     app.add_option("--probe-name", o.probeName, "with --probe: the profile's name (default: probed)");
     try {
         app.parse(argc, argv);

@@ -1,5 +1,5 @@
 #version 300 es
-// backends/shaders/probe_depth.frag (ohref-gles --probe: shaders::kProbeDepthFragment; WebGL: run.mjs --probe)
+// backends/shaders/probe_depth.frag (ohref-gles --probe: shaders::kProbeDepthFragment; WebGL: run.mjs --page probe.html)
 //
 // The depth-precision test (docs/profiles.md) on an 8×1 RGBA8 target with a DEPTH_COMPONENT24
 // attachment, depth test LESS: the first draw (u_pass 0, black) writes depth b_i = 2⁻⁵ + i·2⁻²⁰ in

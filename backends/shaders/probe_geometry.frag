@@ -1,5 +1,5 @@
 #version 300 es
-// backends/shaders/probe_geometry.frag (ohref-gles --probe: shaders::kProbeGeometryFragment; WebGL: run.mjs --probe)
+// backends/shaders/probe_geometry.frag (ohref-gles --probe: shaders::kProbeGeometryFragment; WebGL: run.mjs --page probe.html)
 // Coverage and interpolation tests of probe_geometry.vert into RGBA32F: (weight, window depth, 0, 1).
 precision highp float;
 in float v_weight;

@@ -1,5 +1,5 @@
 #version 300 es
-// backends/shaders/probe_geometry.vert (ohref-gles --probe: shaders::kProbeGeometryVertex; WebGL: run.mjs --probe)
+// backends/shaders/probe_geometry.vert (ohref-gles --probe: shaders::kProbeGeometryVertex; WebGL: run.mjs --page probe.html)
 //
 // The implementation probe's rasterization tests (docs/profiles.md), attribute-less, into an 8×8
 // target (window x, y = 4·(ndc + 1), exact for these values):

@@ -1,5 +1,5 @@
 #version 300 es
-// backends/shaders/probe_sample.frag (ohref-gles --probe: shaders::kProbeSampleFragment; WebGL: run.mjs --probe)
+// backends/shaders/probe_sample.frag (ohref-gles --probe: shaders::kProbeSampleFragment; WebGL: run.mjs --page probe.html)
 //
 // The implementation probe's texture tests (docs/profiles.md), into a 256×1 RGBA32F target:
 // u_test 0: a 2×1 LINEAR texture (texel values 0 and 1) sampled at the weight f = 1/4 + i/4096 of

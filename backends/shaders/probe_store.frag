@@ -1,5 +1,5 @@
 #version 300 es
-// backends/shaders/probe_store.frag (ohref-gles --probe: shaders::kProbeStoreFragment; WebGL: run.mjs --probe)
+// backends/shaders/probe_store.frag (ohref-gles --probe: shaders::kProbeStoreFragment; WebGL: run.mjs --page probe.html)
 //
 // The implementation probe's store tests (docs/profiles.md): pixel i of a 16×1 RGBA16F target
 // (u_test 0) or an 8×1 RGBA8 target (u_test 1) is given the float with bits kHalf[i] or kUnorm[i],

@@ -3,7 +3,7 @@
 // GL ES and WebGL leave some choices that the frame depends on to the implementation: how an fp16
 // render target rounds and overflows, how many sub-pixel bits positions snap to, what a 24-bit
 // depth attachment really holds, how precisely textures are filtered. A profile names the choices
-// of one implementation, each measured there by a probe (`ohref-gles --probe`, `run.mjs --probe`);
+// of one implementation, each measured there by a probe (`ohref-gles --probe`, `run.mjs --page probe.html`);
 // rendering with it makes ohref decide as that implementation does, so that what still differs
 // has a named cause. The choices ohref emulates are `emulated`; the others the probe measured are
 // kept in `recorded`, as measured, for the reader and for the backends' tolerance files.

@@ -3,25 +3,20 @@
 #include "raster/setup.h"
 #include "ref/io/error.h"
 #include "ref/scene/job.h"
+#include "tests/support/input_error.h"
+#include "tests/support/test_temp_dir.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace ohref::ref {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+template <class F>
+std::string errorOf(F&& f) {
+    return testutil::inputErrorOf(std::forward<F>(f));
 }
 
 TEST(Profile, ReferenceIsTheDefaultFrame) {
@@ -90,9 +85,8 @@ TEST(Profile, ScopeAppliesAndRestores) {
 }
 
 TEST(Profile, JobKeyNamesABuiltinOrAFile) {
-    const std::string dir = (std::filesystem::temp_directory_path() /
-                             ("ohref-profile-" + std::to_string(getpid()) + "-JobKey")).string();
-    std::filesystem::create_directories(dir);
+    const testing::TempDir temp("ohref-profile");
+    const std::string dir = temp.path().string();
     {
         std::ofstream(dir + "/mine.json") << R"({"profile": "mine", "emulated": {"subPixelBits": 6}})";
     }
@@ -107,7 +101,6 @@ TEST(Profile, JobKeyNamesABuiltinOrAFile) {
     // A job without the key writes none (jobs and references from before profiles are unchanged).
     EXPECT_EQ(jobToJson(defaultJob()).find("profile"), std::string::npos);
     EXPECT_NE(jobToJson(builtin).find("\"profile\": \"reference\""), std::string::npos);
-    std::filesystem::remove_all(dir);
 }
 
 }  // namespace
