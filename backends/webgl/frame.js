@@ -13,7 +13,8 @@ export const kShaderFiles = [
   'kawase_up.frag', 'bloom_composite.frag', 'dof.frag', 'tonemap.frag', 'fxaa.frag', 'blit.frag',
 ];
 
-// Diagnostic half-toward-zero (docs/backends.md 5c; off in the engine's frame): each fp16
+// Diagnostic half-toward-zero (docs/backends.md 5c; off in the engine's frame, and not needed
+// against ohref's swiftshader profile, which rounds as SwiftShader does): each fp16
 // output rounded toward zero in the shader, as ohref's store rounds (docs/algorithms.md §9.5),
 // so that the GPU's round-to-nearest store keeps it exactly. The shared shader is not edited: its
 // main() is renamed and called from a main() that rounds the outputs afterwards.
