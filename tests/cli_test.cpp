@@ -400,3 +400,34 @@ TEST(Cli, GoldenCheckOfNothingFails) {
 
 }  // namespace
 }  // namespace ohref
+
+namespace ohref::ref {
+namespace {
+
+// --profile renders as the implementation decides: SwiftShader's profile changes the fp16 stores
+// (hdr_color differs bit for bit) but not what a pixel covers in the interior (skin_mask within a
+// pixel's shift); an unknown profile is exit 2 naming the built-in ones, and writes nothing.
+TEST(Cli, ProfileChangesTheStoresAndAnUnknownOneIsRefused) {
+    const fs::path dir = freshDir("profile");
+    const std::string ref = (dir / "ref.exr").string(), sw = (dir / "sw.exr").string();
+    ASSERT_EQ(runOhref("render --width 96 --height 54 --quiet -o " + ref).exitCode, 0);
+    ASSERT_EQ(runOhref("render --width 96 --height 54 --quiet --profile swiftshader -o " + sw).exitCode, 0);
+    const RunResult hdr = runOhref("diff " + sw + " " + ref + " --layer hdr_color --raw");
+    EXPECT_EQ(hdr.exitCode, 1) << hdr.output;
+    const RunResult mask = runOhref("diff " + sw + " " + ref + " --layer skin_mask --shift 1");
+    EXPECT_EQ(mask.exitCode, 0) << mask.output;
+    const RunResult same = runOhref("render --width 96 --height 54 --quiet --profile reference -o " + (dir / "r2.exr").string());
+    ASSERT_EQ(same.exitCode, 0) << same.output;
+    EXPECT_EQ(runOhref("diff " + (dir / "r2.exr").string() + " " + ref + " --layer all --raw").exitCode, 0);
+
+    const RunResult bad = runOhref("render --quiet --profile radeon -o " + (dir / "bad.exr").string());
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.output.find("--profile: unknown profile \"radeon\" (the built-in profiles are \"reference\", \"llvmpipe\", "
+                              "\"swiftshader\""),
+              std::string::npos)
+        << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad.exr"));
+}
+
+}  // namespace
+}  // namespace ohref::ref
