@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <mutex>
 
 namespace ohref::ref {
@@ -28,7 +29,7 @@ std::map<std::string, std::shared_ptr<const shading::IblMaps>> gMemory;  // key 
 std::atomic<bool> gWarnedNoDisk{false};
 // The BRDF LUT does not depend on the environment: built once per process (per size and sample
 // count) and copied into each environment's maps.
-std::map<std::pair<int, int>, raster::Image<shading::Rg32f>> gLuts;
+std::map<std::tuple<int, int, int>, raster::Image<shading::Rg32f>> gLuts;  // (size, samples, store rules)
 
 // FNV-1a 64 (Fowler–Noll–Vo) over bytes.
 struct Fnv1a64 {
@@ -149,9 +150,18 @@ std::string usableCacheDirectory() {
 constexpr char kLutMagic[8] = {'O', 'H', 'R', 'E', 'F', 'L', 'U', 'T'};
 constexpr std::size_t kLutHeaderBytes = sizeof(kLutMagic) + 4 + kKeyChars + 4 + 8 + 8;
 
-// The LUT of (size, sampleCount) from memory, else from disk, else built (and written).
+// The active fp16 store rules as one number for the keys: 0 for the reference's rules (the keys
+// written before profiles existed), else one code per combination.
+int halfStoreCode() {
+    const raster::HalfStore& store = raster::halfStore();
+    if (store == raster::HalfStore{}) return 0;
+    return 1 + static_cast<int>(store.rounding) + 2 * static_cast<int>(store.overflow) +
+           8 * static_cast<int>(store.infinity) + 32 * static_cast<int>(store.flushSubnormals);
+}
+
+// The LUT of (size, sampleCount) under the active fp16 store rules from memory, else from disk, else built (and written).
 const raster::Image<shading::Rg32f>& lutFor(const shading::IblSizes& sizes, const std::string& dir) {
-    const std::pair<int, int> id{sizes.brdfLut, sizes.sampleCount};
+    const std::tuple<int, int, int> id{sizes.brdfLut, sizes.sampleCount, halfStoreCode()};
     if (auto it = gLuts.find(id); it != gLuts.end()) return it->second;
     const std::string key = brdfLutCacheKey(sizes);
     const std::string file = dir.empty() ? std::string() : dir + "/brdf-lut-" + key + ".bin";
@@ -188,14 +198,6 @@ std::optional<shading::IblMaps> loadFromDisk(const std::string& file, const std:
     }
 }
 
-// The active fp16 store rules as one number for the keys: 0 for the reference's rules (the keys
-// written before profiles existed), else one code per combination.
-int halfStoreCode() {
-    const raster::HalfStore& store = raster::halfStore();
-    if (store == raster::HalfStore{}) return 0;
-    return 1 + static_cast<int>(store.rounding) + 2 * static_cast<int>(store.overflow) +
-           8 * static_cast<int>(store.infinity) + 32 * static_cast<int>(store.flushSubnormals);
-}
 
 }  // namespace
 

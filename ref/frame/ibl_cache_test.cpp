@@ -1,5 +1,7 @@
 #include "ref/frame/ibl_cache.h"
 
+#include "raster/formats.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -107,6 +109,27 @@ TEST(IblCache, BrdfLutFileIsSharedAcrossEnvironments) {
 }
 
 // The key is the content: same pixels give the same key, one changed pixel or other sizes do not.
+// The maps and the BRDF LUT are stored through the active fp16 rules (an implementation profile's):
+// in one process, maps built under other rules are never handed out, from memory or from disk.
+TEST(IblCache, StoreRulesAreInTheKeysAndTheProcessCopies) {
+    freshCacheDir("rules");
+    clearIblMemoryCache();
+    const EnvironmentImage img = gradient(0.7f);
+    const IblCacheResult reference = iblForEnvironment("test:rules", img, smallSizes());
+    const std::string referenceLutKey = brdfLutCacheKey(smallSizes());
+    raster::setHalfStore({raster::HalfRounding::NearestEven, raster::HalfOverflow::Infinity, raster::HalfOverflow::Infinity, false});
+    const IblCacheResult nearest = iblForEnvironment("test:rules", img, smallSizes());
+    const shading::IblMaps direct = shading::buildIbl(img, smallSizes());
+    const std::string nearestLutKey = brdfLutCacheKey(smallSizes());
+    raster::setHalfStore({});
+    EXPECT_EQ(nearest.source, IblSource::Built);
+    EXPECT_NE(referenceLutKey, nearestLutKey);
+    expectSameBits(*nearest.maps, direct);
+    EXPECT_NE(nearest.maps->brdfLut.pixels, reference.maps->brdfLut.pixels);
+    // Back under the reference's rules: the reference's maps again.
+    EXPECT_EQ(iblForEnvironment("test:rules", img, smallSizes()).maps.get(), reference.maps.get());
+}
+
 TEST(IblCache, KeyIsContentAndSizes) {
     const EnvironmentImage a = gradient(0.25f);
     EnvironmentImage b = a;
