@@ -165,19 +165,25 @@ void dofReference(const DofParams& params, float clearDepthMetres, ImageView<con
     });
 }
 
+std::size_t dofScratchFloats(int width, int height) {
+    return 5 * static_cast<std::size_t>(width) * height + kDofPlanePadding;
+}
+
 void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16f> hdrIn,
-         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, ImageView<Rgba16f> hdrOut) {
+         ImageView<const std::uint8_t> backgroundMask, ImageView<const float> viewDepth, DofScratch& scratch,
+         ImageView<Rgba16f> hdrOut) {
     if (!checkDof(params, clearDepthMetres, hdrIn, backgroundMask, viewDepth, hdrOut)) return;
 
-    // hdrIn as float32 planes (exact), the mask as 0/1 ints and each pixel's CoC (0 on character
-    // pixels), so the vector gather reads plain arrays (post/dof_simd.h).
+    // hdrIn as float32 planes (exact) and each pixel's CoC (−1 on character pixels), so the
+    // vector gather reads plain arrays (post/dof_simd.h). The scratch keeps its pages between
+    // calls: resizing within the capacity allocates and touches nothing.
     const int w = hdrIn.width, h = hdrIn.height;
     const std::size_t n = static_cast<std::size_t>(w) * h;
-    raster::PixelVector<float> planes(5 * n + kDofPlanePadding);
-    raster::PixelVector<std::int32_t> background(n + kDofPlanePadding);
-    float *r = planes.data(), *g = r + n, *b = g + n, *a = b + n, *coc = a + n;
+    const std::size_t size = dofScratchFloats(w, h);
+    if (scratch.planes.capacity() < size) scratch.planes = raster::PixelVector<float>();  // no copy of stale planes
+    scratch.planes.resize(size);
+    float *r = scratch.planes.data(), *g = r + n, *b = g + n, *a = b + n, *coc = a + n;
     std::fill(coc + n, coc + n + kDofPlanePadding, 0.0f);
-    std::fill(background.data() + n, background.data() + n + kDofPlanePadding, 0);
     ohref::parallelRows(h, [&](int y) {
         const std::size_t row = static_cast<std::size_t>(y) * w;
         for (int x = 0; x < w; ++x) {
@@ -186,15 +192,13 @@ void dof(const DofParams& params, float clearDepthMetres, ImageView<const Rgba16
             g[row + x] = c.g.toFloat();
             b[row + x] = c.b.toFloat();
             a[row + x] = c.a.toFloat();
-            const bool isBackground = backgroundMask(x, y) != 0;
-            background[row + x] = isBackground ? 1 : 0;
-            coc[row + x] = isBackground ? pixelCoc(params, clearDepthMetres, viewDepth(x, y)) : 0.0f;
+            coc[row + x] = backgroundMask(x, y) != 0 ? pixelCoc(params, clearDepthMetres, viewDepth(x, y)) : -1.0f;
         }
     });
 
     // Gather each background pixel whose CoC is > 0; copy the others. One writer per pixel.
     const UnitSpiral spiral = unitSpiral();
-    const DofRowArgs args{r, g, b, a, background.data(), coc, w, h, spiral.radius.data(), spiral.cosTheta.data(),
+    const DofRowArgs args{r, g, b, a, coc, w, h, spiral.radius.data(), spiral.cosTheta.data(),
                           spiral.sinTheta.data(), hdrIn.data, hdrIn.stride, hdrOut.data, hdrOut.stride};
     ohref::parallelRows(h, [&](int y) { dofRowSimd(args, y); });
 }

@@ -43,6 +43,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace ohref::post {
@@ -66,13 +67,24 @@ float circleOfConfusion(const DofParams& params, float viewDepthMetres);
 // r = sqrt((i + 0.5)/n)·radiusPx, θ = i·2.399963230, (r·cos θ, r·sin θ) in float32.
 glm::vec2 goldenSpiralTap(int i, int n, float radiusPx);
 
+// The vector gather's scratch: hdrIn as float32 r, g, b and a planes and each pixel's CoC (−1 on
+// character pixels, so one plane also classifies a tap's nearest pixel), each width × height,
+// then padding (post/dof_simd.h). dof (re)sizes it within its capacity and never shrinks it: a
+// caller that keeps one (the frame, ref/frame/frame_passes.h) allocates nothing per call.
+struct DofScratch {
+    raster::PixelVector<float> planes;
+};
+
+// The floats a DofScratch holds for a width × height pass (the memory plan counts them).
+std::size_t dofScratchFloats(int width, int height);
+
 // The pass. All views must have the same size (checked; abort on mismatch), hdrOut must not be
 // hdrIn, params must be finite with focalRange > 0 and maxBlur ≥ 0 (checked).
 // backgroundMask: 1 = background (the clear colour or a background mesh), 0 = character.
 // The gather runs in the best vector form the CPU has (post/dof_simd.h), with dofReference's bits.
 void dof(const DofParams& params, float clearDepthMetres, raster::ImageView<const raster::Rgba16f> hdrIn,
          raster::ImageView<const std::uint8_t> backgroundMask, raster::ImageView<const float> viewDepth,
-         raster::ImageView<raster::Rgba16f> hdrOut);
+         DofScratch& scratch, raster::ImageView<raster::Rgba16f> hdrOut);
 
 // The scalar pass, one pixel at a time: the reference the vector form is tested against.
 void dofReference(const DofParams& params, float clearDepthMetres, raster::ImageView<const raster::Rgba16f> hdrIn,

@@ -67,8 +67,8 @@ void gatherVector(const DofRowArgs& a, int x0, int y, int n) {
         // NEAREST, CLAMP_TO_EDGE: is the tap's pixel background?
         const VI mx = hn::Min(hn::Max(floorToInt(df, px), zero), lastX);
         const VI my = hn::Min(hn::Max(floorToInt(df, py), zero), lastY);
-        const VI m = hn::GatherIndex(di, a.background, hn::Add(hn::Mul(my, widthI), mx));
-        const auto counts = hn::And(hn::RebindMask(df, hn::Ne(m, zero)), active);
+        const VF m = hn::GatherIndex(df, a.coc, hn::Add(hn::Mul(my, widthI), mx));
+        const auto counts = hn::And(hn::Ge(m, hn::Zero(df)), active);
         if (hn::AllFalse(df, counts)) continue;
         // LINEAR, CLAMP_TO_EDGE at p − 0.5
         const VF x = hn::Sub(px, half), yy = hn::Sub(py, half);

@@ -15,7 +15,8 @@
 
 namespace ohref::post {
 
-// Planes are width × height, row-major, tightly packed, followed by kDofPlanePadding zeros.
+// Planes are width × height, row-major, tightly packed; the CoC plane is followed by
+// kDofPlanePadding zeros (a vector's lanes past the last pixel read 0: nothing to gather).
 inline constexpr int kDofPlanePadding = 64;
 
 struct DofRowArgs {
@@ -23,8 +24,9 @@ struct DofRowArgs {
     const float* g;
     const float* b;
     const float* a;
-    const std::int32_t* background;  // backgroundMask as 0/1
-    const float* coc;                // per pixel: the CoC of a background pixel, 0 elsewhere
+    // Per pixel: the CoC of a background pixel (finite, ≥ 0: maxBlur·saturate), −1 on character
+    // pixels; coc ≥ 0 is the background test of a tap's nearest pixel.
+    const float* coc;
     int width, height;
     const float* radius;  // the unit spiral (kDofTaps each)
     const float* cosTheta;

@@ -31,7 +31,8 @@ struct Frame {
 
 Image<Rgba16f> run(const DofParams& params, const Frame& f, float clearDepth = 100.0f) {
     Image<Rgba16f> out(f.colour.width, f.colour.height);
-    dof(params, clearDepth, f.colour.view(), f.mask.view(), f.depth.view(), out.view());
+    DofScratch scratch;
+    dof(params, clearDepth, f.colour.view(), f.mask.view(), f.depth.view(), scratch, out.view());
     return out;
 }
 
@@ -207,6 +208,35 @@ TEST(Dof, OneThreadMatchesMany) {
     tbb::task_arena(1).execute([&] { one = run(DofParams{}, f); });
     for (int y = 0; y < 70; ++y)
         for (int x = 0; x < 40; ++x) ASSERT_EQ(one(x, y), many(x, y)) << "pixel (" << x << ", " << y << ")";
+}
+
+// post/dof.h DofScratch: one scratch reused across calls, first for a larger frame with other
+// content, then for a smaller one and again for that one, gives the bits of a fresh scratch, and
+// the repeated call keeps the planes where they were (it allocates nothing).
+TEST(Dof, ReusedScratchGivesFreshScratchBits) {
+    const Frame big(53, 31, hdr(9.0f, 8.0f, 7.0f), 0.3f);
+    Frame frame(40, 24, hdr(0, 0, 0), 100.0f);
+    for (int y = 0; y < frame.colour.height; ++y)
+        for (int x = 0; x < frame.colour.width; ++x) {
+            frame.colour(x, y) = pattern(x, y);
+            frame.mask(x, y) = ((x / 5 + y / 7) % 3) ? 1 : 0;
+            frame.depth(x, y) = 0.5f + 0.07f * static_cast<float>(x + y);
+        }
+    const Frame& f = frame;
+    const Image<Rgba16f> fresh = run(DofParams{}, f);
+    DofScratch scratch;
+    Image<Rgba16f> scratchOut(big.colour.width, big.colour.height);
+    dof(DofParams{}, 100.0f, big.colour.view(), big.mask.view(), big.depth.view(), scratch, scratchOut.view());
+    for (int pass = 0; pass < 2; ++pass) {
+        const float* planes = scratch.planes.data();
+        Image<Rgba16f> out(f.colour.width, f.colour.height);
+        dof(DofParams{}, 100.0f, f.colour.view(), f.mask.view(), f.depth.view(), scratch, out.view());
+        EXPECT_EQ(scratch.planes.data(), planes) << "call " << pass << " reallocated the scratch";
+        EXPECT_EQ(scratch.planes.size(), dofScratchFloats(f.colour.width, f.colour.height));
+        for (int y = 0; y < f.colour.height; ++y)
+            for (int x = 0; x < f.colour.width; ++x)
+                ASSERT_EQ(out(x, y), fresh(x, y)) << "call " << pass << ", pixel (" << x << ", " << y << ")";
+    }
 }
 
 }  // namespace

@@ -213,9 +213,11 @@ TEST(SimdTargets, DofMatchesReferenceOnEveryTarget) {
         const ScopedHalfStore scoped(store);
         Image<Rgba16f> expected(w, h);
         dofReference(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), expected.view());
+        DofScratch scratch;  // reused by every target, as the frame reuses it (stale planes)
         forEachTarget([&](const std::string& target) {
             Image<Rgba16f> got(w, h);
-            dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), got.view());
+            dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(),
+                scratch, got.view());
             expectSameImage(got, expected, target + (store == HalfStore{} ? "" : ", nearest-even store"));
         });
     }

@@ -245,8 +245,9 @@ BlurConstants blurConstants(const SssParams& params, SssDirection direction, Ima
 void decodePlanes(ImageView<const Rgb16f> in, ImageView<const std::uint8_t> skinMask, ImageView<const float> viewDepth,
                   SssPlanes& planes) {
     const std::size_t n = static_cast<std::size_t>(in.width) * in.height;
-    const std::size_t size = 4 * n + kSssPlanePadding;
-    if (planes.values.size() != size) planes.values = raster::PixelVector<float>(size);
+    const std::size_t size = sssPlaneFloats(in.width, in.height);
+    if (planes.values.capacity() < size) planes.values = raster::PixelVector<float>();  // no copy of stale planes
+    planes.values.resize(size);
     planes.width = in.width;
     planes.height = in.height;
     float* r = planes.values.data();
@@ -276,6 +277,10 @@ void sssBlurPassReference(const SssParams& params, SssDirection direction, Image
     raster::Image<raster::Rgb32f> decoded;
     decode(in, decoded);
     ssssBlurPass(k, in, {std::as_const(decoded).view(), skinMask, viewDepth}, out);
+}
+
+std::size_t sssPlaneFloats(int width, int height) {
+    return 4 * static_cast<std::size_t>(width) * height + kSssPlanePadding;
 }
 
 void sssBlurPass(const SssParams& params, SssDirection direction, ImageView<const Rgb16f> in,

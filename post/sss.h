@@ -41,6 +41,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -75,6 +76,10 @@ struct SssPlanes {
     raster::PixelVector<float> values;
     int width = 0, height = 0;
 };
+
+// The floats SssPlanes holds for a width × height pass. sssBlurPass resizes the planes within
+// their capacity (touching nothing), so a caller may reserve them for a later pass too.
+std::size_t sssPlaneFloats(int width, int height);
 
 struct SssScratch {
     raster::Image<raster::Rgb16f> horizontal;  // the temp RT; (re)sized by sssBlur

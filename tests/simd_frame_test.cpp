@@ -24,13 +24,32 @@ bool sameBytes(const raster::Image<T>& a, const raster::Image<T>& b) {
            std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(T)) == 0;
 }
 
-// docs/post.md "Vector forms": the same frame bytes whatever target the dispatch picks.
-TEST(SimdFrame, SameBitsOnEveryCompiledTarget) {
-    const Scene scene = builtinHuman();
+// The post passes' buffers and the final image of `frame` are `reference`'s bytes.
+void expectSamePostBuffers(const Frame& frame, const Frame& reference, const std::string& name) {
+    const FrameBuffers &a = frame.buffers, &b = reference.buffers;
+    EXPECT_TRUE(sameBytes(a.sssHorizontal, b.sssHorizontal)) << name;
+    EXPECT_TRUE(sameBytes(a.sssBlurred, b.sssBlurred)) << name;
+    EXPECT_TRUE(sameBytes(a.hdrSss, b.hdrSss)) << name;
+    EXPECT_TRUE(sameBytes(a.hdrBloom, b.hdrBloom)) << name;
+    EXPECT_TRUE(sameBytes(a.hdrDof, b.hdrDof)) << name;
+    EXPECT_TRUE(sameBytes(a.ldrTonemap, b.ldrTonemap)) << name;
+    EXPECT_TRUE(sameBytes(a.ldrFxaa, b.ldrFxaa)) << name;
+    EXPECT_TRUE(sameBytes(a.finalImage, b.finalImage)) << name;
+}
+
+// The built-in job at 192×108 with DoF on, so every vectorized pass runs.
+Job smallDofJob() {
     Job job = defaultJob();
     job.width = 192;
     job.height = 108;
     job.dof.enabled = true;
+    return job;
+}
+
+// docs/post.md "Vector forms": the same frame bytes whatever target the dispatch picks.
+TEST(SimdFrame, SameBitsOnEveryCompiledTarget) {
+    const Scene scene = builtinHuman();
+    const Job job = smallDofJob();
     const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
     ASSERT_GE(targets.size(), 2u) << "the scalar fallback and at least one x86 target";
     hwy::SetSupportedTargetsForTest(targets.back());  // the lowest: the scalar fallback
@@ -39,16 +58,27 @@ TEST(SimdFrame, SameBitsOnEveryCompiledTarget) {
     for (std::int64_t target : targets) {
         hwy::SetSupportedTargetsForTest(target);
         const Frame frame = renderFrame(scene, job);
-        const FrameBuffers &a = frame.buffers, &b = reference.buffers;
-        const std::string name = hwy::TargetName(target);
-        EXPECT_TRUE(sameBytes(a.sssHorizontal, b.sssHorizontal)) << name;
-        EXPECT_TRUE(sameBytes(a.sssBlurred, b.sssBlurred)) << name;
-        EXPECT_TRUE(sameBytes(a.hdrSss, b.hdrSss)) << name;
-        EXPECT_TRUE(sameBytes(a.hdrBloom, b.hdrBloom)) << name;
-        EXPECT_TRUE(sameBytes(a.hdrDof, b.hdrDof)) << name;
-        EXPECT_TRUE(sameBytes(a.ldrTonemap, b.ldrTonemap)) << name;
-        EXPECT_TRUE(sameBytes(a.ldrFxaa, b.ldrFxaa)) << name;
-        EXPECT_TRUE(sameBytes(a.finalImage, b.finalImage)) << name;
+        expectSamePostBuffers(frame, reference, hwy::TargetName(target));
+    }
+    hwy::SetSupportedTargetsForTest(0);
+}
+
+// ref/frame/frame.h FrameScratch: one scratch kept across frames (first a larger canvas, then the
+// small frame on every target, its planes stale from the previous frame) gives the bytes of
+// frames that each make their own.
+TEST(SimdFrame, ScratchKeptAcrossFramesSameBits) {
+    const Scene scene = builtinHuman();
+    const Job job = smallDofJob();
+    const Frame reference = renderFrame(scene, job);
+    FrameScratch scratch;
+    Job larger = job;
+    larger.width = 256;
+    larger.height = 144;
+    ASSERT_FALSE(renderFrame(scene, larger, nullptr, scratch).buffers.hdrDof.empty()) << "DoF ran";
+    for (std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+        hwy::SetSupportedTargetsForTest(target);
+        const Frame frame = renderFrame(scene, job, nullptr, scratch);
+        expectSamePostBuffers(frame, reference, hwy::TargetName(target));
     }
     hwy::SetSupportedTargetsForTest(0);
 }

@@ -79,9 +79,10 @@ int commandBench(const RenderOptions& o, int frames, const std::string& jsonOut)
     std::vector<std::string> order;
     std::vector<double> totals;
     withThreads(o.threads, [&] {
+        FrameScratch scratch;  // kept across the frames, as a render loop keeps its scratch
         for (int i = -1; i < frames; ++i) {
             const Stopwatch watch;
-            const Frame frame = renderFrame(loaded.scene, job, ibl.get());
+            const Frame frame = renderFrame(loaded.scene, job, ibl.get(), scratch);
             const double ms = watch.ms();
             if (i < 0) continue;  // warm-up
             totals.push_back(ms);

@@ -222,7 +222,8 @@ Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, 
     frame.supersample = job.supersample;
     frame.shadingWidth = frame.internalWidth * job.supersample;
     frame.shadingHeight = frame.internalHeight * job.supersample;
-    FrameContext c(scene, job, ibl, request.given, frame);
+    FrameScratch ownScratch;
+    FrameContext c(scene, job, ibl, request.given, frame, request.scratch ? *request.scratch : ownScratch);
     const std::vector<FramePass> passes = framePassList(job);
     std::vector<PassDesc> descs;
     for (const FramePass& p : passes) descs.push_back(describe(p));
@@ -265,6 +266,12 @@ Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, 
 }
 
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl) { return runFrame(scene, job, ibl, {}); }
+
+Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch) {
+    FrameRequest request;
+    request.scratch = &scratch;
+    return runFrame(scene, job, ibl, request);
+}
 
 std::span<const std::byte> frameBufferBytes(const Frame& frame, std::string_view name) {
     const std::optional<BufferId> id = findBufferId(name);

@@ -28,6 +28,8 @@
 #include "ref/pose/posed_vertices.h"
 #include "ref/scene/scene.h"
 #include "post/bloom.h"
+#include "post/dof.h"
+#include "post/sss.h"
 #include "shading/ibl.h"
 #include "shading/shadow.h"
 
@@ -162,11 +164,21 @@ struct GivenBuffer {
 };
 using GivenBuffers = std::map<std::string, GivenBuffer>;
 
+// Scratch a caller may keep across frames of one size (bench renders the job again and again): the
+// float planes the SSS blur and then DoF decode their inputs into, one allocation that moves to
+// the pass running (ref/frame/frame_passes.cpp). A frame given none makes its own, whose fresh
+// pages the kernel zeroes as the passes first touch them. Never changes the output.
+struct FrameScratch {
+    post::SssPlanes sssDecoded;
+    post::DofScratch dof;
+};
+
 struct FrameRequest {
     int first = 0;   // framePasses index of the first pass of the range
     int last = -1;   // one past the last; −1: to the end
     const GivenBuffers* given = nullptr;
     std::function<void(int ordinal)> onPass;  // called before each pass that runs, 0, 1, …, in order
+    FrameScratch* scratch = nullptr;          // null: the frame's own
 };
 
 // Runs passesToRun of the request (ibl: as renderFrame; it is read only by the forward pass).
@@ -182,5 +194,7 @@ std::span<const std::byte> frameBufferBytes(const Frame& frame, std::string_view
 // no image-based light). The job's width/height are the canvas; the internal size is the
 // preset's. Runs in the caller's oneTBB arena; the result does not depend on its size.
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl = nullptr);
+// The same with the caller's scratch (FrameScratch), kept from one call to the next.
+Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch);
 
 }  // namespace ohref::ref

@@ -163,14 +163,37 @@ void runForward(FrameContext& c, const FramePass&) {
                           fresh(fb.skinMask, width, height).view(), fresh(fb.viewDepth, width, height).view()});
 }
 
+namespace {
+
+// The float planes of the SSS blur and of DoF are one allocation, reserved for the larger of the
+// two, which `planes` takes from the other pass (DoF runs after the blur; the next frame's blur
+// takes it back): the pages the blur touched serve DoF, and a FrameScratch kept across frames
+// serves both without a fresh page (a fresh 1080p plane set costs several ms of the kernel
+// zeroing it). Reserving touches nothing, so a frame without DoF pays nothing for its share.
+void takePostPlanes(FrameContext& c, raster::PixelVector<float>& planes) {
+    raster::PixelVector<float>& other =
+        &planes == &c.scratch.sssDecoded.values ? c.scratch.dof.planes : c.scratch.sssDecoded.values;
+    if (planes.capacity() == 0) planes.swap(other);
+    const Frame& f = c.frame;
+    const std::size_t floats = std::max(post::sssPlaneFloats(f.shadingWidth, f.shadingHeight),
+                                        post::dofScratchFloats(f.internalWidth, f.internalHeight));
+    if (planes.capacity() < floats) {
+        planes = raster::PixelVector<float>();  // a new size: no copy of the old planes
+        planes.reserve(floats);
+    }
+}
+
+}  // namespace
+
 void runSssBlur(FrameContext& c, const FramePass& p) {
     FrameBuffers& fb = c.fb();
     checkSkinDepths(c);
+    takePostPlanes(c, c.scratch.sssDecoded.values);
     const bool vertical = p.pass == PassId::SssBlurV;
     const raster::Image<raster::Rgb16f>& in = imageOf<raster::Rgb16f>(fb, p.inputs[0]);
     raster::Image<raster::Rgb16f>& out = fresh(imageOf<raster::Rgb16f>(fb, p.outputs[0]), in.width, in.height);
     post::sssBlurPass(sssParams(c.job), vertical ? post::SssDirection::Vertical : post::SssDirection::Horizontal, in.view(),
-                      cview(fb.skinMask), cview(fb.viewDepth), c.sssDecoded, out.view());
+                      cview(fb.skinMask), cview(fb.viewDepth), c.scratch.sssDecoded, out.view());
 }
 
 void runSssComposite(FrameContext& c, const FramePass& p) {
@@ -230,8 +253,10 @@ void runDofMask(FrameContext& c, const FramePass&) {
 void runDof(FrameContext& c, const FramePass& p) {
     FrameBuffers& fb = c.fb();
     const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
+    takePostPlanes(c, c.scratch.dof.planes);
     post::dof(post::DofParams{c.job.dof.focalDistance, c.job.dof.focalRange, c.job.dof.maxBlur}, c.job.camera.far, hdr.view(),
-              cview(fb.backgroundMask), cview(imageOf<float>(fb, p.inputs[1])), fresh(fb.hdrDof, hdr.width, hdr.height).view());
+              cview(fb.backgroundMask), cview(imageOf<float>(fb, p.inputs[1])), c.scratch.dof,
+              fresh(fb.hdrDof, hdr.width, hdr.height).view());
 }
 
 void runTonemap(FrameContext& c, const FramePass& p) {

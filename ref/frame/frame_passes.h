@@ -30,10 +30,10 @@ struct FrameContext {
     bool drawsBuilt = false, forwardDrawsBuilt = false, assembled = false;
     std::vector<raster::DrawCall> draws;
     std::vector<shading::ForwardDraw> forwardDraws;
-    post::SssPlanes sssDecoded;  // the SSS blur's float planes, shared by both directions
+    FrameScratch& scratch;  // the SSS blur's float planes (shared by both directions), then DoF's
 
-    FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f)
-        : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)) {}
+    FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f, FrameScratch& sc)
+        : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)), scratch(sc) {}
     bool isGiven(BufferId id) const { return given && given->count(std::string(bufferName(id))); }
     FrameBuffers& fb() { return frame.buffers; }
 };

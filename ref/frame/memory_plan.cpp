@@ -1,5 +1,7 @@
 #include "ref/frame/memory_plan.h"
 
+#include "post/dof.h"
+#include "post/sss.h"
 #include "raster/setup.h"
 #include "ref/io/error.h"
 #include "shading/ibl.h"
@@ -120,17 +122,21 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
         }
     plan.items.push_back({"frame buffers", held});
 
-    // The largest transient: the shadow pass's visibility buffer, the SSS blur's float copy, or
-    // the writer's conversions.
+    // The largest transient: the shadow pass's visibility buffer, the float planes of the SSS blur
+    // and DoF (one allocation, ref/frame/frame_passes.cpp), or the writer's conversions.
     const BufferDesc* shadow = findBuffer(buffers, bufferName(BufferId::ShadowDepth));
     const BufferDesc* shaded = findBuffer(buffers, bufferName(BufferId::HdrColor));
     const bool sss = anyRuns([](const PassRow& p) { return p.group == GroupId::Sss; });
+    const bool dof = anyRuns([](const PassRow& p) { return p.id == PassId::Dof; });
     const std::uint64_t shadowScratch = static_cast<std::uint64_t>(shadow->width) * shadow->height * 8;
-    // r, g, b and the skin depth as float planes (post::SssPlanes)
-    const std::uint64_t sssScratch = sss ? static_cast<std::uint64_t>(shaded->width) * shaded->height * 4 * sizeof(float) : 0;
+    // post::SssPlanes (r, g, b and the skin depth) and post::DofScratch (r, g, b, a and the CoC)
+    const BufferDesc* internal = findBuffer(buffers, bufferName(BufferId::HdrDof));
+    const std::uint64_t sssScratch =
+        sizeof(float) * std::max<std::uint64_t>(sss ? post::sssPlaneFloats(shaded->width, shaded->height) : 0,
+                                                dof ? post::dofScratchFloats(internal->width, internal->height) : 0);
     const std::uint64_t transient = std::max({shadowScratch, sssScratch, written});
     plan.items.push_back({transient == written ? "writing the EXR (conversions)"
-                          : transient == sssScratch ? "the SSS blur's float copy"
+                          : transient == sssScratch ? "the float planes of the SSS blur and DoF"
                                                     : "the shadow pass's visibility buffer",
                           transient});
     return plan;
