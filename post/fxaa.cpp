@@ -1,4 +1,5 @@
 #include "post/fxaa.h"
+#include "post/fxaa_simd.h"
 #include "raster/check.h"
 #include "raster/parallel.h"
 
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace ohref::post {
 
@@ -54,19 +56,27 @@ float floorSmall(float x) {
 // off the image, so floorSmall and the float → int conversions are exact. The fetches are forced
 // inline: GCC -O2 keeps them out of line, and inlining them takes a 1920×1080 pass from about 260 to
 // 100 ms on 2 cores (same bits).
+// One axis of it: the clamped texel indices floor(x), floor(x) + 1 and the fraction α = x − floor(x)
+// of x = uv·size − 0.5 (the vector early exit's column and row tables are made of these).
+struct Axis {
+    int i0, i1;
+    float frac;
+};
+
+[[gnu::always_inline]] inline Axis axisFootprint(float uv, float size, int texels) {
+    const float x = (uv * size) - 0.5f;
+    const float f = floorSmall(x);
+    return {std::clamp(static_cast<int>(f), 0, texels - 1), std::clamp(static_cast<int>(f) + 1, 0, texels - 1), x - f};
+}
+
 [[gnu::always_inline]] inline Footprint footprint(const Sampler& s, Float2 uv) {
-    const float x = (uv.x * s.width) - 0.5f;
-    const float y = (uv.y * s.height) - 0.5f;
-    const float fx = floorSmall(x), fy = floorSmall(y);
-    const float a = x - fx, b = y - fy;
-    const int w = s.image.width, h = s.image.height;
-    const int i0 = std::clamp(static_cast<int>(fx), 0, w - 1);
-    const int i1 = std::clamp(static_cast<int>(fx) + 1, 0, w - 1);
-    const int r0 = h - 1 - std::clamp(static_cast<int>(fy), 0, h - 1);
-    const int r1 = h - 1 - std::clamp(static_cast<int>(fy) + 1, 0, h - 1);
-    const raster::Rgba8* row0 = s.image.row(r0).data();
-    const raster::Rgba8* row1 = s.image.row(r1).data();
-    return {row0 + i0,           row0 + i1,         row1 + i0,          row1 + i1,
+    const Axis ax = axisFootprint(uv.x, s.width, s.image.width);
+    const Axis ay = axisFootprint(uv.y, s.height, s.image.height);
+    const float a = ax.frac, b = ay.frac;
+    const int h = s.image.height;
+    const raster::Rgba8* row0 = s.image.row(h - 1 - ay.i0).data();
+    const raster::Rgba8* row1 = s.image.row(h - 1 - ay.i1).data();
+    return {row0 + ax.i0,           row0 + ax.i1,     row1 + ax.i0,       row1 + ax.i1,
             (1.0f - a) * (1.0f - b), a * (1.0f - b), (1.0f - a) * b, a * b};
 }
 
@@ -284,16 +294,77 @@ Float2 rcpFrame(int width, int height) {
     return {1.0f / static_cast<float>(width), 1.0f / static_cast<float>(height)};
 }
 
+raster::Rgba8 storeUnorm8(const raster::Rgba32f& c) {
+    return {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b), raster::toUnorm8(c.a)};
+}
+
+// The scalar pass, one pixel at a time.
 template <class Preset, bool kGreenLuma>
-void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
+void fxaaRowsReference(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
     const Float2 rcp = rcpFrame(ldrOut.width, ldrOut.height);
     // Filter each row; every pixel has one writer, and the input is never written.
     ohref::parallelRows(ldrOut.height, [&](int y) {
         raster::Rgba8* out = ldrOut.row(y).data();
-        for (int x = 0; x < ldrOut.width; ++x) {
-            const raster::Rgba32f c = fxaaPixelShader<Preset, kGreenLuma>(
-                params, tex, pixelCentreUv(x, y, ldrOut.width, ldrOut.height), rcp, nullptr);
-            out[x] = {raster::toUnorm8(c.r), raster::toUnorm8(c.g), raster::toUnorm8(c.b), raster::toUnorm8(c.a)};
+        for (int x = 0; x < ldrOut.width; ++x)
+            out[x] = storeUnorm8(fxaaPixelShader<Preset, kGreenLuma>(
+                params, tex, pixelCentreUv(x, y, ldrOut.width, ldrOut.height), rcp, nullptr));
+    });
+}
+
+// The x halves of the early exit's five fetches, per column, for the offsets ox = −1, 0, +1: the
+// uv of fetchLumaOff (pos.x + ox·rcp.x; ox = 0 is pos.x itself) through axisFootprint.
+struct ColumnTables {
+    std::vector<std::int32_t> i0[3], i1[3];
+    std::vector<float> frac[3];
+    ColumnTables(const Sampler& tex, Float2 rcp) {
+        const int w = tex.image.width, h = tex.image.height;
+        for (int o = 0; o < 3; ++o) {
+            i0[o].assign(w + kFxaaColumnPadding, 0);
+            i1[o].assign(w + kFxaaColumnPadding, 0);
+            frac[o].assign(w + kFxaaColumnPadding, 0.0f);
+            for (int x = 0; x < w; ++x) {
+                const Float2 pos = pixelCentreUv(x, 0, w, h);
+                const Axis a = axisFootprint(pos.x + (static_cast<float>(o - 1) * rcp.x), tex.width, w);
+                i0[o][x] = a.i0;
+                i1[o][x] = a.i1;
+                frac[o][x] = a.frac;
+            }
+        }
+    }
+    FxaaColumns view() const {
+        return {{i0[0].data(), i0[1].data(), i0[2].data()}, {i1[0].data(), i1[1].data(), i1[2].data()},
+                {frac[0].data(), frac[1].data(), frac[2].data()}};
+    }
+};
+
+// The pass: the early exit of each run of a row as vectors (post/fxaa_simd.h), which store the
+// centre fetch of the pixels that exit; the others run the scalar shader, whose first block gives
+// the same decision.
+template <class Preset, bool kGreenLuma>
+void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<raster::Rgba8> ldrOut) {
+    const int w = ldrOut.width, h = ldrOut.height;
+    const Float2 rcp = rcpFrame(w, h);
+    const ColumnTables columns(tex, rcp);
+    ohref::parallelRows(h, [&](int y) {
+        // The y halves for the offsets oy = −1, 0, +1 (GL rows, mapped to image rows)
+        FxaaEarlyExitArgs args{columns.view(), {}, params.edgeThreshold, params.edgeThresholdMin, kGreenLuma};
+        const Float2 pos = pixelCentreUv(0, y, w, h);
+        for (int o = 0; o < 3; ++o) {
+            const Axis a = axisFootprint(pos.y + (static_cast<float>(o - 1) * rcp.y), tex.height, h);
+            args.rows[o] = {tex.image.row(h - 1 - a.i0).data(), tex.image.row(h - 1 - a.i1).data(), a.frac};
+        }
+        raster::Rgba8* out = ldrOut.row(y).data();
+        std::uint8_t exits[kFxaaChunk];
+        float rgbyM[4][kFxaaChunk];
+        for (int x0 = 0; x0 < w; x0 += kFxaaChunk) {
+            const int n = std::min(kFxaaChunk, w - x0);
+            fxaaEarlyExitSimd(args, x0, n, exits, rgbyM);
+            for (int i = 0; i < n; ++i) {
+                const int x = x0 + i;
+                out[x] = exits[i] ? storeUnorm8({rgbyM[0][i], rgbyM[1][i], rgbyM[2][i], rgbyM[3][i]})
+                                  : storeUnorm8(fxaaPixelShader<Preset, kGreenLuma>(params, tex, pixelCentreUv(x, y, w, h),
+                                                                                    rcp, nullptr));
+            }
         }
     });
 }
@@ -322,10 +393,12 @@ raster::Rgba32f fxaaPixel(const FxaaParams& params, raster::ImageView<const rast
     });
 }
 
-void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
-          raster::ImageView<raster::Rgba8> ldrOut) {
+namespace {
+
+// The pass's checks; false when there is nothing to do (an empty image).
+bool checkFxaa(raster::ImageView<const raster::Rgba8> ldrIn, raster::ImageView<raster::Rgba8> ldrOut) {
     OHREF_CHECK(ldrIn.width == ldrOut.width && ldrIn.height == ldrOut.height, "fxaa: the output has the LDR input's size");
-    if (ldrIn.width == 0 || ldrIn.height == 0) return;
+    if (ldrIn.width == 0 || ldrIn.height == 0) return false;
     // FXAA reads neighbours (up to 31 texels away), so it cannot run in place.
     const raster::Rgba8* inBegin = ldrIn.data;
     const raster::Rgba8* inEnd = ldrIn.data + (ldrIn.height - 1) * ldrIn.stride + ldrIn.width;
@@ -333,9 +406,33 @@ void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn
     const raster::Rgba8* outEnd = ldrOut.data + (ldrOut.height - 1) * ldrOut.stride + ldrOut.width;
     const bool overlap = std::less<const raster::Rgba8*>()(inBegin, outEnd) && std::less<const raster::Rgba8*>()(outBegin, inEnd);
     OHREF_CHECK(!overlap, "fxaa: the output does not overlap the input (the pass cannot run in place)");
+    return true;
+}
+
+// The pass, with the vector early exit or entirely scalar.
+template <bool kVector>
+void runFxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn, raster::ImageView<raster::Rgba8> ldrOut) {
+    if (!checkFxaa(ldrIn, ldrOut)) return;
     const std::array<float, 256> unorm = unormTable();
     const Sampler tex{ldrIn, static_cast<float>(ldrIn.width), static_cast<float>(ldrIn.height), &unorm};
-    dispatch(params, [&]<class Preset, bool kGreenLuma>() { fxaaRows<Preset, kGreenLuma>(params, tex, ldrOut); });
+    dispatch(params, [&]<class Preset, bool kGreenLuma>() {
+        if constexpr (kVector)
+            fxaaRows<Preset, kGreenLuma>(params, tex, ldrOut);
+        else
+            fxaaRowsReference<Preset, kGreenLuma>(params, tex, ldrOut);
+    });
+}
+
+}  // namespace
+
+void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
+          raster::ImageView<raster::Rgba8> ldrOut) {
+    runFxaa<true>(params, ldrIn, ldrOut);
+}
+
+void fxaaReference(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
+                   raster::ImageView<raster::Rgba8> ldrOut) {
+    runFxaa<false>(params, ldrIn, ldrOut);
 }
 
 }  // namespace ohref::post

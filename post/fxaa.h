@@ -65,7 +65,13 @@ raster::Rgba32f fxaaPixel(const FxaaParams& params, raster::ImageView<const rast
                           FxaaTrace* trace = nullptr);
 
 // The pass. ldrIn and ldrOut must have the same size and must not overlap (checked; abort).
+// The early exit runs in the best vector form the CPU has (post/fxaa_simd.h), with
+// fxaaReference's bits; the pixels past it run the scalar shader.
 void fxaa(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
           raster::ImageView<raster::Rgba8> ldrOut);
+
+// The scalar pass, one pixel at a time: the reference the vector form is tested against.
+void fxaaReference(const FxaaParams& params, raster::ImageView<const raster::Rgba8> ldrIn,
+                   raster::ImageView<raster::Rgba8> ldrOut);
 
 }  // namespace ohref::post

@@ -6,6 +6,7 @@
 
 #include "post/bloom.h"
 #include "post/dof.h"
+#include "post/fxaa.h"
 #include "post/half_simd.h"
 #include "post/sss.h"
 
@@ -220,6 +221,64 @@ TEST(SimdTargets, DofMatchesReferenceOnEveryTarget) {
                 scratch, got.view());
             expectSameImage(got, expected, target + (store == HalfStore{} ? "" : ", nearest-even store"));
         });
+    }
+}
+
+// Sets a unorm8 ties rule for the scope, then the default again.
+struct ScopedUnorm8Rounding {
+    explicit ScopedUnorm8Rounding(raster::Unorm8Rounding r) { raster::setUnorm8Rounding(r); }
+    ~ScopedUnorm8Rounding() { raster::setUnorm8Rounding(raster::Unorm8Rounding::NearestTiesUp); }
+};
+
+// An LDR image (luma in alpha and in green) with smooth gradients (early exits), hard-edged
+// blocks, hashed noise and a black patch (range 0), 301 wide: more than one kFxaaChunk run.
+Image<raster::Rgba8> fxaaProbeImage() {
+    const int w = 301, h = 29;
+    Image<raster::Rgba8> img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t key = static_cast<std::uint32_t>(y * w + x) * 4u + 7u;
+            int v = x < 100 ? (x + 2 * y) : x < 200 ? (((x / 9 + y / 5) % 2) ? 230 : 20) : static_cast<int>(255.0f * unit(key));
+            if (x >= 140 && x < 160 && y < 12) v = 0;
+            const auto c = static_cast<std::uint8_t>(std::min(v, 255));
+            img(x, y) = {static_cast<std::uint8_t>(255 - c), c, static_cast<std::uint8_t>(unit(key + 1) * 255.0f), c};
+        }
+    return img;
+}
+
+// post/fxaa_simd.h: the pass (vector early exit, scalar rest) gives fxaaReference's bytes on
+// every target, for both presets, luma from green, edgeThresholdMin 0 and NaN thresholds
+// (std::max's select, not the CPU's max: a NaN edgeThresholdMin never exits), under both unorm8
+// ties rules; both kinds of pixel occur.
+TEST(SimdTargets, FxaaMatchesReferenceOnEveryTarget) {
+    const Image<raster::Rgba8> ldr = fxaaProbeImage();
+    std::vector<FxaaParams> cases(6);
+    cases[1].preset = FxaaPreset::P15;
+    cases[2].lumaFromGreen = true;
+    cases[3].edgeThresholdMin = 0.0f;
+    cases[4].edgeThreshold = std::bit_cast<float>(0x7FC00000u);
+    cases[5].edgeThresholdMin = std::bit_cast<float>(0x7FC00000u);
+    int exits = 0, filtered = 0;
+    for (int y = 0; y < ldr.height; ++y)
+        for (int x = 0; x < ldr.width; ++x) {
+            FxaaTrace trace;
+            fxaaPixel(FxaaParams{}, ldr.view(), x, y, &trace);
+            ++(trace.earlyExit ? exits : filtered);
+        }
+    EXPECT_GT(exits, 1000);
+    EXPECT_GT(filtered, 1000);
+    for (raster::Unorm8Rounding rounding : {raster::Unorm8Rounding::NearestTiesUp, raster::Unorm8Rounding::NearestTiesEven}) {
+        const ScopedUnorm8Rounding scoped(rounding);
+        for (std::size_t c = 0; c < cases.size(); ++c) {
+            Image<raster::Rgba8> expected(ldr.width, ldr.height);
+            fxaaReference(cases[c], ldr.view(), expected.view());
+            forEachTarget([&](const std::string& target) {
+                Image<raster::Rgba8> got(ldr.width, ldr.height);
+                fxaa(cases[c], ldr.view(), got.view());
+                expectSameImage(got, expected, target + ", case " + std::to_string(c) +
+                                                   (rounding == raster::Unorm8Rounding::NearestTiesUp ? "" : ", ties even"));
+            });
+        }
     }
 }
 
