@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -60,30 +61,11 @@ Float4 load4(const Rgba16f& p) {
 
 // A row of RGBA16F render-target stores (docs/algorithms.md §7.7, §9.5): the float32 results of a
 // row, narrowed by the vector store (post/half_simd.h: raster::Half::fromFloat's bits, every rule).
-void storeRow(const std::vector<Float4>& row, Rgba16f* out) {
-    storeHalfRow(reinterpret_cast<const float*>(row.data()), &out[0].r.bits, 4 * row.size());
+void storeRow(const Float4* row, std::size_t n, Rgba16f* out) {
+    storeHalfRow(reinterpret_cast<const float*>(row), &out[0].r.bits, 4 * n);
 }
 
-// A level being read, widened to float32 once per pass: every half is a float32, so the taps read
-// the same values as from the fp16 texels, without converting each texel 8 to 20 times. Its
-// pages come from raster::allocatePixels like every image's (huge pages: a few page faults for
-// the 33 MB copy of a 1080p bright pass instead of eight thousand).
-struct FloatTexture {
-    raster::PixelVector<Float4> texels;  // the images' allocator: huge pages for a 1080p level
-    int width = 0;
-    int height = 0;
-
-    explicit FloatTexture(ImageView<const Rgba16f> src)
-        : texels(static_cast<std::size_t>(src.width) * src.height), width(src.width), height(src.height) {
-        static_assert(sizeof(Float4) == 4 * sizeof(float) && sizeof(Rgba16f) == 4 * sizeof(std::uint16_t));
-        forEachRow(height, [&](int y) {
-            const Rgba16f* in = src.row(y).data();
-            Float4* out = texels.data() + static_cast<std::size_t>(y) * width;
-            loadHalfRow(&in[0].r.bits, reinterpret_cast<float*>(out), 4 * static_cast<std::size_t>(width));
-        });
-    }
-    const Float4* row(int y) const { return texels.data() + static_cast<std::size_t>(y) * width; }
-};
+void storeRow(const std::vector<Float4>& row, Rgba16f* out) { storeRow(row.data(), row.size(), out); }
 
 // One axis of a LINEAR, CLAMP_TO_EDGE fetch (docs/algorithms.md §7.5): x = u·W − 0.5, i0 = floor(x),
 // α = x − i0, texels clamp(i0, 0, W − 1) and clamp(i0 + 1, 0, W − 1) with weights 1 − α and α
@@ -100,15 +82,6 @@ AxisTap axisTap(float u, int size) {
     const float alpha = x - f;
     const int i = static_cast<int>(f);
     return {std::clamp(i, 0, size - 1), std::clamp(i + 1, 0, size - 1), 1.0f - alpha, alpha};
-}
-
-// The bilinear blend mix(mix(t00, t10, α), mix(t01, t11, α), β), mix(a, b, t) = a·(1 − t) + b·t.
-Float4 bilinear(const FloatTexture& src, const AxisTap& tx, const AxisTap& ty) {
-    const Float4* r0 = src.row(ty.i0);
-    const Float4* r1 = src.row(ty.i1);
-    const Float4 top = (r0[tx.i0] * tx.w0) + (r0[tx.i1] * tx.w1);
-    const Float4 bottom = (r1[tx.i0] * tx.w0) + (r1[tx.i1] * tx.w1);
-    return (top * ty.w0) + (bottom * ty.w1);
 }
 
 // docs/algorithms.md §3.1 and §9.2: the halfpixel of the texture being read, h = offset·(0.5/W, 0.5/H).
@@ -142,20 +115,132 @@ std::vector<AxisTaps> columnTaps(int dstWidth, float h, int srcWidth) {
     return columns;
 }
 
+// A tap is the bilinear blend mix(mix(t00, t10, α), mix(t01, t11, α), β), mix(a, b, t) =
+// a·(1 − t) + b·t: two horizontal mixes of source rows, then the vertical one (tapRow).
+// The horizontal mixes, per source row: for x-offset o and source row r, h[x] = src(i0, r)·(1 − α)
+// + src(i1, r)·α with destination column x's axis tap at o, the same for every tap that reads row
+// r at that x-offset. One destination row's taps read a few neighbouring source rows, and each
+// source row serves several destination rows (2–3 for Down, 4–5 for Up), so a task of rows
+// computes each once, not once per tap and destination row. The task works in strips of
+// kStripColumns destination columns, so what it holds stays in the L2 cache and below the
+// allocator's fresh-page threshold: the source rows the strip reads, widened to float32 (exact),
+// and the mixes, both direct-mapped by row, kSlots rows each. A row that is not held is computed
+// again, so the values never depend on what was held, nor on the task's rows.
+constexpr int kStripColumns = 128;
+
+class HorizontalRows {
+public:
+    HorizontalRows(ImageView<const Rgba16f> src, const std::vector<AxisTaps>& columns)
+        : src_(src), columns_(columns), mixes_(static_cast<std::size_t>(kOffsets) * kSlots * kStripColumns) {}
+
+    // Starts the strip of destination columns [x0, x0 + n), n ≤ kStripColumns: forgets every row.
+    void beginStrip(int x0, int n) {
+        x0_ = x0;
+        n_ = n;
+        first_ = src_.width;
+        int last = 0;
+        for (int x = x0; x < x0 + n; ++x)
+            for (const AxisTap& t : columns_[static_cast<std::size_t>(x)].at) {
+                first_ = std::min({first_, t.i0, t.i1});
+                last = std::max({last, t.i0, t.i1});
+            }
+        span_ = last - first_ + 1;
+        if (source_.size() < static_cast<std::size_t>(kSlots) * span_) source_ = raster::PixelVector<Float4>(static_cast<std::size_t>(kSlots) * span_);
+        std::fill(std::begin(sourceTags_), std::end(sourceTags_), -1);
+        std::fill(std::begin(mixTags_), std::end(mixTags_), -1);
+    }
+
+    // The strip's mixes of source row r at x-offset o (index 0: column x0).
+    const Float4* row(Offset o, int r) {
+        const int slot = o * kSlots + r % kSlots;
+        Float4* out = mixes_.data() + static_cast<std::size_t>(slot) * kStripColumns;
+        if (mixTags_[slot] == r) return out;
+        const Float4* in = source(r);
+        for (int k = 0; k < n_; ++k) {
+            const AxisTap& t = columns_[static_cast<std::size_t>(x0_ + k)].at[o];
+            out[k] = (in[t.i0 - first_] * t.w0) + (in[t.i1 - first_] * t.w1);
+        }
+        mixTags_[slot] = r;
+        return out;
+    }
+
+private:
+    static constexpr int kSlots = 8;
+
+    // Source row r's columns [first_, first_ + span_) as float32 (every half is a float32).
+    const Float4* source(int r) {
+        const int slot = r % kSlots;
+        Float4* out = source_.data() + static_cast<std::size_t>(slot) * span_;
+        if (sourceTags_[slot] != r) {
+            static_assert(sizeof(Float4) == 4 * sizeof(float) && sizeof(Rgba16f) == 4 * sizeof(std::uint16_t));
+            loadHalfRow(&src_.row(r)[static_cast<std::size_t>(first_)].r.bits, reinterpret_cast<float*>(out),
+                        4 * static_cast<std::size_t>(span_));
+            sourceTags_[slot] = r;
+        }
+        return out;
+    }
+
+    ImageView<const Rgba16f> src_;
+    const std::vector<AxisTaps>& columns_;
+    raster::PixelVector<Float4> mixes_, source_;
+    int mixTags_[kOffsets * kSlots];
+    int sourceTags_[kSlots];
+    int x0_ = 0, n_ = 0, first_ = 0, span_ = 0;
+};
+
+// What a task of destination rows keeps: the horizontal rows and one strip of sums per tap group.
+struct RowScratch {
+    HorizontalRows horizontal;
+    Float4 sum[kStripColumns], diagonal[kStripColumns];
+    RowScratch(ImageView<const Rgba16f> src, const std::vector<AxisTaps>& columns) : horizontal(src, columns) {}
+};
+
+// Runs stripFn(y, x0, n, scratch) for every destination row y and strip [x0, x0 + n) of its
+// columns, in ohref::parallelRows's fixed chunks of rows (each chunk one task, strip by strip).
+template <class StripFn>
+void forEachRowStrip(int height, int width, ImageView<const Rgba16f> src, const std::vector<AxisTaps>& columns,
+                     const StripFn& stripFn) {
+    ohref::parallelFor(
+        tbb::blocked_range<int>(0, height, ohref::kRowsPerTask),
+        [&](const tbb::blocked_range<int>& rows) {
+            const auto scratch = std::make_unique<RowScratch>(src, columns);
+            for (int x0 = 0; x0 < width; x0 += kStripColumns) {
+                const int n = std::min(kStripColumns, width - x0);
+                scratch->horizontal.beginStrip(x0, n);
+                for (int y = rows.begin(); y != rows.end(); ++y) stripFn(y, x0, n, *scratch);
+            }
+        },
+        tbb::simple_partitioner());
+}
+
+// Tap (ox, oy) of every pixel of a strip: (top·(1 − β)) + (bottom·β) of the horizontal mixes of
+// its two source rows; combine(k, value) folds it into the strip's pixel k's sum.
+template <class Combine>
+void tapRow(HorizontalRows& horizontal, Offset ox, const AxisTap& ty, int n, const Combine& combine) {
+    const Float4* top = horizontal.row(ox, ty.i0);
+    const Float4* bottom = horizontal.row(ox, ty.i1);  // i1 is i0 or the next row: another slot
+    for (int k = 0; k < n; ++k) combine(k, (top[k] * ty.w0) + (bottom[k] * ty.w1));
+}
+
 // docs/algorithms.md §3.1 Up, before the store: the axis taps at ±2h (weight 1), then the diagonal
-// taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12. (KWin's
-// shader interleaves axis and diagonal taps around the circle; the engine's shader is not in the
-// spec, so §3.1's grouping is the reference. The orders differ by float32 round-off only.)
-Float4 kawaseUpTaps(const FloatTexture& texture, const AxisTaps& tx, const AxisTaps& ty) {
-    Float4 axis = bilinear(texture, tx.at[kMinus2], ty.at[kCentre]);
-    axis += bilinear(texture, tx.at[kPlus2], ty.at[kCentre]);
-    axis += bilinear(texture, tx.at[kCentre], ty.at[kPlus2]);
-    axis += bilinear(texture, tx.at[kCentre], ty.at[kMinus2]);
-    Float4 diagonal = bilinear(texture, tx.at[kMinus1], ty.at[kPlus1]);
-    diagonal += bilinear(texture, tx.at[kPlus1], ty.at[kPlus1]);
-    diagonal += bilinear(texture, tx.at[kPlus1], ty.at[kMinus1]);
-    diagonal += bilinear(texture, tx.at[kMinus1], ty.at[kMinus1]);
-    return (axis + (2.0f * diagonal)) / 12.0f;
+// taps at (±h.x, ±h.y) (weight 2), summed in the order §3.1 writes them, divided by 12, for a strip
+// of a destination row into scratch.sum (each pixel's sums in that order: the taps are the outer
+// loop). (KWin's shader interleaves axis and diagonal taps around the circle; the engine's shader
+// is not in the spec, so §3.1's grouping is the reference. The orders differ by float32 round-off only.)
+void kawaseUpStrip(RowScratch& scratch, const AxisTaps& ty, int n) {
+    Float4* axis = scratch.sum;
+    Float4* diagonal = scratch.diagonal;
+    const auto set = [](Float4* v) { return [v](int k, Float4 t) { v[k] = t; }; };
+    const auto add = [](Float4* v) { return [v](int k, Float4 t) { v[k] += t; }; };
+    tapRow(scratch.horizontal, kMinus2, ty.at[kCentre], n, set(axis));
+    tapRow(scratch.horizontal, kPlus2, ty.at[kCentre], n, add(axis));
+    tapRow(scratch.horizontal, kCentre, ty.at[kPlus2], n, add(axis));
+    tapRow(scratch.horizontal, kCentre, ty.at[kMinus2], n, add(axis));
+    tapRow(scratch.horizontal, kMinus1, ty.at[kPlus1], n, set(diagonal));
+    tapRow(scratch.horizontal, kPlus1, ty.at[kPlus1], n, add(diagonal));
+    tapRow(scratch.horizontal, kPlus1, ty.at[kMinus1], n, add(diagonal));
+    tapRow(scratch.horizontal, kMinus1, ty.at[kMinus1], n, add(diagonal));
+    for (int k = 0; k < n; ++k) axis[k] = (axis[k] + (2.0f * diagonal[k])) / 12.0f;
 }
 
 // Resizes img to w × h unless it already has that size (its pixels are then overwritten).
@@ -191,21 +276,19 @@ void bloomBrightPass(float threshold, ImageView<const Rgba16f> src, ImageView<Rg
 void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("down source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
-    const FloatTexture texture(src);
     const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
-    forEachRow(dst.height, [&](int y) {
+    forEachRowStrip(dst.height, dst.width, src, columns, [&](int y, int x0, int n, RowScratch& scratch) {
         const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
-        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
-        for (int x = 0; x < dst.width; ++x) {
-            const AxisTaps& tx = columns[static_cast<std::size_t>(x)];
-            Float4 sum = bilinear(texture, tx.at[kCentre], ty.at[kCentre]) * 4.0f;
-            sum += bilinear(texture, tx.at[kMinus1], ty.at[kMinus1]);
-            sum += bilinear(texture, tx.at[kPlus1], ty.at[kPlus1]);
-            sum += bilinear(texture, tx.at[kPlus1], ty.at[kMinus1]);
-            sum += bilinear(texture, tx.at[kMinus1], ty.at[kPlus1]);
-            row[static_cast<std::size_t>(x)] = sum / 8.0f;
-        }
-        storeRow(row, dst.row(y).data());
+        // Each pixel's sum in the shader's tap order: centre·4, then the four diagonals
+        Float4* sum = scratch.sum;
+        const auto add = [sum](int k, Float4 t) { sum[k] += t; };
+        tapRow(scratch.horizontal, kCentre, ty.at[kCentre], n, [sum](int k, Float4 t) { sum[k] = t * 4.0f; });
+        tapRow(scratch.horizontal, kMinus1, ty.at[kMinus1], n, add);
+        tapRow(scratch.horizontal, kPlus1, ty.at[kPlus1], n, add);
+        tapRow(scratch.horizontal, kPlus1, ty.at[kMinus1], n, add);
+        tapRow(scratch.horizontal, kMinus1, ty.at[kPlus1], n, add);
+        for (int k = 0; k < n; ++k) sum[k] = sum[k] / 8.0f;
+        storeRow(sum, static_cast<std::size_t>(n), dst.row(y).data() + x0);
     });
 }
 
@@ -213,13 +296,10 @@ void kawaseDown(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> d
 void kawaseUp(ImageView<const Rgba16f> src, float offset, ImageView<Rgba16f> dst) {
     checkNotEmpty("up source", src.width, src.height);
     const glm::vec2 h = halfpixel(src, offset);
-    const FloatTexture texture(src);
     const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
-    forEachRow(dst.height, [&](int y) {
-        const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
-        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
-        for (int x = 0; x < dst.width; ++x) row[static_cast<std::size_t>(x)] = kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty);
-        storeRow(row, dst.row(y).data());
+    forEachRowStrip(dst.height, dst.width, src, columns, [&](int y, int x0, int n, RowScratch& scratch) {
+        kawaseUpStrip(scratch, axisTaps(texelCentre(y, dst.height), h.y, src.height), n);
+        storeRow(scratch.sum, static_cast<std::size_t>(n), dst.row(y).data() + x0);
     });
 }
 
@@ -230,15 +310,12 @@ void kawaseUpAdd(ImageView<const Rgba16f> src, float offset, ImageView<const Rgb
     checkNotEmpty("up source", src.width, src.height);
     checkSameSize("up addend", add.width, add.height, dst.width, dst.height);
     const glm::vec2 h = halfpixel(src, offset);
-    const FloatTexture texture(src);
     const std::vector<AxisTaps> columns = columnTaps(dst.width, h.x, src.width);
-    forEachRow(dst.height, [&](int y) {
-        const AxisTaps ty = axisTaps(texelCentre(y, dst.height), h.y, src.height);
-        const Rgba16f* level = add.row(y).data();
-        std::vector<Float4> row(static_cast<std::size_t>(dst.width));
-        for (int x = 0; x < dst.width; ++x)
-            row[static_cast<std::size_t>(x)] = kawaseUpTaps(texture, columns[static_cast<std::size_t>(x)], ty) + load4(level[x]);
-        storeRow(row, dst.row(y).data());
+    forEachRowStrip(dst.height, dst.width, src, columns, [&](int y, int x0, int n, RowScratch& scratch) {
+        kawaseUpStrip(scratch, axisTaps(texelCentre(y, dst.height), h.y, src.height), n);
+        const Rgba16f* level = add.row(y).data() + x0;
+        for (int k = 0; k < n; ++k) scratch.sum[k] = scratch.sum[k] + load4(level[k]);
+        storeRow(scratch.sum, static_cast<std::size_t>(n), dst.row(y).data() + x0);
     });
 }
 

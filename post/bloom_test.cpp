@@ -332,5 +332,73 @@ TEST(Bloom, StepsAreTheChainOfTheFilters) {
     EXPECT_EQ(out.pixels, expected.pixels);
 }
 
+// docs/algorithms.md §3.1 tap by tap, for the row-cached filters: one bilinear CLAMP_TO_EDGE fetch
+// (§7.5) per tap, per channel, in the shader's order, each a plain float32 expression.
+struct TapFetch {
+    const Image<Rgba16f>& src;
+    float hx, hy;
+    std::array<float, 4> at(float u, float v) const {
+        const float x = (u * static_cast<float>(src.width)) - 0.5f, y = (v * static_cast<float>(src.height)) - 0.5f;
+        const float fx = std::floor(x), fy = std::floor(y);
+        const float a = x - fx, b = y - fy;
+        const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+        const int x0 = std::clamp(i, 0, src.width - 1), x1 = std::clamp(i + 1, 0, src.width - 1);
+        const int y0 = std::clamp(j, 0, src.height - 1), y1 = std::clamp(j + 1, 0, src.height - 1);
+        std::array<float, 4> out{};
+        for (int c = 0; c < 4; ++c) {
+            const auto t = [&](int tx, int ty) { return channel(src(tx, ty), c); };
+            const float top = (t(x0, y0) * (1.0f - a)) + (t(x1, y0) * a);
+            const float bottom = (t(x0, y1) * (1.0f - a)) + (t(x1, y1) * a);
+            out[c] = (top * (1.0f - b)) + (bottom * b);
+        }
+        return out;
+    }
+    static float channel(const Rgba16f& p, int c) { return (c == 0 ? p.r : c == 1 ? p.g : c == 2 ? p.b : p.a).toFloat(); }
+};
+
+// §3.1 Down and Up of pixel (x, y) of a dst of size w × h, tap by tap.
+Rgba16f downByTaps(const TapFetch& f, int x, int y, int w, int h) {
+    const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(w), v = (static_cast<float>(y) + 0.5f) / static_cast<float>(h);
+    const std::array<std::array<float, 4>, 5> t = {f.at(u + 0.0f, v + 0.0f), f.at(u + (-f.hx), v + (-f.hy)), f.at(u + f.hx, v + f.hy),
+                                                   f.at(u + f.hx, v + (-f.hy)), f.at(u + (-f.hx), v + f.hy)};
+    std::array<float, 4> r{};
+    for (int c = 0; c < 4; ++c) r[c] = (((((t[0][c] * 4.0f) + t[1][c]) + t[2][c]) + t[3][c]) + t[4][c]) / 8.0f;
+    return rgba(r[0], r[1], r[2], r[3]);
+}
+
+Rgba16f upByTaps(const TapFetch& f, int x, int y, int w, int h) {
+    const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(w), v = (static_cast<float>(y) + 0.5f) / static_cast<float>(h);
+    const float hx2 = 2.0f * f.hx, hy2 = 2.0f * f.hy;
+    const std::array<std::array<float, 4>, 8> t = {
+        f.at(u + (-hx2), v + 0.0f),     f.at(u + hx2, v + 0.0f),     f.at(u + 0.0f, v + hy2),         f.at(u + 0.0f, v + (-hy2)),
+        f.at(u + (-f.hx), v + f.hy),    f.at(u + f.hx, v + f.hy),    f.at(u + f.hx, v + (-f.hy)),     f.at(u + (-f.hx), v + (-f.hy))};
+    std::array<float, 4> r{};
+    for (int c = 0; c < 4; ++c) {
+        const float axis = ((t[0][c] + t[1][c]) + t[2][c]) + t[3][c];
+        const float diagonal = ((t[4][c] + t[5][c]) + t[6][c]) + t[7][c];
+        r[c] = (axis + (2.0f * diagonal)) / 12.0f;
+    }
+    return rgba(r[0], r[1], r[2], r[3]);
+}
+
+// post/bloom.cpp caches each source row's horizontal mixes across destination rows, in strips of
+// columns: Down and Up give the bits of §3.1 evaluated tap by tap, at the default offset and at
+// offset 13, whose taps span more source rows than the cache holds (rows computed again).
+TEST(Bloom, RowCachedFiltersMatchTapByTap) {
+    const Image<Rgba16f> src = hashImage(301, 45);  // Down and Up both span several column strips
+    for (float offset : {bloomOffset(0.4f), bloomOffset(6.0f)}) {
+        const TapFetch fetch{src, offset * (0.5f / 301.0f), offset * (0.5f / 45.0f)};
+        Image<Rgba16f> down(150, 22), up(602, 90);
+        kawaseDown(src.view(), offset, down.view());
+        kawaseUp(src.view(), offset, up.view());
+        for (int y = 0; y < down.height; ++y)
+            for (int x = 0; x < down.width; ++x)
+                ASSERT_EQ(down(x, y), downByTaps(fetch, x, y, down.width, down.height)) << "down, offset " << offset << ", (" << x << ", " << y << ")";
+        for (int y = 0; y < up.height; ++y)
+            for (int x = 0; x < up.width; ++x)
+                ASSERT_EQ(up(x, y), upByTaps(fetch, x, y, up.width, up.height)) << "up, offset " << offset << ", (" << x << ", " << y << ")";
+    }
+}
+
 }  // namespace
 }  // namespace ohref::post
