@@ -354,16 +354,15 @@ void fxaaRows(const FxaaParams& params, const Sampler& tex, raster::ImageView<ra
             args.rows[o] = {tex.image.row(h - 1 - a.i0).data(), tex.image.row(h - 1 - a.i1).data(), a.frac};
         }
         raster::Rgba8* out = ldrOut.row(y).data();
-        std::uint8_t exits[kFxaaChunk];
-        float rgbyM[4][kFxaaChunk];
+        FxaaEarlyExitRun run;
         for (int x0 = 0; x0 < w; x0 += kFxaaChunk) {
             const int n = std::min(kFxaaChunk, w - x0);
-            fxaaEarlyExitSimd(args, x0, n, exits, rgbyM);
+            fxaaEarlyExitSimd(args, x0, n, run);
             for (int i = 0; i < n; ++i) {
                 const int x = x0 + i;
-                out[x] = exits[i] ? storeUnorm8({rgbyM[0][i], rgbyM[1][i], rgbyM[2][i], rgbyM[3][i]})
-                                  : storeUnorm8(fxaaPixelShader<Preset, kGreenLuma>(params, tex, pixelCentreUv(x, y, w, h),
-                                                                                    rcp, nullptr));
+                out[x] = run.exit[i] ? run.stored[i]
+                                     : storeUnorm8(fxaaPixelShader<Preset, kGreenLuma>(params, tex, pixelCentreUv(x, y, w, h),
+                                                                                       rcp, nullptr));
             }
         }
     });

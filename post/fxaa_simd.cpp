@@ -8,6 +8,8 @@
 #include <hwy/highway.h>
 
 #include "post/fxaa_simd.h"
+#include "post/unorm8_simd-inl.h"
+#include "raster/formats.h"
 
 #include <algorithm>
 
@@ -64,8 +66,33 @@ HWY_INLINE VF blend(const Footprint& f) {
                    hn::Mul(f.w11, unorm<kC>(f.t11)));
 }
 
+// The centre fetch's RGBA8 codes, lane by lane.
+void storeCentre(VF r, VF g, VF b, VF a, int count, raster::Rgba8* out) {
+    const DF df;
+    const DI di;
+    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
+    if (raster::unorm8Rounding() == raster::Unorm8Rounding::NearestTiesUp) {
+        HWY_ALIGN std::int32_t cr[kMax] = {}, cg[kMax] = {}, cb[kMax] = {}, ca[kMax] = {};
+        hn::Store(toUnorm8TiesUp(df, r), di, cr);
+        hn::Store(toUnorm8TiesUp(df, g), di, cg);
+        hn::Store(toUnorm8TiesUp(df, b), di, cb);
+        hn::Store(toUnorm8TiesUp(df, a), di, ca);
+        for (int k = 0; k < count; ++k)
+            out[k] = {static_cast<std::uint8_t>(cr[k]), static_cast<std::uint8_t>(cg[k]), static_cast<std::uint8_t>(cb[k]),
+                      static_cast<std::uint8_t>(ca[k])};
+        return;
+    }
+    HWY_ALIGN float fr[kMax] = {}, fg[kMax] = {}, fb[kMax] = {}, fa[kMax] = {};
+    hn::Store(r, df, fr);
+    hn::Store(g, df, fg);
+    hn::Store(b, df, fb);
+    hn::Store(a, df, fa);
+    for (int k = 0; k < count; ++k)
+        out[k] = {raster::toUnorm8(fr[k]), raster::toUnorm8(fg[k]), raster::toUnorm8(fb[k]), raster::toUnorm8(fa[k])};
+}
+
 template <int kLuma>
-void earlyExitChunk(const FxaaEarlyExitArgs& args, int x0, int n, std::uint8_t* exits, float (*rgbyM)[kFxaaChunk]) {
+void earlyExitChunk(const FxaaEarlyExitArgs& args, int x0, int n, FxaaEarlyExitRun& run) {
     const DF df;
     const int lanes = static_cast<int>(hn::Lanes(df));
     const VF edgeThreshold = hn::Set(df, args.edgeThreshold), edgeThresholdMin = hn::Set(df, args.edgeThresholdMin);
@@ -90,22 +117,18 @@ void earlyExitChunk(const FxaaEarlyExitArgs& args, int x0, int n, std::uint8_t* 
         const DI di;
         hn::Store(hn::VecFromMask(di, hn::RebindMask(di, hn::Lt(range, rangeMaxClamped))), di, exitLanes);
         const int count = std::min(lanes, n - i);
-        for (int k = 0; k < count; ++k) exits[i + k] = exitLanes[k] != 0 ? 1 : 0;
-        // i is a multiple of the lane count and below n ≤ kFxaaChunk, so a whole vector fits
-        hn::StoreU(r, df, rgbyM[0] + i);
-        hn::StoreU(g, df, rgbyM[1] + i);
-        hn::StoreU(b, df, rgbyM[2] + i);
-        hn::StoreU(a, df, rgbyM[3] + i);
+        for (int k = 0; k < count; ++k) run.exit[i + k] = exitLanes[k] != 0 ? 1 : 0;
+        storeCentre(r, g, b, a, count, run.stored + i);
     }
 }
 
 }  // namespace
 
-void FxaaEarlyExit(const FxaaEarlyExitArgs& args, int x0, int n, std::uint8_t* exits, float (*rgbyM)[kFxaaChunk]) {
+void FxaaEarlyExit(const FxaaEarlyExitArgs& args, int x0, int n, FxaaEarlyExitRun& run) {
     if (args.lumaFromGreen)
-        earlyExitChunk<1>(args, x0, n, exits, rgbyM);
+        earlyExitChunk<1>(args, x0, n, run);
     else
-        earlyExitChunk<3>(args, x0, n, exits, rgbyM);
+        earlyExitChunk<3>(args, x0, n, run);
 }
 
 }  // namespace ohref::post::HWY_NAMESPACE
@@ -116,8 +139,8 @@ namespace ohref::post {
 
 HWY_EXPORT(FxaaEarlyExit);
 
-void fxaaEarlyExitSimd(const FxaaEarlyExitArgs& args, int x0, int n, std::uint8_t* exits, float (*rgbyM)[kFxaaChunk]) {
-    HWY_DYNAMIC_DISPATCH(FxaaEarlyExit)(args, x0, n, exits, rgbyM);
+void fxaaEarlyExitSimd(const FxaaEarlyExitArgs& args, int x0, int n, FxaaEarlyExitRun& run) {
+    HWY_DYNAMIC_DISPATCH(FxaaEarlyExit)(args, x0, n, run);
 }
 
 }  // namespace ohref::post

@@ -43,8 +43,15 @@ struct FxaaEarlyExitArgs {
     bool lumaFromGreen;
 };
 
-// Pixels [x0, x0 + n) of the row, n ≤ kFxaaChunk: exits[i] = 1 where pixel x0 + i takes the early
-// exit, else 0, and rgbyM[c][i] its centre fetch, channel c (r, g, b, a).
-void fxaaEarlyExitSimd(const FxaaEarlyExitArgs& args, int x0, int n, std::uint8_t* exits, float (*rgbyM)[kFxaaChunk]);
+// What a run gives: exit[i] = 1 where pixel x0 + i takes the early exit, else 0, and its centre
+// fetch rgbyM as raster::toUnorm8 codes (post/unorm8_simd-inl.h under the default ties rule, the
+// scalar store otherwise): the pixel's output when it exits.
+struct FxaaEarlyExitRun {
+    std::uint8_t exit[kFxaaChunk];
+    raster::Rgba8 stored[kFxaaChunk];
+};
+
+// Pixels [x0, x0 + n) of the row, n ≤ kFxaaChunk.
+void fxaaEarlyExitSimd(const FxaaEarlyExitArgs& args, int x0, int n, FxaaEarlyExitRun& run);
 
 }  // namespace ohref::post

@@ -9,6 +9,7 @@
 #include "post/fxaa.h"
 #include "post/half_simd.h"
 #include "post/sss.h"
+#include "post/unorm8_simd.h"
 
 #include <gtest/gtest.h>
 #include <hwy/highway.h>
@@ -16,6 +17,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -229,6 +231,36 @@ struct ScopedUnorm8Rounding {
     explicit ScopedUnorm8Rounding(raster::Unorm8Rounding r) { raster::setUnorm8Rounding(r); }
     ~ScopedUnorm8Rounding() { raster::setUnorm8Rounding(raster::Unorm8Rounding::NearestTiesUp); }
 };
+
+// post/unorm8_simd-inl.h: raster::toUnorm8's bits on every target under both ties rules, for the
+// floats around every code's tie (k + 0.5)/255 and every code k/255, the ends (0, −0, 1, beyond),
+// INF, NaN, subnormals and hashed values in [0, 1); ties (v·255 exactly k + 0.5) are among them.
+TEST(SimdTargets, Unorm8StoreMatchesScalarOnEveryTarget) {
+    std::vector<float> v;
+    for (int k = 0; k < 256; ++k)
+        for (float centre : {(static_cast<float>(k) + 0.5f) / 255.0f, static_cast<float>(k) / 255.0f})
+            for (int d = -4; d <= 4; ++d) v.push_back(std::bit_cast<float>(std::bit_cast<std::uint32_t>(centre) + d));
+    for (std::uint32_t bits : {0x00000000u, 0x80000000u, 0x3F800000u, 0x3F7FFFFFu, 0x3F800001u, 0x7F800000u, 0xFF800000u,
+                               0x7FC00000u, 0xFFC00000u, 0x00000001u, 0x007FFFFFu, 0xBF800000u, 0x4B000000u})
+        v.push_back(std::bit_cast<float>(bits));
+    for (std::uint32_t key = 0; key < 4096; ++key) v.push_back(unit(key * 2u + 11u));
+    int ties = 0;
+    for (float f : v) {
+        const float x = f * 255.0f;
+        ties += (x > 0.0f && x < 255.0f && x - std::trunc(x) == 0.5f) ? 1 : 0;
+    }
+    EXPECT_GT(ties, 10);
+    for (raster::Unorm8Rounding rounding : {raster::Unorm8Rounding::NearestTiesUp, raster::Unorm8Rounding::NearestTiesEven}) {
+        const ScopedUnorm8Rounding scoped(rounding);
+        forEachTarget([&](const std::string& target) {
+            std::vector<std::uint8_t> got(v.size());
+            storeUnorm8Row(v.data(), got.data(), v.size());
+            for (std::size_t i = 0; i < v.size(); ++i)
+                ASSERT_EQ(got[i], raster::toUnorm8(v[i])) << target << ": value 0x" << std::hex << std::bit_cast<std::uint32_t>(v[i])
+                                                          << (rounding == raster::Unorm8Rounding::NearestTiesUp ? "" : ", ties even");
+        });
+    }
+}
 
 // An LDR image (luma in alpha and in green) with smooth gradients (early exits), hard-edged
 // blocks, hashed noise and a black patch (range 0), 301 wide: more than one kFxaaChunk run.
