@@ -6,8 +6,10 @@
 
 #include "post/bloom.h"
 #include "post/dof.h"
+#include "post/fxaa.h"
 #include "post/half_simd.h"
 #include "post/sss.h"
+#include "post/unorm8_simd.h"
 
 #include <gtest/gtest.h>
 #include <hwy/highway.h>
@@ -15,6 +17,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -213,11 +216,101 @@ TEST(SimdTargets, DofMatchesReferenceOnEveryTarget) {
         const ScopedHalfStore scoped(store);
         Image<Rgba16f> expected(w, h);
         dofReference(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), expected.view());
+        DofScratch scratch;  // reused by every target, as the frame reuses it (stale planes)
         forEachTarget([&](const std::string& target) {
             Image<Rgba16f> got(w, h);
-            dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(), got.view());
+            dof(params, 8.0f, std::as_const(hdr).view(), std::as_const(background).view(), std::as_const(depth).view(),
+                scratch, got.view());
             expectSameImage(got, expected, target + (store == HalfStore{} ? "" : ", nearest-even store"));
         });
+    }
+}
+
+// Sets a unorm8 ties rule for the scope, then the default again.
+struct ScopedUnorm8Rounding {
+    explicit ScopedUnorm8Rounding(raster::Unorm8Rounding r) { raster::setUnorm8Rounding(r); }
+    ~ScopedUnorm8Rounding() { raster::setUnorm8Rounding(raster::Unorm8Rounding::NearestTiesUp); }
+};
+
+// post/unorm8_simd-inl.h: raster::toUnorm8's bits on every target under both ties rules, for the
+// floats around every code's tie (k + 0.5)/255 and every code k/255, the ends (0, −0, 1, beyond),
+// INF, NaN, subnormals and hashed values in [0, 1); ties (v·255 exactly k + 0.5) are among them.
+TEST(SimdTargets, Unorm8StoreMatchesScalarOnEveryTarget) {
+    std::vector<float> v;
+    for (int k = 0; k < 256; ++k)
+        for (float centre : {(static_cast<float>(k) + 0.5f) / 255.0f, static_cast<float>(k) / 255.0f})
+            for (int d = -4; d <= 4; ++d) v.push_back(std::bit_cast<float>(std::bit_cast<std::uint32_t>(centre) + d));
+    for (std::uint32_t bits : {0x00000000u, 0x80000000u, 0x3F800000u, 0x3F7FFFFFu, 0x3F800001u, 0x7F800000u, 0xFF800000u,
+                               0x7FC00000u, 0xFFC00000u, 0x00000001u, 0x007FFFFFu, 0xBF800000u, 0x4B000000u})
+        v.push_back(std::bit_cast<float>(bits));
+    for (std::uint32_t key = 0; key < 4096; ++key) v.push_back(unit(key * 2u + 11u));
+    int ties = 0;
+    for (float f : v) {
+        const float x = f * 255.0f;
+        ties += (x > 0.0f && x < 255.0f && x - std::trunc(x) == 0.5f) ? 1 : 0;
+    }
+    EXPECT_GT(ties, 10);
+    for (raster::Unorm8Rounding rounding : {raster::Unorm8Rounding::NearestTiesUp, raster::Unorm8Rounding::NearestTiesEven}) {
+        const ScopedUnorm8Rounding scoped(rounding);
+        forEachTarget([&](const std::string& target) {
+            std::vector<std::uint8_t> got(v.size());
+            storeUnorm8Row(v.data(), got.data(), v.size());
+            for (std::size_t i = 0; i < v.size(); ++i)
+                ASSERT_EQ(got[i], raster::toUnorm8(v[i])) << target << ": value 0x" << std::hex << std::bit_cast<std::uint32_t>(v[i])
+                                                          << (rounding == raster::Unorm8Rounding::NearestTiesUp ? "" : ", ties even");
+        });
+    }
+}
+
+// An LDR image (luma in alpha and in green) with smooth gradients (early exits), hard-edged
+// blocks, hashed noise and a black patch (range 0), 301 wide: more than one kFxaaChunk run.
+Image<raster::Rgba8> fxaaProbeImage() {
+    const int w = 301, h = 29;
+    Image<raster::Rgba8> img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t key = static_cast<std::uint32_t>(y * w + x) * 4u + 7u;
+            int v = x < 100 ? (x + 2 * y) : x < 200 ? (((x / 9 + y / 5) % 2) ? 230 : 20) : static_cast<int>(255.0f * unit(key));
+            if (x >= 140 && x < 160 && y < 12) v = 0;
+            const auto c = static_cast<std::uint8_t>(std::min(v, 255));
+            img(x, y) = {static_cast<std::uint8_t>(255 - c), c, static_cast<std::uint8_t>(unit(key + 1) * 255.0f), c};
+        }
+    return img;
+}
+
+// post/fxaa_simd.h: the pass (vector early exit, scalar rest) gives fxaaReference's bytes on
+// every target, for both presets, luma from green, edgeThresholdMin 0 and NaN thresholds
+// (std::max's select, not the CPU's max: a NaN edgeThresholdMin never exits), under both unorm8
+// ties rules; both kinds of pixel occur.
+TEST(SimdTargets, FxaaMatchesReferenceOnEveryTarget) {
+    const Image<raster::Rgba8> ldr = fxaaProbeImage();
+    std::vector<FxaaParams> cases(6);
+    cases[1].preset = FxaaPreset::P15;
+    cases[2].lumaFromGreen = true;
+    cases[3].edgeThresholdMin = 0.0f;
+    cases[4].edgeThreshold = std::bit_cast<float>(0x7FC00000u);
+    cases[5].edgeThresholdMin = std::bit_cast<float>(0x7FC00000u);
+    int exits = 0, filtered = 0;
+    for (int y = 0; y < ldr.height; ++y)
+        for (int x = 0; x < ldr.width; ++x) {
+            FxaaTrace trace;
+            fxaaPixel(FxaaParams{}, ldr.view(), x, y, &trace);
+            ++(trace.earlyExit ? exits : filtered);
+        }
+    EXPECT_GT(exits, 1000);
+    EXPECT_GT(filtered, 1000);
+    for (raster::Unorm8Rounding rounding : {raster::Unorm8Rounding::NearestTiesUp, raster::Unorm8Rounding::NearestTiesEven}) {
+        const ScopedUnorm8Rounding scoped(rounding);
+        for (std::size_t c = 0; c < cases.size(); ++c) {
+            Image<raster::Rgba8> expected(ldr.width, ldr.height);
+            fxaaReference(cases[c], ldr.view(), expected.view());
+            forEachTarget([&](const std::string& target) {
+                Image<raster::Rgba8> got(ldr.width, ldr.height);
+                fxaa(cases[c], ldr.view(), got.view());
+                expectSameImage(got, expected, target + ", case " + std::to_string(c) +
+                                                   (rounding == raster::Unorm8Rounding::NearestTiesUp ? "" : ", ties even"));
+            });
+        }
     }
 }
 
