@@ -67,8 +67,11 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<DF>> halfBitsTowardZero(DF df, hn::Vec<D
     const auto absInt = hn::BitCast(di, absBits);  // ≤ 0x7FFFFFFF: signed compares order it
     // The normal half: ((e − 112) << 10) | (m >> 13) is (absBits − (112 << 23)) >> 13.
     auto bits = hn::ShiftRight<13>(hn::Sub(absBits, hn::Set(du, 112u << 23)));
-    const auto subnormal = hn::BitCast(du, hn::ConvertTo(di, hn::Mul(a, hn::Set(df, 16777216.0f))));
-    bits = hn::IfThenElse(hn::RebindMask(du, hn::Lt(a, hn::Set(df, 6.103515625e-05f))), subnormal, bits);
+    // Only the subnormal lanes are converted (the others, NaN and INF included, convert 0: a float
+    // → int conversion out of range is undefined in C++, which Highway's emulated targets use).
+    const auto small = hn::Lt(a, hn::Set(df, 6.103515625e-05f));
+    const auto subnormal = hn::BitCast(du, hn::ConvertTo(di, hn::IfThenElseZero(small, hn::Mul(a, hn::Set(df, 16777216.0f)))));
+    bits = hn::IfThenElse(hn::RebindMask(du, small), subnormal, bits);
     bits = hn::IfThenElse(hn::RebindMask(du, hn::Ge(a, hn::Set(df, 65504.0f))), hn::Set(du, 0x7BFFu), bits);
     bits = hn::IfThenElse(hn::RebindMask(du, hn::Eq(absInt, hn::Set(di, 0x7F800000))), hn::Set(du, 0x7C00u), bits);
     bits = hn::IfThenElse(hn::RebindMask(du, hn::Gt(absInt, hn::Set(di, 0x7F800000))), hn::Set(du, 0x7E00u), bits);

@@ -25,8 +25,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 template <class DF>
 HWY_INLINE hn::Vec<hn::RebindToSigned<DF>> toUnorm8TiesUp(DF df, hn::Vec<DF> v) {
     const hn::RebindToSigned<DF> di;
-    const auto x = hn::Mul(v, hn::Set(df, 255.0f));
-    const auto t = hn::ConvertTo(di, x);  // truncation; lanes out of (0, 255) are replaced below
+    // Lanes outside (0, 1), NaN included, convert 0 (a float → int conversion out of range is
+    // undefined in C++, which Highway's emulated targets use) and are replaced below.
+    const auto inside = hn::And(hn::Gt(v, hn::Zero(df)), hn::Lt(v, hn::Set(df, 1.0f)));
+    const auto x = hn::IfThenElseZero(inside, hn::Mul(v, hn::Set(df, 255.0f)));
+    const auto t = hn::ConvertTo(di, x);  // truncation
     const auto up = hn::RebindMask(di, hn::Ge(hn::Sub(x, hn::ConvertTo(df, t)), hn::Set(df, 0.5f)));
     auto code = hn::IfThenElse(up, hn::Add(t, hn::Set(di, 1)), t);
     code = hn::IfThenElse(hn::RebindMask(di, hn::Ge(v, hn::Set(df, 1.0f))), hn::Set(di, 255), code);

@@ -34,7 +34,7 @@ std::vector<std::uint32_t> shaderConstants(const std::string& text, const std::s
     return out;
 }
 
-TEST(Probe, InputsAreTheShadersConstants) {
+TEST(GlesProbe, InputsAreTheShadersConstants) {
     const std::vector<std::uint32_t> half = shaderConstants(shaders::kProbeStoreFragment, "kHalf");
     ASSERT_EQ(half.size(), 16u);
     for (int i = 0; i < 16; ++i) EXPECT_EQ(half[i], std::bit_cast<std::uint32_t>(kProbeHalfValues[i])) << i;
@@ -57,7 +57,7 @@ ProbeReadback synthetic(const raster::HalfStore& store, raster::Unorm8Rounding u
     return p;
 }
 
-TEST(Probe, ClassifiesTheReadBacksOfEachRule) {
+TEST(GlesProbe, ClassifiesTheReadBacksOfEachRule) {
     const raster::HalfStore reference{};
     ref::Profile p = classifyProbe(synthetic(reference, raster::Unorm8Rounding::NearestTiesUp, 8, false), "r", "test");
     EXPECT_TRUE(p.isReference());
@@ -80,7 +80,7 @@ TEST(Probe, ClassifiesTheReadBacksOfEachRule) {
     EXPECT_EQ(p.depth, raster::DepthStorage::Unorm24);
 }
 
-TEST(Probe, RefusesAStoreItCannotEmulate) {
+TEST(GlesProbe, RefusesAStoreItCannotEmulate) {
     ProbeReadback p = synthetic({}, raster::Unorm8Rounding::NearestTiesUp, 8, false);
     p.halfStore[0] = 1.5f;  // neither rounding
     try {
@@ -91,7 +91,7 @@ TEST(Probe, RefusesAStoreItCannotEmulate) {
     }
 }
 
-TEST(Probe, ReadBacksRoundTripAsJson) {
+TEST(GlesProbe, ReadBacksRoundTripAsJson) {
     ProbeReadback p = synthetic({}, raster::Unorm8Rounding::NearestTiesEven, 4, true);
     p.halfStore[9] = std::numeric_limits<float>::infinity();
     p.halfStore[10] = std::numeric_limits<float>::quiet_NaN();
@@ -111,7 +111,7 @@ TEST(Probe, ReadBacksRoundTripAsJson) {
 }
 
 // On this machine's GL (llvmpipe in CI): the probe measures the profile shipped for it.
-TEST(Probe, MeasuresTheShippedLlvmpipeProfile) {
+TEST(GlesProbe, MeasuresTheShippedLlvmpipeProfile) {
     std::string why;
     if (!eglAvailable(&why)) GTEST_SKIP() << "no EGL display with OpenGL ES 3.0 here: " << why;
     EglContext context;
@@ -129,7 +129,7 @@ TEST(Probe, MeasuresTheShippedLlvmpipeProfile) {
 
 // In headless Chromium (WebGL 2 on SwiftShader): the page's probe (backends/webgl/probe.js) reads
 // back what the shipped profiles/swiftshader.json says.
-TEST(Probe, WebglProbeMeasuresTheShippedSwiftShaderProfile) {
+TEST(GlesProbe, WebglProbeMeasuresTheShippedSwiftShaderProfile) {
     const std::string missing = ref::testing::chromiumMissing();
     if (!missing.empty()) GTEST_SKIP() << missing;
     const ref::testing::TempDir dir("probe_webgl");
