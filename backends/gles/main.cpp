@@ -61,15 +61,7 @@ ref::Job loadJobOption(const Options& o) {
     ref::Job job = o.job.empty() ? ref::defaultJob() : ref::loadJob(o.job);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
-    if (!o.profile.empty()) {
-        try {
-            ref::loadProfile(o.profile);
-        } catch (const InputError& e) {
-            throw InputError(std::string("--profile: ") + e.what());
-        }
-        job.profile = o.profile;
-    }
-    ref::applyProfile(ref::jobProfile(job));
+    ref::applyProfile(ref::commandProfile(job, o.profile));
     return job;
 }
 

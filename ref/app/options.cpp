@@ -54,15 +54,7 @@ Job jobWithSize(const RenderOptions& o) {
     if (o.height > 0) job.height = o.height;
     if (o.supersample > 0) job.supersample = o.supersample;
     if (!o.quality.empty()) job.quality = o.quality == "high" ? Quality::High : o.quality == "medium" ? Quality::Medium : Quality::Low;
-    if (!o.profile.empty()) {
-        try {
-            loadProfile(o.profile);
-        } catch (const InputError& e) {
-            throw InputError(std::string("--profile: ") + e.what());
-        }
-        job.profile = o.profile;
-    }
-    applyProfile(jobProfile(job));
+    applyProfile(commandProfile(job, o.profile));
     return job;
 }
 

@@ -94,6 +94,17 @@ Profile jobProfile(const Job& job) {
     }
 }
 
+Profile commandProfile(Job& job, const std::string& option) {
+    if (option.empty()) return jobProfile(job);
+    try {
+        Profile profile = loadProfile(option);
+        job.profile = option;
+        return profile;
+    } catch (const InputError& e) {
+        throw InputError(std::string("--profile: ") + e.what());
+    }
+}
+
 std::string profileToJson(const Profile& p) {
     Json j = Json::object();
     j["profile"] = p.name;

@@ -56,6 +56,10 @@ Profile loadProfile(const std::string& nameOrPath);
 // "<job>: /profile: ...".
 Profile jobProfile(const Job& job);
 
+// The profile a command renders with: `option` (--profile, when given; it becomes the job's
+// "profile", and a failure is named "--profile: ...") or else the job's own (jobProfile).
+Profile commandProfile(Job& job, const std::string& option);
+
 // Parses profile JSON text; `file` names it in messages.
 Profile parseProfile(const std::string& text, const std::string& file);
 
