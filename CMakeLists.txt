@@ -37,8 +37,8 @@ find_package(GTest REQUIRED)
 # Zstandard, for KTX2 levels with supercompressionScheme 2 (ref/io/ktx2.cpp); Debian's libzstd-dev.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
-# Highway (Debian's libhwy-dev), the post passes' vector forms with run-time dispatch
-# (post/simd_targets.h, docs/post.md "Vector forms").
+# Highway (Debian's libhwy-dev), the vector forms of the forward pass and the post passes, with run-time dispatch
+# (raster/simd_targets.h, docs/post.md "Vector forms").
 pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
 
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 as an include directory of its
@@ -129,8 +129,8 @@ endfunction()
 # The rooms, lowest first (docs/architecture.md): raster <- shading <- post; ref/io <- ref/scene
 # <- ref/pose <- ref/frame <- ref/verify <- ref/app. Embree only in ref/verify/embree.
 ohref_folder_library(raster DIRS raster DEPS glm::glm TBB::tbb Imath::Imath)
-ohref_folder_library(shading DIRS shading DEPS ohref_raster)
-ohref_folder_library(post DIRS post DEPS ohref_shading PkgConfig::HWY)
+ohref_folder_library(shading DIRS shading DEPS ohref_raster PkgConfig::HWY)
+ohref_folder_library(post DIRS post DEPS ohref_shading)
 # ref/io links no OpenImageIO: what needs it is the plugin libohref_oiio.so below, loaded with
 # dlopen on first use (ref/io/image_library.h). Tests may link OpenImageIO to make their inputs.
 ohref_folder_library(io DIRS ref/io DEPS ohref_raster OpenEXR::OpenEXR Imath::Imath ZLIB::ZLIB ${CMAKE_DL_LIBS}

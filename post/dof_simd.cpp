@@ -3,18 +3,22 @@
 // operation for operation; see post/dof_simd.h.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "post/dof_simd.cpp"
-#include "post/simd_targets.h"  // before Highway: which targets are compiled
+#include "raster/simd_targets.h"  // before Highway: which targets are compiled
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
 #include "post/dof_simd.h"
-#include "post/half_simd-inl.h"
+#include "raster/half_simd-inl.h"
+#include "raster/simd_math-inl.h"
 
 #include <algorithm>
 #include <cstring>
 
 HWY_BEFORE_NAMESPACE();
 namespace ohref::post::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using raster::HWY_NAMESPACE::storeHalves;
+using raster::HWY_NAMESPACE::floorToInt;
 namespace {
 
 using DF = hn::ScalableTag<float>;
@@ -22,12 +26,6 @@ using DI = hn::RebindToSigned<DF>;
 using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
 
-// floorToInt: truncation, then one down below a negative non-integer.
-HWY_INLINE VI floorToInt(DF df, VF x) {
-    const DI di;
-    const VI t = hn::ConvertTo(di, x);
-    return hn::IfThenElse(hn::RebindMask(di, hn::Lt(x, hn::ConvertTo(df, t))), hn::Sub(t, hn::Set(di, 1)), t);
-}
 
 // GLSL mix(a, b, t) = a·(1 − t) + b·t with s = 1 − t.
 HWY_INLINE VF mix(VF a, VF b, VF s, VF t) { return hn::Add(hn::Mul(a, s), hn::Mul(b, t)); }

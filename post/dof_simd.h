@@ -1,11 +1,11 @@
 // post/dof_simd.h: the vector form of the DoF gather (post/dof.h), lanes = consecutive pixels of a
-// row, dispatched at run time to the best Highway target the CPU has (post/simd_targets.h).
+// row, dispatched at run time to the best Highway target the CPU has (raster/simd_targets.h).
 //
 // Same bits as the scalar gather (dofReference) on every target: each lane does the scalar
 // pixel's float32 operations in tap order (no FMA, -ffp-contract=off), a tap whose nearest pixel
 // is not background leaves the lane's sum and weight untouched (a select, not an add of 0, so a
 // −0 sum stays −0), the fetches are gathers of the same texels, and the store is
-// raster::Half::fromFloat (post/half_simd-inl.h). The CoC is the scalar circleOfConfusion, per pixel.
+// raster::Half::fromFloat (raster/half_simd-inl.h). The CoC is the scalar circleOfConfusion, per pixel.
 #pragma once
 
 #include "post/dof.h"

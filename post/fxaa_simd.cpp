@@ -3,7 +3,7 @@
 // fxaaPixelShader's first block (post/fxaa.cpp), operation for operation; see post/fxaa_simd.h.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "post/fxaa_simd.cpp"
-#include "post/simd_targets.h"  // before Highway: which targets are compiled
+#include "raster/simd_targets.h"  // before Highway: which targets are compiled
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 

@@ -1,5 +1,5 @@
 // post/fxaa_simd.h: the vector form of FXAA's early exit (post/fxaa.h), lanes = consecutive pixels
-// of a row, dispatched at run time to the best Highway target the CPU has (post/simd_targets.h).
+// of a row, dispatched at run time to the best Highway target the CPU has (raster/simd_targets.h).
 //
 // Most pixels of a frame take the shader's early exit (too little local contrast): their result is
 // the centre fetch rgbyM. This computes, for a run of a row, the centre fetch (all four channels)

@@ -1,15 +1,18 @@
 // post/half_simd.cpp: post/half_simd.h, compiled once per Highway target.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "post/half_simd.cpp"
-#include "post/simd_targets.h"  // before Highway: which targets are compiled
+#include "raster/simd_targets.h"  // before Highway: which targets are compiled
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "post/half_simd-inl.h"
+#include "raster/half_simd-inl.h"
 #include "post/half_simd.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace ohref::post::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using raster::HWY_NAMESPACE::storeHalves;
+using raster::HWY_NAMESPACE::loadHalves;
 
 void LoadHalfRow(const std::uint16_t* in, float* out, std::size_t n) {
     const hn::ScalableTag<float> df;

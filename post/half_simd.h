@@ -1,5 +1,5 @@
 // post/half_simd.h: rows of fp16 render-target values loaded and stored with the post passes'
-// vector code (post/half_simd-inl.h), dispatched at run time like the passes. The passes use the
+// vector code (raster/half_simd-inl.h), dispatched at run time like the passes. The passes use the
 // per-target helpers inline; these row forms are what the tests force target by target, and
 // what a pass uses to widen or narrow a whole buffer.
 #pragma once

@@ -1,8 +1,8 @@
 // post/simd_targets_test.cpp: the post passes' vector forms give the scalar reference's bits on
-// every Highway target this build compiled (post/simd_targets.h), forced one at a time with
+// every Highway target this build compiled (raster/simd_targets.h), forced one at a time with
 // hwy::SetSupportedTargetsForTest, the one-lane scalar fallback included (HWY_BASELINE_SCALAR), and for every fp16
 // store rule (raster::HalfStore).
-#include "post/simd_targets.h"  // before Highway: the same target list as the passes
+#include "raster/simd_targets.h"  // before Highway: the same target list as the passes
 
 #include "post/bloom.h"
 #include "post/dof.h"

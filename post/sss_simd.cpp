@@ -3,11 +3,11 @@
 // (post/sss.cpp), operation for operation; see post/sss_simd.h.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "post/sss_simd.cpp"
-#include "post/simd_targets.h"  // before Highway: which targets are compiled
+#include "raster/simd_targets.h"  // before Highway: which targets are compiled
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "post/half_simd-inl.h"
+#include "raster/half_simd-inl.h"
 #include "post/sss_simd.h"
 
 #include <algorithm>
@@ -15,6 +15,8 @@
 
 HWY_BEFORE_NAMESPACE();
 namespace ohref::post::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using raster::HWY_NAMESPACE::storeHalves;
 namespace {
 
 using DF = hn::ScalableTag<float>;

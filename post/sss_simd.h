@@ -1,11 +1,11 @@
 // post/sss_simd.h: the vector form of one SSSSBlurPS pass row (post/sss.h), lanes = consecutive
 // pixels of a row, dispatched at run time to the best Highway target the CPU has (SSE4, AVX2,
-// AVX-512; the one-lane scalar target as the portable fallback, post/simd_targets.h).
+// AVX-512; the one-lane scalar target as the portable fallback, raster/simd_targets.h).
 //
 // Same bits as the scalar pass (sssBlurPassReference) on every target: each lane does the scalar
 // pixel's float32 operations in its order (no FMA, -ffp-contract=off, IEEE min/max only where the
 // scalar clamp sees no NaN), the texel fetches are gathers of the same texels, and the store is
-// raster::Half::fromFloat (post/half_simd-inl.h). Inputs are planes built once per pass
+// raster::Half::fromFloat (raster/half_simd-inl.h). Inputs are planes built once per pass
 // (sssBlurPass): r, g, b of the pass's input, and `depth`, the view depth on skin pixels and
 // kSssNotSkin elsewhere, so one gather answers both "is the texel skin" and "what is its depth"
 // (a skin pixel's depth is checked finite and > 0 while the planes are built).

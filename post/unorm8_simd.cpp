@@ -1,7 +1,7 @@
 // post/unorm8_simd.cpp: post/unorm8_simd.h, compiled once per Highway target.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "post/unorm8_simd.cpp"
-#include "post/simd_targets.h"  // before Highway: which targets are compiled
+#include "raster/simd_targets.h"  // before Highway: which targets are compiled
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 

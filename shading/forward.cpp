@@ -1,5 +1,7 @@
 #include "shading/forward.h"
 
+#include "shading/forward_chunk.h"
+
 #include "raster/quad.h"
 #include "shading/brdf.h"
 #include "raster/parallel.h"
@@ -81,37 +83,57 @@ glm::vec3 mappedNormal(const SurfaceMaterial& m, const Surface& s) {
     return normalizeOrZero((tan * (x * m.normalScale) + bit * (y * m.normalScale)) + n * z);
 }
 
+// Interpolation, material inputs and normal mapping of triangle `id` at pixel (x, y).
+detail::PixelInputs pixelInputs(std::span<const ForwardDraw> draws, const raster::AssembledDraws& assembled, std::uint32_t id,
+                                int x, int y, int height) {
+    const raster::TriangleSetup& setup = assembled.triangles[id];
+    const std::uint32_t d = setup.draw;
+    const ForwardDraw& draw = draws[d];
+    const SurfaceMaterial& m = draw.material;
+    const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height, hasTextures(m));
+    detail::PixelInputs p;
+    p.posWorld = s.posWorld;
+    p.vertexNormal = s.normal;
+    glm::vec4 base = m.baseColorFactor;
+    if (m.baseColorTexture.texture) base = base * fetch(m.baseColorTexture, s);
+    p.roughness = m.roughness;
+    p.metallic = m.metallic;
+    if (m.metallicRoughnessTexture.texture) {
+        const glm::vec4 mr = fetch(m.metallicRoughnessTexture, s);
+        p.roughness = p.roughness * mr.g;
+        p.metallic = p.metallic * mr.b;
+    }
+    p.ao = 1.0f;  // glTF: 1 + strength·(texture.r − 1)
+    if (m.occlusionTexture.texture) p.ao = 1.0f + m.occlusionStrength * (fetch(m.occlusionTexture, s).r - 1.0f);
+    p.emissive = m.emissive;
+    if (m.emissiveTexture.texture) p.emissive = p.emissive * glm::vec3(fetch(m.emissiveTexture, s));
+    p.albedo = glm::vec3(base);
+    p.normal = mappedNormal(m, s);
+    return p;
+}
+
 struct Shaded {
     glm::vec3 color;
     glm::vec3 diffuse;  // every diffuse term, occlusion and shadow applied: SSS_ACCUM
 };
 
-Shaded shade(const ForwardParams& params, const SurfaceMaterial& m, const Surface& s) {
-    // Material inputs.
-    glm::vec4 base = m.baseColorFactor;
-    if (m.baseColorTexture.texture) base = base * fetch(m.baseColorTexture, s);
-    float roughness = m.roughness, metallic = m.metallic;
-    if (m.metallicRoughnessTexture.texture) {
-        const glm::vec4 mr = fetch(m.metallicRoughnessTexture, s);
-        roughness = roughness * mr.g;
-        metallic = metallic * mr.b;
-    }
-    float ao = 1.0f;  // glTF: 1 + strength·(texture.r − 1)
-    if (m.occlusionTexture.texture) ao = 1.0f + m.occlusionStrength * (fetch(m.occlusionTexture, s).r - 1.0f);
-    glm::vec3 emissive = m.emissive;
-    if (m.emissiveTexture.texture) emissive = emissive * glm::vec3(fetch(m.emissiveTexture, s));
-    const glm::vec3 albedo(base);
-    const glm::vec3 n = mappedNormal(m, s);
-    const glm::vec3 v = normalizeOrZero(params.cameraPosWorld - s.posWorld);
+// The key light's shadow fraction at a pixel, as shade() scales the key light by it.
+float keyShadow(const ForwardParams& params, const detail::PixelInputs& p) {
+    return shadowAmount(params.shadow, *params.shadowMap, p.posWorld, glm::dot(p.vertexNormal, params.lights[0].toLight));
+}
+
+Shaded shade(const ForwardParams& params, const detail::PixelInputs& p) {
+    const glm::vec3 n = p.normal;
+    const glm::vec3 v = normalizeOrZero(params.cameraPosWorld - p.posWorld);
 
     // Direct light: key (shadowed), fill, rim.
     BrdfInputs in;
     in.N = n;
     in.V = v;
-    in.albedo = albedo;
-    in.metallic = metallic;
-    in.roughness = roughness;
-    in.F0 = baseReflectivity(albedo, metallic);
+    in.albedo = p.albedo;
+    in.metallic = p.metallic;
+    in.roughness = p.roughness;
+    in.F0 = baseReflectivity(p.albedo, p.metallic);
     glm::vec3 diffuse(0.0f), specular(0.0f);
     for (std::size_t i = 0; i < params.lights.size(); ++i) {
         const DirectionalLight& light = params.lights[i];
@@ -120,29 +142,48 @@ Shaded shade(const ForwardParams& params, const SurfaceMaterial& m, const Surfac
         if (!(glm::dot(n, light.toLight) > 0.0f)) continue;
         in.L = light.toLight;
         in.radiance = light.radiance;
-        if (i == 0 && params.shadowMap) {
-            const float shadow = shadowAmount(params.shadow, *params.shadowMap, s.posWorld, glm::dot(s.normal, light.toLight));
-            in.radiance = in.radiance * (1.0f - shadow);
-        }
+        if (i == 0 && params.shadowMap) in.radiance = in.radiance * (1.0f - keyShadow(params, p));
         const BrdfResult r = cookTorrance(in);
         diffuse += r.diffuse;
         specular += r.specular;
     }
-    const glm::vec3 directDiffuse = diffuse * ao;
+    const glm::vec3 directDiffuse = diffuse * p.ao;
 
     // Image-based light (docs/algorithms.md §4.5); occlusion on its diffuse part (docs/pipeline.md §5.4).
     glm::vec3 iblDiffuse(0.0f), iblSpecular(0.0f);
     if (params.ibl) {
-        const AmbientIbl a = ambientIbl(*params.ibl, n, v, albedo, metallic, roughness);
-        iblDiffuse = a.diffuse * ao;
+        const AmbientIbl a = ambientIbl(*params.ibl, n, v, p.albedo, p.metallic, p.roughness);
+        iblDiffuse = a.diffuse * p.ao;
         iblSpecular = a.specular;
     }
     // color = ambient + Lo, then emissive (the seed's order).
     Shaded out;
-    out.color = ((iblDiffuse + iblSpecular) + (directDiffuse + specular)) + emissive;
+    out.color = ((iblDiffuse + iblSpecular) + (directDiffuse + specular)) + p.emissive;
     out.diffuse = directDiffuse + iblDiffuse;
     return out;
 }
+
+float viewDepth(const ForwardParams& params, glm::vec3 posWorld) {
+    // Linear view depth: metres in front of the camera (view space looks down −z).
+    return -(params.view[0][2] * posWorld.x + params.view[1][2] * posWorld.y + params.view[2][2] * posWorld.z +
+             params.view[3][2]);
+}
+
+// The outputs of a pixel that no triangle covers.
+struct ClearOutputs {
+    raster::Rgba16f color;
+    raster::Rgb16f noSss;
+    explicit ClearOutputs(const ForwardParams& params)
+        : color{raster::Half::fromFloat(params.clearColor.r), raster::Half::fromFloat(params.clearColor.g),
+                raster::Half::fromFloat(params.clearColor.b), raster::Half::fromFloat(params.clearColor.a)},
+          noSss{raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f)} {}
+    void write(const ForwardOutputs& out, int x, int y) const {
+        out.hdrColor(x, y) = color;
+        out.sssAccum(x, y) = noSss;
+        out.skinMask(x, y) = 0;
+        out.viewDepth(x, y) = 0.0f;
+    }
+};
 
 }  // namespace
 
@@ -160,39 +201,121 @@ bool alphaCovered(const void* context, std::uint32_t triangle, int x, int y) {
     return !(alpha < m.alphaCutoff);
 }
 
-void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws, const raster::AssembledDraws& assembled,
-                 const raster::VisibilityBuffer& visibility, const ForwardOutputs& out) {
+void forwardPassReference(const ForwardParams& params, std::span<const ForwardDraw> draws,
+                          const raster::AssembledDraws& assembled, const raster::VisibilityBuffer& visibility,
+                          const ForwardOutputs& out) {
     const int width = visibility.width, height = visibility.height;
-    const raster::Rgba16f clear{raster::Half::fromFloat(params.clearColor.r), raster::Half::fromFloat(params.clearColor.g),
-                                raster::Half::fromFloat(params.clearColor.b), raster::Half::fromFloat(params.clearColor.a)};
-    const raster::Rgb16f noSss{raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f), raster::Half::fromFloat(0.0f)};
+    const ClearOutputs clear(params);
+    const raster::Half one = raster::Half::fromFloat(1.0f);
     ohref::parallelRows(height, [&](int y) {
         for (int x = 0; x < width; ++x) {
             const std::uint32_t id = visibility.triangleAt(x, y);
             if (id == raster::kNoTriangle) {
-                out.hdrColor(x, y) = clear;
-                out.sssAccum(x, y) = noSss;
-                out.skinMask(x, y) = 0;
-                out.viewDepth(x, y) = 0.0f;
+                clear.write(out, x, y);
                 continue;
             }
-            const raster::TriangleSetup& setup = assembled.triangles[id];
-            const std::uint32_t d = setup.draw;
-            const ForwardDraw& draw = draws[d];
-            const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height,
-                                          hasTextures(draw.material));
-            const Shaded c = shade(params, draw.material, s);
+            const detail::PixelInputs p = pixelInputs(draws, assembled, id, x, y, height);
+            const Shaded c = shade(params, p);
             out.hdrColor(x, y) = {raster::Half::fromFloat(c.color.r), raster::Half::fromFloat(c.color.g),
-                                  raster::Half::fromFloat(c.color.b), raster::Half::fromFloat(1.0f)};
-            const bool skin = draw.material.sss;
+                                  raster::Half::fromFloat(c.color.b), one};
+            const bool skin = draws[assembled.triangles[id].draw].material.sss;
             out.sssAccum(x, y) = skin ? raster::Rgb16f{raster::Half::fromFloat(c.diffuse.r),
                                                        raster::Half::fromFloat(c.diffuse.g),
                                                        raster::Half::fromFloat(c.diffuse.b)}
-                                      : noSss;
+                                      : clear.noSss;
             out.skinMask(x, y) = skin ? 1 : 0;
-            // Linear view depth: metres in front of the camera (view space looks down −z).
-            out.viewDepth(x, y) = -(params.view[0][2] * s.posWorld.x + params.view[1][2] * s.posWorld.y +
-                                    params.view[2][2] * s.posWorld.z + params.view[3][2]);
+            out.viewDepth(x, y) = viewDepth(params, p.posWorld);
+        }
+    });
+}
+
+namespace detail {
+
+void padChunk(ForwardChunk& c) {
+    for (int i = c.count; i < kForwardChunkLanes; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            c.pos[k][i] = c.pos[k][0];
+            c.normal[k][i] = c.normal[k][0];
+            c.vertexNormal[k][i] = c.vertexNormal[k][0];
+            c.albedo[k][i] = c.albedo[k][0];
+            c.emissive[k][i] = c.emissive[k][0];
+            c.irradiance[k][i] = 0.0f;
+            c.prefiltered[k][i] = 0.0f;
+        }
+        c.metallic[i] = c.metallic[0];
+        c.roughness[i] = c.roughness[0];
+        c.ao[i] = c.ao[0];
+        c.brdfA[i] = 0.0f;
+        c.brdfB[i] = 0.0f;
+    }
+}
+
+}  // namespace detail
+
+// The vector form: each row in batches of up to kForwardChunk covered pixels (forward_chunk.h).
+void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws, const raster::AssembledDraws& assembled,
+                 const raster::VisibilityBuffer& visibility, const ForwardOutputs& out) {
+    using detail::ForwardChunk;
+    const int width = visibility.width, height = visibility.height;
+    const ClearOutputs clear(params);
+    const raster::Half one = raster::Half::fromFloat(1.0f);
+    ohref::parallelRows(height, [&](int y) {
+        ForwardChunk c;
+        int x = 0;
+        while (x < width) {
+            c.count = 0;
+            for (; x < width && c.count < detail::kForwardChunk; ++x) {
+                const std::uint32_t id = visibility.triangleAt(x, y);
+                if (id == raster::kNoTriangle) {
+                    clear.write(out, x, y);
+                    continue;
+                }
+                const detail::PixelInputs p = pixelInputs(draws, assembled, id, x, y, height);
+                const int i = c.count++;
+                c.x[i] = x;
+                c.skin[i] = draws[assembled.triangles[id].draw].material.sss;
+                for (int k = 0; k < 3; ++k) {
+                    c.pos[k][i] = p.posWorld[k];
+                    c.normal[k][i] = p.normal[k];
+                    c.vertexNormal[k][i] = p.vertexNormal[k];
+                    c.albedo[k][i] = p.albedo[k];
+                    c.emissive[k][i] = p.emissive[k];
+                }
+                c.metallic[i] = p.metallic;
+                c.roughness[i] = p.roughness;
+                c.ao[i] = p.ao;
+            }
+            if (c.count == 0) continue;
+            detail::padChunk(c);
+            detail::forwardViewVectors(params, c);
+            if (params.ibl) {
+                // ambientIbl's fetches (shading/ibl.cpp).
+                const IblMaps& maps = *params.ibl;
+                const float maxReflectionLod = static_cast<float>(maps.prefiltered.levels - 1);
+                for (int i = 0; i < c.count; ++i) {
+                    const glm::vec3 irradiance =
+                        sampleCube(maps.irradiance, {c.normal[0][i], c.normal[1][i], c.normal[2][i]}, 0.0f);
+                    const glm::vec3 prefiltered = sampleCube(
+                        maps.prefiltered, {c.reflected[0][i], c.reflected[1][i], c.reflected[2][i]}, c.roughness[i] * maxReflectionLod);
+                    const glm::vec2 brdf = sampleBrdfLut(maps.brdfLut, c.NdotV[i], c.roughness[i]);
+                    for (int k = 0; k < 3; ++k) {
+                        c.irradiance[k][i] = irradiance[k];
+                        c.prefiltered[k][i] = prefiltered[k];
+                    }
+                    c.brdfA[i] = brdf.x;
+                    c.brdfB[i] = brdf.y;
+                }
+            }
+            detail::forwardShadeChunk(params, c);
+            for (int i = 0; i < c.count; ++i) {
+                const int px = c.x[i];
+                out.hdrColor(px, y) = {raster::Half{c.color[0][i]}, raster::Half{c.color[1][i]}, raster::Half{c.color[2][i]}, one};
+                out.sssAccum(px, y) = c.skin[i] ? raster::Rgb16f{raster::Half{c.diffuse[0][i]}, raster::Half{c.diffuse[1][i]},
+                                                                 raster::Half{c.diffuse[2][i]}}
+                                                : clear.noSss;
+                out.skinMask(px, y) = c.skin[i] ? 1 : 0;
+                out.viewDepth(px, y) = c.viewDepth[i];
+            }
         }
     });
 }

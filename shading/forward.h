@@ -104,7 +104,15 @@ struct ForwardCoverage {
 };
 bool alphaCovered(const void* context, std::uint32_t triangle, int x, int y);
 
+// Shades every pixel of `visibility`: batches of a row's covered pixels, with the lighting
+// arithmetic as vectors (shading/forward_chunk.h). The same bits as forwardPassReference on every
+// Highway target.
 void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws, const raster::AssembledDraws& assembled,
                  const raster::VisibilityBuffer& visibility, const ForwardOutputs& out);
+
+// The scalar form, pixel by pixel in the order above: what the vector form is tested against.
+void forwardPassReference(const ForwardParams& params, std::span<const ForwardDraw> draws,
+                          const raster::AssembledDraws& assembled, const raster::VisibilityBuffer& visibility,
+                          const ForwardOutputs& out);
 
 }  // namespace ohref::shading

@@ -148,6 +148,19 @@ float shadowAmount(const ShadowParams& params, const ShadowMap& map, glm::vec3 p
     throw std::invalid_argument("shadowAmount: unknown PCF kernel");
 }
 
+std::uint32_t shadowCodeBound(float t) {
+    constexpr std::uint32_t kCodes = raster::kDepth24Max + 1;
+    if (!(t > 0.0f)) return 0;  // fromDepth24(0) = 0; NaN compares false
+    if (t > 1.0f) return kCodes;
+    // An estimate within a code or two of the bound, then the exact edge: bound − 1 is below t,
+    // bound is not.
+    std::uint32_t c = static_cast<std::uint32_t>(static_cast<double>(t) * raster::kDepth24Max);
+    if (c > raster::kDepth24Max) c = raster::kDepth24Max;
+    while (c > 0 && !(raster::fromDepth24(c - 1) < t)) --c;
+    while (c < kCodes && raster::fromDepth24(c) < t) ++c;
+    return c;
+}
+
 int shadowMapSize(int qualityIndex) {
     // docs/pipeline.md §4: shadow map 2048² / 1024² / 512².
     switch (qualityIndex) {

@@ -84,6 +84,12 @@ float shadowAmount(const ShadowParams& params, const ShadowMap& map, glm::vec3 p
 
 // The quality presets of docs/pipeline.md, indexed as ref::Quality is (0 high, 1 medium, 2 low):
 // 2048² 3×3, 1024² 2×2, 512² 1×1. Throw std::invalid_argument for any other index.
+// The PCF comparison `t > fromDepthCode(code)` in code space, for 24-bit depth codes: the number of
+// codes c in [0, 2²⁴ − 1] with raster::fromDepth24(c) < t (0 for a NaN t). As fromDepth24 is
+// non-decreasing, `t > fromDepth24(code)` is exactly `code < shadowCodeBound(t)`, which lets a
+// vector of taps compare gathered codes without converting each one.
+std::uint32_t shadowCodeBound(float t);
+
 int shadowMapSize(int qualityIndex);
 PcfKernel pcfKernel(int qualityIndex);
 

@@ -1,7 +1,7 @@
 // tests/simd_frame_test.cpp: a whole frame (the built-in human at high, DoF on) with every
-// Highway target this build compiled forced in turn (post/simd_targets.h), the one-lane scalar fallback included: the
+// Highway target this build compiled forced in turn (raster/simd_targets.h), the one-lane scalar fallback included: the
 // post passes' buffers and the final image are the same bytes on each.
-#include "post/simd_targets.h"  // before Highway: the same target list as the passes
+#include "raster/simd_targets.h"  // before Highway: the same target list as the passes
 
 #include "ref/frame/frame.h"
 #include "ref/scene/builtin/builtin_human.h"

@@ -1,4 +1,4 @@
-// post/simd_targets.h: which Highway targets the post passes' *_simd.cpp files are compiled for.
+// raster/simd_targets.h: which Highway targets the vector forms (post/*_simd.cpp, shading/forward_simd.cpp) are compiled for.
 // Included before any Highway header of such a file.
 //
 // All attainable x86 targets, the portable scalar fallback included (so that a test can force it

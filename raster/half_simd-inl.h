@@ -1,18 +1,18 @@
-// post/half_simd-inl.h: fp16 render-target loads and stores, a vector of lanes at a time, with the
-// same bits as raster::Half (raster/formats.h). A Highway per-target header: included by the post
-// passes' *_simd.cpp files once per target (hwy/foreach_target.h), inside HWY_NAMESPACE.
+// raster/half_simd-inl.h: fp16 render-target loads and stores, a vector of lanes at a time, with the
+// same bits as raster::Half (raster/formats.h). A Highway per-target header: included by the vector
+// forms' *_simd.cpp files once per target (hwy/foreach_target.h), inside HWY_NAMESPACE.
 //
 // Loads are exact (every half is a float32): the integer rebias below, not Highway's PromoteTo,
 // whose emulation for targets without F16C turns INF and NaN into finite numbers. A store is
 // raster::Half::fromFloat lane by lane: under the default store rules (toward zero, finite overflow
-// saturated, raster::detail::halfStoreIsDefault) the vector form of floatToHalfBits below, integer
+// saturated, detail::halfStoreIsDefault) the vector form of floatToHalfBits below, integer
 // operations and one exact multiply by 2²⁴; under any other HalfStore the lanes go through the
 // scalar floatToHalfBits(v, halfStore()).
-#if defined(OHREF_POST_HALF_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
-#ifdef OHREF_POST_HALF_SIMD_INL_H_
-#undef OHREF_POST_HALF_SIMD_INL_H_
+#if defined(OHREF_RASTER_HALF_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef OHREF_RASTER_HALF_SIMD_INL_H_
+#undef OHREF_RASTER_HALF_SIMD_INL_H_
 #else
-#define OHREF_POST_HALF_SIMD_INL_H_
+#define OHREF_RASTER_HALF_SIMD_INL_H_
 #endif
 
 #include "raster/formats.h"
@@ -23,7 +23,7 @@
 #include <cstdint>
 
 HWY_BEFORE_NAMESPACE();
-namespace ohref::post::HWY_NAMESPACE {
+namespace ohref::raster::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // binary16 bits (in the low 16 bits of u32 lanes) → float32, exactly: normal halves rebias the
@@ -83,16 +83,16 @@ template <class DF>
 HWY_INLINE void storeHalves(DF df, hn::Vec<DF> v, std::uint16_t* HWY_RESTRICT out) {
     const hn::RebindToSigned<DF> di;
     const hn::Rebind<std::uint16_t, DF> du16;
-    if (raster::detail::halfStoreIsDefault) {
+    if (detail::halfStoreIsDefault) {
         hn::StoreU(hn::DemoteTo(du16, hn::BitCast(di, halfBitsTowardZero(df, v))), du16, out);
         return;
     }
     HWY_ALIGN float lanes[HWY_MAX_BYTES / sizeof(float)];
     hn::Store(v, df, lanes);
-    for (std::size_t i = 0; i < hn::Lanes(df); ++i) out[i] = raster::floatToHalfBits(lanes[i], raster::halfStore());
+    for (std::size_t i = 0; i < hn::Lanes(df); ++i) out[i] = floatToHalfBits(lanes[i], halfStore());
 }
 
-}  // namespace ohref::post::HWY_NAMESPACE
+}  // namespace ohref::raster::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-#endif  // OHREF_POST_HALF_SIMD_INL_H_
+#endif  // OHREF_RASTER_HALF_SIMD_INL_H_

@@ -1,0 +1,79 @@
+// shading/forward_chunk.h: the forward pass's batch of pixels (shading/forward.h), structure of
+// arrays, and the two vector stages that shade it (shading/forward_simd.cpp).
+//
+// forwardPass walks a row and gathers up to kForwardChunk covered pixels: their interpolated
+// attributes, texture fetches, key-light shadow term and (between the two vector stages) IBL
+// fetches are scalar, per pixel, with the reference's functions; the arithmetic between and after
+// the fetches runs a vector of pixels at a time. Every lane does the scalar pixel's float32
+// operations in its order (forwardPassReference): no FMA, no approximate reciprocal or square
+// root, glm's min/max/clamp as selects, a skipped light kept out of the sum by a select, and the
+// fp16 stores of raster::Half::fromFloat (raster/half_simd-inl.h). So the vector form gives the
+// reference's bits on every Highway target (raster/simd_targets.h).
+#pragma once
+
+#include "shading/forward.h"
+
+#include <cstdint>
+
+namespace ohref::shading::detail {
+
+// Pixels per batch, and the lanes past the last pixel that the widest vector may read (kept
+// finite: they hold copies of pixel 0 and are never stored).
+inline constexpr int kForwardChunk = 64;
+inline constexpr int kForwardChunkLanes = kForwardChunk + 16;
+
+struct alignas(64) ForwardChunk {
+    using Plane = float[kForwardChunkLanes];
+    int count = 0;
+    int x[kForwardChunk];
+    bool skin[kForwardChunk];
+
+    // Inputs: the scalar gather (pixelInputs), world space.
+    alignas(64) Plane pos[3];
+    alignas(64) Plane normal[3];        // the shading normal (normal-mapped)
+    alignas(64) Plane vertexNormal[3];  // for the shadow bias
+    alignas(64) Plane albedo[3];
+    alignas(64) Plane emissive[3];
+    alignas(64) Plane metallic, roughness, ao;
+
+    // forwardViewVectors: V, NdotV = max(N·V, 0), with an IBL R = reflect(−V, N), and with a
+    // shadow map the key light's shadow fraction (shading/shadow.cpp pcfShadow, the taps gathered).
+    alignas(64) Plane view[3];
+    alignas(64) Plane NdotV;
+    alignas(64) Plane reflected[3];
+    alignas(64) Plane keyShadow;
+
+    // IBL fetches (scalar, between the stages).
+    alignas(64) Plane irradiance[3];
+    alignas(64) Plane prefiltered[3];
+    alignas(64) Plane brdfA, brdfB;
+
+    // forwardShadeChunk: the fp16 bits of HDR_COLOR's rgb and SSS_ACCUM, and the linear view depth.
+    alignas(64) std::uint16_t color[3][kForwardChunkLanes];
+    alignas(64) std::uint16_t diffuse[3][kForwardChunkLanes];
+    alignas(64) Plane viewDepth;
+};
+
+// The attributes and material inputs of one pixel of one triangle: interpolation, the texture
+// fetches and normal mapping (forward.h's per-pixel order, up to the lighting).
+struct PixelInputs {
+    glm::vec3 posWorld;
+    glm::vec3 vertexNormal;  // interpolated, unit, reversed on a double-sided back face
+    glm::vec3 normal;        // normal-mapped
+    glm::vec3 albedo;
+    glm::vec3 emissive;
+    float metallic, roughness, ao;
+};
+
+// Copies pixel 0's inputs into lanes count … kForwardChunkLanes − 1.
+void padChunk(ForwardChunk& c);
+
+// Vector stage 1: V = normalizeOrZero(camera − pos), NdotV, R when params.ibl, and the key
+// light's PCF shadow fraction when params.shadowMap.
+void forwardViewVectors(const ForwardParams& params, ForwardChunk& c);
+
+// Vector stage 2: the three lights (the key one scaled by 1 − keyShadow), the IBL's combine when
+// params.ibl (irradiance, prefiltered, brdfA/B filled), the sums in shade()'s order, and the outputs.
+void forwardShadeChunk(const ForwardParams& params, ForwardChunk& c);
+
+}  // namespace ohref::shading::detail
