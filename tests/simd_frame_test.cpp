@@ -4,6 +4,7 @@
 #include "raster/simd_targets.h"  // before Highway: the same target list as the passes
 
 #include "ref/frame/frame.h"
+#include "ref/frame/pass_table.h"
 #include "ref/scene/builtin/builtin_human.h"
 #include "ref/scene/job.h"
 
@@ -81,6 +82,44 @@ TEST(SimdFrame, ScratchKeptAcrossFramesSameBits) {
         expectSamePostBuffers(frame, reference, hwy::TargetName(target));
     }
     hwy::SetSupportedTargetsForTest(0);
+}
+
+// Every buffer of `frame` holds `reference`'s bytes, and a buffer the reference did not produce is
+// empty (nothing of a recycled frame leaks into one that did not run the pass).
+void expectSameBuffers(const Frame& frame, const Frame& reference, const std::string& name) {
+    for (int b = 0; b < kBufferCount; ++b) {
+        const std::string_view buffer = bufferName(static_cast<BufferId>(b));
+        const std::span<const std::byte> got = frameBufferBytes(frame, buffer), want = frameBufferBytes(reference, buffer);
+        EXPECT_TRUE(got.size() == want.size() && std::memcmp(got.data(), want.data(), got.size()) == 0)
+            << name << ": " << buffer << " (" << got.size() << " vs " << want.size() << " bytes)";
+    }
+}
+
+// FrameScratch::recycle: a frame rendered on the buffers of a recycled one (of the same size, of
+// another size, with and without DoF) has the bytes of a frame rendered on new buffers.
+TEST(SimdFrame, RecycledBuffersSameBits) {
+    const Scene scene = builtinHuman();
+    const Job dofJob = smallDofJob();
+    Job plainJob = dofJob;
+    plainJob.dof.enabled = false;
+    Job moved = dofJob;  // another view: no pixel of the recycled buffers may survive
+    moved.camera.position.x += 0.05f;
+    moved.camera.position.z += 0.1f;
+    Job larger = dofJob;
+    larger.width = 256;
+    larger.height = 144;
+    const Frame dofReference = renderFrame(scene, dofJob), plainReference = renderFrame(scene, plainJob),
+                movedReference = renderFrame(scene, moved);
+    FrameScratch scratch;
+    scratch.recycle(renderFrame(scene, larger, nullptr, scratch));
+    const std::pair<const Job*, const Frame*> sequence[] = {
+        {&dofJob, &dofReference}, {&moved, &movedReference}, {&plainJob, &plainReference}, {&dofJob, &dofReference}};
+    int i = 0;
+    for (const auto& [job, reference] : sequence) {
+        Frame frame = renderFrame(scene, *job, nullptr, scratch);
+        expectSameBuffers(frame, *reference, "frame " + std::to_string(i++));
+        scratch.recycle(std::move(frame));
+    }
 }
 
 }  // namespace

@@ -82,14 +82,16 @@ int commandBench(const RenderOptions& o, int frames, const std::string& jsonOut)
         FrameScratch scratch;  // kept across the frames, as a render loop keeps its scratch
         for (int i = -1; i < frames; ++i) {
             const Stopwatch watch;
-            const Frame frame = renderFrame(loaded.scene, job, ibl.get(), scratch);
+            Frame frame = renderFrame(loaded.scene, job, ibl.get(), scratch);
             const double ms = watch.ms();
-            if (i < 0) continue;  // warm-up
-            totals.push_back(ms);
-            for (const PassTiming& t : frame.timings) {
-                if (perPass[t.pass].empty() && i == 0) order.push_back(t.pass);
-                perPass[t.pass].push_back(t.ms);
+            if (i >= 0) {  // after the warm-up
+                totals.push_back(ms);
+                for (const PassTiming& t : frame.timings) {
+                    if (perPass[t.pass].empty() && i == 0) order.push_back(t.pass);
+                    perPass[t.pass].push_back(t.ms);
+                }
             }
+            scratch.recycle(std::move(frame));
         }
     });
     const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();

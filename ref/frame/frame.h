@@ -166,11 +166,17 @@ using GivenBuffers = std::map<std::string, GivenBuffer>;
 
 // Scratch a caller may keep across frames of one size (bench renders the job again and again): the
 // float planes the SSS blur and then DoF decode their inputs into, one allocation that moves to
-// the pass running (ref/frame/frame_passes.cpp). A frame given none makes its own, whose fresh
-// pages the kernel zeroes as the passes first touch them. Never changes the output.
+// the pass running (ref/frame/frame_passes.cpp), and the buffers of a frame given back with
+// recycle(), whose allocations the next frame's passes take instead of new ones (an image of the
+// same size, cleared as a new one is). A frame given none makes its own, whose fresh pages the
+// kernel zeroes as the passes first touch them (at 1080p, a sixth of a frame's time). Never
+// changes the output.
 struct FrameScratch {
     post::SssPlanes sssDecoded;
     post::DofScratch dof;
+    FrameBuffers spare;  // only allocations: a pass that takes one clears it first
+
+    void recycle(Frame&& frame) { spare = std::move(frame.buffers); }
 };
 
 struct FrameRequest {

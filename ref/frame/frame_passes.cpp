@@ -23,10 +23,23 @@ raster::ImageView<const T> cview(const raster::Image<T>& image) {
     return image.view();
 }
 
+// A pass's output image, cleared to T{}: the recycled frame's image of that buffer when it has the
+// size (FrameScratch::recycle), else a new one.
 template <class T>
-raster::Image<T>& fresh(raster::Image<T>& image, int width, int height) {
-    image = raster::Image<T>(width, height);
+raster::Image<T>& fresh(raster::Image<T>& image, raster::Image<T>& spare, int width, int height) {
+    if (spare.width == width && spare.height == height && !spare.empty()) {
+        image = std::move(spare);
+        spare = {};
+        raster::parallelFill(image.pixels.data(), image.pixels.size(), T{});
+    } else {
+        image = raster::Image<T>(width, height);
+    }
     return image;
+}
+
+template <class T>
+raster::Image<T>& fresh(FrameContext& c, raster::Image<T> FrameBuffers::*buffer, int width, int height) {
+    return fresh(c.fb().*buffer, c.scratch.spare.*buffer, width, height);
 }
 
 std::array<shading::DirectionalLight, 3> lightRig(const Lighting& l) {
@@ -139,7 +152,14 @@ void runShadow(FrameContext& c, const FramePass&) {
 void runRaster(FrameContext& c, const FramePass&) {
     FrameBuffers& fb = c.fb();
     ensureAssembled(c);
-    fb.visibility = raster::VisibilityBuffer(c.frame.shadingWidth, c.frame.shadingHeight);
+    raster::VisibilityBuffer& spare = c.scratch.spare.visibility;
+    if (spare.width == c.frame.shadingWidth && spare.height == c.frame.shadingHeight && !spare.depth.empty()) {
+        fb.visibility = std::move(spare);
+        spare = {};
+        fb.visibility.clear();
+    } else {
+        fb.visibility = raster::VisibilityBuffer(c.frame.shadingWidth, c.frame.shadingHeight);
+    }
     const shading::ForwardCoverage coverage{c.forwardDraws, &fb.draws, c.frame.shadingHeight};
     raster::rasterizeVisibility(fb.draws.triangles, fb.visibility, {&shading::alphaCovered, &coverage});
 }
@@ -159,8 +179,8 @@ void runForward(FrameContext& c, const FramePass&) {
     params.shadow = {shading::pcfKernel(c.quality), fb.shadowFit.viewProjection()};
     params.ibl = c.ibl;
     shading::forwardPass(params, c.forwardDraws, fb.draws, fb.visibility,
-                         {fresh(fb.hdrColor, width, height).view(), fresh(fb.sssAccum, width, height).view(),
-                          fresh(fb.skinMask, width, height).view(), fresh(fb.viewDepth, width, height).view()});
+                         {fresh(c, &FrameBuffers::hdrColor, width, height).view(), fresh(c, &FrameBuffers::sssAccum, width, height).view(),
+                          fresh(c, &FrameBuffers::skinMask, width, height).view(), fresh(c, &FrameBuffers::viewDepth, width, height).view()});
 }
 
 namespace {
@@ -191,7 +211,7 @@ void runSssBlur(FrameContext& c, const FramePass& p) {
     takePostPlanes(c, c.scratch.sssDecoded.values);
     const bool vertical = p.pass == PassId::SssBlurV;
     const raster::Image<raster::Rgb16f>& in = imageOf<raster::Rgb16f>(fb, p.inputs[0]);
-    raster::Image<raster::Rgb16f>& out = fresh(imageOf<raster::Rgb16f>(fb, p.outputs[0]), in.width, in.height);
+    raster::Image<raster::Rgb16f>& out = fresh(imageOf<raster::Rgb16f>(fb, p.outputs[0]), imageOf<raster::Rgb16f>(c.scratch.spare, p.outputs[0]), in.width, in.height);
     post::sssBlurPass(sssParams(c.job), vertical ? post::SssDirection::Vertical : post::SssDirection::Horizontal, in.view(),
                       cview(fb.skinMask), cview(fb.viewDepth), c.scratch.sssDecoded, out.view());
 }
@@ -200,7 +220,7 @@ void runSssComposite(FrameContext& c, const FramePass& p) {
     FrameBuffers& fb = c.fb();
     const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
     post::sssComposite(sssParams(c.job), hdr.view(), cview(fb.sssAccum), cview(fb.sssBlurred), cview(fb.skinMask),
-                       fresh(fb.hdrSss, hdr.width, hdr.height).view());
+                       fresh(c, &FrameBuffers::hdrSss, hdr.width, hdr.height).view());
 }
 
 // Supersampled (output.supersample K > 1): the HDR's K×K blocks averaged, and each block's
@@ -209,13 +229,27 @@ void runResolve(FrameContext& c, const FramePass& p) {
     FrameBuffers& fb = c.fb();
     const Frame& frame = c.frame;
     const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
-    post::resolveBlocks(frame.supersample, hdr.view(), fresh(fb.hdrResolved, frame.internalWidth, frame.internalHeight).view());
+    post::resolveBlocks(frame.supersample, hdr.view(), fresh(c, &FrameBuffers::hdrResolved, frame.internalWidth, frame.internalHeight).view());
     post::resolveCentres(frame.supersample, cview(fb.viewDepth),
-                         fresh(fb.viewDepthResolved, frame.internalWidth, frame.internalHeight).view());
+                         fresh(c, &FrameBuffers::viewDepthResolved, frame.internalWidth, frame.internalHeight).view());
 }
 
 // The bloom chain, one step of post/bloom.h per pass, on the frame's levels.
 void runBloomBright(FrameContext& c, const FramePass& p) {
+    // The recycled frame's levels, cleared as new ones are (bloomBrightStep and the steps after
+    // it reallocate a level whose size differs).
+    post::BloomScratch& bloom = c.fb().bloom;
+    if (bloom.bright.empty()) {
+        bloom = std::move(c.scratch.spare.bloom);
+        c.scratch.spare.bloom = {};
+        const auto clear = [](raster::Image<raster::Rgba16f>& level) {
+            raster::parallelFill(level.pixels.data(), level.pixels.size(), raster::Rgba16f{});
+        };
+        clear(bloom.bright);
+        for (auto& level : bloom.down) clear(level);
+        for (auto& level : bloom.up) clear(level);
+        clear(bloom.bloom);
+    }
     post::bloomBrightStep(c.job.bloom.threshold, cview(imageOf<raster::Rgba16f>(c.fb(), p.inputs[0])), c.fb().bloom);
 }
 
@@ -230,7 +264,7 @@ void runBloomUpsample(FrameContext& c, const FramePass&) {
 void runBloomComposite(FrameContext& c, const FramePass& p) {
     FrameBuffers& fb = c.fb();
     const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(fb, p.inputs[0]);
-    post::bloomComposite(c.job.bloom.intensity, hdr.view(), cview(fb.bloom.bloom), fresh(fb.hdrBloom, hdr.width, hdr.height).view());
+    post::bloomComposite(c.job.bloom.intensity, hdr.view(), cview(fb.bloom.bloom), fresh(c, &FrameBuffers::hdrBloom, hdr.width, hdr.height).view());
 }
 
 // background_mask (post/dof_mask.h): each rasterized triangle is background when its mesh's node
@@ -247,7 +281,7 @@ void runDofMask(FrameContext& c, const FramePass&) {
     }
     const raster::VisibilityBuffer& vis = fb.visibility;
     post::dofBackgroundMask(frame.supersample, {vis.triangle.data(), vis.width, vis.height, vis.width}, background,
-                            fresh(fb.backgroundMask, frame.internalWidth, frame.internalHeight).view());
+                            fresh(c, &FrameBuffers::backgroundMask, frame.internalWidth, frame.internalHeight).view());
 }
 
 void runDof(FrameContext& c, const FramePass& p) {
@@ -256,12 +290,12 @@ void runDof(FrameContext& c, const FramePass& p) {
     takePostPlanes(c, c.scratch.dof.planes);
     post::dof(post::DofParams{c.job.dof.focalDistance, c.job.dof.focalRange, c.job.dof.maxBlur}, c.job.camera.far, hdr.view(),
               cview(fb.backgroundMask), cview(imageOf<float>(fb, p.inputs[1])), c.scratch.dof,
-              fresh(fb.hdrDof, hdr.width, hdr.height).view());
+              fresh(c, &FrameBuffers::hdrDof, hdr.width, hdr.height).view());
 }
 
 void runTonemap(FrameContext& c, const FramePass& p) {
     const raster::Image<raster::Rgba16f>& hdr = imageOf<raster::Rgba16f>(c.fb(), p.inputs[0]);
-    post::tonemap(post::TonemapParams{}, hdr.view(), fresh(c.fb().ldrTonemap, hdr.width, hdr.height).view());
+    post::tonemap(post::TonemapParams{}, hdr.view(), fresh(c, &FrameBuffers::ldrTonemap, hdr.width, hdr.height).view());
 }
 
 void runFxaa(FrameContext& c, const FramePass& p) {
@@ -269,13 +303,13 @@ void runFxaa(FrameContext& c, const FramePass& p) {
     const raster::Image<raster::Rgba8>& ldr = imageOf<raster::Rgba8>(fb, p.inputs[0]);
     post::FxaaParams params;
     params.preset = c.job.quality == Quality::High ? post::FxaaPreset::P29 : post::FxaaPreset::P15;
-    post::fxaa(params, ldr.view(), fresh(fb.ldrFxaa, ldr.width, ldr.height).view());
+    post::fxaa(params, ldr.view(), fresh(c, &FrameBuffers::ldrFxaa, ldr.width, ldr.height).view());
 }
 
 // docs/pipeline.md §5.7: to the canvas, bilinear when the internal resolution is lower; alpha 1.
 void runBlit(FrameContext& c, const FramePass& p) {
     const raster::Image<raster::Rgba8>& ldr = imageOf<raster::Rgba8>(c.fb(), p.inputs[0]);
-    post::upscaleBilinear(ldr.view(), fresh(c.fb().finalImage, c.job.width, c.job.height).view(), /*opaque=*/true);
+    post::upscaleBilinear(ldr.view(), fresh(c, &FrameBuffers::finalImage, c.job.width, c.job.height).view(), /*opaque=*/true);
 }
 
 }  // namespace ohref::ref
