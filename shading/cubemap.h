@@ -90,6 +90,12 @@ class SeamlessCube {
     int levels() const { return levels_; }
     glm::vec3 sampleLevel(glm::vec3 dir, int level) const;
     glm::vec3 sample(glm::vec3 dir, float lod) const;
+    // The padded texels, RGB floats, and where face level (level, face) starts in them: padded
+    // texel (i + 1, j + 1) of a level of width W is at offset + ((j + 1)·(W + 2) + i + 1)·3
+    // (the vector lookups of shading/forward_simd.cpp).
+    const float* texels() const { return texels_.data(); }
+    std::size_t texelCount() const { return texels_.size(); }
+    std::size_t offset(int level, int face) const { return offsets_[static_cast<std::size_t>(level) * 6 + face]; }
 
   private:
     glm::vec3 bilinear(int face, float s, float t, int level) const;

@@ -2,11 +2,13 @@
 
 #include "shading/forward_chunk.h"
 
+#include "raster/check.h"
 #include "raster/quad.h"
 #include "shading/brdf.h"
 #include "raster/parallel.h"
 
 #include <cmath>
+#include <optional>
 
 namespace ohref::shading {
 
@@ -231,6 +233,23 @@ void forwardPassReference(const ForwardParams& params, std::span<const ForwardDr
 
 namespace detail {
 
+CubeLanes::CubeLanes(const SeamlessCube& cube) : texels(cube.texels()), levels(cube.levels()) {
+    OHREF_CHECK(cube.texelCount() < (std::size_t{1} << 31), "a cube's padded texels have 32-bit indices");
+    for (int l = 0; l < levels; ++l) {
+        sizes.push_back((cube.size() >> l) > 0 ? (cube.size() >> l) : 1);
+        for (int f = 0; f < 6; ++f) offsets.push_back(static_cast<std::int32_t>(cube.offset(l, f)));
+    }
+}
+
+IblLanes::IblLanes(const IblMaps& maps)
+    : irradianceCube(maps.irradiance),
+      prefilteredCube(maps.prefiltered),
+      irradiance(irradianceCube),
+      prefiltered(prefilteredCube),
+      lut(&maps.brdfLut.pixels.data()->r),
+      lutWidth(maps.brdfLut.width),
+      lutHeight(maps.brdfLut.height) {}
+
 void padChunk(ForwardChunk& c) {
     for (int i = c.count; i < kForwardChunkLanes; ++i) {
         for (int k = 0; k < 3; ++k) {
@@ -239,14 +258,10 @@ void padChunk(ForwardChunk& c) {
             c.vertexNormal[k][i] = c.vertexNormal[k][0];
             c.albedo[k][i] = c.albedo[k][0];
             c.emissive[k][i] = c.emissive[k][0];
-            c.irradiance[k][i] = 0.0f;
-            c.prefiltered[k][i] = 0.0f;
         }
         c.metallic[i] = c.metallic[0];
         c.roughness[i] = c.roughness[0];
         c.ao[i] = c.ao[0];
-        c.brdfA[i] = 0.0f;
-        c.brdfB[i] = 0.0f;
     }
 }
 
@@ -259,6 +274,8 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
     const int width = visibility.width, height = visibility.height;
     const ClearOutputs clear(params);
     const raster::Half one = raster::Half::fromFloat(1.0f);
+    std::optional<detail::IblLanes> iblLanes;
+    if (params.ibl) iblLanes.emplace(*params.ibl);
     ohref::parallelRows(height, [&](int y) {
         ForwardChunk c;
         int x = 0;
@@ -287,25 +304,7 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
             }
             if (c.count == 0) continue;
             detail::padChunk(c);
-            detail::forwardViewVectors(params, c);
-            if (params.ibl) {
-                // ambientIbl's fetches (shading/ibl.cpp).
-                const IblMaps& maps = *params.ibl;
-                const float maxReflectionLod = static_cast<float>(maps.prefiltered.levels - 1);
-                for (int i = 0; i < c.count; ++i) {
-                    const glm::vec3 irradiance =
-                        sampleCube(maps.irradiance, {c.normal[0][i], c.normal[1][i], c.normal[2][i]}, 0.0f);
-                    const glm::vec3 prefiltered = sampleCube(
-                        maps.prefiltered, {c.reflected[0][i], c.reflected[1][i], c.reflected[2][i]}, c.roughness[i] * maxReflectionLod);
-                    const glm::vec2 brdf = sampleBrdfLut(maps.brdfLut, c.NdotV[i], c.roughness[i]);
-                    for (int k = 0; k < 3; ++k) {
-                        c.irradiance[k][i] = irradiance[k];
-                        c.prefiltered[k][i] = prefiltered[k];
-                    }
-                    c.brdfA[i] = brdf.x;
-                    c.brdfB[i] = brdf.y;
-                }
-            }
+            detail::forwardViewVectors(params, iblLanes ? &*iblLanes : nullptr, c);
             detail::forwardShadeChunk(params, c);
             for (int i = 0; i < c.count; ++i) {
                 const int px = c.x[i];

@@ -2,16 +2,19 @@
 // arrays, and the two vector stages that shade it (shading/forward_simd.cpp).
 //
 // forwardPass walks a row and gathers up to kForwardChunk covered pixels: their interpolated
-// attributes, texture fetches, key-light shadow term and (between the two vector stages) IBL
-// fetches are scalar, per pixel, with the reference's functions; the arithmetic between and after
-// the fetches runs a vector of pixels at a time. Every lane does the scalar pixel's float32
+// attributes and material texture fetches are scalar, per pixel, with the reference's functions;
+// everything after (the shadow taps, the IBL cube and LUT fetches as gathers, the lighting) runs a
+// vector of pixels at a time. Every lane does the scalar pixel's float32
 // operations in its order (forwardPassReference): no FMA, no approximate reciprocal or square
 // root, glm's min/max/clamp as selects, a skipped light kept out of the sum by a select, and the
 // fp16 stores of raster::Half::fromFloat (raster/half_simd-inl.h). So the vector form gives the
 // reference's bits on every Highway target (raster/simd_targets.h).
 #pragma once
 
+#include "shading/cubemap.h"
 #include "shading/forward.h"
+
+#include <vector>
 
 #include <cstdint>
 
@@ -36,14 +39,14 @@ struct alignas(64) ForwardChunk {
     alignas(64) Plane emissive[3];
     alignas(64) Plane metallic, roughness, ao;
 
-    // forwardViewVectors: V, NdotV = max(N·V, 0), with an IBL R = reflect(−V, N), and with a
-    // shadow map the key light's shadow fraction (shading/shadow.cpp pcfShadow, the taps gathered).
+    // forwardViewVectors: V, NdotV = max(N·V, 0), with an IBL R = reflect(−V, N) and the IBL
+    // fetches, and with a shadow map the key light's shadow fraction (shading/shadow.cpp
+    // pcfShadow, the taps gathered).
     alignas(64) Plane view[3];
     alignas(64) Plane NdotV;
     alignas(64) Plane reflected[3];
     alignas(64) Plane keyShadow;
 
-    // IBL fetches (scalar, between the stages).
     alignas(64) Plane irradiance[3];
     alignas(64) Plane prefiltered[3];
     alignas(64) Plane brdfA, brdfB;
@@ -65,12 +68,32 @@ struct PixelInputs {
     float metallic, roughness, ao;
 };
 
+// A cube as the vector stage reads it: SeamlessCube's padded texels and per-level tables.
+struct CubeLanes {
+    const float* texels = nullptr;
+    std::vector<std::int32_t> offsets;  // level·6 + face
+    std::vector<std::int32_t> sizes;    // W of each level
+    int levels = 0;
+    explicit CubeLanes(const SeamlessCube& cube);
+};
+
+// The IBL maps for the vector stage (built once per pass): the irradiance and prefiltered cubes
+// with their seamless borders (the bits of sampleCube, shading/cubemap.h) and the BRDF LUT.
+struct IblLanes {
+    SeamlessCube irradianceCube, prefilteredCube;
+    CubeLanes irradiance, prefiltered;
+    const float* lut;  // RG floats, row-major
+    int lutWidth, lutHeight;
+    explicit IblLanes(const IblMaps& maps);
+};
+
 // Copies pixel 0's inputs into lanes count … kForwardChunkLanes − 1.
 void padChunk(ForwardChunk& c);
 
-// Vector stage 1: V = normalizeOrZero(camera − pos), NdotV, R when params.ibl, and the key
-// light's PCF shadow fraction when params.shadowMap.
-void forwardViewVectors(const ForwardParams& params, ForwardChunk& c);
+// Vector stage 1: V = normalizeOrZero(camera − pos), NdotV, the key light's PCF shadow fraction
+// when params.shadowMap, and with an IBL (`ibl`, built from params.ibl) R and ambientIbl's three
+// fetches: irradiance(N), prefiltered(R, roughness·(levels − 1)), the LUT at (NdotV, roughness).
+void forwardViewVectors(const ForwardParams& params, const IblLanes* ibl, ForwardChunk& c);
 
 // Vector stage 2: the three lights (the key one scaled by 1 − keyShadow), the IBL's combine when
 // params.ibl (irradiance, prefiltered, brdfA/B filled), the sums in shade()'s order, and the outputs.

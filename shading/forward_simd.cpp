@@ -194,9 +194,126 @@ HWY_INLINE VF pcfShadow(DF df, const ShadowMap& map, const glm::mat4& m, const V
     return hn::IfThenElseZero(inside, hn::Div(shadowed, hn::Set(df, static_cast<float>(kN * kN))));
 }
 
+
+// detail::floorSmall: t = (float)(int)x; t > x ? t − 1 : t (not Floor: floorSmall(−0) is +0).
+// Lanes whose x is NaN or beyond 2²⁴ (which the scalar form converts with undefined behaviour)
+// convert 0 instead, so the gathers stay inside the maps; their colour is still NaN, from the
+// weights, which come from the unchanged x.
+HWY_INLINE VF floorSmall(DF df, VF x) {
+    const DI di;
+    const VF safe = hn::IfThenElseZero(hn::Lt(hn::Abs(x), hn::Set(df, 16777216.0f)), x);
+    const VF t = hn::ConvertTo(df, hn::ConvertTo(di, safe));
+    return hn::IfThenElse(hn::Gt(t, safe), hn::Sub(t, hn::Set(df, 1.0f)), t);
+}
+
+// GLSL mix(x, y, a) = x·(1 − a) + y·a (detail::mixVec).
+HWY_INLINE VF mix(DF df, VF x, VF y, VF a) { return hn::Add(hn::Mul(x, hn::Sub(hn::Set(df, 1.0f), a)), hn::Mul(y, a)); }
+HWY_INLINE V3 mix(DF df, const V3& x, const V3& y, VF a) { return {mix(df, x.x, y.x, a), mix(df, x.y, y.y, a), mix(df, x.z, y.z, a)}; }
+
+// shading::selectFace: the major axis (ties x > y > z), s = ½(sc/|ma| + 1), t = ½(tc/|ma| + 1).
+HWY_INLINE VI selectFace(DF df, const V3& d, VF& s, VF& t) {
+    const DI di;
+    const VF zero = hn::Zero(df);
+    const VF ax = hn::Abs(d.x), ay = hn::Abs(d.y), az = hn::Abs(d.z);
+    const auto xMajor = hn::And(hn::Ge(ax, ay), hn::Ge(ax, az));
+    const auto yMajor = hn::AndNot(xMajor, hn::Ge(ay, az));
+    const auto xPos = hn::Ge(d.x, zero), yPos = hn::Ge(d.y, zero), zPos = hn::Ge(d.z, zero);
+    const auto faceOf = [&](auto positive, int face) {
+        return hn::IfThenElse(hn::RebindMask(di, positive), hn::Set(di, face), hn::Set(di, face + 1));
+    };
+    const VI face = hn::IfThenElse(hn::RebindMask(di, xMajor), faceOf(xPos, kPosX),
+                                   hn::IfThenElse(hn::RebindMask(di, yMajor), faceOf(yPos, kPosY), faceOf(zPos, kPosZ)));
+    const VF sc = hn::IfThenElse(xMajor, hn::IfThenElse(xPos, hn::Neg(d.z), d.z),
+                                 hn::IfThenElse(yMajor, d.x, hn::IfThenElse(zPos, d.x, hn::Neg(d.x))));
+    const VF tc = hn::IfThenElse(yMajor, hn::IfThenElse(yPos, d.z, hn::Neg(d.z)), hn::Neg(d.y));
+    const VF ma = hn::IfThenElse(xMajor, ax, hn::IfThenElse(yMajor, ay, az));
+    const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
+    s = hn::Mul(half, hn::Add(hn::Div(sc, ma), one));
+    t = hn::Mul(half, hn::Add(hn::Div(tc, ma), one));
+    return face;
+}
+
+// SeamlessCube::bilinear for a vector of (face, s, t, level): the padded face's four texels,
+// gathered, mixed as detail::mixVec.
+HWY_INLINE V3 bilinearCube(DF df, const CubeLanes& cube, VI face, VF s, VF t, VI level) {
+    const DI di;
+    const VI W = hn::GatherIndex(di, cube.sizes.data(), level);
+    const VF Wf = hn::ConvertTo(df, W);
+    const VF half = hn::Set(df, 0.5f);
+    const VF x = hn::Sub(hn::Mul(s, Wf), half), y = hn::Sub(hn::Mul(t, Wf), half);
+    const VF fx = floorSmall(df, x), fy = floorSmall(df, y);
+    const VF a = hn::Sub(x, fx), b = hn::Sub(y, fy);
+    // i0, j0 ∈ [−1, W − 1] for s, t ∈ [0, 1]; the clamp only keeps other lanes inside the face.
+    const VI minusOne = hn::Set(di, -1), oneI = hn::Set(di, 1), three = hn::Set(di, 3);
+    const VI i0 = hn::Min(hn::Max(hn::ConvertTo(di, fx), minusOne), hn::Sub(W, oneI));
+    const VI j0 = hn::Min(hn::Max(hn::ConvertTo(di, fy), minusOne), hn::Sub(W, oneI));
+    const VI stride = hn::Mul(hn::Add(W, hn::Set(di, 2)), three);
+    const VI offset = hn::GatherIndex(di, cube.offsets.data(), hn::Add(hn::Mul(level, hn::Set(di, 6)), face));
+    const VI r0 = hn::Add(hn::Add(offset, hn::Mul(hn::Add(j0, oneI), stride)), hn::Mul(hn::Add(i0, oneI), three));
+    const VI r1 = hn::Add(r0, stride);
+    const auto texel = [&](VI index) {
+        return V3{hn::GatherIndex(df, cube.texels, index), hn::GatherIndex(df, cube.texels, hn::Add(index, oneI)),
+                  hn::GatherIndex(df, cube.texels, hn::Add(index, hn::Set(di, 2)))};
+    };
+    const V3 t00 = texel(r0), t10 = texel(hn::Add(r0, three)), t01 = texel(r1), t11 = texel(hn::Add(r1, three));
+    return mix(df, mix(df, t00, t10, a), mix(df, t01, t11, a), b);
+}
+
+// SeamlessCube::sample(dir, lod): λ = clamp(lod, 0, levels − 1), levels floor(λ) and floor(λ) + 1
+// mixed by frac(λ), the lower level alone where frac(λ) = 0 or there is no level above.
+HWY_INLINE V3 sampleCube(DF df, const CubeLanes& cube, const V3& dir, VF lod) {
+    const DI di;
+    VF s, t;
+    const VI face = selectFace(df, dir, s, t);
+    const VF top = hn::Set(df, static_cast<float>(cube.levels - 1)), zero = hn::Zero(df);
+    // std::clamp: lod < 0 ? 0 : (top < lod ? top : lod)
+    const VF lambda = hn::IfThenElse(hn::Lt(lod, zero), zero, hn::IfThenElse(hn::Lt(top, lod), top, lod));
+    const VF fl = floorSmall(df, lambda);
+    const VF frac = hn::Sub(lambda, fl);
+    const VI topI = hn::Set(di, cube.levels - 1);
+    const VI l0 = hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)), topI);
+    const V3 c0 = bilinearCube(df, cube, face, s, t, l0);
+    const VI above = hn::Add(l0, hn::Set(di, 1));
+    const auto lowerOnly = hn::Or(hn::Eq(frac, zero), hn::RebindMask(df, hn::Gt(above, topI)));
+    if (hn::AllTrue(df, lowerOnly)) return c0;
+    const V3 c1 = bilinearCube(df, cube, face, s, t, hn::Min(above, topI));
+    return select(lowerOnly, c0, mix(df, c0, c1, frac));
+}
+
+// shading::sampleBrdfLut: bilinear with the edge clamped, floor as std::floor.
+HWY_INLINE void sampleBrdfLut(DF df, const IblLanes& ibl, VF NdotV, VF roughness, VF& A, VF& B) {
+    const DI di;
+    const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
+    const VF x = hn::Sub(hn::Mul(NdotV, hn::Set(df, static_cast<float>(ibl.lutWidth))), half);
+    const VF y = hn::Sub(hn::Mul(roughness, hn::Set(df, static_cast<float>(ibl.lutHeight))), half);
+    const VF limit = hn::Set(df, 16777216.0f);
+    const VF fx = hn::Floor(x), fy = hn::Floor(y);
+    const VF a = hn::Sub(x, fx), b = hn::Sub(y, fy);
+    const auto toInt = [&](VF f) { return hn::ConvertTo(di, hn::IfThenElseZero(hn::Lt(hn::Abs(f), limit), f)); };
+    const VI i0 = toInt(fx), j0 = toInt(fy);
+    const VI zeroI = hn::Zero(di), oneI = hn::Set(di, 1);
+    const VI lastX = hn::Set(di, ibl.lutWidth - 1), lastY = hn::Set(di, ibl.lutHeight - 1);
+    const auto clampTo = [&](VI i, VI last) { return hn::Min(hn::Max(i, zeroI), last); };
+    const VI ia = clampTo(i0, lastX), ib = clampTo(hn::Add(i0, oneI), lastX);
+    const VI ja = clampTo(j0, lastY), jb = clampTo(hn::Add(j0, oneI), lastY);
+    const VI widthI = hn::Set(di, ibl.lutWidth), two = hn::Set(di, 2);
+    const auto at = [&](VI i, VI j, int channel) {
+        return hn::GatherIndex(df, ibl.lut, hn::Add(hn::Mul(hn::Add(hn::Mul(j, widthI), i), two), hn::Set(di, channel)));
+    };
+    const VF oneMinusA = hn::Sub(one, a), oneMinusB = hn::Sub(one, b);
+    VF out[2];
+    for (int ch = 0; ch < 2; ++ch) {
+        const VF r0 = hn::Add(hn::Mul(at(ia, ja, ch), oneMinusA), hn::Mul(at(ib, ja, ch), a));
+        const VF r1 = hn::Add(hn::Mul(at(ia, jb, ch), oneMinusA), hn::Mul(at(ib, jb, ch), a));
+        out[ch] = hn::Add(hn::Mul(r0, oneMinusB), hn::Mul(r1, b));
+    }
+    A = out[0];
+    B = out[1];
+}
+
 }  // namespace
 
-void ForwardViewVectors(const ForwardParams& params, ForwardChunk& c) {
+void ForwardViewVectors(const ForwardParams& params, const IblLanes* ibl, ForwardChunk& c) {
     const DF df;
     const int lanes = static_cast<int>(hn::Lanes(df));
     const V3 camera = splat(df, params.cameraPosWorld);
@@ -204,11 +321,23 @@ void ForwardViewVectors(const ForwardParams& params, ForwardChunk& c) {
         const V3 N = load3(df, c.normal, i);
         const V3 V = normalizeOrZero(df, sub(camera, load3(df, c.pos, i)));
         store3(df, V, c.view, i);
-        hn::Store(glmMax(dot(N, V), hn::Zero(df)), df, c.NdotV + i);
-        if (params.ibl) {
-            // glm::reflect(I, N) = I − (N·dot(N, I))·2, with I = −V.
+        const VF NdotV = glmMax(dot(N, V), hn::Zero(df));
+        hn::Store(NdotV, df, c.NdotV + i);
+        if (ibl) {
+            // ambientIbl: R = glm::reflect(−V, N) = I − (N·dot(N, I))·2 with I = −V; irradiance at
+            // N (level 0), prefiltered at R and roughness·maxReflectionLod, the LUT.
             const V3 I{hn::Neg(V.x), hn::Neg(V.y), hn::Neg(V.z)};
-            store3(df, sub(I, mul(mul(N, dot(N, I)), hn::Set(df, 2.0f))), c.reflected, i);
+            const V3 R = sub(I, mul(mul(N, dot(N, I)), hn::Set(df, 2.0f)));
+            const VF roughness = hn::Load(df, c.roughness + i);
+            VF s, t;
+            const VI face = selectFace(df, N, s, t);
+            store3(df, bilinearCube(df, ibl->irradiance, face, s, t, hn::Zero(DI())), c.irradiance, i);
+            const VF lod = hn::Mul(roughness, hn::Set(df, static_cast<float>(params.ibl->prefiltered.levels - 1)));
+            store3(df, sampleCube(df, ibl->prefiltered, R, lod), c.prefiltered, i);
+            VF A, B;
+            sampleBrdfLut(df, *ibl, NdotV, roughness, A, B);
+            hn::Store(A, df, c.brdfA + i);
+            hn::Store(B, df, c.brdfB + i);
         }
         if (params.shadowMap) {
             // shade(): shadowAmount(…, posWorld, dot(vertex normal, key light)).
@@ -303,7 +432,9 @@ namespace ohref::shading::detail {
 HWY_EXPORT(ForwardViewVectors);
 HWY_EXPORT(ForwardShadeChunk);
 
-void forwardViewVectors(const ForwardParams& params, ForwardChunk& c) { HWY_DYNAMIC_DISPATCH(ForwardViewVectors)(params, c); }
+void forwardViewVectors(const ForwardParams& params, const IblLanes* ibl, ForwardChunk& c) {
+    HWY_DYNAMIC_DISPATCH(ForwardViewVectors)(params, ibl, c);
+}
 void forwardShadeChunk(const ForwardParams& params, ForwardChunk& c) { HWY_DYNAMIC_DISPATCH(ForwardShadeChunk)(params, c); }
 
 }  // namespace ohref::shading::detail
