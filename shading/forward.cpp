@@ -27,8 +27,9 @@ T lerp3(std::span<const T> v, std::uint32_t i0, std::uint32_t i1, std::uint32_t 
 // The attributes of one pixel of one triangle (quad derivatives only where a texture needs them).
 struct Surface {
     glm::vec3 posWorld;
-    glm::vec3 normal;   // interpolated vertex normal, unit, facing the viewer's side for double-sided
-    glm::vec4 tangent;  // interpolated, w the handedness of vertex 0
+    glm::vec3 rawNormal;  // interpolated vertex normal, not normalised
+    bool flip;            // glTF: the back face of a double-sided material is lit with the reversed normal
+    glm::vec4 tangent;    // interpolated, w the handedness of vertex 0
     glm::vec2 uv[2], dUVdx[2], dUVdy[2];
 };
 
@@ -46,9 +47,8 @@ Surface interpolate(const ForwardDraw& draw, std::uint32_t triangle, const raste
     else q.bary = raster::sourceBarycentrics(setup, x, y);
     Surface s;
     s.posWorld = lerp3(draw.positions, i0, i1, i2, q.bary);
-    s.normal = normalizeOrZero(lerp3(draw.normals, i0, i1, i2, q.bary));
-    // glTF: the back face of a double-sided material is lit with the reversed normal.
-    if (draw.material.doubleSided && !setup.frontFacing) s.normal = -s.normal;
+    s.rawNormal = lerp3(draw.normals, i0, i1, i2, q.bary);
+    s.flip = draw.material.doubleSided && !setup.frontFacing;
     s.tangent = draw.tangents.empty() ? glm::vec4(0.0f) : glm::vec4(glm::vec3(lerp3(draw.tangents, i0, i1, i2, q.bary)), draw.tangents[i0].w);
     const std::span<const glm::vec2> sets[2] = {draw.uv0, draw.uv1.empty() ? draw.uv0 : draw.uv1};
     for (int k = 0; k < 2; ++k) {
@@ -70,19 +70,29 @@ glm::vec4 fetch(const TextureBinding& tb, const Surface& s) {
     return sampleGrad(*tb.texture, tb.sampler, uv, dx, dy);
 }
 
+// The vertex normal and the shading normal of a pixel, the scalar way.
+struct Normals {
+    glm::vec3 vertex;   // unit, facing the viewer's side for double-sided
+    glm::vec3 shading;  // normal-mapped
+};
+
 // Tangent-space normal mapping (docs/pipeline.md §5.4): R and G give x and y, z = sqrt(max(0,
 // 1 − x² − y²)); x and y are then scaled by normalTexture.scale and the result normalised, as
 // engines that store RG normals (BC5) do. The tangent frame is Gram-Schmidt against the
 // interpolated normal, bitangent cross(N, T)·w (glTF).
-glm::vec3 mappedNormal(const SurfaceMaterial& m, const Surface& s) {
-    if (!m.normalTexture.texture || s.tangent.w == 0.0f) return s.normal;
-    const glm::vec4 t = fetch(m.normalTexture, s);
-    const float x = t.r * 2.0f - 1.0f, y = t.g * 2.0f - 1.0f;
+Normals normals(const detail::PixelInputs& p) {
+    Normals out;
+    out.vertex = normalizeOrZero(p.rawNormal);
+    if (p.flip) out.vertex = -out.vertex;
+    out.shading = out.vertex;
+    if (!p.normalMapped) return out;
+    const float x = p.normalTexel.x * 2.0f - 1.0f, y = p.normalTexel.y * 2.0f - 1.0f;
     const float z = std::sqrt(std::fmax(0.0f, (1.0f - x * x) - y * y));
-    const glm::vec3 n = s.normal;
-    const glm::vec3 tan = normalizeOrZero(glm::vec3(s.tangent) - n * glm::dot(n, glm::vec3(s.tangent)));
-    const glm::vec3 bit = glm::cross(n, tan) * s.tangent.w;
-    return normalizeOrZero((tan * (x * m.normalScale) + bit * (y * m.normalScale)) + n * z);
+    const glm::vec3 n = out.vertex;
+    const glm::vec3 tan = normalizeOrZero(glm::vec3(p.tangent) - n * glm::dot(n, glm::vec3(p.tangent)));
+    const glm::vec3 bit = glm::cross(n, tan) * p.tangent.w;
+    out.shading = normalizeOrZero((tan * (x * p.normalScale) + bit * (y * p.normalScale)) + n * z);
+    return out;
 }
 
 // Interpolation, material inputs and normal mapping of triangle `id` at pixel (x, y).
@@ -95,7 +105,9 @@ detail::PixelInputs pixelInputs(std::span<const ForwardDraw> draws, const raster
     const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height, hasTextures(m));
     detail::PixelInputs p;
     p.posWorld = s.posWorld;
-    p.vertexNormal = s.normal;
+    p.rawNormal = s.rawNormal;
+    p.flip = s.flip;
+    p.tangent = s.tangent;
     glm::vec4 base = m.baseColorFactor;
     if (m.baseColorTexture.texture) base = base * fetch(m.baseColorTexture, s);
     p.roughness = m.roughness;
@@ -110,7 +122,9 @@ detail::PixelInputs pixelInputs(std::span<const ForwardDraw> draws, const raster
     p.emissive = m.emissive;
     if (m.emissiveTexture.texture) p.emissive = p.emissive * glm::vec3(fetch(m.emissiveTexture, s));
     p.albedo = glm::vec3(base);
-    p.normal = mappedNormal(m, s);
+    p.normalMapped = m.normalTexture.texture && s.tangent.w != 0.0f;
+    p.normalTexel = p.normalMapped ? glm::vec2(fetch(m.normalTexture, s)) : glm::vec2(0.0f);
+    p.normalScale = m.normalScale;
     return p;
 }
 
@@ -120,12 +134,13 @@ struct Shaded {
 };
 
 // The key light's shadow fraction at a pixel, as shade() scales the key light by it.
-float keyShadow(const ForwardParams& params, const detail::PixelInputs& p) {
-    return shadowAmount(params.shadow, *params.shadowMap, p.posWorld, glm::dot(p.vertexNormal, params.lights[0].toLight));
+float keyShadow(const ForwardParams& params, const detail::PixelInputs& p, const Normals& normals) {
+    return shadowAmount(params.shadow, *params.shadowMap, p.posWorld, glm::dot(normals.vertex, params.lights[0].toLight));
 }
 
 Shaded shade(const ForwardParams& params, const detail::PixelInputs& p) {
-    const glm::vec3 n = p.normal;
+    const Normals normal = normals(p);
+    const glm::vec3 n = normal.shading;
     const glm::vec3 v = normalizeOrZero(params.cameraPosWorld - p.posWorld);
 
     // Direct light: key (shadowed), fill, rim.
@@ -144,7 +159,7 @@ Shaded shade(const ForwardParams& params, const detail::PixelInputs& p) {
         if (!(glm::dot(n, light.toLight) > 0.0f)) continue;
         in.L = light.toLight;
         in.radiance = light.radiance;
-        if (i == 0 && params.shadowMap) in.radiance = in.radiance * (1.0f - keyShadow(params, p));
+        if (i == 0 && params.shadowMap) in.radiance = in.radiance * (1.0f - keyShadow(params, p, normal));
         const BrdfResult r = cookTorrance(in);
         diffuse += r.diffuse;
         specular += r.specular;
@@ -254,7 +269,6 @@ void padChunk(ForwardChunk& c) {
     for (int i = c.count; i < kForwardChunkLanes; ++i) {
         for (int k = 0; k < 3; ++k) {
             c.pos[k][i] = c.pos[k][0];
-            c.normal[k][i] = c.normal[k][0];
             c.vertexNormal[k][i] = c.vertexNormal[k][0];
             c.albedo[k][i] = c.albedo[k][0];
             c.emissive[k][i] = c.emissive[k][0];
@@ -262,6 +276,12 @@ void padChunk(ForwardChunk& c) {
         c.metallic[i] = c.metallic[0];
         c.roughness[i] = c.roughness[0];
         c.ao[i] = c.ao[0];
+        for (int k = 0; k < 4; ++k) c.tangent[k][i] = c.tangent[k][0];
+        c.normalTexel[0][i] = c.normalTexel[0][0];
+        c.normalTexel[1][i] = c.normalTexel[1][0];
+        c.normalScale[i] = c.normalScale[0];
+        c.flip[i] = c.flip[0];
+        c.normalMapped[i] = c.normalMapped[0];
     }
 }
 
@@ -293,14 +313,19 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
                 c.skin[i] = draws[assembled.triangles[id].draw].material.sss;
                 for (int k = 0; k < 3; ++k) {
                     c.pos[k][i] = p.posWorld[k];
-                    c.normal[k][i] = p.normal[k];
-                    c.vertexNormal[k][i] = p.vertexNormal[k];
+                    c.vertexNormal[k][i] = p.rawNormal[k];
                     c.albedo[k][i] = p.albedo[k];
                     c.emissive[k][i] = p.emissive[k];
                 }
                 c.metallic[i] = p.metallic;
                 c.roughness[i] = p.roughness;
                 c.ao[i] = p.ao;
+                for (int k = 0; k < 4; ++k) c.tangent[k][i] = p.tangent[k];
+                c.normalTexel[0][i] = p.normalTexel.x;
+                c.normalTexel[1][i] = p.normalTexel.y;
+                c.normalScale[i] = p.normalScale;
+                c.flip[i] = p.flip ? 1.0f : 0.0f;
+                c.normalMapped[i] = p.normalMapped ? 1.0f : 0.0f;
             }
             if (c.count == 0) continue;
             detail::padChunk(c);

@@ -33,18 +33,21 @@ struct alignas(64) ForwardChunk {
 
     // Inputs: the scalar gather (pixelInputs), world space.
     alignas(64) Plane pos[3];
-    alignas(64) Plane normal[3];        // the shading normal (normal-mapped)
-    alignas(64) Plane vertexNormal[3];  // for the shadow bias
+    alignas(64) Plane vertexNormal[3];  // interpolated; normalised (and reversed) by stage 1
+    alignas(64) Plane tangent[4];
+    alignas(64) Plane normalTexel[2];
+    alignas(64) Plane normalScale;
+    alignas(64) Plane flip, normalMapped;  // 1 or 0
     alignas(64) Plane albedo[3];
     alignas(64) Plane emissive[3];
     alignas(64) Plane metallic, roughness, ao;
 
-    // forwardViewVectors: V, NdotV = max(N·V, 0), with an IBL R = reflect(−V, N) and the IBL
-    // fetches, and with a shadow map the key light's shadow fraction (shading/shadow.cpp
+    // forwardViewVectors: the shading normal (normal-mapped), V, NdotV = max(N·V, 0), with an IBL
+    // its fetches, and with a shadow map the key light's shadow fraction (shading/shadow.cpp
     // pcfShadow, the taps gathered).
+    alignas(64) Plane normal[3];
     alignas(64) Plane view[3];
     alignas(64) Plane NdotV;
-    alignas(64) Plane reflected[3];
     alignas(64) Plane keyShadow;
 
     alignas(64) Plane irradiance[3];
@@ -57,12 +60,16 @@ struct alignas(64) ForwardChunk {
     alignas(64) Plane viewDepth;
 };
 
-// The attributes and material inputs of one pixel of one triangle: interpolation, the texture
-// fetches and normal mapping (forward.h's per-pixel order, up to the lighting).
+// The attributes and material inputs of one pixel of one triangle: interpolation and the texture
+// fetches (forward.h's per-pixel order, up to the normal's normalisation and normal mapping).
 struct PixelInputs {
     glm::vec3 posWorld;
-    glm::vec3 vertexNormal;  // interpolated, unit, reversed on a double-sided back face
-    glm::vec3 normal;        // normal-mapped
+    glm::vec3 rawNormal;     // the interpolated vertex normal, not yet normalised
+    bool flip;               // a double-sided material's back face: the normal reversed
+    glm::vec4 tangent;       // interpolated xyz, w the handedness
+    bool normalMapped;       // a normal texture and a tangent with w ≠ 0
+    glm::vec2 normalTexel;   // its R and G
+    float normalScale;
     glm::vec3 albedo;
     glm::vec3 emissive;
     float metallic, roughness, ao;
@@ -90,7 +97,8 @@ struct IblLanes {
 // Copies pixel 0's inputs into lanes count … kForwardChunkLanes − 1.
 void padChunk(ForwardChunk& c);
 
-// Vector stage 1: V = normalizeOrZero(camera − pos), NdotV, the key light's PCF shadow fraction
+// Vector stage 1: the vertex normal normalised (reversed on a double-sided back face) and the
+// shading normal mapped from it, V = normalizeOrZero(camera − pos), NdotV, the key light's PCF shadow fraction
 // when params.shadowMap, and with an IBL (`ibl`, built from params.ibl) R and ambientIbl's three
 // fetches: irradiance(N), prefiltered(R, roughness·(levels − 1)), the LUT at (NdotV, roughness).
 void forwardViewVectors(const ForwardParams& params, const IblLanes* ibl, ForwardChunk& c);

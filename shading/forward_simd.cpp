@@ -317,11 +317,36 @@ void ForwardViewVectors(const ForwardParams& params, const IblLanes* ibl, Forwar
     const DF df;
     const int lanes = static_cast<int>(hn::Lanes(df));
     const V3 camera = splat(df, params.cameraPosWorld);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     for (int i = 0; i < c.count; i += lanes) {
-        const V3 N = load3(df, c.normal, i);
+        // forward.cpp normals(): the vertex normal, then the tangent-space normal map.
+        V3 vertexNormal = normalizeOrZero(df, load3(df, c.vertexNormal, i));
+        vertexNormal = select(hn::Gt(hn::Load(df, c.flip + i), zero),
+                              V3{hn::Neg(vertexNormal.x), hn::Neg(vertexNormal.y), hn::Neg(vertexNormal.z)}, vertexNormal);
+        store3(df, vertexNormal, c.vertexNormal, i);
+        V3 N = vertexNormal;
+        const auto mapped = hn::Gt(hn::Load(df, c.normalMapped + i), zero);
+        if (!hn::AllFalse(df, mapped)) {
+            const VF two = hn::Set(df, 2.0f);
+            const VF x = hn::Sub(hn::Mul(hn::Load(df, c.normalTexel[0] + i), two), one);
+            const VF y = hn::Sub(hn::Mul(hn::Load(df, c.normalTexel[1] + i), two), one);
+            // std::fmax(0, v): 0 for NaN; v is never −0 here, so the select is exact.
+            const VF v = hn::Sub(hn::Sub(one, hn::Mul(x, x)), hn::Mul(y, y));
+            const VF z = hn::Sqrt(hn::IfThenElse(hn::Gt(v, zero), v, zero));
+            const V3& n = vertexNormal;
+            const V3 T{hn::Load(df, c.tangent[0] + i), hn::Load(df, c.tangent[1] + i), hn::Load(df, c.tangent[2] + i)};
+            const V3 tan = normalizeOrZero(df, sub(T, mul(n, dot(n, T))));
+            // glm::cross(n, tan)·w
+            const V3 cross{hn::Sub(hn::Mul(n.y, tan.z), hn::Mul(tan.y, n.z)), hn::Sub(hn::Mul(n.z, tan.x), hn::Mul(tan.z, n.x)),
+                           hn::Sub(hn::Mul(n.x, tan.y), hn::Mul(tan.x, n.y))};
+            const V3 bit = mul(cross, hn::Load(df, c.tangent[3] + i));
+            const VF scale = hn::Load(df, c.normalScale + i);
+            N = select(mapped, normalizeOrZero(df, add(add(mul(tan, hn::Mul(x, scale)), mul(bit, hn::Mul(y, scale))), mul(n, z))), N);
+        }
+        store3(df, N, c.normal, i);
         const V3 V = normalizeOrZero(df, sub(camera, load3(df, c.pos, i)));
         store3(df, V, c.view, i);
-        const VF NdotV = glmMax(dot(N, V), hn::Zero(df));
+        const VF NdotV = glmMax(dot(N, V), zero);
         hn::Store(NdotV, df, c.NdotV + i);
         if (ibl) {
             // ambientIbl: R = glm::reflect(−V, N) = I − (N·dot(N, I))·2 with I = −V; irradiance at
@@ -342,7 +367,7 @@ void ForwardViewVectors(const ForwardParams& params, const IblLanes* ibl, Forwar
         if (params.shadowMap) {
             // shade(): shadowAmount(…, posWorld, dot(vertex normal, key light)).
             const V3 pos = load3(df, c.pos, i);
-            const VF NdotL = dot(load3(df, c.vertexNormal, i), splat(df, params.lights[0].toLight));
+            const VF NdotL = dot(vertexNormal, splat(df, params.lights[0].toLight));
             const ShadowMap& map = *params.shadowMap;
             const glm::mat4& m = params.shadow.lightViewProjection;
             VF shadow;
