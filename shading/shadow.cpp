@@ -98,14 +98,24 @@ ShadowFit fitShadow(glm::vec3 boundsMin, glm::vec3 boundsMax, glm::vec3 keyDirec
 }
 
 ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowFit& fit, int size) {
+    raster::VisibilityBuffer vis;
+    return renderShadowMap(draws, fit, size, vis);
+}
+
+ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowFit& fit, int size,
+                          raster::VisibilityBuffer& scratch) {
     if (size <= 0) throw std::invalid_argument("shadow map: size " + std::to_string(size) + ": expected a positive size");
     // docs/pipeline.md §5.3: no back-face culling in the shadow pass, whatever the material says.
     std::vector<raster::DrawCall> unculled(draws.begin(), draws.end());
     for (raster::DrawCall& d : unculled) d.cull = raster::CullMode::None;
     const raster::AssembledDraws assembled = raster::assembleDraws(unculled, fit.viewProjection(), size, size);
-    raster::VisibilityBuffer vis(size, size);  // cleared to depth 1
-    raster::rasterizeVisibility(assembled.triangles, vis);
-    return ShadowMap{size, std::move(vis.depth)};  // the triangle IDs are not needed
+    const std::size_t texels = static_cast<std::size_t>(size) * size;
+    if (scratch.width == size && scratch.height == size && scratch.depth.size() == texels && scratch.triangle.size() == texels)
+        scratch.clear();  // depth 1
+    else
+        scratch = raster::VisibilityBuffer(size, size);
+    raster::rasterizeVisibility(assembled.triangles, scratch);
+    return ShadowMap{size, std::move(scratch.depth)};  // the triangle IDs are not needed
 }
 
 float shadowBias(float NdotL) {

@@ -24,6 +24,7 @@
 
 #include "raster/draw.h"
 #include "raster/image.h"
+#include "raster/rasterizer.h"
 
 #include <glm/glm.hpp>
 
@@ -62,6 +63,11 @@ struct ShadowMap {
 // fit.viewProjection() into a size × size map. Deterministic for any thread count, as the
 // rasterizer is. Throws std::invalid_argument when size is not positive.
 ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowFit& fit, int size);
+// The same, rasterized into `scratch` (made size × size or cleared; a caller keeps it across
+// frames so that its pages are not new each time), whose depth codes the map takes: the caller
+// may give them back to `scratch.depth` once the map is done with.
+ShadowMap renderShadowMap(std::span<const raster::DrawCall> draws, const ShadowFit& fit, int size,
+                          raster::VisibilityBuffer& scratch);
 
 enum class PcfKernel { Pcf3x3, Pcf2x2, Hard1x1 };
 

@@ -224,6 +224,7 @@ Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, 
     frame.shadingHeight = frame.internalHeight * job.supersample;
     FrameScratch ownScratch;
     FrameContext c(scene, job, ibl, request.given, frame, request.scratch ? *request.scratch : ownScratch);
+    c.scratchKept = request.scratch != nullptr;
     const std::vector<FramePass> passes = framePassList(job);
     std::vector<PassDesc> descs;
     for (const FramePass& p : passes) descs.push_back(describe(p));

@@ -168,13 +168,14 @@ using GivenBuffers = std::map<std::string, GivenBuffer>;
 // float planes the SSS blur and then DoF decode their inputs into, one allocation that moves to
 // the pass running (ref/frame/frame_passes.cpp), and the buffers of a frame given back with
 // recycle(), whose allocations the next frame's passes take instead of new ones (an image of the
-// same size, cleared as a new one is). A frame given none makes its own, whose fresh pages the
+// same size, cleared as a new one is), with the shadow pass's rasterizer buffer. A frame given none makes its own, whose fresh pages the
 // kernel zeroes as the passes first touch them (at 1080p, a sixth of a frame's time). Never
 // changes the output.
 struct FrameScratch {
     post::SssPlanes sssDecoded;
     post::DofScratch dof;
     FrameBuffers spare;  // only allocations: a pass that takes one clears it first
+    raster::VisibilityBuffer shadowVisibility;  // the shadow pass's, kept by a caller's scratch only
 
     void recycle(Frame&& frame) { spare = std::move(frame.buffers); }
 };

@@ -146,7 +146,12 @@ void runShadow(FrameContext& c, const FramePass&) {
     // test is given): masked texels cast shadows.
     ensureShadowFit(c);
     if (shadowCasterBounds(c.frame.cpu.posed).empty()) return;
-    c.fb().shadowMap = shading::renderShadowMap(c.draws, c.fb().shadowFit, shading::shadowMapSize(c.quality));
+    // The recycled frame's depth codes and the kept rasterizer buffer serve this map; a frame's
+    // own scratch lets the buffer go at once (the memory plan counts it as the pass's transient).
+    raster::VisibilityBuffer& vis = c.scratch.shadowVisibility;
+    if (vis.depth.empty()) vis.depth = std::move(c.scratch.spare.shadowMap.depth);
+    c.fb().shadowMap = shading::renderShadowMap(c.draws, c.fb().shadowFit, shading::shadowMapSize(c.quality), vis);
+    if (!c.scratchKept) vis = {};
 }
 
 void runRaster(FrameContext& c, const FramePass&) {

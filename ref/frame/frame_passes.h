@@ -31,6 +31,7 @@ struct FrameContext {
     std::vector<raster::DrawCall> draws;
     std::vector<shading::ForwardDraw> forwardDraws;
     FrameScratch& scratch;  // the SSS blur's float planes (shared by both directions), then DoF's
+    bool scratchKept = false;  // the caller's: kept across frames (else the frame's own)
 
     FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f, FrameScratch& sc)
         : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)), scratch(sc) {}
