@@ -129,7 +129,7 @@ TEST(MemoryPlan, TheBuiltinCharactersPlanIsFixed) {
     const std::vector<PassDesc> passes = framePasses(job);
     std::vector<int> all(passes.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-    const MemoryPlan plan = planMemory(scene, job, passes, all, 0);
+    const MemoryPlan plan = planMemory(std::span<const Scene>(&scene, 1), job, passes, all, 0);
     std::vector<std::pair<std::string, std::uint64_t>> items;
     for (const MemoryItem& i : plan.items) items.emplace_back(i.what, i.bytes);
     const std::vector<std::pair<std::string, std::uint64_t>> expected = {

@@ -107,21 +107,21 @@ void setMaterial(DrawData& d, const ref::Material& mat) {
 
 // The palette (the skin's joints, or the node's world matrix as joint 0, ref/pose/skinning.cpp) and
 // the active morph targets with their weights.
-void setPose(DrawData& d, const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, const ref::PosedMesh& mesh,
-             const ref::Primitive& prim, bool skinned) {
+void setPose(DrawData& d, const ref::Scene& scene, const ref::PoseFrame& pose, const ref::Job& job, ref::MorphOrder order,
+             const ref::PosedMesh& mesh, const ref::Primitive& prim, bool skinned) {
     const ref::Node& node = scene.nodes[mesh.node];
     std::vector<glm::mat4> palette;
     if (skinned) {
-        const auto first = cpu.pose.joints.begin() + ref::paletteOffset(scene, node.skin);
+        const auto first = pose.joints.begin() + ref::paletteOffset(scene, node.skin);
         palette.assign(first, first + static_cast<std::ptrdiff_t>(scene.skins[node.skin].joints.size()));
     } else {
-        palette.push_back(cpu.pose.nodeWorld[mesh.node]);
+        palette.push_back(pose.nodeWorld[mesh.node]);
     }
     d.palette = paletteTexels(palette);
-    d.morphFirst = !skinned || job.morphOrder == ref::MorphOrder::BeforeSkinning;
+    d.morphFirst = !skinned || order == ref::MorphOrder::BeforeSkinning;
     // ohref's targets and order (ref/pose/skinning.h activeMorphs): the FACS weights, then the
     // targets with weights of their own; the shader's arrays hold 52.
-    const std::vector<ref::ActiveMorph> active = ref::activeMorphs(scene, cpu.pose, mesh.node, prim);
+    const std::vector<ref::ActiveMorph> active = ref::activeMorphs(scene, pose, mesh.node, prim);
     if (active.size() > d.morphWeights.size())
         throw InputError(job.path + ": " + std::to_string(active.size()) + " morph targets of mesh " +
                          std::to_string(mesh.mesh) + " have non-zero weights; ohref-gles adds at most " +
@@ -174,19 +174,24 @@ void setVertices(DrawData& d, const ref::Primitive& prim, bool skinned) {
 
 }  // namespace
 
-std::vector<DrawData> buildDraws(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed) {
+std::vector<DrawData> buildDraws(std::span<const ref::Scene> scenes, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed) {
     std::vector<DrawData> draws;
     std::uint32_t triangles = 0;
-    // ohref's draw order (ref/frame/frame.cpp): non-culled meshes in node order, their primitives in order.
+    const std::vector<ref::CharacterDesc> characters = ref::jobCharacters(job);
+    // ohref's draw order (ref/frame/frame.cpp): non-culled meshes in character order, then node
+    // order, their primitives in order.
     for (std::size_t m = 0; m < cpu.posed.meshes.size(); ++m) {
         const ref::PosedMesh& mesh = cpu.posed.meshes[m];
         if (mesh.culled) continue;
+        const std::size_t character = static_cast<std::size_t>(mesh.character);
+        const ref::Scene& scene = scenes[character];
         const ref::Mesh& sceneMesh = scene.meshes[mesh.mesh];
         for (std::size_t p = 0; p < sceneMesh.primitives.size(); ++p) {
             const ref::Primitive& prim = sceneMesh.primitives[p];
             DrawData d;
             d.posedMesh = static_cast<int>(m);
             d.primitive = static_cast<int>(p);
+            d.character = mesh.character;
             d.firstTriangle = triangles;
             d.triangles = static_cast<int>(prim.indices.size() / 3);
             triangles += static_cast<std::uint32_t>(d.triangles);
@@ -196,7 +201,7 @@ std::vector<DrawData> buildDraws(const ref::Scene& scene, const ref::CpuPhase& c
             const ref::Node& node = scene.nodes[mesh.node];
             const std::size_t n = prim.positions.size();
             const bool skinned = node.skin >= 0 && prim.joints.size() == n && prim.weights.size() == n;
-            setPose(d, scene, cpu, job, mesh, prim, skinned);
+            setPose(d, scene, cpu.poses[character], job, characters[character].morphOrder, mesh, prim, skinned);
             setVertices(d, prim, skinned);
             draws.push_back(std::move(d));
         }

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace ohref::gles {
@@ -53,6 +54,7 @@ struct SlotData {
 
 struct DrawData {
     int posedMesh = -1, primitive = -1;
+    int character = 0;  // the job's character (ref::PosedMesh::character): slots' textures are its scene's
     std::uint32_t firstTriangle = 0;  // raster/draw.h's drawBase
     int triangles = 0;
     int vertices = 0;           // of the skinned stream
@@ -75,8 +77,10 @@ struct DrawData {
 };
 
 // Every draw of the frame; `deindexed` gives one stream vertex per triangle corner (--mode ids).
-// Throws InputError when a primitive has more than 52 active morph targets.
-std::vector<DrawData> buildDraws(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed);
+// `scenes` holds one scene per character of the job, in order (ref::loadJobScenes); each draw
+// takes its palette and morph weights from its character's pose (cpu.poses, already placed by
+// the character's transform). Throws InputError when a primitive has more than 52 active morph targets.
+std::vector<DrawData> buildDraws(std::span<const ref::Scene> scenes, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed);
 
 // The material's factors as the shaders' uniforms take them (glTF's default material for none).
 struct MaterialFactors {

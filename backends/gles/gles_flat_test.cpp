@@ -85,7 +85,7 @@ NormalDifferences compareFlatNormals(const ref::Scene& scene, const ref::Job& jo
     for (ref::Mesh& m : perVertexScene.meshes)
         for (ref::Primitive& p : m.primitives) p.flatNormals = false;
     const ref::PosedScene perVertex = ref::skinScene(perVertexScene, cpu.pose, job.morphOrder);
-    GpuScene gpu(scene, cpu, job, /*deindexed=*/false);
+    GpuScene gpu(std::span<const ref::Scene>(&scene, 1), cpu, job, /*deindexed=*/false);
     gpu.skin();
     NormalDifferences out;
     for (GpuDraw& d : gpu.draws()) {

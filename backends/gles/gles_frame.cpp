@@ -299,7 +299,7 @@ GlesRenderer::GlesRenderer(const GlesOptions& options) : options_(options), prog
 
 GlesRenderer::~GlesRenderer() = default;
 
-Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const GpuIbl* ibl) {
+Frame GlesRenderer::renderFrame(std::span<const ref::Scene> scenes, const Job& job, const GpuIbl* ibl) {
     const Programs& P = *programs_;
     Frame frame;
     ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
@@ -313,9 +313,9 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     const auto runs = [&](GroupId group) { return ref::groupRuns(group, internal); };
     Targets t;
 
-    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scenes, job); });
     std::unique_ptr<GpuScene> gpu;
-    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, false, options_.engineTextures); });
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scenes, frame.cpu, job, false, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
 
     glEnable(GL_DEPTH_TEST);
@@ -410,15 +410,15 @@ Frame GlesRenderer::renderFrame(const ref::Scene& scene, const Job& job, const G
     return frame;
 }
 
-Frame GlesRenderer::renderIds(const ref::Scene& scene, const Job& job) {
+Frame GlesRenderer::renderIds(std::span<const ref::Scene> scenes, const Job& job) {
     const Programs& P = *programs_;
     Frame frame;
     ref::internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
     const int w = frame.internalWidth, h = frame.internalHeight;
     RenderTarget ids, depthCopy;
-    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scene, job); });
+    timed(frame, GroupId::Cpu, [&] { frame.cpu = ref::runCpuPhase(scenes, job); });
     std::unique_ptr<GpuScene> gpu;
-    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scene, frame.cpu, job, /*deindexed=*/true, options_.engineTextures); });
+    timed(frame, "upload", [&] { gpu = std::make_unique<GpuScene>(scenes, frame.cpu, job, /*deindexed=*/true, options_.engineTextures); });
     timed(frame, "skin", [&] { gpu->skin(); });
     timed(frame, GroupId::Raster, [&] {
         ids = makeTarget(w, h, TargetFormat::R32ui, /*withDepth=*/true);

@@ -48,10 +48,15 @@ class GlesRenderer {
     GlesRenderer& operator=(const GlesRenderer&) = delete;
 
     // The frame; frame.timings gets each pass's wall time, glFinish included.
-    ref::Frame renderFrame(const ref::Scene& scene, const ref::Job& job, const GpuIbl* ibl);
+    // `scenes`: one per character of the job, in order (ref::loadJobScenes).
+    ref::Frame renderFrame(std::span<const ref::Scene> scenes, const ref::Job& job, const GpuIbl* ibl);
+    ref::Frame renderFrame(const ref::Scene& scene, const ref::Job& job, const GpuIbl* ibl) {
+        return renderFrame(std::span<const ref::Scene>(&scene, 1), job, ibl);
+    }
 
     // --mode ids: depth and triangle_id (source numbers) at the internal size.
-    ref::Frame renderIds(const ref::Scene& scene, const ref::Job& job);
+    ref::Frame renderIds(std::span<const ref::Scene> scenes, const ref::Job& job);
+    ref::Frame renderIds(const ref::Scene& scene, const ref::Job& job) { return renderIds(std::span<const ref::Scene>(&scene, 1), job); }
 
     struct Programs;  // the compiled passes (gles_frame.cpp)
 

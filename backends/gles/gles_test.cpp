@@ -64,18 +64,18 @@ TEST(GlesTextures, Ktx2TexturesGoUpAsBlocks) {
     if (!has("GL_EXT_texture_compression_bptc") || !has("GL_EXT_texture_compression_rgtc"))
         GTEST_SKIP() << "no BPTC/RGTC texture compression in this GL";
     {
-        const GpuScene gpu(ktx2.scene, ref::runCpuPhase(ktx2.scene, job), job, false);
+        const GpuScene gpu(std::span<const ref::Scene>(&ktx2.scene, 1), ref::runCpuPhase(ktx2.scene, job), job, false);
         EXPECT_EQ(gpu.compressedUploads(), 4);
         EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
     }
-    const GpuScene gpu(png.scene, ref::runCpuPhase(png.scene, job), job, false);
+    const GpuScene gpu(std::span<const ref::Scene>(&png.scene, 1), ref::runCpuPhase(png.scene, job), job, false);
     EXPECT_EQ(gpu.compressedUploads(), 0);
 }
 
 // The largest |GPU − CPU| over every posed position, normal and tangent component of the job.
 float maxSkinningDifference(const ref::Scene& scene, const ref::Job& job) {
     const ref::CpuPhase cpu = ref::runCpuPhase(scene, job);
-    GpuScene gpu(scene, cpu, job, /*deindexed=*/false);
+    GpuScene gpu(std::span<const ref::Scene>(&scene, 1), cpu, job, /*deindexed=*/false);
     gpu.skin();
     float worst = 0.0f;
     for (GpuDraw& d : gpu.draws()) {

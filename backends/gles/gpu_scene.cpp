@@ -122,9 +122,9 @@ void setAttribute(GLuint index, GLint size, GLsizei stride, std::size_t offset) 
 
 }  // namespace
 
-GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
+GpuScene::GpuScene(std::span<const ref::Scene> scenes, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
                    bool engineTextures)
-    : scene_(scene),
+    : scenes_(scenes),
       engineTextures_(engineTextures),
       floatLinear_(hasExtension("GL_OES_texture_float_linear")),
       bptc_(hasExtension("GL_EXT_texture_compression_bptc")),
@@ -133,8 +133,13 @@ GpuScene::GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref:
     GLuint tf = 0;
     glGenTransformFeedbacks(1, &tf);
     feedback_ = TransformFeedback(tf);
-    textures_.resize(scene.textures.size() * 2);
-    for (DrawData& data : buildDraws(scene, cpu, job, deindexed)) {
+    std::size_t textures = 0;
+    for (const ref::Scene& scene : scenes) {
+        textureBase_.push_back(textures);
+        textures += scene.textures.size() * 2;
+    }
+    textures_.resize(textures);
+    for (DrawData& data : buildDraws(scenes, cpu, job, deindexed)) {
         GpuDraw d;
         static_cast<DrawData&>(d) = std::move(data);
         uploadMaterial(d);
@@ -160,9 +165,10 @@ void GpuScene::uploadMaterial(GpuDraw& d) {
     for (int s = 0; s < kSlotCount; ++s) {
         const SlotData& slot = d.slots[s];
         if (slot.texture < 0) continue;
-        Texture& t = textures_[slot.texture * 2 + (slot.srgb ? 1 : 0)];
-        ref::requireDecoded(scene_.textures[slot.texture]);
-        const ref::Texture& texture = scene_.textures[slot.texture];
+        const std::size_t character = static_cast<std::size_t>(d.character);
+        Texture& t = textures_[textureBase_[character] + static_cast<std::size_t>(slot.texture) * 2 + (slot.srgb ? 1 : 0)];
+        const ref::Texture& texture = scenes_[character].textures[slot.texture];
+        ref::requireDecoded(texture);
         if (!t.id()) {
             const ref::Ktx2Texture* blocks = engineTextures_ ? nullptr : texture.compressed.get();
             const bool supported = blocks && (blocks->format == ref::Ktx2Format::Bc5Unorm ? rgtc_ : bptc_);

@@ -29,6 +29,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace ohref::gles {
@@ -46,7 +47,8 @@ class GpuScene {
   public:
     // engineTextures: upload material textures as the engine does (SRGB8_ALPHA8 / RGBA8 with
     // glGenerateMipmap) instead of ohref's float mip chains; a diagnostic (docs/gles.md).
-    GpuScene(const ref::Scene& scene, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
+    // `scenes`: one per character of the job, in order (ref::loadJobScenes).
+    GpuScene(std::span<const ref::Scene> scenes, const ref::CpuPhase& cpu, const ref::Job& job, bool deindexed,
              bool engineTextures = false);
     ~GpuScene();
     GpuScene(const GpuScene&) = delete;
@@ -64,14 +66,15 @@ class GpuScene {
     void uploadMaterial(GpuDraw& d);
     void uploadVertices(GpuDraw& d);
 
-    const ref::Scene& scene_;
+    std::span<const ref::Scene> scenes_;
+    std::vector<std::size_t> textureBase_;  // per character: where its textures start in textures_
     bool engineTextures_ = false;
     bool floatLinear_ = false;  // OES_texture_float_linear: RGBA32F material textures can be filtered
     bool bptc_ = false, rgtc_ = false;  // GL_EXT_texture_compression_bptc / _rgtc
     bool notedFallback_ = false;        // the "no compressed upload" note was printed
     int compressedUploads_ = 0;
     std::vector<GpuDraw> draws_;
-    std::vector<Texture> textures_;  // per (scene texture, sRGB), or empty
+    std::vector<Texture> textures_;  // per (character, scene texture, sRGB), or empty
     std::vector<GLuint> samplers_;
     Program skinProgram_;
     TransformFeedback feedback_;

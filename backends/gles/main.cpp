@@ -39,6 +39,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <span>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -89,7 +90,7 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-int bench(const Options& o, const ref::Job& job, const ref::Scene& scene, gles::GlesRenderer& renderer,
+int bench(const Options& o, const ref::Job& job, std::span<const ref::Scene> scene, gles::GlesRenderer& renderer,
           const gles::GpuIbl& ibl, const std::string& device) {
     std::map<std::string, std::vector<double>> perPass;
     std::vector<std::string> order;
@@ -118,7 +119,8 @@ int run(const Options& o) {
     if (!o.probeFrom.empty() && o.probe.empty()) throw InputError("--probe-from: needs --probe OUT.json to write the profile to");
     if (!o.probe.empty()) return probe(o);
     const ref::Job job = loadJobOption(o);
-    const ref::LoadResult loaded = ref::loadScene(job);
+    ref::checkJobFiles(job);
+    const ref::JobScenes loaded = ref::loadJobScenes(job);
     if (!o.quiet)
         for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref-gles: warning: %s\n", w.c_str());
     if (!o.checkIds.empty()) {  // no GL: another renderer's IDs (backends/webgl) against ohref's
@@ -128,7 +130,7 @@ int run(const Options& o) {
         if (ids.size() != static_cast<std::size_t>(w) * h)
             throw InputError(o.checkIds + ": triangle_id has " + std::to_string(ids.size()) + " pixels, the job's internal size " +
                              std::to_string(w) + "x" + std::to_string(h) + " has " + std::to_string(w * h));
-        const ref::Frame reference = ref::renderFrame(loaded.scene, job);
+        const ref::Frame reference = ref::renderFrame(loaded.characters, job);
         const gles::IdsReport report = gles::compareIds(ref::rasterSources(reference), ids, w, h);
         const bool passes = report.agreement() >= o.minAgreement && report.disagreeOffEdge == 0;
         std::printf("ids check of %s %dx%d: %s: %s (at least %.4g %% and none off an edge)\n", o.checkIds.c_str(), w, h,
@@ -138,7 +140,7 @@ int run(const Options& o) {
         return passes ? 0 : 1;
     }
     if (!o.exportWebgl.empty()) {  // no GL: the data the WebGL port draws (webgl_export.h)
-        gles::exportWebgl(loaded.scene, job, o.exportWebgl, o.mode == "ids");
+        gles::exportWebgl(loaded.characters, job, o.exportWebgl, o.mode == "ids");
         if (!o.quiet) std::printf("ohref-gles: wrote %s/manifest.json and data.bin (%s)\n", o.exportWebgl.c_str(), o.mode.c_str());
         return 0;
     }
@@ -146,12 +148,12 @@ int run(const Options& o) {
     gles::GlesRenderer renderer(o.diagnostics);
     const bool ids = o.mode == "ids";
     if (ids) {
-        const ref::Frame frame = renderer.renderIds(loaded.scene, job);
+        const ref::Frame frame = renderer.renderIds(loaded.characters, job);
         ref::writeFrameExr(frame, job, o.exrOut, gles::glesAovs(frame, true));
         if (!o.quiet) std::printf("ohref-gles: wrote %s (%dx%d, %s)\n", o.exrOut.c_str(), frame.internalWidth, frame.internalHeight,
                                   context.renderer().c_str());
         if (!o.check) return 0;
-        const ref::Frame reference = ref::renderFrame(loaded.scene, job);  // no IBL: IDs do not read it
+        const ref::Frame reference = ref::renderFrame(loaded.characters, job);  // no IBL: IDs do not read it
         const gles::IdsReport report = gles::compareIds(ref::rasterSources(reference), {frame.buffers.visibility.triangle.begin(), frame.buffers.visibility.triangle.end()},
                                                         frame.internalWidth, frame.internalHeight);
         std::printf("ohref-gles ids check %dx%d: %s: %s\n", frame.internalWidth, frame.internalHeight, report.summary().c_str(),
@@ -163,8 +165,8 @@ int run(const Options& o) {
     const ref::EnvironmentImage env = ref::loadEnvironment(job.environment);
     const std::shared_ptr<const shading::IblMaps> maps = ref::iblForEnvironment(job.environment, env).maps;
     const gles::GpuIbl ibl = gles::uploadIbl(*maps);
-    if (o.bench > 0) return bench(o, job, loaded.scene, renderer, ibl, context.renderer());
-    const ref::Frame frame = renderer.renderFrame(loaded.scene, job, &ibl);
+    if (o.bench > 0) return bench(o, job, loaded.characters, renderer, ibl, context.renderer());
+    const ref::Frame frame = renderer.renderFrame(loaded.characters, job, &ibl);
     const std::string png = o.pngOut.empty() ? std::filesystem::path(o.exrOut).replace_extension(".png").string() : o.pngOut;
     ref::writeFrameExr(frame, job, o.exrOut, gles::glesAovs(frame, false));
     ref::writePng(png, frame.buffers.finalImage);

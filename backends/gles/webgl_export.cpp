@@ -58,16 +58,24 @@ json vec(const glm::vec4& v) { return {v.x, v.y, v.z, v.w}; }
 
 json texels(Blob& blob, const TexelData& t) { return {{"width", t.width}, {"height", t.height}, {"data", blob.add(t.rgba)}}; }
 
-json drawJson(Blob& blob, const DrawData& d, std::vector<int>& textureIndex, std::vector<std::pair<int, bool>>& textures) {
+// A texture of the manifest: (character, scene texture, sRGB).
+struct TextureKey {
+    int character = 0, texture = -1;
+    bool srgb = false;
+};
+
+json drawJson(Blob& blob, const DrawData& d, const std::vector<std::size_t>& textureBase, std::vector<int>& textureIndex,
+              std::vector<TextureKey>& textures) {
     const MaterialFactors m = materialFactors(d);
     json slots = json::array();
     for (const SlotData& s : d.slots) {
         int texture = -1;
         if (s.texture >= 0) {
-            int& index = textureIndex[s.texture * 2 + (s.srgb ? 1 : 0)];
+            int& index = textureIndex[textureBase[static_cast<std::size_t>(d.character)] + static_cast<std::size_t>(s.texture) * 2 +
+                                      (s.srgb ? 1 : 0)];
             if (index < 0) {
                 index = static_cast<int>(textures.size());
-                textures.emplace_back(s.texture, s.srgb);
+                textures.push_back({d.character, s.texture, s.srgb});
             }
             texture = index;
         }
@@ -201,11 +209,11 @@ void writeFile(const std::filesystem::path& path, const char* data, std::size_t 
 
 }  // namespace
 
-void exportWebgl(const ref::Scene& scene, const ref::Job& job, const std::string& dir, bool idsMode) {
+void exportWebgl(std::span<const ref::Scene> scenes, const ref::Job& job, const std::string& dir, bool idsMode) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw InputError(dir + ": cannot create: " + ec.message());
-    const ref::CpuPhase cpu = ref::runCpuPhase(scene, job);
+    const ref::CpuPhase cpu = ref::runCpuPhase(scenes, job);
     int w = 0, h = 0;
     ref::internalSize(job.quality, job.width, job.height, w, h);
     Blob blob;
@@ -220,13 +228,21 @@ void exportWebgl(const ref::Scene& scene, const ref::Job& job, const std::string
     manifest["quality"] = ref::qualityIndex(job.quality);
     manifest["background"] = vec(job.background);
     manifest["viewProjection"] = matrix(cpu.camera.viewProjection());
-    std::vector<int> textureIndex(scene.textures.size() * 2, -1);
-    std::vector<std::pair<int, bool>> textures;
+    std::vector<std::size_t> textureBase;
+    std::size_t textureSlots = 0;
+    for (const ref::Scene& scene : scenes) {
+        textureBase.push_back(textureSlots);
+        textureSlots += scene.textures.size() * 2;
+    }
+    std::vector<int> textureIndex(textureSlots, -1);
+    std::vector<TextureKey> textures;
     json draws = json::array();
-    for (const DrawData& d : buildDraws(scene, cpu, job, idsMode)) draws.push_back(drawJson(blob, d, textureIndex, textures));
+    for (const DrawData& d : buildDraws(scenes, cpu, job, idsMode))
+        draws.push_back(drawJson(blob, d, textureBase, textureIndex, textures));
     manifest["draws"] = draws;
     json tex = json::array();
-    for (const auto& [texture, srgb] : textures) tex.push_back(textureJson(blob, scene, texture, srgb));
+    for (const TextureKey& t : textures)
+        tex.push_back(textureJson(blob, scenes[static_cast<std::size_t>(t.character)], t.texture, t.srgb));
     manifest["textures"] = tex;
     if (!idsMode) {
         const json passes = passesJson(job, cpu, w, h);

@@ -15,12 +15,18 @@
 #include "ref/scene/job.h"
 #include "ref/scene/scene.h"
 
+#include <span>
 #include <string>
 
 namespace ohref::gles {
 
 // Writes DIR/manifest.json and DIR/data.bin (DIR is created). idsMode: de-indexed streams for
 // flat triangle IDs, and no IBL or post data. Throws InputError when DIR cannot be written.
-void exportWebgl(const ref::Scene& scene, const ref::Job& job, const std::string& dir, bool idsMode);
+// `scenes`: one per character of the job, in order (ref::loadJobScenes); the manifest's texture
+// list holds every character's textures the draws use, in first use order.
+void exportWebgl(std::span<const ref::Scene> scenes, const ref::Job& job, const std::string& dir, bool idsMode);
+inline void exportWebgl(const ref::Scene& scene, const ref::Job& job, const std::string& dir, bool idsMode) {
+    exportWebgl(std::span<const ref::Scene>(&scene, 1), job, dir, idsMode);
+}
 
 }  // namespace ohref::gles

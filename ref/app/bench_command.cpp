@@ -73,7 +73,7 @@ nlohmann::ordered_json benchJson(const Job& job, int frames, int threads, const 
 int commandBench(const RenderOptions& o, int frames, const std::string& jsonOut) {
     const Job job = jobWithSize(o);
     if (!jsonOut.empty()) checkOutputs({{"--json", jsonOut}});
-    const LoadResult loaded = loadJobScene(job, true);
+    const JobScenes loaded = loadJobScene(job, true);
     const std::shared_ptr<const shading::IblMaps> ibl = loadIbl(job);
     std::map<std::string, std::vector<double>> perPass;
     std::vector<std::string> order;
@@ -82,7 +82,7 @@ int commandBench(const RenderOptions& o, int frames, const std::string& jsonOut)
         FrameScratch scratch;  // kept across the frames, as a render loop keeps its scratch
         for (int i = -1; i < frames; ++i) {
             const Stopwatch watch;
-            const Frame frame = renderFrame(loaded.scene, job, ibl.get(), scratch);
+            const Frame frame = renderFrame(loaded.characters, job, ibl.get(), scratch);
             const double ms = watch.ms();
             if (i < 0) continue;  // warm-up
             totals.push_back(ms);

@@ -33,11 +33,13 @@ auto renderAndCheck(const RenderOptions& o, const Job& job, const Scene& scene, 
 // Embree's camera rays (ref/verify/embree/visibility_check.h). Exit 0 when it passes, 1 when it does not.
 int commandCheckVisibility(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    const LoadResult loaded = loadJobScene(job, false);
+    requireOneCharacter(job, "check-visibility");
+    const JobScenes loaded = loadJobScene(job, false);
+    const Scene& scene = loaded.characters.front();
     Frame frame;
     double checkMs = 0.0;
-    const VisibilityReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs,
-                                              [&](const Frame& f) { return checkVisibility(loaded.scene, job, f); });
+    const VisibilityReport r = renderAndCheck(o, job, scene, frame, checkMs,
+                                              [&](const Frame& f) { return checkVisibility(scene, job, f); });
     const auto source = [](std::uint32_t s) { return s == raster::kNoTriangle ? std::string("none") : std::to_string(s); };
     std::printf("ohref check-visibility: %s, %dx%d (Embree check %.1f ms)\n", job.scene.c_str(), job.width, job.height, checkMs);
     std::printf("  pixels             %llu\n", static_cast<unsigned long long>(r.pixels));
@@ -64,11 +66,13 @@ int commandCheckVisibility(const RenderOptions& o) {
 // it is not.
 int commandCheckShadows(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    const LoadResult loaded = loadJobScene(job, false);
+    requireOneCharacter(job, "check-shadows");
+    const JobScenes loaded = loadJobScene(job, false);
+    const Scene& scene = loaded.characters.front();
     Frame frame;
     double checkMs = 0.0;
-    const ShadowCheckReport r = renderAndCheck(o, job, loaded.scene, frame, checkMs, [&](const Frame& f) {
-        return checkShadows(loaded.scene, f, f.buffers.shadowFit, f.buffers.shadowMap);
+    const ShadowCheckReport r = renderAndCheck(o, job, scene, frame, checkMs, [&](const Frame& f) {
+        return checkShadows(scene, f, f.buffers.shadowFit, f.buffers.shadowMap);
     });
     double shadowMs = 0.0;
     for (const PassTiming& t : frame.timings)

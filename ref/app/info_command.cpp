@@ -24,54 +24,78 @@ namespace {
 int commandPose(const std::string& jobArg, const std::string& out) {
     const Job job = jobFromArgument(jobArg, false);
     checkOutputs({{"-o", out}});
-    const LoadResult loaded = loadJobScene(job, false);
-    const PoseFrame pose = poseForJob(loaded.scene, job);
-    writeFileAtomic(out, poseToJson(pose, loaded.scene));
+    requireOneCharacter(job, "ohref pose");
+    const JobScenes loaded = loadJobScene(job, false);
+    const Job one = characterJob(job, 0);
+    const PoseFrame pose = poseForJob(loaded.characters.front(), one);
+    writeFileAtomic(out, poseToJson(pose, loaded.characters.front()));
     std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
     return 0;
 }
 
+// The file stem of a character's scene in the export ("human" for builtin:human).
+std::string sceneStem(const std::string& scene) {
+    return scene == "builtin:human" ? std::string("human") : std::filesystem::path(scene).stem().string();
+}
+
 int commandExportScene(const std::string& sceneArg, const std::string& jobArg, const std::string& dir, bool ktx2) {
     Job job = jobFromArgument(jobArg, false);
-    if (!sceneArg.empty()) job.scene = sceneArg;
+    if (!sceneArg.empty()) {
+        if (!job.characters.empty())
+            throw InputError("--scene: " + job.path + " gives its characters in /characters; --scene replaces the scene of a one-character job");
+        job.scene = sceneArg;
+    }
     probeOutputFolder(dir);
-    const LoadResult loaded = loadJobScene(job, false);
+    const JobScenes loaded = loadJobScene(job, false);
     const EnvironmentImage env = loadJobEnvironment(job);
 
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
-    const std::string stem =
-        job.scene == "builtin:human" ? std::string("human") : std::filesystem::path(job.scene).stem().string();
     const std::string envStem = job.environment == "builtin:studio"
                                     ? std::string("studio")
                                     : std::filesystem::path(job.environment).stem().string();
     const std::filesystem::path folder(dir);
     // A job that renders KTX2 textures exports them as such, so the GLB holds the very blocks.
-    exportGlb(loaded.scene, (folder / (stem + ".glb")).string(),
-              GlbExportOptions{ktx2 || job.textures == TextureEncoding::Ktx2});
-    writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
-    // The exported job names the exported files, relative to itself; a pose file is inlined
-    // as the pose it gives, so the folder is self-contained.
+    // One GLB per character (at the level of detail the job draws, docs/scene.md "LOD groups"):
+    // <stem>.glb for a one-character job, character<i>_<stem>.glb for each of several.
+    // The exported job names the exported files, relative to itself; a pose file is inlined as
+    // the pose it gives (pose.json, or pose<i>.json per character), so the folder is self-contained.
     Job exported = job;
-    exported.scene = stem + ".glb";
     exported.environment = envStem + ".exr";
-    if (!job.pose.file.empty()) {
-        writeFileAtomic((folder / "pose.json").string(), poseToJson(poseForJob(loaded.scene, job), loaded.scene));
-        exported.pose.file = "pose.json";
-        exported.pose.morphWeights.clear();
+    const bool several = !job.characters.empty();
+    std::string written;
+    for (std::size_t i = 0; i < loaded.characters.size(); ++i) {
+        const Job one = characterJob(job, i);
+        const std::string index = several ? std::to_string(i) : std::string();
+        const std::string glb = (several ? "character" + index + "_" : std::string()) + sceneStem(one.scene) + ".glb";
+        exportGlb(loaded.characters[i], (folder / glb).string(), GlbExportOptions{ktx2 || job.textures == TextureEncoding::Ktx2});
+        PoseDesc& pose = several ? exported.characters[i].pose : exported.pose;
+        (several ? exported.characters[i].scene : exported.scene) = glb;
+        // The exported GLB holds the drawn level only.
+        (several ? exported.characters[i].lod : exported.lod) = 0;
+        if (!one.pose.file.empty()) {
+            const std::string poseFile = "pose" + index + ".json";
+            writeFileAtomic((folder / poseFile).string(), poseToJson(poseForJob(loaded.characters[i], one), loaded.characters[i]));
+            pose.file = poseFile;
+            pose.morphWeights.clear();
+        }
+        written += glb + ", ";
     }
+    writeEnvironmentExr(env, (folder / (envStem + ".exr")).string());
     writeFileAtomic((folder / "job.json").string(), jobToJson(exported));
-    std::printf("ohref: wrote %s/{%s.glb, %s.exr, job.json}\n", dir.c_str(), stem.c_str(), envStem.c_str());
+    std::printf("ohref: wrote %s/{%s%s.exr, job.json}\n", dir.c_str(), written.c_str(), envStem.c_str());
     return 0;
 }
 
 int commandInfo(const std::string& arg) {
     const Job job = jobFromArgument(arg, true);
     Stopwatch watch;
-    const LoadResult loaded = loadJobScene(job, false);
+    const JobScenes loaded = loadJobScene(job, false);
     const double loadMs = watch.ms();
-    const Scene& scene = loaded.scene;
+    for (std::size_t c = 0; c < loaded.characters.size(); ++c) {
+    const Scene& scene = loaded.characters[c];
+    if (loaded.characters.size() > 1) std::printf("character    %zu\n", c);
 
     std::size_t prims = 0, tris = 0, verts = 0, targets = 0, facsMapped = 0;
     for (const Mesh& m : scene.meshes) {
@@ -99,14 +123,17 @@ int commandInfo(const std::string& arg) {
     std::printf("\n");
     for (const Animation& a : scene.animations)
         std::printf("animation    \"%s\" %.3f s, %zu channels\n", a.name.c_str(), a.duration(), a.channels.size());
+    }
 
     watch.restart();
-    const CpuPhase cpu = runCpuPhase(scene, job);
+    const CpuPhase cpu = runCpuPhase(loaded.characters, job);
     const double cpuMs = watch.ms();
     std::printf("cpu phase    %.1f ms (pose, skinning, culling) at t = %g s\n", cpuMs, cpu.pose.timestamp);
     for (const PosedMesh& m : cpu.posed.meshes) {
         const Aabb& b = m.worldBounds;
-        std::printf("  node %-3d %-24s %s%s [%.3f %.3f %.3f] .. [%.3f %.3f %.3f]\n", m.node,
+        const Scene& scene = loaded.characters[static_cast<std::size_t>(m.character)];
+        const std::string who = loaded.characters.size() > 1 ? "character " + std::to_string(m.character) + " " : std::string();
+        std::printf("  %snode %-3d %-24s %s%s [%.3f %.3f %.3f] .. [%.3f %.3f %.3f]\n", who.c_str(), m.node,
                     ("\"" + scene.nodes[m.node].name + "\"").c_str(), m.culled ? "culled " : "visible",
                     m.background ? " background" : "", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
     }

@@ -58,15 +58,18 @@ Job jobWithSize(const RenderOptions& o) {
     return job;
 }
 
-LoadResult loadSceneReporting(const Job& job) {
-    LoadResult loaded = loadScene(job);
-    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
+JobScenes loadJobScene(const Job& job, bool quiet) {
+    checkJobFiles(job);
+    JobScenes loaded = loadJobScenes(job);
+    if (!quiet)
+        for (const std::string& w : loaded.warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
     return loaded;
 }
 
-LoadResult loadJobScene(const Job& job, bool quiet) {
-    checkJobFiles(job);
-    return quiet ? loadScene(job) : loadSceneReporting(job);
+void requireOneCharacter(const Job& job, const std::string& command) {
+    if (job.characters.size() > 1)
+        throw InputError(command + ": " + job.path + ": /characters: " + std::to_string(job.characters.size()) +
+                         " characters; this command takes a job of one character");
 }
 
 EnvironmentImage loadJobEnvironment(const Job& job) {

@@ -32,13 +32,13 @@ int commandPass(const std::string& name, RenderOptions o) {
     std::vector<FileOption> inputs;
     for (const std::string& spec : o.inputSpecs) inputs.push_back({"--input", parseInputSpec(spec).file});
     checkOutputs({{"-o", o.exrOut}}, inputs);
-    const LoadResult loaded = loadJobScene(job, o.quiet);
+    const JobScenes loaded = loadJobScene(job, o.quiet);
     if (!o.quiet) std::fprintf(stderr, "ohref: pass %s: %s\n", name.c_str(), run.describe().c_str());
     Frame frame;
     std::shared_ptr<const shading::IblMaps> ibl;
     withThreads(o.threads, [&] {
         if (run.runs(passName(PassId::Forward))) ibl = loadIbl(job);
-        frame = runFrame(loaded.scene, job, ibl.get(), {run.first, run.last, &run.given, {}});
+        frame = runFrame(loaded.characters, job, ibl.get(), {run.first, run.last, &run.given, {}});
     });
     if (vertices) {
         writePosedVertices(o.exrOut, posedVertices(frame.cpu.posed));

@@ -119,6 +119,7 @@ bool frameIsDone(const RenderOptions& o, int frame) {
 // --shard renders a deterministic share.
 int commandSequence(RenderOptions o) {
     const Job base = jobWithSize(o);
+    requireOneCharacter(base, "--frames");
     if (!base.pose.file.empty())
         throw InputError("--frames: " + base.path + " takes its pose from " + base.pose.file + ", which has no time to animate");
     if (!o.from.empty() || !o.inputSpecs.empty()) throw InputError("--frames: cannot be combined with --from or --input");
@@ -145,9 +146,9 @@ int commandSequence(RenderOptions o) {
 
     const PassRun run = planPassRun(base, {});
     const Stopwatch watch;
-    const LoadResult loaded = loadJobScene(base, o.quiet);
+    const JobScenes loaded = loadJobScene(base, o.quiet);
     const EnvironmentImage environment = loadJobEnvironment(base);
-    checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
+    checkMemory(base, planMemory(loaded.characters, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     std::vector<int> todo;
     int skipped = 0;
     for (int f : frames) {
@@ -168,7 +169,7 @@ int commandSequence(RenderOptions o) {
             Job job = base;
             job.pose.time = static_cast<float>(static_cast<double>(todo[i]) / o.fps);
             FrameRequest request{0, -1, nullptr, [&](int ordinal) { progress->begin(static_cast<int>(i), ordinal); }};
-            const Frame frame = runFrame(loaded.scene, job, ibl.get(), request);
+            const Frame frame = runFrame(loaded.characters, job, ibl.get(), request);
             if (drewNoTriangle(frame)) empty.push_back(todo[i]);
             progress->begin(static_cast<int>(i), static_cast<int>(stages.size()) - 1);
             writeFrameExr(frame, job, framePath(o.exrOut, todo[i]), o.aovs, {{"ohref:frame", std::to_string(todo[i])}});
@@ -206,12 +207,12 @@ int commandRender(RenderOptions o) {
     // Everything about the inputs is checked before the scene is loaded.
     const PassRun run = planPassRun(job, {o.from, !o.from.empty(), o.inputSpecs, o.inputsFile});
     Stopwatch watch;
-    const LoadResult loaded = loadJobScene(job, o.quiet);
+    const JobScenes loaded = loadJobScene(job, o.quiet);
     // The environment is an input like the scene: loaded before the memory is planned.
     std::optional<EnvironmentImage> environment;
     if (run.runs(passName(PassId::Forward))) environment = loadJobEnvironment(job);
     const double loadMs = watch.ms();
-    const MemoryPlan memory = planMemory(loaded.scene, job, run.passes, run.toRun, processResidentBytes());
+    const MemoryPlan memory = planMemory(loaded.characters, job, run.passes, run.toRun, processResidentBytes());
     const std::uint64_t limit = checkMemory(job, memory, o.maxMemory);
     if (!o.quiet && job.supersample > 1 && job.quality != Quality::Low)
         std::fprintf(stderr, "ohref: supersample %d: FXAA is skipped (each pixel is the mean of %d samples)\n", job.supersample,
@@ -225,7 +226,7 @@ int commandRender(RenderOptions o) {
     withThreads(o.threads, [&] {
         if (environment) ibl = iblForEnvironment(job.environment, *environment).maps;
         FrameRequest request{run.first, run.last, &run.given, [&](int ordinal) { progress->begin(0, ordinal); }};
-        frame = runFrame(loaded.scene, job, ibl.get(), request);
+        frame = runFrame(loaded.characters, job, ibl.get(), request);
     });
     progress->begin(0, static_cast<int>(stages.size()) - 1);
     watch.restart();

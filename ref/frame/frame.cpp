@@ -217,13 +217,18 @@ std::vector<int> passesToRun(const std::vector<PassDesc>& passes, int first, int
 }
 
 Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, const FrameRequest& request) {
+    return runFrame(std::span<const Scene>(&scene, 1), job, ibl, request);
+}
+
+Frame runFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl, const FrameRequest& request) {
+    OHREF_CHECK(scenes.size() == jobCharacters(job).size(), "one scene per character of the job");
     Frame frame;
     internalSize(job.quality, job.width, job.height, frame.internalWidth, frame.internalHeight);
     frame.supersample = job.supersample;
     frame.shadingWidth = frame.internalWidth * job.supersample;
     frame.shadingHeight = frame.internalHeight * job.supersample;
     FrameScratch ownScratch;
-    FrameContext c(scene, job, ibl, request.given, frame, request.scratch ? *request.scratch : ownScratch);
+    FrameContext c(scenes, job, ibl, request.given, frame, request.scratch ? *request.scratch : ownScratch);
     const std::vector<FramePass> passes = framePassList(job);
     std::vector<PassDesc> descs;
     for (const FramePass& p : passes) descs.push_back(describe(p));
@@ -266,6 +271,14 @@ Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, 
 }
 
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl) { return runFrame(scene, job, ibl, {}); }
+
+Frame renderFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl) { return runFrame(scenes, job, ibl, {}); }
+
+Frame renderFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch) {
+    FrameRequest request;
+    request.scratch = &scratch;
+    return runFrame(scenes, job, ibl, request);
+}
 
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch) {
     FrameRequest request;

@@ -185,6 +185,10 @@ struct FrameRequest {
 // Throws InputError when a given buffer does not fit the frame (posed_vertices for other
 // primitives, a triangle_id naming no triangle, a skin pixel without a positive view depth).
 Frame runFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, const FrameRequest& request);
+// The same for a job of several characters: `scenes` holds one per character (jobCharacters), in
+// order (ref/pose/cpu_phase.h loadJobScenes). Draws, triangle ids and posed vertices follow the
+// characters' order, then nodes, meshes and primitives as for one character.
+Frame runFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl, const FrameRequest& request);
 
 // The bytes a frame holds for buffer `name` (empty when it was not produced; depth codes for
 // depth and shadow_depth; null for posed_vertices): what the golden set hashes.
@@ -196,5 +200,8 @@ std::span<const std::byte> frameBufferBytes(const Frame& frame, std::string_view
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl = nullptr);
 // The same with the caller's scratch (FrameScratch), kept from one call to the next.
 Frame renderFrame(const Scene& scene, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch);
+// Both for a job of several characters (one scene each, in order).
+Frame renderFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl = nullptr);
+Frame renderFrame(std::span<const Scene> scenes, const Job& job, const shading::IblMaps* ibl, FrameScratch& scratch);
 
 }  // namespace ohref::ref

@@ -92,13 +92,13 @@ float bloomOffset(const FrameContext& c) { return post::bloomOffset(c.job.bloom.
 void ensureDraws(FrameContext& c) {
     if (c.drawsBuilt) return;
     c.drawsBuilt = true;
-    const Scene& scene = c.scene;
     for (std::size_t m = 0; m < c.frame.cpu.posed.meshes.size(); ++m) {
         const PosedMesh& mesh = c.frame.cpu.posed.meshes[m];
         if (mesh.culled) continue;
+        const Scene& scene = c.scenes[static_cast<std::size_t>(mesh.character)];
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const Primitive& prim = scene.meshes[mesh.mesh].primitives[p];
-            requireTextures(scene, prim.material, c.textures);
+            requireTextures(scene, prim.material, c.textures[static_cast<std::size_t>(mesh.character)]);
             const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
             const bool masked = prim.material >= 0 && scene.materials[prim.material].alphaMode != AlphaMode::Opaque;
             c.draws.push_back({mesh.primitives[p].positions, prim.indices, doubleSided ? raster::CullMode::None : raster::CullMode::Back,
@@ -112,20 +112,22 @@ void ensureForwardDraws(FrameContext& c) {
     if (c.forwardDrawsBuilt) return;
     ensureDraws(c);
     const auto start = std::chrono::steady_clock::now();
-    c.textures.build();
+    for (TextureSet& set : c.textures) set.build();
     c.frame.timings.push_back({std::string(groupName(GroupId::Textures)),
                                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
     c.forwardDrawsBuilt = true;
     for (const DrawSource& src : c.frame.drawSources) {
         const PosedMesh& mesh = c.frame.cpu.posed.meshes[src.posedMesh];
         const PosedPrimitive& posed = mesh.primitives[src.primitive];
-        const Primitive& prim = c.scene.meshes[mesh.mesh].primitives[src.primitive];
+        const std::size_t character = static_cast<std::size_t>(mesh.character);
+        const Scene& scene = c.scenes[character];
+        const Primitive& prim = scene.meshes[mesh.mesh].primitives[src.primitive];
         c.forwardDraws.push_back({posed.positions, posed.normals, posed.tangents, prim.uv0, prim.uv1, prim.indices,
-                                  surfaceMaterial(c.scene, prim.material, c.textures)});
+                                  surfaceMaterial(scene, prim.material, c.textures[character])});
     }
 }
 
-void runSkinning(FrameContext& c, const FramePass&) { c.frame.cpu = runCpuPhase(c.scene, c.job); }
+void runSkinning(FrameContext& c, const FramePass&) { c.frame.cpu = runCpuPhase(c.scenes, c.job); }
 
 void runShadow(FrameContext& c, const FramePass&) {
     // Nothing drawn: no shadow map (size 0); no pixel will look it up. renderShadowMap draws

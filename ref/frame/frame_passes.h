@@ -14,31 +14,37 @@
 #include "ref/frame/materials.h"
 #include "shading/forward.h"
 
+#include <span>
 #include <string_view>
 #include <vector>
 
 namespace ohref::ref {
 
 struct FrameContext {
-    const Scene& scene;
+    std::span<const Scene> scenes;  // one per character of the job
+    const Scene& scene;             // the first character's
     const Job& job;
     const shading::IblMaps* ibl;
     const GivenBuffers* given;
     Frame& frame;
-    TextureSet textures;
+    std::vector<TextureSet> textures;  // one per character
     int quality = 0;  // qualityIndex
     bool drawsBuilt = false, forwardDrawsBuilt = false, assembled = false;
     std::vector<raster::DrawCall> draws;
     std::vector<shading::ForwardDraw> forwardDraws;
     FrameScratch& scratch;  // the SSS blur's float planes (shared by both directions), then DoF's
 
-    FrameContext(const Scene& s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f, FrameScratch& sc)
-        : scene(s), job(j), ibl(i), given(g), frame(f), textures(s), quality(qualityIndex(j.quality)), scratch(sc) {}
+    FrameContext(std::span<const Scene> s, const Job& j, const shading::IblMaps* i, const GivenBuffers* g, Frame& f, FrameScratch& sc)
+        : scenes(s), scene(s.front()), job(j), ibl(i), given(g), frame(f), quality(qualityIndex(j.quality)), scratch(sc) {
+        textures.reserve(s.size());
+        for (const Scene& scene : s) textures.emplace_back(scene);
+    }
     bool isGiven(BufferId id) const { return given && given->count(std::string(bufferName(id))); }
     FrameBuffers& fb() { return frame.buffers; }
 };
 
-// Draw calls: every primitive of every mesh the CPU phase did not cull, in node order. Built
+// Draw calls: every primitive of every mesh the CPU phase did not cull, in character order, then
+// node order. Built
 // once the posed meshes are final (after the CPU phase and a given posed_vertices).
 void ensureDraws(FrameContext& c);
 // The mip chains the drawn materials use ("textures" in the timings) and the forward pass's

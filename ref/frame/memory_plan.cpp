@@ -86,7 +86,7 @@ std::string MemoryPlan::describe() const {
     return out + line;
 }
 
-MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<PassDesc>& passes, const std::vector<int>& passesRun,
+MemoryPlan planMemory(std::span<const Scene> characters, const Job& job, const std::vector<PassDesc>& passes, const std::vector<int>& passesRun,
                       std::uint64_t baselineBytes) {
     MemoryPlan plan;
     plan.items.push_back({"process, scene and environment (resident now)", baselineBytes});
@@ -98,14 +98,18 @@ MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<Pass
     const bool forward = anyRuns([](const PassRow& p) { return p.id == PassId::Forward; });
     const bool shades = anyRuns([](const PassRow& p) { return p.materials; });
     if (forward) plan.items.push_back({"IBL maps", shading::iblMapsBytes()});
-    if (shades) plan.items.push_back({"material mip chains", textureBytes(scene)});
+    // Every character's own textures, meshes and posed vertices (a scene loaded twice is counted twice).
+    std::uint64_t textures = 0, vertices = 0, triangles = 0;
+    for (const Scene& scene : characters) {
+        textures += textureBytes(scene);
+        for (const Mesh& m : scene.meshes)
+            for (const Primitive& p : m.primitives) {
+                vertices += p.positions.size();
+                triangles += p.indices.size() / 3;
+            }
+    }
+    if (shades) plan.items.push_back({"material mip chains", textures});
 
-    std::uint64_t vertices = 0, triangles = 0;
-    for (const Mesh& m : scene.meshes)
-        for (const Primitive& p : m.primitives) {
-            vertices += p.positions.size();
-            triangles += p.indices.size() / 3;
-        }
     // Posed positions, normals, tangents; the rasterized triangles (each scene node may instance
     // a mesh once more; counted once: the builtin and typical characters instance each mesh once).
     plan.items.push_back({"posed vertices", vertices * 40});

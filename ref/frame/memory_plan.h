@@ -23,6 +23,7 @@
 #include "ref/scene/scene.h"
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,10 @@ struct MemoryPlan {
 
 // `passesRun` are framePasses(job) indices (passesToRun), `baselineBytes` the process's resident
 // size when planning (processResidentBytes()).
-MemoryPlan planMemory(const Scene& scene, const Job& job, const std::vector<PassDesc>& passes, const std::vector<int>& passesRun,
-                      std::uint64_t baselineBytes);
+// `characters`: the job's scenes, one per character (ref/pose/cpu_phase.h loadJobScenes); every
+// character's textures, vertices and triangles are counted.
+MemoryPlan planMemory(std::span<const Scene> characters, const Job& job, const std::vector<PassDesc>& passes,
+                      const std::vector<int>& passesRun, std::uint64_t baselineBytes);
 
 // The process's resident set now (VmRSS) and its peak so far (getrusage), in bytes.
 std::uint64_t processResidentBytes();

@@ -36,7 +36,15 @@ int cullMeshes(PosedScene& posed, const Camera& camera) {
     const std::array<glm::vec4, 6> planes = frustumPlanes(camera.viewProjection());
     int culled = 0;
     for (PosedMesh& mesh : posed.meshes) {
-        mesh.culled = outsideFrustum(mesh.worldBounds, planes);
+        if (mesh.lodGroup >= 0) {
+            // An LOD group is tested as one box: the union of its drawn level's meshes.
+            Aabb group;
+            for (const PosedMesh& other : posed.meshes)
+                if (other.character == mesh.character && other.lodGroup == mesh.lodGroup) group.extend(other.worldBounds);
+            mesh.culled = outsideFrustum(group, planes);
+        } else {
+            mesh.culled = outsideFrustum(mesh.worldBounds, planes);
+        }
         culled += mesh.culled ? 1 : 0;
     }
     return culled;

@@ -32,7 +32,8 @@ std::array<glm::vec4, 6> frustumPlanes(const glm::mat4& viewProjection);
 // True when the box lies entirely outside one of the planes.
 bool outsideFrustum(const Aabb& box, const std::array<glm::vec4, 6>& planes);
 
-// Marks the culled meshes of `posed`; returns how many were culled.
+// Marks the culled meshes of `posed`; returns how many were culled. The meshes of one LOD group
+// (PosedMesh::lodGroup, per character) are tested as the union of their boxes and culled together.
 int cullMeshes(PosedScene& posed, const Camera& camera);
 
 }  // namespace ohref::ref

@@ -188,6 +188,7 @@ PosedScene skinScene(const Scene& scene, const PoseFrame& pose, MorphOrder order
         pm.node = static_cast<int>(n);
         pm.mesh = node.mesh;
         pm.background = isBackground(scene, pm.node);
+        pm.lodGroup = node.lodGroup;
         const glm::mat4 nodeWorld = pose.nodeWorld[n];
         const glm::mat3 nodeNormal = glm::transpose(glm::inverse(glm::mat3(nodeWorld)));
         const glm::mat3 nodeTangent(nodeWorld);

@@ -49,6 +49,8 @@ struct PosedMesh {
     Aabb worldBounds;
     bool background = false;  // the node or an ancestor has extras.background
     bool culled = false;      // set by ref/pose/cull.h
+    int character = 0;        // the job's character it belongs to (ref/pose/cpu_phase.h)
+    int lodGroup = -1;        // Node::lodGroup: culled with the other meshes of its LOD group
 };
 
 // The whole posed scene: one PosedMesh per mesh node, in node order.

@@ -35,9 +35,10 @@ const std::vector<std::string>& supportedGltfExtensions() {
     // ship through it as often as Basis data) is decoded, Basis data loaded without texels
     // (Texture::undecodable), so that what does not shade works and what does is refused.
     // KHR_texture_transform is read on every textureInfo into TextureRef (ref/scene/gltf_material.cpp).
+    // MSFT_lod: a node's levels are read into Node::lodLevels; the job picks one (ref/scene/lod.h).
     static const std::vector<std::string> kSupported = {"EXT_meshopt_compression", "KHR_materials_emissive_strength",
                                                         "KHR_mesh_quantization", "KHR_texture_basisu",
-                                                        "KHR_texture_transform"};
+                                                        "KHR_texture_transform", "MSFT_lod"};
     return kSupported;
 }
 
@@ -240,6 +241,28 @@ tinygltf::Model parseModel(const std::string& file, std::vector<std::string>& wa
     return model;
 }
 
+// MSFT_lod levels: existing nodes other than the group's, outside every hierarchy (no parent, as
+// the extension's level nodes are), without levels of their own, each in one group only.
+void checkLodLevels(const std::string& file, const Scene& scene) {
+    std::vector<int> groupOf(scene.nodes.size(), -1);
+    for (std::size_t g = 0; g < scene.nodes.size(); ++g)
+        for (std::size_t k = 0; k < scene.nodes[g].lodLevels.size(); ++k) {
+            const int id = scene.nodes[g].lodLevels[k];
+            const std::string place = file + ": node " + std::to_string(g) + ": extensions.MSFT_lod.ids[" + std::to_string(k) + "]";
+            checkIndex(id, scene.nodes, place, "node");
+            if (id == static_cast<int>(g)) throw InputError(place + ": names the node itself");
+            const Node& level = scene.nodes[id];
+            if (level.parent >= 0)
+                throw InputError(place + ": node " + std::to_string(id) + " is a child of node " + std::to_string(level.parent) +
+                                 " (a level of detail must be outside every hierarchy)");
+            if (!level.lodLevels.empty())
+                throw InputError(place + ": node " + std::to_string(id) + " has levels of detail of its own");
+            if (groupOf[id] >= 0)
+                throw InputError(place + ": node " + std::to_string(id) + " is already a level of node " + std::to_string(groupOf[id]));
+            groupOf[id] = static_cast<int>(g);
+        }
+}
+
 void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& scene) {
     for (std::size_t i = 0; i < model.nodes.size(); ++i) {
         const tinygltf::Node& src = model.nodes[i];
@@ -275,6 +298,16 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
             }
         }
         n.background = boolExtra(src.extras, "background", place);
+        if (const auto lod = src.extensions.find("MSFT_lod"); lod != src.extensions.end()) {
+            const tinygltf::Value& ids = lod->second.Get("ids");
+            if (!ids.IsArray()) throw InputError(place + ": extensions.MSFT_lod.ids: expected an array of node indices");
+            for (std::size_t k = 0; k < ids.ArrayLen(); ++k) {
+                const tinygltf::Value& id = ids.Get(static_cast<int>(k));
+                if (!id.IsNumber() && !id.IsInt())
+                    throw InputError(place + ": extensions.MSFT_lod.ids[" + std::to_string(k) + "]: expected a node index");
+                n.lodLevels.push_back(id.GetNumberAsInt());
+            }
+        }
         n.children = src.children;
         scene.nodes.push_back(std::move(n));
     }
@@ -288,6 +321,7 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
                                  std::to_string(scene.nodes[c].parent) + " and node " + std::to_string(i));
             scene.nodes[c].parent = static_cast<int>(i);
         }
+    checkLodLevels(file, scene);
     for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
         int at = static_cast<int>(i);
         for (std::size_t steps = 0; at >= 0; ++steps) {

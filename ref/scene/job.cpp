@@ -16,6 +16,8 @@
 #include "ref/io/json_reader.h"
 #include "ref/io/text.h"
 #include "ref/scene/facs.h"
+#include "ref/scene/limits.h"
+#include "ref/scene/scene.h"
 #include "shading/color.h"
 
 #include <algorithm>
@@ -232,6 +234,53 @@ void readSkinning(const JsonReader& r, const Json& v, const std::string& ptr, Sk
         skinning.normalizeWeights = r.boolean(*x, jsonChild(ptr, "normalizeWeights"));
 }
 
+// [x, y, z, w], glTF's order; finite and of length 1 within 1e-3 (kept as given; matrix() normalises).
+glm::quat readRotation(const JsonReader& r, const Json& v, const std::string& ptr) {
+    if (!v.is_array() || v.size() != 4) r.fail(ptr, "expected a quaternion [x, y, z, w], got " + jsonCompact(v));
+    float c[4];
+    for (int i = 0; i < 4; ++i) c[i] = r.floatNumber(v[i], jsonChild(ptr, static_cast<size_t>(i)));
+    const double length = std::sqrt(double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2] + double(c[3]) * c[3]);
+    if (!(std::abs(length - 1.0) <= 1e-3))
+        r.fail(ptr, jsonCompact(v) + " is not a unit quaternion (its length is " + formatFloat(static_cast<float>(length)) +
+                        "; expected 1 within 1e-3)");
+    return glm::quat(c[3], c[0], c[1], c[2]);
+}
+
+void readTransform(const JsonReader& r, const Json& v, const std::string& ptr, CharacterTransform& t) {
+    r.object(v, ptr, {"translation", "rotation", "scale"});
+    if (const Json* x = jsonFind(v, "translation")) t.translation = vec3(r, *x, jsonChild(ptr, "translation"));
+    if (const Json* x = jsonFind(v, "rotation")) t.rotation = readRotation(r, *x, jsonChild(ptr, "rotation"));
+    if (const Json* x = jsonFind(v, "scale")) t.scale = r.floatAtLeast(*x, jsonChild(ptr, "scale"), 0.0f, true);
+}
+
+int readLod(const JsonReader& r, const Json& v, const std::string& ptr) { return r.integerIn(v, ptr, 0, kMaxLodLevel); }
+
+CharacterDesc readCharacter(const JsonReader& r, const Json& v, const std::string& ptr) {
+    r.object(v, ptr, {"scene", "transform", "pose", "morphOrder", "lod"});
+    CharacterDesc c;
+    if (const Json* x = jsonFind(v, "scene")) c.scene = readPath(r, *x, jsonChild(ptr, "scene"), {"builtin:human"});
+    if (const Json* x = jsonFind(v, "transform")) readTransform(r, *x, jsonChild(ptr, "transform"), c.transform);
+    if (const Json* x = jsonFind(v, "pose")) readPose(r, *x, jsonChild(ptr, "pose"), c.pose);
+    if (const Json* x = jsonFind(v, "morphOrder"))
+        c.morphOrder = static_cast<MorphOrder>(r.choice(*x, jsonChild(ptr, "morphOrder"), {"afterSkinning", "beforeSkinning"}));
+    if (const Json* x = jsonFind(v, "lod")) c.lod = readLod(r, *x, jsonChild(ptr, "lod"));
+    return c;
+}
+
+// `characters` is the multi-character form; the one-character form's keys cannot stand beside it.
+void readCharacters(const JsonReader& r, const Json& root, const Json& v, Job& job) {
+    for (std::string_view single : {"scene", "pose", "morphOrder", "lod"})
+        if (jsonFind(root, single))
+            r.fail("/characters", "cannot be combined with /" + std::string(single) +
+                                      ": a job gives its character at the top level (scene, pose, morphOrder, lod) or "
+                                      "its characters in /characters, not both");
+    r.array(v, "/characters", "an array of characters");
+    if (v.empty()) r.fail("/characters", "expected at least one character");
+    if (v.size() > static_cast<size_t>(kMaxCharacters))
+        r.fail("/characters", std::to_string(v.size()) + " characters is more than the limit, " + std::to_string(kMaxCharacters));
+    for (size_t i = 0; i < v.size(); ++i) job.characters.push_back(readCharacter(r, v[i], jsonChild("/characters", i)));
+}
+
 glm::vec4 readBackground(const JsonReader& r, const Json& v, const std::string& ptr) {
     if (v.is_string()) {
         const auto c = shading::hexToLinearRgba(v.get<std::string>());
@@ -321,6 +370,41 @@ void writePretty(const Json& v, int indent, std::string& out) {
 
 }  // namespace
 
+bool CharacterTransform::identity() const {
+    return translation == glm::vec3(0.0f) && rotation == glm::quat(1.0f, 0.0f, 0.0f, 0.0f) && scale == 1.0f;
+}
+
+glm::mat4 CharacterTransform::matrix() const {
+    return trsMatrix(translation, glm::normalize(rotation), glm::vec3(scale));
+}
+
+std::vector<CharacterDesc> jobCharacters(const Job& job) {
+    if (!job.characters.empty()) return job.characters;
+    CharacterDesc c;
+    c.scene = job.scene;
+    c.pose = job.pose;
+    c.morphOrder = job.morphOrder;
+    c.lod = job.lod;
+    return {c};
+}
+
+std::string characterPointer(const Job& job, std::size_t index, const std::string& key) {
+    if (job.characters.empty()) return "/" + key;
+    return "/characters/" + std::to_string(index) + "/" + key;
+}
+
+Job characterJob(const Job& job, std::size_t index) {
+    if (job.characters.empty()) return job;
+    Job one = job;
+    const CharacterDesc& c = job.characters.at(index);
+    one.scene = c.scene;
+    one.pose = c.pose;
+    one.morphOrder = c.morphOrder;
+    one.lod = c.lod;
+    one.characters.clear();
+    return one;
+}
+
 Job defaultJob() {
     Job job;
     job.path = "builtin:default";
@@ -330,7 +414,8 @@ Job defaultJob() {
 Job parseJob(const std::string& jsonText, const std::string& path) {
     const JsonReader r(path, jsonText);
     const Json& root = r.topObject({"scene", "environment", "camera", "output", "quality", "lighting", "sss", "bloom",
-                                    "dof", "pose", "morphOrder", "skinning", "textures", "background", "profile"});
+                                    "dof", "pose", "morphOrder", "lod", "characters", "skinning", "textures", "background",
+                                    "profile"});
 
     Job job;
     job.path = path;
@@ -347,6 +432,8 @@ Job parseJob(const std::string& jsonText, const std::string& path) {
     if (const Json* x = jsonFind(root, "pose")) readPose(r, *x, "/pose", job.pose);
     if (const Json* x = jsonFind(root, "morphOrder"))
         job.morphOrder = static_cast<MorphOrder>(r.choice(*x, "/morphOrder", {"afterSkinning", "beforeSkinning"}));
+    if (const Json* x = jsonFind(root, "lod")) job.lod = readLod(r, *x, "/lod");
+    if (const Json* x = jsonFind(root, "characters")) readCharacters(r, root, *x, job);
     if (const Json* x = jsonFind(root, "skinning")) readSkinning(r, *x, "/skinning", job.skinning);
     if (const Json* x = jsonFind(root, "textures"))
         job.textures = static_cast<TextureEncoding>(r.choice(*x, "/textures", {"asLoaded", "ktx2"}));
@@ -381,16 +468,19 @@ void checkJobFiles(const Job& job) {
             throw InputError(job.path + ": " + field + ": " + e.what());
         }
     };
-    check("/scene", job.scene, kMaxInputFileBytes, "a glTF file");
+    const std::vector<CharacterDesc> characters = jobCharacters(job);
+    for (std::size_t i = 0; i < characters.size(); ++i)
+        check(characterPointer(job, i, "scene"), characters[i].scene, kMaxInputFileBytes, "a glTF file");
     check("/environment", job.environment, kMaxImageInputBytes, "an environment image");
-    check("/pose/file", job.pose.file, kMaxJsonFileBytes, "a JSON file");
+    for (std::size_t i = 0; i < characters.size(); ++i)
+        check(characterPointer(job, i, "pose/file"), characters[i].pose.file, kMaxJsonFileBytes, "a JSON file");
 }
 
 std::string jobToJson(const Job& job) {
     static constexpr const char* kQuality[] = {"high", "medium", "low"};
     static constexpr const char* kMorphOrder[] = {"afterSkinning", "beforeSkinning"};
     Json j = Json::object();
-    j["scene"] = job.scene;
+    if (job.characters.empty()) j["scene"] = job.scene;
     j["environment"] = job.environment;
     j["camera"] = {{"position", vec3Value(job.camera.position)}, {"target", vec3Value(job.camera.target)},
                    {"up", vec3Value(job.camera.up)},             {"fovY", floatValue(job.camera.fovYDegrees)},
@@ -408,8 +498,25 @@ std::string jobToJson(const Job& job) {
                 {"focalDistance", floatValue(job.dof.focalDistance)},
                 {"focalRange", floatValue(job.dof.focalRange)},
                 {"maxBlur", floatValue(job.dof.maxBlur)}};
-    j["pose"] = poseValue(job.pose);
-    j["morphOrder"] = kMorphOrder[static_cast<int>(job.morphOrder)];
+    if (job.characters.empty()) {
+        j["pose"] = poseValue(job.pose);
+        j["morphOrder"] = kMorphOrder[static_cast<int>(job.morphOrder)];
+        if (job.lod != 0) j["lod"] = job.lod;
+    } else {
+        Json characters = Json::array();
+        for (const CharacterDesc& c : job.characters) {
+            const glm::quat& q = c.transform.rotation;
+            Json t = {{"translation", vec3Value(c.transform.translation)},
+                      {"rotation", Json::array({floatValue(q.x), floatValue(q.y), floatValue(q.z), floatValue(q.w)})},
+                      {"scale", floatValue(c.transform.scale)}};
+            characters.push_back({{"scene", c.scene},
+                                  {"transform", t},
+                                  {"pose", poseValue(c.pose)},
+                                  {"morphOrder", kMorphOrder[static_cast<int>(c.morphOrder)]},
+                                  {"lod", c.lod}});
+        }
+        j["characters"] = characters;
+    }
     j["skinning"] = {{"normalizeWeights", job.skinning.normalizeWeights}};
     j["textures"] = job.textures == TextureEncoding::Ktx2 ? "ktx2" : "asLoaded";
     j["background"] = Json::array({floatValue(job.background.r), floatValue(job.background.g),

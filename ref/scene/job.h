@@ -9,6 +9,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include <array>
 #include <optional>
@@ -103,6 +104,26 @@ struct SkinningDesc {
     bool normalizeWeights = true;
 };
 
+// Where a character of a multi-character job stands (docs/job.md `characters`): world =
+// T(translation) · R(rotation) · S(scale) · the character's own world matrices.
+struct CharacterTransform {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // glm::quat(w, x, y, z); the job gives [x, y, z, w], unit within 1e-3
+    float scale = 1.0f;                           // uniform, finite, > 0
+    bool identity() const;
+    glm::mat4 matrix() const;  // T·R·S with the rotation normalised
+};
+
+// One character of a job: the per-character keys of docs/job.md `characters` (the one-character
+// form keeps them at the top level: scene, pose, morphOrder, lod).
+struct CharacterDesc {
+    std::string scene = "builtin:human";
+    CharacterTransform transform;
+    PoseDesc pose;
+    MorphOrder morphOrder = MorphOrder::AfterSkinning;
+    int lod = 0;  // the MSFT_lod level drawn (0: the full detail; past the last level: the last)
+};
+
 struct Job {
     std::string path;         // the job file, or "builtin:default", for messages
     std::string scene = "builtin:human";
@@ -118,6 +139,10 @@ struct Job {
     DofDesc dof;
     PoseDesc pose;
     MorphOrder morphOrder = MorphOrder::AfterSkinning;
+    int lod = 0;  // the one-character form's MSFT_lod level (CharacterDesc::lod)
+    // The multi-character form (docs/job.md `characters`): empty for the one-character form,
+    // whose character is `scene`, `pose`, `morphOrder` and `lod` above at the identity transform.
+    std::vector<CharacterDesc> characters;
     SkinningDesc skinning;
     TextureEncoding textures = TextureEncoding::AsLoaded;
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f};  // linear RGBA clear colour
@@ -132,6 +157,15 @@ inline constexpr float kMinCameraNear = 1e-6f;
 // The first clip with a positive weight whose time (pose time × speed + offset, in float, as
 // the pose is evaluated) is not finite at `time`; -1 when every one is.
 int clipWithNonFiniteTime(const PoseDesc& pose, float time);
+
+// The job's characters in draw order: `characters`, or the one-character form's single character.
+std::vector<CharacterDesc> jobCharacters(const Job& job);
+// The JSON pointer of character `index`'s key `key` ("/characters/1/scene"; "/scene" for the
+// one-character form), for messages.
+std::string characterPointer(const Job& job, std::size_t index, const std::string& key);
+// The job as character `index` sees it: its scene, pose, morphOrder and lod at the top level
+// (what the pose evaluation and the loader read), `characters` emptied.
+Job characterJob(const Job& job, std::size_t index);
 
 // The built-in default job: builtin:human in builtin:studio with the engine's defaults.
 Job defaultJob();

@@ -20,6 +20,8 @@ inline constexpr std::uint64_t kMaxDataUriBytes = std::uint64_t{64} << 20;      
 // of count × byteStride over its compressed bufferViews), and the sum of its placeholder
 // buffers' byteLength, each checked before anything is allocated or decoded.
 inline constexpr std::uint64_t kMaxMeshoptDecodedBytes = std::uint64_t{1} << 30;  // 1 GiB
+inline constexpr int kMaxCharacters = 64;  // job `characters` entries (ref/scene/job.cpp)
+inline constexpr int kMaxLodLevel = 64;    // a character's `lod`
 inline constexpr int kMaxOutputSide = 16384;  // job output.width/height (ref/scene/job.cpp)
 
 // Whether a glTF may name files outside its own folder (absolute paths, "..", symbolic links

@@ -166,6 +166,12 @@ struct Node {
     int skin = -1;
     std::vector<float> weights;  // node.weights: the mesh's default morph weights on this node; may be empty
     bool background = false;  // extras.background (docs/pipeline.md §5.6, DoF)
+    // MSFT_lod (docs/scene.md "LOD groups"): the nodes of this node's lower levels of detail,
+    // level 1 first. Each is a node outside every hierarchy; ref/scene/lod.h selects one.
+    std::vector<int> lodLevels;
+    // Set by ref/scene/lod.h selectLod: the LOD group (its level-0 node) whose drawn level this
+    // mesh node belongs to; its meshes are culled together against the group's box. -1: none.
+    int lodGroup = -1;
 };
 
 struct Skin {

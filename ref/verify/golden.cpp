@@ -111,7 +111,9 @@ std::string missingShared(const GoldenOptions& o, const Job& job) {
     const fs::path shared = o.sharedDir.empty() ? fs::path(o.goldenDir) / ".." / ".." / "shared" : fs::path(o.sharedDir);
     std::error_code ec;
     if (!fs::is_directory(shared / "assets", ec)) return (shared / "assets").lexically_normal().string() + " is absent";
-    for (const std::string& file : {job.scene, job.environment})
+    std::vector<std::string> files{job.environment};
+    for (const CharacterDesc& c : jobCharacters(job)) files.push_back(c.scene);
+    for (const std::string& file : files)
         if (file.rfind("builtin:", 0) != 0 && !fs::exists(file, ec)) return file + " is absent";
     return {};
 }
@@ -124,16 +126,19 @@ class GoldenRenderer {
     Frame render(const Job& job) {
         // The scene's implementation profile for its IBL maps and its frame (docs/profiles.md).
         const ProfileScope profile(jobProfile(job));
-        // One loaded scene per file and load setting (docs/job.md `skinning`, `textures`).
-        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights, job.textures}];
-        if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
+        // One loaded set of scenes per list of files, levels of detail and load setting
+        // (docs/job.md `characters`, `lod`, `skinning`, `textures`).
+        std::string files;
+        for (const CharacterDesc& c : jobCharacters(job)) files += c.scene + '\n' + std::to_string(c.lod) + '\n';
+        auto& scenes = scenes_[{files, job.skinning.normalizeWeights, job.textures}];
+        if (!scenes) scenes = std::make_unique<JobScenes>(loadJobScenes(job));
         auto& ibl = ibls_[{job.environment, job.profile}];  // the maps depend on the fp16 store rules
         if (!ibl) ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
-        return renderFrame(scene->scene, job, ibl.get());
+        return renderFrame(scenes->characters, job, ibl.get());
     }
 
   private:
-    std::map<std::tuple<std::string, bool, TextureEncoding>, std::unique_ptr<LoadResult>> scenes_;
+    std::map<std::tuple<std::string, bool, TextureEncoding>, std::unique_ptr<JobScenes>> scenes_;
     std::map<std::pair<std::string, std::string>, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
 
