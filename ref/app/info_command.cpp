@@ -88,15 +88,8 @@ int commandExportScene(const std::string& sceneArg, const std::string& jobArg, c
     return 0;
 }
 
-int commandInfo(const std::string& arg) {
-    const Job job = jobFromArgument(arg, true);
-    Stopwatch watch;
-    const JobScenes loaded = loadJobScene(job, false);
-    const double loadMs = watch.ms();
-    for (std::size_t c = 0; c < loaded.characters.size(); ++c) {
-    const Scene& scene = loaded.characters[c];
-    if (loaded.characters.size() > 1) std::printf("character    %zu\n", c);
-
+// One scene's counts, as `ohref info` prints them.
+void printScene(const Scene& scene, double loadMs) {
     std::size_t prims = 0, tris = 0, verts = 0, targets = 0, facsMapped = 0;
     for (const Mesh& m : scene.meshes) {
         for (const Primitive& p : m.primitives) {
@@ -123,6 +116,16 @@ int commandInfo(const std::string& arg) {
     std::printf("\n");
     for (const Animation& a : scene.animations)
         std::printf("animation    \"%s\" %.3f s, %zu channels\n", a.name.c_str(), a.duration(), a.channels.size());
+}
+
+int commandInfo(const std::string& arg) {
+    const Job job = jobFromArgument(arg, true);
+    Stopwatch watch;
+    const JobScenes loaded = loadJobScene(job, false);
+    const double loadMs = watch.ms();
+    for (std::size_t c = 0; c < loaded.characters.size(); ++c) {
+        if (loaded.characters.size() > 1) std::printf("character    %zu\n", c);
+        printScene(loaded.characters[c], loadMs);
     }
 
     watch.restart();

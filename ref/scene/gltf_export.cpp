@@ -337,17 +337,18 @@ void exportNodes(ModelBuilder& b, const Scene& scene) {
         tinygltf::Node out;
         out.name = n.name;
         out.children = n.children;
-        if (n.matrix) {
-            for (int k = 0; k < 16; ++k) out.matrix.push_back((*n.matrix)[k / 4][k % 4]);
-        } else {
+        for (int k = 0; n.matrix && k < 16; ++k) out.matrix.push_back((*n.matrix)[k / 4][k % 4]);
+        if (!n.matrix) {
             out.translation = {n.translation.x, n.translation.y, n.translation.z};
             out.rotation = {n.rotation.x, n.rotation.y, n.rotation.z, n.rotation.w};
             out.scale = {n.scale.x, n.scale.y, n.scale.z};
         }
-        out.mesh = n.mesh;
-        out.skin = n.skin;
+        out.mesh = n.mesh, out.skin = n.skin;
         for (float w : n.weights) out.weights.push_back(w);
-        if (n.background) out.extras = tinygltf::Value(tinygltf::Value::Object{{"background", tinygltf::Value(true)}});
+        tinygltf::Value::Object extras;  // lodGroup: the LOD group its mesh is culled with (ref/scene/lod.h)
+        if (n.background) extras["background"] = tinygltf::Value(true);
+        if (n.lodGroup >= 0) extras["lodGroup"] = tinygltf::Value(n.lodGroup);
+        if (!extras.empty()) out.extras = tinygltf::Value(std::move(extras));
         b.model.nodes.push_back(std::move(out));
     }
     tinygltf::Scene s;
@@ -505,7 +506,8 @@ void compareNodes(Compare& c, const Scene& a, const Scene& b) {
         const std::string p = "node " + std::to_string(i) + ": ";
         c.equal(p + "name", x.name == y.name);
         c.equal(p + "parent or children", x.parent == y.parent && x.children == y.children);
-        c.equal(p + "mesh, skin or background", x.mesh == y.mesh && x.skin == y.skin && x.background == y.background);
+        c.equal(p + "mesh, skin, background or LOD group",
+                x.mesh == y.mesh && x.skin == y.skin && x.background == y.background && x.lodGroup == y.lodGroup);
         c.arrays(p + "weights", x.weights, y.weights);
         c.equal(p + "matrix presence", x.matrix.has_value() == y.matrix.has_value());
         if (x.matrix && y.matrix) c.bits(p + "matrix", *x.matrix, *y.matrix);

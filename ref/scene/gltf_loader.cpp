@@ -298,6 +298,14 @@ void convertNodes(const tinygltf::Model& model, const std::string& file, Scene& 
             }
         }
         n.background = boolExtra(src.extras, "background", place);
+        if (src.extras.IsObject() && src.extras.Has("lodGroup")) {
+            // What the export writes for a selected level of detail (ref/scene/lod.h): the group's node.
+            const tinygltf::Value& g = src.extras.Get("lodGroup");
+            const int group = g.IsInt() || g.IsNumber() ? g.GetNumberAsInt() : -1;
+            if (group < 0 || group >= static_cast<int>(model.nodes.size()) || (g.IsNumber() && g.GetNumberAsDouble() != group))
+                throw InputError(place + ": extras.lodGroup: expected a node index");
+            n.lodGroup = group;
+        }
         if (const auto lod = src.extensions.find("MSFT_lod"); lod != src.extensions.end()) {
             const tinygltf::Value& ids = lod->second.Get("ids");
             if (!ids.IsArray()) throw InputError(place + ": extensions.MSFT_lod.ids: expected an array of node indices");

@@ -3,6 +3,7 @@
 #include "ref/scene/lod.h"
 
 #include "ref/io/error.h"
+#include "ref/scene/gltf_export.h"
 #include "ref/scene/gltf_loader.h"
 #include "tests/support/gltf_test_util.h"
 #include "tests/support/input_error.h"
@@ -81,6 +82,24 @@ TEST(Lod, ALevelUnderAParentIsPlacedUnderTheGroupsParent) {
     EXPECT_EQ(scene.nodes[4].children, (std::vector<int>{0, 2}));
 }
 
+// The export writes the drawn level only, each of its mesh nodes with extras.lodGroup, which the
+// loader reads back: a backend reading the GLB culls the group as ohref does.
+TEST(Lod, ExportKeepsTheDrawnLevelAndItsGroup) {
+    const TempDir dir;
+    Scene scene = loadGltf(lodGltf().writeGltf(dir)).scene;
+    selectLod(scene, 1);
+    const std::string glb = dir.file("lod1.glb");
+    exportGlb(scene, glb);
+    const Scene back = loadGltf(glb).scene;
+    std::string difference;
+    EXPECT_TRUE(sameGeometry(scene, back, &difference)) << difference;
+    EXPECT_EQ(back.nodes[1].lodGroup, 0);
+    EXPECT_EQ(back.nodes[1].mesh, 0);
+    EXPECT_EQ(back.nodes[0].mesh, -1);
+    EXPECT_EQ(back.nodes[0].lodGroup, -1);
+    EXPECT_EQ(lodGroupCount(back), 0);
+}
+
 TEST(Lod, BadLevelsAreRefused) {
     const TempDir dir;
     const auto error = [&](const nlohmann::json& ids, const std::string& expected) {
@@ -95,6 +114,11 @@ TEST(Lod, BadLevelsAreRefused) {
     error({3}, "node 3 is a child of node 0 (a level of detail must be outside every hierarchy)");
     error({1, 1}, "node 1 is already a level of node 0");
     error("x", "node 0 (\"group\"): extensions.MSFT_lod.ids: expected an array of node indices");
+    GltfBuilder b = testutil::triangle();
+    b.json["nodes"][0]["extras"] = {{"lodGroup", 7}};
+    const std::string path = b.writeGltf(dir, "group.gltf");
+    EXPECT_NE(testutil::inputErrorOf([&] { loadGltf(path); }).find("node 0 (\"root\"): extras.lodGroup: expected a node index"),
+              std::string::npos);
 }
 
 }  // namespace
