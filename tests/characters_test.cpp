@@ -268,6 +268,11 @@ TEST(Characters, CommandLineErrorsNameTheCharacter) {
     EXPECT_EQ(r.exitCode, 2) << r.output;
     EXPECT_NE(r.output.find("/characters/1/transform/rotation"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "bad.exr"));
+    writeText(dir / "clip.json", R"({"characters": [{}, {"pose": {"clips": [{"name": "walk"}]}}]})");
+    const ohref::testing::RunResult c = ohref::testing::runOhref("render " + (dir / "clip.json").string() + " -o " + (dir / "clip.exr").string());
+    EXPECT_EQ(c.exitCode, 2) << c.output;
+    EXPECT_NE(c.output.find("clip.json: /characters/1/pose/clips/0/name: no animation \"walk\""), std::string::npos) << c.output;
+    EXPECT_FALSE(fs::exists(dir / "clip.exr"));
     writeText(dir / "two.json", R"({"characters": [{}, {}]})");
     const ohref::testing::RunResult p = ohref::testing::runOhref("pose " + (dir / "two.json").string() + " -o " + (dir / "pose.json").string());
     EXPECT_EQ(p.exitCode, 2) << p.output;

@@ -42,6 +42,24 @@ void placeCharacter(PoseFrame& pose, const CharacterTransform& transform) {
     for (glm::mat4& w : pose.nodeWorld) w = m * w;
 }
 
+namespace {
+
+// Character `c`'s pose; in a job of several characters a pose error names the character
+// ("job.json: /characters/1/pose/clips/0/name: ..." rather than "/pose/clips/0/name").
+PoseFrame characterPose(const Scene& scene, const Job& job, const Job& one, std::size_t c) {
+    if (job.characters.empty()) return poseForJob(scene, one);
+    try {
+        return poseForJob(scene, one);
+    } catch (const InputError& e) {
+        const std::string message = e.what(), own = job.path + ": /pose";
+        const std::string at = job.path + ": " + characterPointer(job, c, "pose");
+        if (message.rfind(own, 0) == 0) throw InputError(at + message.substr(own.size()));
+        throw InputError(at + ": " + message);
+    }
+}
+
+}  // namespace
+
 CpuPhase runCpuPhase(std::span<const Scene> characters, const Job& job) {
     const std::vector<CharacterDesc> descs = jobCharacters(job);
     OHREF_CHECK(characters.size() == descs.size(), "one scene per character of the job");
@@ -49,7 +67,7 @@ CpuPhase runCpuPhase(std::span<const Scene> characters, const Job& job) {
     cpu.camera = makeCamera(job.camera, job.width, job.height);
     for (std::size_t c = 0; c < characters.size(); ++c) {
         const Job one = characterJob(job, c);
-        PoseFrame pose = poseForJob(characters[c], one);
+        PoseFrame pose = characterPose(characters[c], job, one, c);
         placeCharacter(pose, descs[c].transform);
         PosedScene posed = skinScene(characters[c], pose, one.morphOrder);
         for (PosedMesh& m : posed.meshes) m.character = static_cast<int>(c);
