@@ -2,7 +2,8 @@
 //
 // Rasterization: the built-in default job's triangle IDs through GLES (--mode ids) and with ohref
 // at 320×180 must meet the bar, ≥ 99.9 % of the covered pixels agreeing and no
-// disagreement off an edge (ids_check.h). Skinning: the transform-feedback output of a job with
+// disagreement off an edge (ids_check.h), and so must the two characters of the golden job
+// two_humans. Skinning: the transform-feedback output of a job with
 // active morph targets (jaw open, a blink) must match ohref's CPU skinning (ref::skinScene) to
 // float rounding, in both morph orders. Every test skips, saying why, where no EGL display or
 // ES 3.0 context can be created.
@@ -38,6 +39,34 @@ TEST(GlesIds, AgreesWithOhrefOnTheDefaultJob) {
     EXPECT_GT(report.coveredEither, 0u);
     EXPECT_GE(report.agreement(), 0.999) << report.summary();
     EXPECT_EQ(report.disagreeOffEdge, 0u) << report.summary();
+}
+
+// Several characters (docs/job.md "characters"): the golden job two_humans, its second character
+// across the frustum's edge, gives ohref's triangle ids (character 0's draws, then character 1's)
+// through GLES too.
+TEST(GlesIds, AgreesWithOhrefOnTwoCharacters) {
+    std::string why;
+    if (!eglAvailable(&why)) GTEST_SKIP() << "no EGL display with OpenGL ES 3.0 here: " << why;
+    const ref::Job job = ref::loadJob(OHREF_SOURCE_DIR "/golden/jobs/two_humans.json");
+    const ref::JobScenes loaded = ref::loadJobScenes(job);
+    ASSERT_EQ(loaded.characters.size(), 2u);
+    EglContext context;
+    GlesRenderer renderer;
+    const ref::Frame gles = renderer.renderIds(loaded.characters, job);
+    const ref::Frame reference = ref::renderFrame(loaded.characters, job);
+    int w = 0, h = 0;
+    ref::internalSize(job.quality, job.width, job.height, w, h);
+    const std::vector<std::uint32_t> sources = ref::rasterSources(reference);
+    const IdsReport report = compareIds(sources, {gles.buffers.visibility.triangle.begin(), gles.buffers.visibility.triangle.end()}, w, h);
+    EXPECT_GE(report.agreement(), 0.999) << report.summary();
+    EXPECT_EQ(report.disagreeOffEdge, 0u) << report.summary();
+    // Both characters are drawn: some pixel shows a triangle of character 1.
+    const std::uint32_t firstOfSecond = [&] {
+        for (std::size_t d = 0; d < reference.drawSources.size(); ++d)
+            if (reference.cpu.posed.meshes[reference.drawSources[d].posedMesh].character == 1) return reference.buffers.draws.drawBase[d];
+        return raster::kNoTriangle;
+    }();
+    EXPECT_TRUE(std::any_of(sources.begin(), sources.end(), [&](std::uint32_t s) { return s != raster::kNoTriangle && s >= firstOfSecond; }));
 }
 
 // A "textures": "ktx2" job's textures go up as their BC7/BC5 blocks where the extensions exist
