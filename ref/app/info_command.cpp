@@ -6,25 +6,54 @@
 #include "ref/app/options.h"
 #include "ref/io/atomic_file.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/stopwatch.h"
 #include "ref/pose/cpu_phase.h"
 #include "ref/pose/pose_file.h"
+#include "ref/pose/pose_stream.h"
 #include "ref/scene/environment.h"
 #include "ref/scene/gltf_export.h"
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <string>
 
 namespace ohref::ref {
 namespace {
 
-int commandPose(const std::string& jobArg, const std::string& out) {
-    const Job job = jobFromArgument(jobArg, false);
+// `ohref pose --poses FILE --frame N`: what `render --frames --poses` gives frame N.
+struct PoseStreamOptions {
+    std::string poses;
+    int frame = -1;
+    double fps = 24.0;
+    int frameStep = 1;
+    bool holdLast = false;
+};
+
+int commandPose(const std::string& jobArg, const std::string& out, const PoseStreamOptions& ps) {
+    Job job = jobFromArgument(jobArg, false);
+    if (ps.poses.empty() && ps.frame >= 0) throw InputError("--frame: needs --poses");
+    if (ps.poses.empty() && ps.holdLast) throw InputError("--poses-hold-last: needs --poses");
+    if (!ps.poses.empty()) {
+        if (ps.frame < 0) throw InputError("--poses " + ps.poses + ": needs --frame N (the frame whose pose to write)");
+        if (!(ps.fps > 0.0) || !std::isfinite(ps.fps)) throw InputError("--fps: must be a positive number of frames per second");
+        checkInputFile(ps.poses, kMaxInputFileBytes, "a pose stream");
+    }
     checkOutputs({{"-o", out}});
     const LoadResult loaded = loadJobScene(job, false);
+    if (!ps.poses.empty()) {
+        // The very selection of `render --frames --poses` (ref/pose/pose_stream.h).
+        const auto stream = std::make_shared<const PoseStream>(loadPoseStream(ps.poses, loaded.scene));
+        std::vector<std::string> warnings = stream->checkOrder(ps.holdLast);
+        const PoseSelection s = stream->selectFrame(ps.frame, ps.frameStep, ps.fps, ps.holdLast);
+        if (s.held) warnings.push_back(s.warning);
+        for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
+        job.pose.given = std::shared_ptr<const PoseFrame>(stream, &stream->entries[s.entry].poses[0]);
+    }
     const PoseFrame pose = poseForJob(loaded.scene, job);
     writeFileAtomic(out, poseToJson(pose, loaded.scene));
     std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
@@ -120,12 +149,19 @@ class PoseCommand final : public Command {
         CLI::App* pose = app.add_subcommand("pose", "Evaluate a job's pose and write its PoseFrame as JSON");
         pose->add_option("job", job_, "Job file (default: the built-in default job)");
         pose->add_option("-o,--output", out_, "Output PoseFrame JSON");
+        pose->add_option("--poses", stream_.poses, "A pose stream (as render --poses): write the PoseFrame frame --frame uses");
+        pose->add_option("--frame", stream_.frame, "With --poses: the frame N (at t = N/fps)")->check(CLI::NonNegativeNumber);
+        pose->add_option("--fps", stream_.fps, "With --poses: frames per second (default 24)");
+        pose->add_option("--frame-step", stream_.frameStep, "With --poses: the sequence's STEP (default 1): the previous frame is N - STEP")
+            ->check(CLI::PositiveNumber);
+        pose->add_flag("--poses-hold-last", stream_.holdLast, "With --poses: hold the last pose over a gap, as render --poses-hold-last");
         return pose;
     }
-    int run() override { return commandPose(job_, out_); }
+    int run() override { return commandPose(job_, out_, stream_); }
 
   private:
     std::string job_, out_ = "pose.json";
+    PoseStreamOptions stream_;
 };
 
 class ExportSceneCommand final : public Command {

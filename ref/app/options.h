@@ -38,6 +38,8 @@ struct RenderOptions {
     std::string frames;                    // --frames A:B[:STEP]: a sequence
     double fps = 24.0;
     bool resume = false;
+    std::string poses;                     // --poses FILE: a pose stream (ref/pose/pose_stream.h) drives the sequence
+    bool posesHoldLast = false;            // --poses-hold-last
     std::string shard;                     // --shard I/N or auto (sequences)
     int shardCount = 0;
 };

@@ -11,15 +11,18 @@
 #include "ref/frame/memory_plan.h"
 #include "ref/frame/pass_inputs.h"
 #include "ref/io/error.h"
+#include "ref/io/input_file.h"
 #include "ref/io/json_reader.h"
 #include "ref/io/output.h"
 #include "ref/io/stopwatch.h"
+#include "ref/pose/pose_stream.h"
 #include "ref/scene/environment.h"
 #include "ref/verify/shard.h"
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -45,13 +48,14 @@ std::uint64_t checkMemory(const Job& job, const MemoryPlan& memory, const std::s
 // The frame numbers of --frames A:B[:STEP] (inclusive) that belong to `shard`: positions p of the
 // whole list (frame A + p × STEP) with p mod N == I, computed from the position, so a shard of a
 // huge range costs only its own frames.
-std::vector<int> shardFrames(const std::string& text, const Shard& shard) {
+std::vector<int> shardFrames(const std::string& text, const Shard& shard, int* stepOut = nullptr) {
     int a = 0, b = 0, step = 1;
     char extra = 0;
     const int n = std::sscanf(text.c_str(), "%d:%d:%d%c", &a, &b, &step, &extra);
     const bool twoParts = n == 2 && text.find(':', text.find(':') + 1) == std::string::npos;
     if (!((n == 3) || twoParts) || a < 0 || b < a || step < 1)
         throw InputError("--frames " + text + ": expected A:B or A:B:STEP with 0 <= A <= B and STEP >= 1");
+    if (stepOut) *stepOut = step;
     const long long count = (static_cast<long long>(b) - a) / step + 1;
     std::vector<int> frames;
     for (long long p = shard.index; p < count; p += shard.count) frames.push_back(static_cast<int>(a + p * step));
@@ -114,17 +118,42 @@ bool frameIsDone(const RenderOptions& o, int frame) {
     return true;
 }
 
+// One frame's pose from --poses: the stream's entry (shared with the stream) and its line.
+struct StreamPose {
+    std::shared_ptr<const PoseFrame> pose;
+    int line = 0;
+};
+
+// --poses: each frame's entry under the selection rule (ref/pose/pose_stream.h); out-of-order
+// lines and missing poses are InputErrors unless --poses-hold-last (then warnings).
+std::vector<StreamPose> streamPoses(const RenderOptions& o, const Scene& scene, const std::vector<int>& frames, int step) {
+    const auto stream = std::make_shared<const PoseStream>(loadPoseStream(o.poses, scene));
+    std::vector<std::string> warnings = stream->checkOrder(o.posesHoldLast);
+    std::vector<StreamPose> out;
+    for (int f : frames) {
+        const PoseSelection s = stream->selectFrame(f, step, o.fps, o.posesHoldLast);
+        if (s.held) warnings.push_back(s.warning);
+        const PoseStreamEntry& e = stream->entries[s.entry];
+        out.push_back({std::shared_ptr<const PoseFrame>(stream, &e.poses[0]), e.line});
+    }
+    if (!o.quiet)
+        for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
+    return out;
+}
+
 // `ohref render --frames A:B[:STEP] --fps F`: the job's animation at t = frame/F, one EXR and PNG a
 // frame, the IBL computed once; --resume skips frames whose files exist and are complete;
-// --shard renders a deterministic share.
+// --shard renders a deterministic share; --poses takes each frame's pose from a pose stream.
 int commandSequence(RenderOptions o) {
     const Job base = jobWithSize(o);
-    if (!base.pose.file.empty())
+    if (!base.pose.file.empty() && o.poses.empty())
         throw InputError("--frames: " + base.path + " takes its pose from " + base.pose.file + ", which has no time to animate");
     if (!o.from.empty() || !o.inputSpecs.empty()) throw InputError("--frames: cannot be combined with --from or --input");
     if (!(o.fps > 0.0) || !std::isfinite(o.fps)) throw InputError("--fps: must be a positive number of frames per second");
+    if (!o.poses.empty()) checkInputFile(o.poses, kMaxInputFileBytes, "a pose stream");  // before the scene loads
     const Shard shard = o.shard.empty() ? Shard{} : parseShard(o.shard, o.shardCount);
-    const std::vector<int> frames = shardFrames(o.frames, shard);
+    int step = 1;
+    const std::vector<int> frames = shardFrames(o.frames, shard, &step);
     // Every frame's time, and every clip's time at it, must be finite (a tiny --fps overflows).
     for (int f : frames) {
         char fps[32];
@@ -133,7 +162,7 @@ int commandSequence(RenderOptions o) {
         if (!std::isfinite(t))
             throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " is at t = frame / fps = " +
                              formatFloat(t) + " s; the time must be finite (raise --fps)");
-        if (const int c = clipWithNonFiniteTime(base.pose, t); c >= 0)
+        if (const int c = clipWithNonFiniteTime(base.pose, t); c >= 0 && o.poses.empty())
             throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " (t = " + formatFloat(t) + " s): " +
                              base.path + ": /pose/clips/" + std::to_string(c) + "/speed: the clip's time is not finite");
     }
@@ -148,6 +177,8 @@ int commandSequence(RenderOptions o) {
     const LoadResult loaded = loadJobScene(base, o.quiet);
     const EnvironmentImage environment = loadJobEnvironment(base);
     checkMemory(base, planMemory(loaded.scene, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
+    // Every frame's pose is chosen before any is rendered: a missing one fails with no file written.
+    const std::vector<StreamPose> streamed = o.poses.empty() ? std::vector<StreamPose>{} : streamPoses(o, loaded.scene, frames, step);
     std::vector<int> todo;
     int skipped = 0;
     for (int f : frames) {
@@ -167,11 +198,17 @@ int commandSequence(RenderOptions o) {
         for (std::size_t i = 0; i < todo.size(); ++i) {
             Job job = base;
             job.pose.time = static_cast<float>(static_cast<double>(todo[i]) / o.fps);
+            StringMetadata extra{{"ohref:frame", std::to_string(todo[i])}};
+            if (!streamed.empty()) {
+                const StreamPose& p = streamed[static_cast<std::size_t>(std::find(frames.begin(), frames.end(), todo[i]) - frames.begin())];
+                job.pose.given = p.pose;
+                extra.push_back({"ohref:poses", o.poses + ":" + std::to_string(p.line)});
+            }
             FrameRequest request{0, -1, nullptr, [&](int ordinal) { progress->begin(static_cast<int>(i), ordinal); }};
             const Frame frame = runFrame(loaded.scene, job, ibl.get(), request);
             if (drewNoTriangle(frame)) empty.push_back(todo[i]);
             progress->begin(static_cast<int>(i), static_cast<int>(stages.size()) - 1);
-            writeFrameExr(frame, job, framePath(o.exrOut, todo[i]), o.aovs, {{"ohref:frame", std::to_string(todo[i])}});
+            writeFrameExr(frame, job, framePath(o.exrOut, todo[i]), o.aovs, extra);
             writePng(framePath(o.pngOut, todo[i]), frame.buffers.finalImage);
         }
     });
@@ -192,8 +229,10 @@ int commandSequence(RenderOptions o) {
 
 int commandRender(RenderOptions o) {
     if (!o.maxMemory.empty()) parseByteSize(o.maxMemory);  // a bad size is a usage error before anything runs
+    if (o.posesHoldLast && o.poses.empty()) throw InputError("--poses-hold-last: needs --poses");
     if (!o.frames.empty()) return commandSequence(o);
     if (o.resume || !o.shard.empty()) throw InputError(o.resume ? "--resume: needs --frames" : "--shard: needs --frames");
+    if (!o.poses.empty()) throw InputError("--poses " + o.poses + ": needs --frames (each frame takes the pose of its time)");
     const Job job = jobWithSize(o);
     if (o.exrOut.empty()) o.exrOut = "ohref.exr";
     if (o.pngOut.empty()) o.pngOut = std::filesystem::path(o.exrOut).replace_extension(".png").string();
@@ -267,6 +306,8 @@ class RenderCommand final : public Command {
         render->add_option("--max-memory", ro.maxMemory, "Refuse a job whose estimated peak memory is above this (16G, 512M; default: 3/4 of RAM)");
         render->add_option("--frames", ro.frames, "A:B[:STEP]: render frames A..B of the job's animation, one file each (-o with %04d)");
         render->add_option("--fps", ro.fps, "Frames per second of --frames (default 24): frame f is at t = f/fps");
+        render->add_option("--poses", ro.poses, "With --frames: a pose stream (JSON Lines of timestamped PoseFrames); frame f uses the latest not after f/fps");
+        render->add_flag("--poses-hold-last", ro.posesHoldLast, "With --poses: hold the last pose over gaps and skip lines out of order (warnings), not exit 2");
         render->add_flag("--resume", ro.resume, "With --frames: skip frames whose EXR and PNG exist");
         CLI::Option* renderShard = render->add_option("--shard", ro.shard, "With --frames: render share I/N (0-based) of the frames, or `auto`");
         render->add_option("--shard-count", ro.shardCount, "N for --shard auto in a Kubernetes indexed Job")->check(CLI::PositiveNumber)->needs(renderShard);

@@ -80,22 +80,20 @@ std::string poseToJson(const PoseFrame& pose, const Scene& scene) {
     return j.dump(1) + "\n";
 }
 
-PoseFrame parsePoseFile(const std::string& text, const std::string& path, const Scene& scene) {
-    const JsonReader r(path, text);
-    const JsonReader::Json& j = r.topObject({"timestamp", "morphWeights", "targetWeights", "joints", "nodeWorld"});
-
+PoseFrame parsePoseObject(const JsonReader& r, const JsonReader::Json& j, const std::string& at, const Scene& scene) {
+    r.object(j, at, {"timestamp", "morphWeights", "targetWeights", "joints", "nodeWorld"});
     PoseFrame pose;
-    if (const JsonReader::Json* t = jsonFind(j, "timestamp")) pose.timestamp = r.number(*t, "/timestamp");
-    const std::vector<float> w =
-        readFloats(r, r.required(j, "", "morphWeights", "52 FACS weights"), "/morphWeights", kFacsCount, "the 52 FACS weights");
+    if (const JsonReader::Json* t = jsonFind(j, "timestamp")) pose.timestamp = r.number(*t, at + "/timestamp");
+    const std::vector<float> w = readFloats(r, r.required(j, at, "morphWeights", "52 FACS weights"), at + "/morphWeights",
+                                            kFacsCount, "the 52 FACS weights");
     // Any finite weight: a weight sampled from a clip is not clamped (docs/pose.md), and what
     // `ohref pose` writes must read back.
     for (int i = 0; i < kFacsCount; ++i) pose.morphWeights[i] = w[i];
     pose.targetWeights.resize(scene.nodes.size());
     if (const JsonReader::Json* t = jsonFind(j, "targetWeights")) {
-        r.object(*t, "/targetWeights");
+        r.object(*t, at + "/targetWeights");
         for (const auto& [key, weights] : t->items()) {
-            const std::string p = jsonChild("/targetWeights", key);
+            const std::string p = jsonChild(at + "/targetWeights", key);
             std::size_t node = 0;
             const auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), node);
             if (ec != std::errc() || end != key.data() + key.size() || key.empty() || (key.size() > 1 && key[0] == '0'))
@@ -111,10 +109,10 @@ PoseFrame parsePoseFile(const std::string& text, const std::string& path, const 
     // Nodes left out get their rest weights; FACS carriers their FACS weight.
     syncTargetWeights(scene, pose);
     const std::size_t joints = static_cast<std::size_t>(paletteSize(scene));
-    pose.joints = toMatrices(readFloats(r, r.required(j, "", "joints", "the joint palette"), "/joints", 16 * joints,
+    pose.joints = toMatrices(readFloats(r, r.required(j, at, "joints", "the joint palette"), at + "/joints", 16 * joints,
                                         "16 per joint of " + scene.source + "'s " + std::to_string(joints) + " joints"));
     if (const JsonReader::Json* nodeWorld = jsonFind(j, "nodeWorld")) {
-        pose.nodeWorld = toMatrices(readFloats(r, *nodeWorld, "/nodeWorld", 16 * scene.nodes.size(),
+        pose.nodeWorld = toMatrices(readFloats(r, *nodeWorld, at + "/nodeWorld", 16 * scene.nodes.size(),
                                                "16 per node of " + scene.source + "'s " +
                                                    std::to_string(scene.nodes.size()) + " nodes"));
     } else {
@@ -125,11 +123,21 @@ PoseFrame parsePoseFile(const std::string& text, const std::string& path, const 
     return pose;
 }
 
+PoseFrame parsePoseFile(const std::string& text, const std::string& path, const Scene& scene) {
+    const JsonReader r(path, text);
+    return parsePoseObject(r, r.topObject({"timestamp", "morphWeights", "targetWeights", "joints", "nodeWorld"}), "", scene);
+}
+
 PoseFrame loadPoseFile(const std::string& path, const Scene& scene) {
     return parsePoseFile(readFile(path), path, scene);
 }
 
 PoseFrame poseForJob(const Scene& scene, const Job& job) {
+    if (job.pose.given) {
+        PoseFrame pose = *job.pose.given;
+        applyJobMorphWeights(scene, job.pose.morphWeights, job.path, pose);
+        return pose;
+    }
     if (job.pose.file.empty()) return evaluatePose(scene, job.pose, job.path);
     PoseFrame pose = loadPoseFile(job.pose.file, scene);
     applyJobMorphWeights(scene, job.pose.morphWeights, job.path, pose);

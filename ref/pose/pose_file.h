@@ -11,6 +11,7 @@
 // the file and the JSON path of any problem. Also here: the job's pose, from its clips or its file.
 #pragma once
 
+#include "ref/io/json_reader.h"
 #include "ref/scene/job.h"
 #include "ref/pose/pose.h"
 #include "ref/scene/scene.h"
@@ -25,9 +26,13 @@ std::string poseToJson(const PoseFrame& pose, const Scene& scene);
 // Throws InputError "<path>: <json path>: <problem>".
 PoseFrame parsePoseFile(const std::string& jsonText, const std::string& path, const Scene& scene);
 PoseFrame loadPoseFile(const std::string& path, const Scene& scene);
+// One PoseFrame object `v` at JSON pointer `at` of a document `r` read (a pose stream's line, or
+// one character of it: ref/pose/pose_stream.h); the same keys and checks as a pose file.
+PoseFrame parsePoseObject(const JsonReader& r, const JsonReader::Json& v, const std::string& at, const Scene& scene);
 
-// The job's pose: its PoseFrame file when `pose.file` is set, else its clips at `pose.time`;
-// then the job's explicit morph weights (applyJobMorphWeights).
+// The job's pose: the PoseFrame it was handed (`pose.given`, a pose stream's), else its
+// PoseFrame file when `pose.file` is set, else its clips at `pose.time`; then the job's explicit
+// morph weights (applyJobMorphWeights).
 PoseFrame poseForJob(const Scene& scene, const Job& job);
 
 }  // namespace ohref::ref

@@ -11,11 +11,14 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace ohref::ref {
+
+struct PoseFrame;  // ref/pose/pose.h
 
 enum class Quality { High, Medium, Low };
 enum class MorphOrder { AfterSkinning, BeforeSkinning };
@@ -94,6 +97,9 @@ struct PoseDesc {
     // no FACS weight (resolved against the scene when the pose is evaluated, docs/job.md).
     std::vector<MorphWeightDesc> morphWeights;
     std::string file;  // a PoseFrame JSON (ref/pose/pose_file.h); replaces clips and time when set
+    // A PoseFrame handed over in memory (a pose stream's entry, `render --poses`,
+    // ref/pose/pose_stream.h); replaces clips, time and file when set. Not a job key.
+    std::shared_ptr<const PoseFrame> given;
 };
 
 // How skinned vertices are read (docs/job.md `skinning`).

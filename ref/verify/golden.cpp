@@ -2,6 +2,7 @@
 
 #include "ref/io/atomic_file.h"
 #include "ref/pose/cpu_phase.h"
+#include "ref/pose/pose_stream.h"
 #include "ref/scene/environment.h"
 #include "ref/io/error.h"
 #include "ref/frame/frame_output.h"
@@ -124,18 +125,36 @@ class GoldenRenderer {
     Frame render(const Job& job) {
         // The scene's implementation profile for its IBL maps and its frame (docs/profiles.md).
         const ProfileScope profile(jobProfile(job));
-        // One loaded scene per file and load setting (docs/job.md `skinning`, `textures`).
-        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights, job.textures}];
-        if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
         auto& ibl = ibls_[{job.environment, job.profile}];  // the maps depend on the fp16 store rules
         if (!ibl) ibl = iblForEnvironment(job.environment, loadEnvironment(job.environment)).maps;
-        return renderFrame(scene->scene, job, ibl.get());
+        return renderFrame(scene(job), job, ibl.get());
+    }
+
+    // One loaded scene per file and load setting (docs/job.md `skinning`, `textures`).
+    const Scene& scene(const Job& job) {
+        const ProfileScope profile(jobProfile(job));
+        auto& scene = scenes_[{job.scene, job.skinning.normalizeWeights, job.textures}];
+        if (!scene) scene = std::make_unique<LoadResult>(loadScene(job));
+        return scene->scene;
     }
 
   private:
     std::map<std::tuple<std::string, bool, TextureEncoding>, std::unique_ptr<LoadResult>> scenes_;
     std::map<std::pair<std::string, std::string>, std::shared_ptr<const shading::IblMaps>> ibls_;
 };
+
+// The scene's job; a pose stream scene's job takes the pose its frame selects from its stream, as
+// `ohref render --frames --poses` does (ref/pose/pose_stream.h).
+Job goldenJob(const GoldenOptions& o, const GoldenScene& scene, GoldenRenderer& renderer) {
+    Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
+    if (scene.poses.empty()) return job;
+    const std::string path = (fs::path(o.goldenDir) / scene.poses).string();
+    const auto stream = std::make_shared<const PoseStream>(loadPoseStream(path, renderer.scene(job)));
+    stream->checkOrder(scene.posesHoldLast);  // a scene that holds does so on purpose: its warnings are not printed
+    const PoseSelection s = stream->selectFrame(scene.frame, 1, scene.fps, scene.posesHoldLast);
+    job.pose.given = std::shared_ptr<const PoseFrame>(stream, &stream->entries[s.entry].poses[0]);
+    return job;
+}
 
 // On a mismatch: the render's EXR and a JSON of the differing hashes, for inspection.
 std::string writeReport(const GoldenOptions& o, const GoldenScene& scene, const Job& job, const Frame& frame,
@@ -219,11 +238,21 @@ GoldenManifest parseGoldenManifest(const std::string& jsonText, const std::strin
     GoldenManifest m;
     for (std::size_t i = 0; i < scenes->size(); ++i) {
         const std::string where = jsonChild("/scenes", i);
-        const Json& s = r.object((*scenes)[i], where, {"name", "job", "needsShared", "layers"});
+        const Json& s = r.object((*scenes)[i], where, {"name", "job", "needsShared", "poses", "frame", "fps", "posesHoldLast", "layers"});
         GoldenScene scene;
         scene.name = r.nonEmptyString(r.required(s, where, "name"), where + "/name");
         scene.job = r.string(r.required(s, where, "job"), where + "/job");
         if (const Json* x = jsonFind(s, "needsShared")) scene.needsShared = r.boolean(*x, where + "/needsShared");
+        if (const Json* x = jsonFind(s, "poses")) {
+            scene.poses = r.nonEmptyString(*x, where + "/poses");
+            scene.frame = r.integerIn(r.required(s, where, "frame", "the frame whose pose the stream gives"), where + "/frame", 0,
+                                      std::numeric_limits<int>::max());
+            if (const Json* f = jsonFind(s, "fps")) scene.fps = r.numberAtLeast(*f, where + "/fps", 0.0, true);
+            if (const Json* h = jsonFind(s, "posesHoldLast")) scene.posesHoldLast = r.boolean(*h, where + "/posesHoldLast");
+        } else {
+            for (const char* key : {"frame", "fps", "posesHoldLast"})
+                if (jsonFind(s, key)) r.fail(jsonChild(where, key), "needs \"poses\" (a pose stream scene's keys)");
+        }
         if (const Json* x = jsonFind(s, "layers")) {
             if (!x->is_object()) r.fail(where + "/layers", "expected an object of layer: sha256, got " + jsonCompact(*x));
             for (const auto& [layer, hash] : x->items()) {
@@ -248,6 +277,12 @@ std::string goldenManifestToJson(const GoldenManifest& m) {
         j["name"] = s.name;
         j["job"] = s.job;
         j["needsShared"] = s.needsShared;
+        if (!s.poses.empty()) {
+            j["poses"] = s.poses;
+            j["frame"] = s.frame;
+            j["fps"] = s.fps;
+            j["posesHoldLast"] = s.posesHoldLast;
+        }
         j["layers"] = layers;
         scenes.push_back(j);
     }
@@ -267,8 +302,8 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
         if (!inShard(position, o.shard)) continue;
         const GoldenScene& scene = m.scenes[selected[position]];
         GoldenSceneResult r{scene.name, GoldenStatus::Match, {}, {}, position, {}, {}};
-        const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
-        const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
+        const Job plain = loadJob((fs::path(o.goldenDir) / scene.job).string());
+        const std::string missing = scene.needsShared ? missingShared(o, plain) : std::string();
         if (!missing.empty()) {
             r.status = GoldenStatus::Skipped;
             r.skipReason = "needs ../shared: " + missing;
@@ -278,6 +313,7 @@ std::vector<GoldenSceneResult> goldenCheckScenes(const GoldenOptions& o) {
             continue;
         }
         const Stopwatch watch;
+        const Job job = goldenJob(o, scene, renderer);
         const Frame frame = renderer.render(job);
         const LayerHashes actual = frameLayerHashes(frame);
         r.divergence = compareGoldenLayers(scene.layers, actual);
@@ -324,8 +360,8 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
     for (std::size_t i : selectedScenes(m, o)) {
         GoldenScene& scene = m.scenes[i];
         GoldenSceneResult r{scene.name, GoldenStatus::Unchanged, {}, {}, 0, {}, {}};
-        const Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
-        const std::string missing = scene.needsShared ? missingShared(o, job) : std::string();
+        const Job plain = loadJob((fs::path(o.goldenDir) / scene.job).string());
+        const std::string missing = scene.needsShared ? missingShared(o, plain) : std::string();
         if (!missing.empty()) {
             r.status = GoldenStatus::Skipped;
             r.skipReason = "needs ../shared: " + missing;
@@ -334,6 +370,7 @@ std::vector<GoldenSceneResult> goldenUpdateScenes(const GoldenOptions& o) {
             results.push_back(r);
             continue;
         }
+        const Job job = goldenJob(o, scene, renderer);
         const Frame frame = renderer.render(job);
         const LayerHashes actual = frameLayerHashes(frame);
         r.divergence = compareGoldenLayers(scene.layers, actual);

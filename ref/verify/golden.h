@@ -60,6 +60,13 @@ struct GoldenScene {
     std::string name;
     std::string job;  // relative to the golden folder
     bool needsShared = false;
+    // A scene driven by a pose stream (docs/golden.md "Pose stream scenes"): the stream file
+    // (relative to the golden folder, ref/pose/pose_stream.h) and the frame whose pose renders, as
+    // `ohref render --frames F:F --poses FILE --fps FPS` picks it. "": the job's own pose.
+    std::string poses;
+    int frame = 0;
+    double fps = 24.0;
+    bool posesHoldLast = false;
     std::vector<std::pair<std::string, std::string>> layers;  // (layer, sha256 hex), in frame order
 };
 
