@@ -89,9 +89,10 @@ TEST(PoseStreamCli, EachFrameRendersTheSelectedLine) {
         ASSERT_EQ(runOhref("render " + s.singleJob(f) + " -o " + single + " --quiet").exitCode, 0);
         for (const PassDesc& p : framePasses(job))
             for (const std::string& b : p.outputs)
-                if (b != "posed_vertices")
+                if (b != "posed_vertices") {
                     EXPECT_EQ(bufferBytes(dir.file("f." + std::to_string(f) + ".exr"), b, job), bufferBytes(single, b, job))
                         << "frame " << f << " " << b;
+                }
     }
     EXPECT_NE(bufferBytes(dir.file("f.0.exr"), "final", job), bufferBytes(dir.file("f.2.exr"), "final", job));
 

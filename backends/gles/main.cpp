@@ -51,6 +51,7 @@ using namespace ohref;
 struct Options {
     std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl, checkIds;
     std::string profile, probe, probeFrom, probeName = "probed";
+    std::string pose;  // --pose FILE: a PoseFrame JSON in place of the job's pose
     int width = 0, height = 0, bench = 0;
     double minAgreement = ref::kVisibilityMinAgreement;
     bool check = false, quiet = false;
@@ -61,6 +62,7 @@ ref::Job loadJobOption(const Options& o) {
     ref::Job job = o.job.empty() ? ref::defaultJob() : ref::loadJob(o.job);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
+    if (!o.pose.empty()) job.pose.file = o.pose;  // as the job's pose.file: its morphWeights still apply
     ref::applyProfile(ref::commandProfile(job, o.profile));
     return job;
 }
@@ -186,6 +188,7 @@ int main(int argc, char** argv) {
     app.add_option("--png", o.pngOut, "output PNG of the final image (default: the EXR's name with .png)");
     app.add_option("--width", o.width, "canvas width (overrides the job)");
     app.add_option("--height", o.height, "canvas height (overrides the job)");
+    app.add_option("--pose", o.pose, "PoseFrame JSON (ohref pose, e.g. --poses FILE --frame N) to render in place of the job's pose");
     app.add_option("--mode", o.mode, "frame (every pass) or ids (flat triangle IDs)");
     app.add_flag("--check", o.check, "with --mode ids: compare with ohref's rasterizer, exit 1 below 99.9 %");
     app.add_option("--bench", o.bench, "render N frames after a warm-up, print the median ms per pass");

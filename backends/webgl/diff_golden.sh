@@ -15,6 +15,7 @@
 # default swiftshader, measured by run.mjs --page probe.html; "reference": ohref's own frame, then
 # with OHREF_WEBGL_DIAG=half-toward-zero); OHREF_WEBGL_DIAG: run.mjs --diag (default none: the
 # engine's frame as it is); OHREF_WEBGL_TOLERANCES: another tolerance file for whole frames.
+# The jobs of pose stream scenes are skipped, saying so (backends/gles/diff_golden.sh diffs them).
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -32,6 +33,11 @@ for job in "$root"/golden/jobs/*.json; do
   # Only the jobs on builtin:human in builtin:studio (the others need ../shared assets).
   if grep -q '"\.\./' "$job"; then echo "skip $name (needs ../shared)"; continue; fi
   if [[ -n ${OHREF_WEBGL_JOBS:-} && " $OHREF_WEBGL_JOBS " != *" $name "* ]]; then continue; fi
+  # A job of the pose stream scenes (`ohref golden list`, docs/golden.md) takes its pose from a
+  # stream: ohref-gles's diff_golden.sh covers those; the port is not given one.
+  if "$build/ohref" golden list --golden "$root/golden" | awk -F'\t' -v j="jobs/$name.json" 'NF > 2 && $2 == j { f = 1 } END { exit !f }'; then
+    echo "skip $name (a pose stream scene: diffed by backends/gles/diff_golden.sh only)"; continue
+  fi
   profile=${OHREF_WEBGL_PROFILE:-swiftshader}
   "$build/ohref" render "$job" -o "$out/$name.ref.exr" --quiet --profile "$profile" || exit 2
   "$build/backends/gles/ohref-gles" "$job" --export-webgl "$out/$name.export" --quiet --profile "$profile" || exit 2

@@ -1,6 +1,7 @@
 // ref/app/golden_command.cpp: `ohref golden check|update|merge` (docs/golden.md, docs/cli.md):
 // `check` renders every golden scene and compares bit for bit (optionally one shard of them),
-// `update` re-renders and rewrites the set, `merge` combines the shards' reports.
+// `update` re-renders and rewrites the set, `merge` combines the shards' reports, `list` prints
+// the scenes for scripts.
 #include "ref/app/commands.h"
 #include "ref/app/options.h"
 #include "ref/io/atomic_file.h"
@@ -11,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -37,7 +39,7 @@ void checkReportOutputs(const std::string& report) {
 class GoldenCommand final : public Command {
   public:
     CLI::App* addTo(CLI::App& app) override {
-        CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it, `merge` combines shard reports");
+        CLI::App* golden = app.add_subcommand("golden", "The golden set: `check` renders every scene and compares bit for bit, `update` rewrites it, `merge` combines shard reports, `list` prints the scenes");
         golden->require_subcommand(1);
         check_ = golden->add_subcommand("check", "Render every golden scene and compare with the manifest");
         update_ = golden->add_subcommand("update", "Re-render and rewrite the manifest and references");
@@ -53,6 +55,8 @@ class GoldenCommand final : public Command {
         check_->add_option("--shard-count", shardCount_, "The shard count N for --shard auto in a Kubernetes indexed Job")
             ->check(CLI::PositiveNumber)
             ->needs(shard);
+        list_ = golden->add_subcommand("list", "Print every scene of the manifest, one a line: name, job and (a pose stream scene's) poses, frame, fps, hold-last");
+        list_->add_option("--golden", options_.goldenDir, "Golden folder (default: golden)");
         merge_ = golden->add_subcommand("merge", "Combine the JSON reports of `golden check --shard` into one verdict");
         merge_->add_option("reports", mergeFiles_, "The shards' reports (shard-*.json)")->required();
         for (CLI::App* cmd : {check_, merge_})
@@ -67,6 +71,17 @@ class GoldenCommand final : public Command {
             checkReportOutputs(options_.reportDir);
             checkHtmlOutput();
             return goldenCheck(options_);
+        }
+        if (*list_) {
+            // Tab-separated, for scripts (backends/gles/diff_golden.sh): paths relative to the golden folder.
+            const std::string path = (std::filesystem::path(options_.goldenDir) / "manifest.json").string();
+            for (const GoldenScene& s : parseGoldenManifest(readFile(path), path).scenes) {
+                std::printf("%s\t%s", s.name.c_str(), s.job.c_str());
+                if (!s.poses.empty())
+                    std::printf("\t%s\t%d\t%.17g\t%s", s.poses.c_str(), s.frame, s.fps, s.posesHoldLast ? "hold-last" : "-");
+                std::printf("\n");
+            }
+            return 0;
         }
         if (*merge_) {
             checkHtmlOutput();
@@ -103,6 +118,7 @@ class GoldenCommand final : public Command {
     CLI::App* check_ = nullptr;
     CLI::App* update_ = nullptr;
     CLI::App* merge_ = nullptr;
+    CLI::App* list_ = nullptr;
     std::string shard_;
     int shardCount_ = 0;
     std::vector<std::string> mergeFiles_;

@@ -47,8 +47,9 @@ PoseStreamEntry parseLine(std::string_view text, const std::string& path, int li
         // A plain PoseFrame: the job's first character's.
         r.topObject({"timestamp", "morphWeights", "targetWeights", "joints", "nodeWorld"});
         entry.timestamp = r.number(r.required(root, "", "timestamp", "the PoseFrame's time in seconds"), "/timestamp");
-        if (characters.front().index != 0)
-            r.fail("", "a line without \"characters\" poses character 0, which this stream's job does not pose");
+        if (characters.size() != 1 || characters.front().index != 0)
+            r.fail("", "a line without \"characters\" poses the job's one character; this job has " +
+                           std::to_string(characters.size()) + ": key the line by character ({\"timestamp\": t, \"characters\": {...}})");
         entry.poses.push_back(parsePoseObject(r, root, "", *characters.front().scene));
         entry.poses.back().timestamp = entry.timestamp;
         return entry;

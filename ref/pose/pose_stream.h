@@ -4,7 +4,7 @@
 //
 // A stream is a JSON Lines file: one JSON object a line, in increasing time. A line is either
 //   a plain PoseFrame (ref/pose/pose_file.h) whose "timestamp" is required: the pose of the job's
-//   one character (character 0), or
+//   one character (character 0; an error in a job of several), or
 //   {"timestamp": t, "characters": {"<name or index>": PoseFrame, ...}}: a pose for every
 //   character of the job, keyed by the character's name or its index ("0"); a PoseFrame in it
 //   may leave out "timestamp" or must give the line's.
@@ -80,7 +80,7 @@ struct PoseStream {
 };
 
 // Parses JSON Lines `text` read from `path` for the job's `characters` (at least one; a plain line
-// poses the first, which must be character 0). Throws InputError "<path>:<line>: ..." for a
+// poses a job's one character, so it needs exactly one, character 0). Throws InputError "<path>:<line>: ..." for a
 // malformed line (the JSON pointer of the field when there is one), a line without the pose of
 // some character, a key that names no character, and "<path>: no PoseFrame lines" for a stream
 // without any. Lines out of order are kept in `dropped`, not thrown (checkOrder judges).

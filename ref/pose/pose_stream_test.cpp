@@ -93,8 +93,9 @@ TEST(PoseStream, KeyedLinesNameCharactersByIndexOrName) {
     EXPECT_HAS(parseError(keyedLine(scene, 0, 0, "alice"), scene, &two), "poses.jsonl:1: /characters: missing the pose of character 1");
     j["characters"]["0"] = poseJson(scene, 0.25f);
     EXPECT_HAS(parseError(j.dump(), scene, &two), "/characters/0: character 0 (\"alice\") is also given as /characters/alice");
-    // A plain line is character 0's alone.
-    EXPECT_HAS(parseError(plainLine(scene, 0, 0), scene, &two), "poses.jsonl:1: /characters: missing the pose of character 1");
+    // A plain line is the pose of a job's one character.
+    EXPECT_HAS(parseError(plainLine(scene, 0, 0), scene, &two),
+               "poses.jsonl:1: a line without \"characters\" poses the job's one character; this job has 2");
 }
 
 // Every malformed line names the file, its line and the field.
@@ -198,7 +199,7 @@ TEST(PoseStream, BeforeFirstAndGaps) {
     EXPECT_HAS(selectError(s, 0, 1, 24.0, false),
                "poses.jsonl: frame 0 (t = 0 s): no PoseFrame at or before it (the first, line 1, is at t = 0.05 s");
     EXPECT_HAS(selectError(s, 0, 1, 24.0, true), "no PoseFrame at or before it");
-    EXPECT_EQ(s.selectFrame(2, 1, 24.0, false).entry, 1u);  // t = 0.083: line 1 (0.05) arrived after frame 1 (0.042)
+    EXPECT_EQ(s.selectFrame(2, 1, 24.0, false).entry, 0u);  // t = 0.083: line 1 (0.05) arrived after frame 1 (0.042)
     EXPECT_EQ(s.selectFrame(3, 1, 24.0, false).entry, 1u);  // t = 0.125: line 2 (0.1)
     // Frame 4 (0.167): nothing arrived after frame 3 (0.125).
     EXPECT_HAS(selectError(s, 4, 1, 24.0, false),

@@ -33,6 +33,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ohref::ref {
@@ -57,9 +58,15 @@ struct GoldenOptions {
 
 // One manifest entry.
 struct GoldenScene {
+    GoldenScene() = default;
+    // A scene of the job's own pose (`{"name", "jobs/name.json", false, {}}`); the stream keys by name.
+    GoldenScene(std::string name_, std::string job_, bool needsShared_ = false,
+                std::vector<std::pair<std::string, std::string>> layers_ = {})
+        : name(std::move(name_)), job(std::move(job_)), needsShared(needsShared_), layers(std::move(layers_)) {}
     std::string name;
     std::string job;  // relative to the golden folder
     bool needsShared = false;
+    std::vector<std::pair<std::string, std::string>> layers;  // (layer, sha256 hex), in frame order
     // A scene driven by a pose stream (docs/golden.md "Pose stream scenes"): the stream file
     // (relative to the golden folder, ref/pose/pose_stream.h) and the frame whose pose renders, as
     // `ohref render --frames F:F --poses FILE --fps FPS` picks it. "": the job's own pose.
@@ -67,7 +74,6 @@ struct GoldenScene {
     int frame = 0;
     double fps = 24.0;
     bool posesHoldLast = false;
-    std::vector<std::pair<std::string, std::string>> layers;  // (layer, sha256 hex), in frame order
 };
 
 struct GoldenManifest {
