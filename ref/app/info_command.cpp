@@ -52,7 +52,7 @@ int commandPose(const std::string& jobArg, const std::string& out, const PoseStr
         const PoseSelection s = stream->selectFrame(ps.frame, ps.frameStep, ps.fps, ps.holdLast);
         if (s.held) warnings.push_back(s.warning);
         for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
-        job.pose.given = std::shared_ptr<const PoseFrame>(stream, &stream->entries[s.entry].poses[0]);
+        job.pose.given = streamPose(stream, s.entry);
     }
     const PoseFrame pose = poseForJob(loaded.scene, job);
     writeFileAtomic(out, poseToJson(pose, loaded.scene));

@@ -134,7 +134,7 @@ std::vector<StreamPose> streamPoses(const RenderOptions& o, const Scene& scene, 
         const PoseSelection s = stream->selectFrame(f, step, o.fps, o.posesHoldLast);
         if (s.held) warnings.push_back(s.warning);
         const PoseStreamEntry& e = stream->entries[s.entry];
-        out.push_back({std::shared_ptr<const PoseFrame>(stream, &e.poses[0]), e.line});
+        out.push_back({streamPose(stream, s.entry), e.line});
     }
     if (!o.quiet)
         for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());

@@ -118,6 +118,11 @@ PoseStream loadPoseStream(const std::string& path, const std::vector<StreamChara
     return parsePoseStream(readInputFile(path, kMaxInputFileBytes, "a pose stream"), path, characters);
 }
 
+std::shared_ptr<const PoseFrame> streamPose(const std::shared_ptr<const PoseStream>& stream, std::size_t entry,
+                                            std::size_t character) {
+    return std::shared_ptr<const PoseFrame>(stream, &stream->entries.at(entry).poses.at(character));
+}
+
 PoseStream loadPoseStream(const std::string& path, const Scene& scene) { return loadPoseStream(path, {{0, "", &scene}}); }
 
 std::vector<std::string> PoseStream::checkOrder(bool holdLast) const {

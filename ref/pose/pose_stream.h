@@ -25,6 +25,7 @@
 #include "ref/scene/scene.h"
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,11 @@ PoseStream parsePoseStream(const std::string& text, const std::string& path, con
 PoseStream loadPoseStream(const std::string& path, const std::vector<StreamCharacter>& characters);
 // The stream of a job with one character (character 0, no name) on `scene`.
 PoseStream loadPoseStream(const std::string& path, const Scene& scene);
+
+// Character `character`'s pose (its position in the StreamCharacter list the stream was parsed
+// for) in entry `entry`, sharing the stream's ownership: what a job's `pose.given` takes.
+std::shared_ptr<const PoseFrame> streamPose(const std::shared_ptr<const PoseStream>& stream, std::size_t entry,
+                                            std::size_t character = 0);
 
 // "0.291667": a time as messages print it (%g).
 std::string formatSeconds(double seconds);

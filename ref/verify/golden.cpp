@@ -152,7 +152,7 @@ Job goldenJob(const GoldenOptions& o, const GoldenScene& scene, GoldenRenderer& 
     const auto stream = std::make_shared<const PoseStream>(loadPoseStream(path, renderer.scene(job)));
     stream->checkOrder(scene.posesHoldLast);  // a scene that holds does so on purpose: its warnings are not printed
     const PoseSelection s = stream->selectFrame(scene.frame, 1, scene.fps, scene.posesHoldLast);
-    job.pose.given = std::shared_ptr<const PoseFrame>(stream, &stream->entries[s.entry].poses[0]);
+    job.pose.given = streamPose(stream, s.entry);
     return job;
 }
 
