@@ -139,5 +139,19 @@ TEST(GoldenStreamCheck, RendersTheFramesLineBitForBit) {
     EXPECT_THROW(goldenCheck(only), InputError);
 }
 
+// The committed set has a pose stream scene, and its stream is committed beside it.
+TEST(GoldenStreamSet, CommittedStreamScenesHaveTheirStreams) {
+    const fs::path golden = fs::path(OHREF_SHARED_DIR).parent_path().parent_path() / "golden";  // "<src>/../shared" -> "<src>"
+    if (!fs::exists(golden / "manifest.json")) GTEST_SKIP() << "no " << (golden / "manifest.json");
+    const GoldenManifest m = parseGoldenManifest(readFile((golden / "manifest.json").string()), "manifest.json");
+    int streams = 0;
+    for (const GoldenScene& s : m.scenes) {
+        if (s.poses.empty()) continue;
+        ++streams;
+        EXPECT_TRUE(fs::is_regular_file(golden / s.poses)) << s.name << ": " << s.poses;
+    }
+    EXPECT_GE(streams, 1);
+}
+
 }  // namespace
 }  // namespace ohref::ref
