@@ -29,11 +29,17 @@ constexpr int kRowGrain = 16;
 // Texel coordinates are clamped to ±2^30 before the float → int conversion: far beyond any
 // texture size (so no result changes for a finite UV that still has sub-texel precision), and
 // it keeps floor() of a huge or NaN coordinate (NaN goes to −2^30) from being undefined
-// behaviour. std::fmax/fmin, unlike std::clamp, map NaN to a bound.
+// behaviour. It is std::fmin(std::fmax(x, −L), L), which maps NaN to a bound, written as compares
+// (the same value for every x, −0 included) so that it inlines instead of calling libm twice.
 constexpr float kCoordLimit = 1073741824.0f;
 
-float limitCoord(float x) {
-    return std::fmin(std::fmax(x, -kCoordLimit), kCoordLimit);
+inline float limitCoord(float x) {
+    return x >= -kCoordLimit ? (x <= kCoordLimit ? x : kCoordLimit) : -kCoordLimit;
+}
+
+// wrapTexel with its in-range case inline: an index inside [0, size) is itself in every mode.
+inline int wrapIndex(int i, int size, WrapMode mode) {
+    return static_cast<unsigned>(i) < static_cast<unsigned>(size) ? i : wrapTexel(i, size, mode);
 }
 
 template <class F>
@@ -214,8 +220,8 @@ glm::vec4 sampleNearest(const Texture2D& tex, int level, WrapMode wrapS, WrapMod
     assert(level >= 0 && level <= tex.maxLevel());
     const Image<Rgba32f>& img = tex.levels[level];
     const glm::vec2 size = tex.sizes[level];
-    const int i = wrapTexel(static_cast<int>(std::floor(limitCoord(uv.x * size.x))), img.width, wrapS);
-    const int j = wrapTexel(static_cast<int>(std::floor(limitCoord(uv.y * size.y))), img.height, wrapT);
+    const int i = wrapIndex(static_cast<int>(std::floor(limitCoord(uv.x * size.x))), img.width, wrapS);
+    const int j = wrapIndex(static_cast<int>(std::floor(limitCoord(uv.y * size.y))), img.height, wrapT);
     return toVec4(img(i, j));
 }
 
@@ -234,10 +240,10 @@ glm::vec4 sampleBilinear(const Texture2D& tex, int level, WrapMode wrapS, WrapMo
     const float beta = y - fy;
     const int i0 = static_cast<int>(fx);
     const int j0 = static_cast<int>(fy);
-    const int ia = wrapTexel(i0, img.width, wrapS);
-    const int ib = wrapTexel(i0 + 1, img.width, wrapS);
-    const int ja = wrapTexel(j0, img.height, wrapT);
-    const int jb = wrapTexel(j0 + 1, img.height, wrapT);
+    const int ia = wrapIndex(i0, img.width, wrapS);
+    const int ib = wrapIndex(i0 + 1, img.width, wrapS);
+    const int ja = wrapIndex(j0, img.height, wrapT);
+    const int jb = wrapIndex(j0 + 1, img.height, wrapT);
     const float w00 = (1.0f - alpha) * (1.0f - beta);
     const float w10 = alpha * (1.0f - beta);
     const float w01 = (1.0f - alpha) * beta;
