@@ -1,4 +1,5 @@
 #include "raster/formats.h"
+#include "raster/rounding.h"
 
 #include <bit>
 #include <cmath>
@@ -24,7 +25,7 @@ std::uint32_t toDepth24(float windowZ) {
     if (!(windowZ > 0.0f)) return 0;
     if (windowZ >= 1.0f) return kDepth24Max;
     // Double: z·(2²⁴ − 1) needs 24 bits of integer and the rounding bit below them.
-    return static_cast<std::uint32_t>(std::llround(static_cast<double>(windowZ) * kDepth24Max));
+    return static_cast<std::uint32_t>(roundHalfAway(static_cast<double>(windowZ) * kDepth24Max));
 }
 
 namespace {

@@ -1,9 +1,11 @@
 #include "raster/formats.h"
+#include "raster/rounding.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace ohref::raster {
 namespace {
@@ -176,3 +178,19 @@ TEST(Formats, Depth24MatchesAlgorithmsTestValues) {
 
 }  // namespace
 }  // namespace ohref::raster
+
+// raster/rounding.h: std::llround's value for halves, their neighbours, negatives, the range edge,
+// and the values the depth store and the snap round.
+TEST(Rounding, RoundHalfAwayIsLlround) {
+    std::vector<double> xs{0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                           4503599627370495.5, -4503599627370495.5, 0x1p52, 0x1p53 + 2.0, 0x1p62 - 1024.0, -0x1p62 + 1024.0,
+                           0x1p62, -0x1p62, 1e300, -1e300};
+    for (int i = 0; i < 200000; ++i) {
+        const float z = static_cast<float>(i) / 200000.0f;
+        xs.push_back(static_cast<double>(z) * ohref::raster::kDepth24Max);
+        xs.push_back(static_cast<double>(z * 4000.0f - 1000.0f) * 256.0);
+        xs.push_back(std::nextafter(static_cast<double>(i) + 0.5, 0.0));
+        xs.push_back(-(static_cast<double>(i) + 0.5));
+    }
+    for (double x : xs) ASSERT_EQ(ohref::raster::roundHalfAway(x), std::llround(x)) << x;
+}

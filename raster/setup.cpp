@@ -1,6 +1,7 @@
 #include "raster/setup.h"
 
 #include "raster/check.h"
+#include "raster/rounding.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ int activeSubPixelBits = kSubPixelBits;
 // Round to 1/2^bits pixel (in double: exact for any float window coordinate), held in 1/256 pixel.
 std::int64_t snap(float windowCoord) {
     const int bits = activeSubPixelBits;
-    return static_cast<std::int64_t>(std::llround(static_cast<double>(windowCoord) * (1 << bits)))
+    return roundHalfAway(static_cast<double>(windowCoord) * (1 << bits))
            * (std::int64_t{1} << (kSubPixelBits - bits));
 }
 
