@@ -23,4 +23,20 @@ struct QuadSample {
 // Pixel (x, y) of an image `height` rows tall (image orientation), for triangle `t`.
 QuadSample quadSample(const TriangleSetup& t, int x, int y, int height);
 
+// quadSample for pixels visited along a row: the two pixels of a quad's row share their
+// barycentrics (the centre of one is the other's left or right), so the second pixel of a pair
+// of the same triangle reuses them. The same values as quadSample (sourceBarycentrics is a
+// function of the triangle and the pixel).
+class QuadRowSampler {
+  public:
+    QuadSample sample(const TriangleSetup& t, int x, int y, int height);
+
+  private:
+    glm::vec3 column(int c);  // sourceBarycentrics at (x₀ + c, y), computed once per pair
+    const TriangleSetup* t_ = nullptr;
+    int y_ = 0, x0_ = 0;
+    glm::vec3 columns_[2];
+    bool have_[2] = {false, false};
+};
+
 }  // namespace ohref::raster

@@ -57,5 +57,24 @@ TEST(Quad, PairsShareTheirDerivative) {
     EXPECT_NE(a.ddx, c.ddx);  // non-affine: the other row's pair differs
 }
 
+// QuadRowSampler gives quadSample's bits, visiting a perspective triangle's pixels along rows (the
+// reuse within a pair), skipping pixels, and switching triangles in the middle of a pair.
+TEST(Quad, RowSamplerHasQuadSampleBits) {
+    constexpr int kW = 16, kH = 12;
+    std::vector<TriangleSetup> tris;
+    assembleTriangle({-1, -1, 0, 1}, {2, -2, 0, 2}, {0, 3, 0, 3}, 0, kW, kH, CullMode::None, tris);
+    assembleTriangle({-1, 1, 0, 1}, {1.5f, 1.5f, 0, 1.5f}, {-1, -1, 0, 1}, 1, kW, kH, CullMode::None, tris);
+    ASSERT_EQ(tris.size(), 2u);
+    const auto same = [](const QuadSample& a, const QuadSample& b) { return a.bary == b.bary && a.ddx == b.ddx && a.ddy == b.ddy; };
+    for (int step : {1, 3}) {
+        QuadRowSampler rows;
+        for (int y = 0; y < kH; ++y)
+            for (int x = 0; x < kW; x += step) {
+                const TriangleSetup& t = tris[(x / 3 + y) % 2];  // the triangle changes inside pairs too
+                EXPECT_TRUE(same(rows.sample(t, x, y, kH), quadSample(t, x, y, kH))) << x << ", " << y << " step " << step;
+            }
+    }
+}
+
 }  // namespace
 }  // namespace ohref::raster

@@ -38,12 +38,13 @@ bool hasTextures(const SurfaceMaterial& m) {
            m.occlusionTexture.texture || m.emissiveTexture.texture;
 }
 
+// `rows`, when given, serves the quad derivatives of pixels visited along a row (the same values).
 Surface interpolate(const ForwardDraw& draw, std::uint32_t triangle, const raster::TriangleSetup& setup, int x, int y,
-                    int height, bool derivatives) {
+                    int height, bool derivatives, raster::QuadRowSampler* rows = nullptr) {
     const std::uint32_t i0 = draw.indices[3 * triangle], i1 = draw.indices[3 * triangle + 1],
                         i2 = draw.indices[3 * triangle + 2];
     raster::QuadSample q;
-    if (derivatives) q = raster::quadSample(setup, x, y, height);
+    if (derivatives) q = rows ? rows->sample(setup, x, y, height) : raster::quadSample(setup, x, y, height);
     else q.bary = raster::sourceBarycentrics(setup, x, y);
     Surface s;
     s.posWorld = lerp3(draw.positions, i0, i1, i2, q.bary);
@@ -97,12 +98,12 @@ Normals normals(const detail::PixelInputs& p) {
 
 // Interpolation, material inputs and normal mapping of triangle `id` at pixel (x, y).
 detail::PixelInputs pixelInputs(std::span<const ForwardDraw> draws, const raster::AssembledDraws& assembled, std::uint32_t id,
-                                int x, int y, int height) {
+                                int x, int y, int height, raster::QuadRowSampler* rows = nullptr) {
     const raster::TriangleSetup& setup = assembled.triangles[id];
     const std::uint32_t d = setup.draw;
     const ForwardDraw& draw = draws[d];
     const SurfaceMaterial& m = draw.material;
-    const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height, hasTextures(m));
+    const Surface s = interpolate(draw, setup.source - assembled.drawBase[d], setup, x, y, height, hasTextures(m), rows);
     detail::PixelInputs p;
     p.posWorld = s.posWorld;
     p.rawNormal = s.rawNormal;
@@ -298,6 +299,7 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
     if (params.ibl) iblLanes.emplace(*params.ibl);
     ohref::parallelRows(height, [&](int y) {
         ForwardChunk c;
+        raster::QuadRowSampler rows;
         int x = 0;
         while (x < width) {
             c.count = 0;
@@ -307,7 +309,7 @@ void forwardPass(const ForwardParams& params, std::span<const ForwardDraw> draws
                     clear.write(out, x, y);
                     continue;
                 }
-                const detail::PixelInputs p = pixelInputs(draws, assembled, id, x, y, height);
+                const detail::PixelInputs p = pixelInputs(draws, assembled, id, x, y, height, &rows);
                 const int i = c.count++;
                 c.x[i] = x;
                 c.skin[i] = draws[assembled.triangles[id].draw].material.sss;
