@@ -20,7 +20,7 @@ glm::vec3 normalizeOrZero(const glm::vec3& v) {
 }
 
 template <class T>
-T lerp3(std::span<const T> v, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, const glm::vec3& b) {
+inline T lerp3(std::span<const T> v, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2, const glm::vec3& b) {
     return (v[i0] * b.x + v[i1] * b.y) + v[i2] * b.z;
 }
 
