@@ -276,7 +276,7 @@ TEST(Characters, CommandLineErrorsNameTheCharacter) {
     writeText(dir / "two.json", R"({"characters": [{}, {}]})");
     const ohref::testing::RunResult p = ohref::testing::runOhref("pose " + (dir / "two.json").string() + " -o " + (dir / "pose.json").string());
     EXPECT_EQ(p.exitCode, 2) << p.output;
-    EXPECT_NE(p.output.find("/characters: 2 characters; this command takes a job of one character"), std::string::npos) << p.output;
+    EXPECT_NE(p.output.find("has 2 characters: --character NAME|INDEX picks whose pose to write (0, 1)"), std::string::npos) << p.output;
 }
 
 }  // namespace

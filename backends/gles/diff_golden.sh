@@ -12,7 +12,8 @@
 # default llvmpipe, measured by `ohref-gles --probe`; "reference" for ohref's own frame).
 # A pose stream scene (docs/golden.md "Pose stream scenes", listed by `ohref golden list`) is
 # diffed under its scene name: ohref renders its frame through `render --frames F:F --poses`,
-# ohref-gles the PoseFrame `ohref pose --poses --frame F` writes for it (`--pose`).
+# ohref-gles the PoseFrames `ohref pose --poses --frame F --character K` writes for it, one per
+# character (`--pose K=FILE`).
 set -uo pipefail
 build=${1:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
 out=${2:?usage: diff_golden.sh BUILD_DIR OUT_DIR}
@@ -52,10 +53,18 @@ while IFS=$'\t' read -r name job poses frame fps hold; do
   holds=(); if [[ $hold == hold-last ]]; then holds=(--poses-hold-last); fi
   "$build/ohref" render "$root/golden/$job" --frames "$frame:$frame" --fps "$fps" --poses "$root/golden/$poses" "${holds[@]}" \
       -o "$out/$name.ref.%d.exr" --quiet --profile "$profile" || exit 2
-  "$build/ohref" pose "$root/golden/$job" --poses "$root/golden/$poses" --frame "$frame" --fps "$fps" "${holds[@]}" \
-      -o "$out/$name.pose.json" > /dev/null || exit 2
+  # One PoseFrame per character, K = 0, 1, ... until `ohref pose` says K names no character.
+  pose_args=()
+  for ((k = 0; ; k++)); do
+    if ! msg=$("$build/ohref" pose "$root/golden/$job" --poses "$root/golden/$poses" --frame "$frame" --fps "$fps" "${holds[@]}" \
+        --character "$k" -o "$out/$name.pose$k.json" 2>&1 > /dev/null); then
+      if ((k > 0)) && [[ $msg == *"--character $k: names no character"* ]]; then break; fi
+      echo "$msg" >&2; exit 2
+    fi
+    pose_args+=(--pose "$k=$out/$name.pose$k.json")
+  done
   # shellcheck disable=SC2086 # the flags are words
-  "$build/backends/gles/ohref-gles" "$root/golden/$job" --pose "$out/$name.pose.json" -o "$out/$name.gles.exr" --quiet \
+  "$build/backends/gles/ohref-gles" "$root/golden/$job" "${pose_args[@]}" -o "$out/$name.gles.exr" --quiet \
       --profile "$profile" ${OHREF_GLES_FLAGS:-} || exit 2
   diff_one "$name" "$out/$name.ref.$frame.exr" "$out/$name.gles.exr"
 done <<< "$streams"

@@ -52,7 +52,7 @@ using namespace ohref;
 struct Options {
     std::string job, exrOut = "ohref-gles.exr", pngOut, mode = "frame", exportWebgl, checkIds;
     std::string profile, probe, probeFrom, probeName = "probed";
-    std::string pose;  // --pose FILE: a PoseFrame JSON in place of the job's pose
+    std::vector<std::string> poses;  // --pose [K=]FILE: a PoseFrame JSON in place of character K's pose
     int width = 0, height = 0, bench = 0;
     double minAgreement = ref::kVisibilityMinAgreement;
     bool check = false, quiet = false;
@@ -63,7 +63,22 @@ ref::Job loadJobOption(const Options& o) {
     ref::Job job = o.job.empty() ? ref::defaultJob() : ref::loadJob(o.job);
     if (o.width > 0) job.width = o.width;
     if (o.height > 0) job.height = o.height;
-    if (!o.pose.empty()) job.pose.file = o.pose;  // as the job's pose.file: its morphWeights still apply
+    // As the character's pose.file: its morphWeights still apply. K (an index or a name) may be
+    // left out for a job of one character.
+    for (const std::string& spec : o.poses) {
+        const std::size_t eq = spec.find('=');
+        std::size_t k = 0;
+        std::string file = spec;
+        if (eq != std::string::npos && eq > 0 && (!job.characters.empty() || spec.substr(0, eq) == "0")) {
+            k = ref::characterIndex(job, spec.substr(0, eq), "--pose");
+            file = spec.substr(eq + 1);
+        } else if (job.characters.size() > 1) {
+            throw InputError("--pose " + spec + ": " + job.path + " has " + std::to_string(job.characters.size()) +
+                                  " characters: give K=FILE, K its index or name (" + ref::characterKeys(job) + ")");
+        }
+        if (file.empty()) throw InputError("--pose " + spec + ": expected K=FILE");
+        (job.characters.empty() ? job.pose : job.characters[k].pose).file = file;
+    }
     ref::applyProfile(ref::commandProfile(job, o.profile));
     return job;
 }
@@ -190,7 +205,9 @@ int main(int argc, char** argv) {
     app.add_option("--png", o.pngOut, "output PNG of the final image (default: the EXR's name with .png)");
     app.add_option("--width", o.width, "canvas width (overrides the job)");
     app.add_option("--height", o.height, "canvas height (overrides the job)");
-    app.add_option("--pose", o.pose, "PoseFrame JSON (ohref pose, e.g. --poses FILE --frame N) to render in place of the job's pose");
+    app.add_option("--pose", o.poses,
+                   "[K=]FILE: PoseFrame JSON (ohref pose, e.g. --poses FILE --frame N) to render in place of character K's pose "
+                   "(K its index or name; repeatable; K may be left out for a job of one character)");
     app.add_option("--mode", o.mode, "frame (every pass) or ids (flat triangle IDs)");
     app.add_flag("--check", o.check, "with --mode ids: compare with ohref's rasterizer, exit 1 below 99.9 %");
     app.add_option("--bench", o.bench, "render N frames after a warm-up, print the median ms per pass");

@@ -20,7 +20,7 @@ namespace {
 // The checks' common part: renders the job's frame (no IBL: visibility and shadows do not read it)
 // and times `check(frame)`, both with the requested threads.
 template <class Check>
-auto renderAndCheck(const RenderOptions& o, const Job& job, const Scene& scene, Frame& frame, double& checkMs, Check&& check) {
+auto renderAndCheck(const RenderOptions& o, const Job& job, std::span<const Scene> scene, Frame& frame, double& checkMs, Check&& check) {
     decltype(check(frame)) report;
     withThreads(o.threads, [&] {
         frame = renderFrame(scene, job);
@@ -29,19 +29,26 @@ auto renderAndCheck(const RenderOptions& o, const Job& job, const Scene& scene, 
     return report;
 }
 
+// What the check's summary names: the job's scene, or its characters' ("2 characters: builtin:human, head.glb").
+std::string scenesLabel(const Job& job) {
+    if (job.characters.empty()) return job.scene;
+    std::string out = std::to_string(job.characters.size()) + " characters:";
+    for (std::size_t c = 0; c < job.characters.size(); ++c) out += (c ? ", " : " ") + job.characters[c].scene;
+    return out;
+}
+
 // `ohref check-visibility`: renders the job's frame and compares its triangle-ID buffer with
 // Embree's camera rays (ref/verify/embree/visibility_check.h). Exit 0 when it passes, 1 when it does not.
 int commandCheckVisibility(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    requireOneCharacter(job, "check-visibility");
     const JobScenes loaded = loadJobScene(job, false);
-    const Scene& scene = loaded.characters.front();
+    const std::span<const Scene> scene = loaded.characters;
     Frame frame;
     double checkMs = 0.0;
     const VisibilityReport r = renderAndCheck(o, job, scene, frame, checkMs,
                                               [&](const Frame& f) { return checkVisibility(scene, job, f); });
     const auto source = [](std::uint32_t s) { return s == raster::kNoTriangle ? std::string("none") : std::to_string(s); };
-    std::printf("ohref check-visibility: %s, %dx%d (Embree check %.1f ms)\n", job.scene.c_str(), job.width, job.height, checkMs);
+    std::printf("ohref check-visibility: %s, %dx%d (Embree check %.1f ms)\n", scenesLabel(job).c_str(), job.width, job.height, checkMs);
     std::printf("  pixels             %llu\n", static_cast<unsigned long long>(r.pixels));
     std::printf("  covered            %llu\n", static_cast<unsigned long long>(r.coveredEither));
     std::printf("  agreement          %.4f %% (%llu pixels)\n", 100.0 * r.agreement(), static_cast<unsigned long long>(r.agree));
@@ -66,9 +73,8 @@ int commandCheckVisibility(const RenderOptions& o) {
 // it is not.
 int commandCheckShadows(const RenderOptions& o) {
     const Job job = jobWithSize(o);
-    requireOneCharacter(job, "check-shadows");
     const JobScenes loaded = loadJobScene(job, false);
-    const Scene& scene = loaded.characters.front();
+    const std::span<const Scene> scene = loaded.characters;
     Frame frame;
     double checkMs = 0.0;
     const ShadowCheckReport r = renderAndCheck(o, job, scene, frame, checkMs, [&](const Frame& f) {
@@ -80,7 +86,7 @@ int commandCheckShadows(const RenderOptions& o) {
     const auto count = [](std::uint64_t n) { return static_cast<unsigned long long>(n); };
     const int size = frame.buffers.shadowMap.size;
     std::printf("ohref check-shadows: %s, %dx%d, shadow map %dx%d, r = %.4f (shadow pass %.1f ms, Embree check %.1f ms)\n",
-                job.scene.c_str(), job.width, job.height, size, size, frame.buffers.shadowFit.radius, shadowMs, checkMs);
+                scenesLabel(job).c_str(), job.width, job.height, size, size, frame.buffers.shadowFit.radius, shadowMs, checkMs);
     std::printf("  covered pixels       %llu\n", count(r.covered));
     std::printf("  facing away (N.L<=0) %llu (not compared: both unlit)\n", count(r.facingAway));
     std::printf("  compared             %llu (map 1x1 shadows %llu, rays shadow %llu)\n", count(r.compared), count(r.mapShadowed),

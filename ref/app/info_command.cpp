@@ -32,6 +32,7 @@ struct PoseStreamOptions {
     double fps = 24.0;
     int frameStep = 1;
     bool holdLast = false;
+    std::string character;  // --character NAME|INDEX: whose pose to write (required for several)
 };
 
 int commandPose(const std::string& jobArg, const std::string& out, const PoseStreamOptions& ps) {
@@ -44,20 +45,24 @@ int commandPose(const std::string& jobArg, const std::string& out, const PoseStr
         checkInputFile(ps.poses, kMaxInputFileBytes, "a pose stream");
     }
     checkOutputs({{"-o", out}});
-    requireOneCharacter(job, "ohref pose");
+    if (ps.character.empty() && job.characters.size() > 1)
+        throw InputError("ohref pose: " + job.path + " has " + std::to_string(job.characters.size()) +
+                         " characters: --character NAME|INDEX picks whose pose to write (" + characterKeys(job) + ")");
+    const std::size_t k = ps.character.empty() ? 0 : characterIndex(job, ps.character, "--character");
     const JobScenes loaded = loadJobScene(job, false);
-    Job one = characterJob(job, 0);
     if (!ps.poses.empty()) {
-        // The very selection of `render --frames --poses` (ref/pose/pose_stream.h).
-        const auto stream = std::make_shared<const PoseStream>(loadPoseStream(ps.poses, loaded.characters.front()));
+        // The very selection of `render --frames --poses` (ref/pose/pose_stream.h): the stream
+        // is read for every character, as the render reads it.
+        const auto stream = std::make_shared<const PoseStream>(loadPoseStream(ps.poses, streamCharacters(job, loaded.characters)));
         std::vector<std::string> warnings = stream->checkOrder(ps.holdLast);
         const PoseSelection s = stream->selectFrame(ps.frame, ps.frameStep, ps.fps, ps.holdLast);
         if (s.held) warnings.push_back(s.warning);
         for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
-        one.pose.given = streamPose(stream, s.entry);
+        giveStreamPoses(job, stream, s.entry);
     }
-    const PoseFrame pose = poseForJob(loaded.characters.front(), one);
-    writeFileAtomic(out, poseToJson(pose, loaded.characters.front()));
+    // The character's own pose, before its transform places it (as a pose file gives it).
+    const PoseFrame pose = characterPose(loaded.characters[k], job, k);
+    writeFileAtomic(out, poseToJson(pose, loaded.characters[k]));
     std::printf("ohref: wrote %s (%zu joints, t = %g s)\n", out.c_str(), pose.joints.size(), pose.timestamp);
     return 0;
 }
@@ -184,6 +189,7 @@ class PoseCommand final : public Command {
         pose->add_option("--fps", stream_.fps, "With --poses: frames per second (default 24)");
         pose->add_option("--frame-step", stream_.frameStep, "With --poses: the sequence's STEP (default 1): the previous frame is N - STEP")
             ->check(CLI::PositiveNumber);
+        pose->add_option("--character", stream_.character, "NAME|INDEX: the character whose pose to write (required for a job of several)");
         pose->add_flag("--poses-hold-last", stream_.holdLast, "With --poses: hold the last pose over a gap, as render --poses-hold-last");
         return pose;
     }

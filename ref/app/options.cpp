@@ -66,12 +66,6 @@ JobScenes loadJobScene(const Job& job, bool quiet) {
     return loaded;
 }
 
-void requireOneCharacter(const Job& job, const std::string& command) {
-    if (job.characters.size() > 1)
-        throw InputError(command + ": " + job.path + ": /characters: " + std::to_string(job.characters.size()) +
-                         " characters; this command takes a job of one character");
-}
-
 EnvironmentImage loadJobEnvironment(const Job& job) {
     try {
         return loadEnvironment(job.environment);

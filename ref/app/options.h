@@ -60,9 +60,6 @@ Job jobWithSize(const RenderOptions& o);
 // scene, environment or pose file that is not a regular file within its limit is refused naming
 // the job and the field. Warnings are printed as "ohref: warning: ..." on stderr unless `quiet`.
 JobScenes loadJobScene(const Job& job, bool quiet);
-// Throws InputError for a job of several characters, for the commands that take one
-// ("ohref pose: job.json: /characters: 2 characters; this command takes a job of one").
-void requireOneCharacter(const Job& job, const std::string& command);
 // The job's environment; a refusal names the job and /environment
 // ("job.json: /environment: env.hdr: 100000x100000 texels, above the limit ...").
 EnvironmentImage loadJobEnvironment(const Job& job);

@@ -118,23 +118,28 @@ bool frameIsDone(const RenderOptions& o, int frame) {
     return true;
 }
 
-// One frame's pose from --poses: the stream's entry (shared with the stream) and its line.
+// One frame's poses from --poses: the stream's entry (every character's pose) and its line.
 struct StreamPose {
-    std::shared_ptr<const PoseFrame> pose;
+    std::size_t entry = 0;
     int line = 0;
 };
 
-// --poses: each frame's entry under the selection rule (ref/pose/pose_stream.h); out-of-order
-// lines and missing poses are InputErrors unless --poses-hold-last (then warnings).
-std::vector<StreamPose> streamPoses(const RenderOptions& o, const Scene& scene, const std::vector<int>& frames, int step) {
-    const auto stream = std::make_shared<const PoseStream>(loadPoseStream(o.poses, scene));
-    std::vector<std::string> warnings = stream->checkOrder(o.posesHoldLast);
-    std::vector<StreamPose> out;
+struct StreamedPoses {
+    std::shared_ptr<const PoseStream> stream;
+    std::vector<StreamPose> frames;  // one per frame of the run
+};
+
+// --poses: each frame's entry under the selection rule (ref/pose/pose_stream.h), for every
+// character of the job; out-of-order lines and missing poses are InputErrors unless
+// --poses-hold-last (then warnings).
+StreamedPoses streamPoses(const RenderOptions& o, const Job& job, const JobScenes& loaded, const std::vector<int>& frames, int step) {
+    StreamedPoses out;
+    out.stream = std::make_shared<const PoseStream>(loadPoseStream(o.poses, streamCharacters(job, loaded.characters)));
+    std::vector<std::string> warnings = out.stream->checkOrder(o.posesHoldLast);
     for (int f : frames) {
-        const PoseSelection s = stream->selectFrame(f, step, o.fps, o.posesHoldLast);
+        const PoseSelection s = out.stream->selectFrame(f, step, o.fps, o.posesHoldLast);
         if (s.held) warnings.push_back(s.warning);
-        const PoseStreamEntry& e = stream->entries[s.entry];
-        out.push_back({streamPose(stream, s.entry), e.line});
+        out.frames.push_back({s.entry, out.stream->entries[s.entry].line});
     }
     if (!o.quiet)
         for (const std::string& w : warnings) std::fprintf(stderr, "ohref: warning: %s\n", w.c_str());
@@ -146,9 +151,11 @@ std::vector<StreamPose> streamPoses(const RenderOptions& o, const Scene& scene, 
 // --shard renders a deterministic share; --poses takes each frame's pose from a pose stream.
 int commandSequence(RenderOptions o) {
     const Job base = jobWithSize(o);
-    requireOneCharacter(base, "--frames");
-    if (!base.pose.file.empty() && o.poses.empty())
-        throw InputError("--frames: " + base.path + " takes its pose from " + base.pose.file + ", which has no time to animate");
+    const std::vector<CharacterDesc> characters = jobCharacters(base);
+    for (std::size_t c = 0; c < characters.size() && o.poses.empty(); ++c)
+        if (!characters[c].pose.file.empty())
+            throw InputError("--frames: " + base.path + (base.characters.empty() ? "" : ": " + characterPointer(base, c, "pose/file")) +
+                             " takes its pose from " + characters[c].pose.file + ", which has no time to animate");
     if (!o.from.empty() || !o.inputSpecs.empty()) throw InputError("--frames: cannot be combined with --from or --input");
     if (!(o.fps > 0.0) || !std::isfinite(o.fps)) throw InputError("--fps: must be a positive number of frames per second");
     if (!o.poses.empty()) checkInputFile(o.poses, kMaxInputFileBytes, "a pose stream");  // before the scene loads
@@ -163,9 +170,11 @@ int commandSequence(RenderOptions o) {
         if (!std::isfinite(t))
             throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " is at t = frame / fps = " +
                              formatFloat(t) + " s; the time must be finite (raise --fps)");
-        if (const int c = clipWithNonFiniteTime(base.pose, t); c >= 0 && o.poses.empty())
-            throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " (t = " + formatFloat(t) + " s): " +
-                             base.path + ": /pose/clips/" + std::to_string(c) + "/speed: the clip's time is not finite");
+        for (std::size_t k = 0; k < characters.size() && o.poses.empty(); ++k)
+            if (const int c = clipWithNonFiniteTime(characters[k].pose, t); c >= 0)
+                throw InputError("--fps " + std::string(fps) + ": frame " + std::to_string(f) + " (t = " + formatFloat(t) + " s): " +
+                                 base.path + ": " + characterPointer(base, k, "pose/clips/" + std::to_string(c) + "/speed") +
+                                 ": the clip's time is not finite");
     }
     if (o.exrOut.empty()) o.exrOut = "ohref.%04d.exr";
     checkFramePattern("-o", o.exrOut);
@@ -179,7 +188,7 @@ int commandSequence(RenderOptions o) {
     const EnvironmentImage environment = loadJobEnvironment(base);
     checkMemory(base, planMemory(loaded.characters, base, run.passes, run.toRun, processResidentBytes()), o.maxMemory);
     // Every frame's pose is chosen before any is rendered: a missing one fails with no file written.
-    const std::vector<StreamPose> streamed = o.poses.empty() ? std::vector<StreamPose>{} : streamPoses(o, loaded.characters.front(), frames, step);
+    const StreamedPoses streamed = o.poses.empty() ? StreamedPoses{} : streamPoses(o, base, loaded, frames, step);
     std::vector<int> todo;
     int skipped = 0;
     for (int f : frames) {
@@ -198,11 +207,11 @@ int commandSequence(RenderOptions o) {
         ibl = iblForEnvironment(base.environment, environment).maps;  // once for the whole run
         for (std::size_t i = 0; i < todo.size(); ++i) {
             Job job = base;
-            job.pose.time = static_cast<float>(static_cast<double>(todo[i]) / o.fps);
+            setPoseTime(job, static_cast<float>(static_cast<double>(todo[i]) / o.fps));
             StringMetadata extra{{"ohref:frame", std::to_string(todo[i])}};
-            if (!streamed.empty()) {
-                const StreamPose& p = streamed[static_cast<std::size_t>(std::find(frames.begin(), frames.end(), todo[i]) - frames.begin())];
-                job.pose.given = p.pose;
+            if (streamed.stream) {
+                const StreamPose& p = streamed.frames[static_cast<std::size_t>(std::find(frames.begin(), frames.end(), todo[i]) - frames.begin())];
+                giveStreamPoses(job, streamed.stream, p.entry);
                 extra.push_back({"ohref:poses", o.poses + ":" + std::to_string(p.line)});
             }
             FrameRequest request{0, -1, nullptr, [&](int ordinal) { progress->begin(static_cast<int>(i), ordinal); }};

@@ -42,10 +42,8 @@ void placeCharacter(PoseFrame& pose, const CharacterTransform& transform) {
     for (glm::mat4& w : pose.nodeWorld) w = m * w;
 }
 
-namespace {
+PoseFrame characterPose(const Scene& scene, const Job& job, std::size_t c) { return characterPose(scene, job, characterJob(job, c), c); }
 
-// Character `c`'s pose; in a job of several characters a pose error names the character
-// ("job.json: /characters/1/pose/clips/0/name: ..." rather than "/pose/clips/0/name").
 PoseFrame characterPose(const Scene& scene, const Job& job, const Job& one, std::size_t c) {
     if (job.characters.empty()) return poseForJob(scene, one);
     try {
@@ -57,8 +55,6 @@ PoseFrame characterPose(const Scene& scene, const Job& job, const Job& one, std:
         throw InputError(at + ": " + message);
     }
 }
-
-}  // namespace
 
 CpuPhase runCpuPhase(std::span<const Scene> characters, const Job& job) {
     const std::vector<CharacterDesc> descs = jobCharacters(job);

@@ -51,6 +51,13 @@ CpuPhase runCpuPhase(std::span<const Scene> characters, const Job& job);
 // A one-character job.
 CpuPhase runCpuPhase(const Scene& scene, const Job& job);
 
+// Character `c`'s pose before its transform places it (poseForJob on characterJob(job, c): a
+// `given` pose first, then a pose file, then the clips); in a job of several characters a pose
+// error names the character ("job.json: /characters/1/pose/clips/0/name: ..."). `one` is
+// characterJob(job, c).
+PoseFrame characterPose(const Scene& scene, const Job& job, std::size_t c);
+PoseFrame characterPose(const Scene& scene, const Job& job, const Job& one, std::size_t c);
+
 // Premultiplies the pose's palette and node world matrices by `transform` (nothing for the identity).
 void placeCharacter(PoseFrame& pose, const CharacterTransform& transform);
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <string_view>
 
 namespace ohref::ref {
@@ -124,6 +125,23 @@ std::shared_ptr<const PoseFrame> streamPose(const std::shared_ptr<const PoseStre
 }
 
 PoseStream loadPoseStream(const std::string& path, const Scene& scene) { return loadPoseStream(path, {{0, "", &scene}}); }
+
+std::vector<StreamCharacter> streamCharacters(const Job& job, std::span<const Scene> scenes) {
+    const std::vector<CharacterDesc> characters = jobCharacters(job);
+    if (scenes.size() != characters.size())
+        throw std::logic_error("streamCharacters: one scene per character of the job");
+    std::vector<StreamCharacter> out;
+    for (std::size_t k = 0; k < characters.size(); ++k) out.push_back({static_cast<int>(k), characters[k].name, &scenes[k]});
+    return out;
+}
+
+void giveStreamPoses(Job& job, const std::shared_ptr<const PoseStream>& stream, std::size_t entry) {
+    if (job.characters.empty()) {
+        job.pose.given = streamPose(stream, entry, 0);
+        return;
+    }
+    for (std::size_t k = 0; k < job.characters.size(); ++k) job.characters[k].pose.given = streamPose(stream, entry, k);
+}
 
 std::vector<std::string> PoseStream::checkOrder(bool holdLast) const {
     std::vector<std::string> warnings;

@@ -22,17 +22,19 @@
 #pragma once
 
 #include "ref/pose/pose.h"
+#include "ref/scene/job.h"
 #include "ref/scene/scene.h"
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace ohref::ref {
 
-// A character a stream poses: its index in the job, its name ("" for none; jobs with one
-// character have none today) and its loaded scene (the PoseFrames are checked against it).
+// A character a stream poses: its index in the job, its name (the job's `characters[k].name`, ""
+// for none) and its loaded scene (the PoseFrames are checked against it).
 struct StreamCharacter {
     int index = 0;
     std::string name;
@@ -94,6 +96,13 @@ PoseStream loadPoseStream(const std::string& path, const Scene& scene);
 // for) in entry `entry`, sharing the stream's ownership: what a job's `pose.given` takes.
 std::shared_ptr<const PoseFrame> streamPose(const std::shared_ptr<const PoseStream>& stream, std::size_t entry,
                                             std::size_t character = 0);
+
+// The job's characters as a stream poses them: index, name (`characters[k].name`, "" for none) and
+// scene, `scenes` holding one per character in the job's order (loadJobScenes).
+std::vector<StreamCharacter> streamCharacters(const Job& job, std::span<const Scene> scenes);
+// Gives every character of `job` its pose of entry `entry` (`pose.given`), the stream having been
+// parsed for streamCharacters(job, ...).
+void giveStreamPoses(Job& job, const std::shared_ptr<const PoseStream>& stream, std::size_t entry);
 
 // "0.291667": a time as messages print it (%g).
 std::string formatSeconds(double seconds);

@@ -163,3 +163,37 @@ TEST(CharactersJob, CheckJobFilesNamesTheCharacter) {
 
 }  // namespace
 }  // namespace ohref::ref
+
+namespace ohref::ref {
+namespace {
+
+// A character's optional name: kept, written out, found by characterIndex beside its index;
+// unique, not empty, not all digits (the index is the key already).
+TEST(CharactersJob, NamesAreUniqueAndFindTheCharacter) {
+    const Job job = parseJob(R"({"characters": [{"name": "alice"}, {}]})", "dir/job.json");
+    EXPECT_EQ(job.characters[0].name, "alice");
+    EXPECT_EQ(job.characters[1].name, "");
+    EXPECT_EQ(characterIndex(job, "alice", "--character"), 0u);
+    EXPECT_EQ(characterIndex(job, "0", "--character"), 0u);
+    EXPECT_EQ(characterIndex(job, "1", "--character"), 1u);
+    EXPECT_EQ(characterKeys(job), "0 or alice, 1");
+    try {
+        characterIndex(job, "bob", "--character");
+        ADD_FAILURE() << "bob names no character";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "--character bob: names no character of dir/job.json (expected 0 or alice, 1)");
+    }
+    EXPECT_EQ(parseJob(jobToJson(job), "dir/job.json").characters[0].name, "alice");
+    EXPECT_EQ(jobToJson(job).find("\"name\": \"\""), std::string::npos) << "no name is not written";
+    expectError(R"({"characters": [{"name": "a"}, {"name": "a"}]})", "/characters/1/name: \"a\" is also the name of /characters/0");
+    expectError(R"({"characters": [{"name": "12"}]})", "/characters/0/name: \"12\" is all digits");
+    expectError(R"({"characters": [{"name": ""}]})", "/characters/0/name");
+
+    Job timed = job;
+    setPoseTime(timed, 1.5f);
+    EXPECT_EQ(timed.characters[0].pose.time, 1.5f);
+    EXPECT_EQ(timed.characters[1].pose.time, 1.5f);
+}
+
+}  // namespace
+}  // namespace ohref::ref

@@ -256,8 +256,13 @@ void readTransform(const JsonReader& r, const Json& v, const std::string& ptr, C
 int readLod(const JsonReader& r, const Json& v, const std::string& ptr) { return r.integerIn(v, ptr, 0, kMaxLodLevel); }
 
 CharacterDesc readCharacter(const JsonReader& r, const Json& v, const std::string& ptr) {
-    r.object(v, ptr, {"scene", "transform", "pose", "morphOrder", "lod"});
+    r.object(v, ptr, {"name", "scene", "transform", "pose", "morphOrder", "lod"});
     CharacterDesc c;
+    if (const Json* x = jsonFind(v, "name")) {
+        c.name = r.nonEmptyString(*x, jsonChild(ptr, "name"));
+        if (c.name.find_first_not_of("0123456789") == std::string::npos)
+            r.fail(jsonChild(ptr, "name"), "\"" + c.name + "\" is all digits: a character's index is its key already (choose a name)");
+    }
     if (const Json* x = jsonFind(v, "scene")) c.scene = readPath(r, *x, jsonChild(ptr, "scene"), {"builtin:human"});
     if (const Json* x = jsonFind(v, "transform")) readTransform(r, *x, jsonChild(ptr, "transform"), c.transform);
     if (const Json* x = jsonFind(v, "pose")) readPose(r, *x, jsonChild(ptr, "pose"), c.pose);
@@ -278,7 +283,13 @@ void readCharacters(const JsonReader& r, const Json& root, const Json& v, Job& j
     if (v.empty()) r.fail("/characters", "expected at least one character");
     if (v.size() > static_cast<size_t>(kMaxCharacters))
         r.fail("/characters", std::to_string(v.size()) + " characters is more than the limit, " + std::to_string(kMaxCharacters));
-    for (size_t i = 0; i < v.size(); ++i) job.characters.push_back(readCharacter(r, v[i], jsonChild("/characters", i)));
+    for (size_t i = 0; i < v.size(); ++i) {
+        job.characters.push_back(readCharacter(r, v[i], jsonChild("/characters", i)));
+        const std::string& name = job.characters.back().name;
+        for (size_t k = 0; k < i && !name.empty(); ++k)
+            if (job.characters[k].name == name)
+                r.fail(jsonChild(jsonChild("/characters", i), "name"), "\"" + name + "\" is also the name of /characters/" + std::to_string(k));
+    }
 }
 
 glm::vec4 readBackground(const JsonReader& r, const Json& v, const std::string& ptr) {
@@ -405,6 +416,26 @@ Job characterJob(const Job& job, std::size_t index) {
     return one;
 }
 
+std::string characterKeys(const Job& job) {
+    const std::vector<CharacterDesc> characters = jobCharacters(job);
+    std::string keys;
+    for (std::size_t k = 0; k < characters.size(); ++k)
+        keys += (k ? ", " : "") + std::to_string(k) + (characters[k].name.empty() ? "" : " or " + characters[k].name);
+    return keys;
+}
+
+std::size_t characterIndex(const Job& job, const std::string& key, const std::string& what) {
+    const std::vector<CharacterDesc> characters = jobCharacters(job);
+    for (std::size_t k = 0; k < characters.size(); ++k)
+        if (key == std::to_string(k) || (!characters[k].name.empty() && key == characters[k].name)) return k;
+    throw InputError(what + " " + key + ": names no character of " + job.path + " (expected " + characterKeys(job) + ")");
+}
+
+void setPoseTime(Job& job, float time) {
+    job.pose.time = time;
+    for (CharacterDesc& c : job.characters) c.pose.time = time;
+}
+
 Job defaultJob() {
     Job job;
     job.path = "builtin:default";
@@ -509,11 +540,13 @@ std::string jobToJson(const Job& job) {
             Json t = {{"translation", vec3Value(c.transform.translation)},
                       {"rotation", Json::array({floatValue(q.x), floatValue(q.y), floatValue(q.z), floatValue(q.w)})},
                       {"scale", floatValue(c.transform.scale)}};
-            characters.push_back({{"scene", c.scene},
-                                  {"transform", t},
-                                  {"pose", poseValue(c.pose)},
-                                  {"morphOrder", kMorphOrder[static_cast<int>(c.morphOrder)]},
-                                  {"lod", c.lod}});
+            Json character = {{"scene", c.scene},
+                              {"transform", t},
+                              {"pose", poseValue(c.pose)},
+                              {"morphOrder", kMorphOrder[static_cast<int>(c.morphOrder)]},
+                              {"lod", c.lod}};
+            if (!c.name.empty()) character["name"] = c.name;
+            characters.push_back(std::move(character));
         }
         j["characters"] = characters;
     }

@@ -123,6 +123,9 @@ struct CharacterTransform {
 // One character of a job: the per-character keys of docs/job.md `characters` (the one-character
 // form keeps them at the top level: scene, pose, morphOrder, lod).
 struct CharacterDesc {
+    // Optional: how pose stream lines and `ohref pose --character` may name it besides its index
+    // ("" for none; unique within the job, not all digits).
+    std::string name;
     std::string scene = "builtin:human";
     CharacterTransform transform;
     PoseDesc pose;
@@ -172,6 +175,16 @@ std::string characterPointer(const Job& job, std::size_t index, const std::strin
 // The job as character `index` sees it: its scene, pose, morphOrder and lod at the top level
 // (what the pose evaluation and the loader read), `characters` emptied.
 Job characterJob(const Job& job, std::size_t index);
+
+// The character `key` names: its index ("1") or its name (CharacterDesc::name). Throws
+// InputError "<what> <key>: names no character of job.json (expected 0 or alice, 1)".
+std::size_t characterIndex(const Job& job, const std::string& key, const std::string& what);
+// The keys of the job's characters, for messages: "0 or alice, 1".
+std::string characterKeys(const Job& job);
+
+// Sets the pose time of every character (`pose.time`, or each of `characters`' own): a sequence's
+// frame time (`render --frames`).
+void setPoseTime(Job& job, float time);
 
 // The built-in default job: builtin:human in builtin:studio with the engine's defaults.
 Job defaultJob();

@@ -154,10 +154,10 @@ Job goldenJob(const GoldenOptions& o, const GoldenScene& scene, GoldenRenderer& 
     Job job = loadJob((fs::path(o.goldenDir) / scene.job).string());
     if (scene.poses.empty()) return job;
     const std::string path = (fs::path(o.goldenDir) / scene.poses).string();
-    const auto stream = std::make_shared<const PoseStream>(loadPoseStream(path, renderer.scenes(job).characters.front()));
+    const auto stream = std::make_shared<const PoseStream>(loadPoseStream(path, streamCharacters(job, renderer.scenes(job).characters)));
     stream->checkOrder(scene.posesHoldLast);  // a scene that holds does so on purpose: its warnings are not printed
     const PoseSelection s = stream->selectFrame(scene.frame, 1, scene.fps, scene.posesHoldLast);
-    job.pose.given = streamPose(stream, s.entry);
+    giveStreamPoses(job, stream, s.entry);
     return job;
 }
 

@@ -76,11 +76,12 @@ bool occluded(RTCScene scene, const CheckRay& ray) {
     return r.tfar < 0.0f;  // Embree sets tfar to −inf on a hit
 }
 
-std::vector<DrawTriangles> frameDrawTriangles(const Scene& scene, const Frame& frame) {
+std::vector<DrawTriangles> frameDrawTriangles(std::span<const Scene> scenes, const Frame& frame) {
     std::vector<DrawTriangles> draws;
     draws.reserve(frame.drawSources.size());
     for (const DrawSource& src : frame.drawSources) {
         const PosedMesh& mesh = frame.cpu.posed.meshes[src.posedMesh];
+        const Scene& scene = scenes[static_cast<std::size_t>(mesh.character)];
         const Primitive& prim = scene.meshes[mesh.mesh].primitives[src.primitive];
         const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
         draws.push_back({mesh.primitives[src.primitive].positions, prim.indices, !doubleSided});

@@ -34,7 +34,9 @@ struct DrawTriangles {
 
 // Every draw of the frame, in draw order: the same positions, indices and cull rule as
 // renderFrame (ref/frame/frame.cpp: CullMode::None for doubleSided materials, else Back).
-std::vector<DrawTriangles> frameDrawTriangles(const Scene& scene, const Frame& frame);
+// `scenes` holds one scene per character of the frame's job (a draw's mesh is of its
+// PosedMesh::character's scene).
+std::vector<DrawTriangles> frameDrawTriangles(std::span<const Scene> scenes, const Frame& frame);
 
 struct EmbreeDeviceDeleter {
     void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }

@@ -24,7 +24,7 @@ glm::vec3 normalizeOrZero(const glm::vec3& v) {
 // What one pixel needs: the frame's triangles, the map and the Embree scene.
 struct Oracle {
     RTCScene scene;
-    const Scene* gltf;
+    std::span<const Scene> gltf;  // one per character
     const Frame* frame;
     const shading::ShadowFit* fit;
     const shading::ShadowMap* map;
@@ -47,13 +47,14 @@ Surface surfaceAt(const Oracle& o, std::uint32_t setupIndex, int x, int y) {
     const DrawSource& src = o.frame->drawSources[d];
     const PosedMesh& mesh = o.frame->cpu.posed.meshes[src.posedMesh];
     const PosedPrimitive& posed = mesh.primitives[src.primitive];
-    const Primitive& prim = o.gltf->meshes[mesh.mesh].primitives[src.primitive];
+    const Scene& scene = o.gltf[static_cast<std::size_t>(mesh.character)];
+    const Primitive& prim = scene.meshes[mesh.mesh].primitives[src.primitive];
     const std::uint32_t i0 = prim.indices[3 * t], i1 = prim.indices[3 * t + 1], i2 = prim.indices[3 * t + 2];
     const glm::vec3 b = raster::sourceBarycentrics(setup, x, y);
     Surface s;
     s.posWorld = (posed.positions[i0] * b.x + posed.positions[i1] * b.y) + posed.positions[i2] * b.z;
     s.normal = normalizeOrZero((posed.normals[i0] * b.x + posed.normals[i1] * b.y) + posed.normals[i2] * b.z);
-    const bool doubleSided = prim.material >= 0 && o.gltf->materials[prim.material].doubleSided;
+    const bool doubleSided = prim.material >= 0 && scene.materials[prim.material].doubleSided;
     if (doubleSided && !setup.frontFacing) s.normal = -s.normal;  // glTF: the back face's normal is reversed
     return s;
 }
@@ -120,12 +121,20 @@ void checkRow(const Oracle& o, int y, ShadowCheckReport& row) {
 
 
 FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& frame) {
+    return renderFrameShadow({&scene, 1}, job, frame);
+}
+
+ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map) {
+    return checkShadows({&scene, 1}, frame, fit, map);
+}
+
+FrameShadow renderFrameShadow(std::span<const Scene> scenes, const Job& job, const Frame& frame) {
     const Aabb bounds = shadowCasterBounds(frame.cpu.posed);
     FrameShadow shadow;
     if (bounds.empty()) return shadow;  // every mesh culled: no map, and no pixel to look it up
     shadow.fit = shading::fitShadow(bounds.min, bounds.max, job.lighting.key.direction);
     // The frame's draws (its non-culled meshes), in draw order; renderShadowMap ignores the cull modes.
-    const std::vector<DrawTriangles> triangles = frameDrawTriangles(scene, frame);
+    const std::vector<DrawTriangles> triangles = frameDrawTriangles(scenes, frame);
     std::vector<raster::DrawCall> draws;
     draws.reserve(triangles.size());
     for (const DrawTriangles& t : triangles) draws.push_back({t.positions, t.indices, raster::CullMode::None});
@@ -133,15 +142,15 @@ FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& f
     return shadow;
 }
 
-ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map) {
+ShadowCheckReport checkShadows(std::span<const Scene> scenes, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map) {
     OHREF_CHECK(frame.buffers.draws.drawBase.size() == frame.drawSources.size() + 1, "check-shadows: draws and sources differ");
     OHREF_CHECK(map.size > 0 || frame.drawSources.empty(), "check-shadows: the frame has draws but no shadow map");
     const EmbreeDevicePtr device = newEmbreeDevice(kCommand);
     // All triangles, no culling: the shadow pass draws both faces.
-    std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
+    std::vector<DrawTriangles> draws = frameDrawTriangles(scenes, frame);
     for (DrawTriangles& d : draws) d.cullBack = false;
     const EmbreeScenePtr rtScene = buildEmbreeScene(device.get(), draws, kCommand);
-    const Oracle oracle{rtScene.get(), &scene, &frame, &fit, &map, -fit.dir, kShadowRayOffset * fit.radius};
+    const Oracle oracle{rtScene.get(), scenes, &frame, &fit, &map, -fit.dir, kShadowRayOffset * fit.radius};
 
     // Per row, then summed in row order.
     const int height = frame.buffers.visibility.height;

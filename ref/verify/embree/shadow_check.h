@@ -49,6 +49,7 @@ struct FrameShadow {
     shading::ShadowFit fit;
     shading::ShadowMap map;
 };
+FrameShadow renderFrameShadow(std::span<const Scene> scenes, const Job& job, const Frame& frame);
 FrameShadow renderFrameShadow(const Scene& scene, const Job& job, const Frame& frame);
 
 // One compared pixel where the map's 1×1 term and Embree disagree.
@@ -84,6 +85,8 @@ struct ShadowCheckReport {
 // `map` (fitted by `fit`; normally the frame's own) with an Embree shadow ray, as the header
 // says. Runs on the caller's oneTBB arena, parallel over rows; the report does not depend on the
 // thread count.
+// `scenes`: one per character of the frame's job.
+ShadowCheckReport checkShadows(std::span<const Scene> scenes, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map);
 ShadowCheckReport checkShadows(const Scene& scene, const Frame& frame, const shading::ShadowFit& fit, const shading::ShadowMap& map);
 
 }  // namespace ohref::ref

@@ -91,10 +91,16 @@ Oracle makeOracle(RTCScene scene, const std::vector<DrawTriangles>& draws, const
 
 }  // namespace
 
-std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame) {
+std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame) { return traceSources({&scene, 1}, frame); }
+
+VisibilityReport checkVisibility(const Scene& scene, const Job& job, const Frame& frame) {
+    return checkVisibility({&scene, 1}, job, frame);
+}
+
+std::vector<std::uint32_t> traceSources(std::span<const Scene> scenes, const Frame& frame) {
     OHREF_CHECK(frame.buffers.draws.drawBase.size() == frame.drawSources.size() + 1, "check-visibility: draws and sources differ");
     const EmbreeDevicePtr device = newEmbreeDevice("check-visibility");
-    const std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
+    const std::vector<DrawTriangles> draws = frameDrawTriangles(scenes, frame);
     const EmbreeScenePtr rtScene = buildEmbreeScene(device.get(), draws, "check-visibility");
     const Oracle oracle = makeOracle(rtScene.get(), draws, frame);
 
@@ -107,14 +113,14 @@ std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame) 
     return sources;
 }
 
-VisibilityReport checkVisibility(const Scene& scene, const Job& job, const Frame& frame) {
+VisibilityReport checkVisibility(std::span<const Scene> scenes, const Job& job, const Frame& frame) {
     const raster::VisibilityBuffer& vis = frame.buffers.visibility;
     OHREF_CHECK(vis.width == job.width && vis.height == job.height, "check-visibility: frame size is not the job's");
-    const std::vector<std::uint32_t> rt = traceSources(scene, frame);
+    const std::vector<std::uint32_t> rt = traceSources(scenes, frame);
     const std::vector<std::uint32_t> ras = rasterSources(frame);
 
     // Compare per row; the rows' results are stored by row and summed in row order.
-    const std::vector<DrawTriangles> draws = frameDrawTriangles(scene, frame);
+    const std::vector<DrawTriangles> draws = frameDrawTriangles(scenes, frame);
     const Oracle oracle = makeOracle(nullptr, draws, frame);  // edges only: no rays from here on
     std::vector<VisibilityReport> rows(static_cast<std::size_t>(vis.height));
     ohref::parallelRows(vis.height, [&](int y) {

@@ -54,13 +54,15 @@ struct VisibilityReport : IdAgreement<VisibilityMismatch> {
 // Embree's answer alone: for each pixel centre of `frame` (row-major, row 0 at the top), the
 // source triangle its camera ray hits first, or raster::kNoTriangle. Runs on the caller's
 // oneTBB arena, parallel over rows.
+std::vector<std::uint32_t> traceSources(std::span<const Scene> scenes, const Frame& frame);
 std::vector<std::uint32_t> traceSources(const Scene& scene, const Frame& frame);
 
 // The rasterizer's answer in the same terms is rasterSources (ref/verify/id_agreement.h).
 
-// Casts one ray per pixel centre of `frame` (rendered from `scene` and `job` by renderFrame)
+// Casts one ray per pixel centre of `frame` (rendered from `scenes`, one per character, and `job` by renderFrame)
 // and compares. Runs on the caller's oneTBB arena, parallel over rows; the counts and the list of
 // first offenders do not depend on the thread count.
+VisibilityReport checkVisibility(std::span<const Scene> scenes, const Job& job, const Frame& frame);
 VisibilityReport checkVisibility(const Scene& scene, const Job& job, const Frame& frame);
 
 }  // namespace ohref::ref

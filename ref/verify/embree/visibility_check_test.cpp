@@ -188,5 +188,41 @@ TEST(VisibilityCheck, SameReportForOneAndThreeThreads) {
     EXPECT_EQ(one.maxOnEdgeDistancePx, three.maxOnEdgeDistancePx);
 }
 
+// A job of two characters with scenes of their own: each draw is traced with its own
+// character's scene. Both scenes' mesh 0 is a triangle seen from its back; character 1's material
+// is doubleSided, character 0's is not (and its mesh 1 is a front-facing triangle on the left).
+// Read from character 0's scene, character 1's triangle would be culled by Embree where the
+// rasterizer draws it.
+TEST(VisibilityCheck, EachCharacterIsTracedWithItsOwnScene) {
+    Scene a = sceneWithMaterials(), b = sceneWithMaterials();
+    const auto backFacing = [](float x, int material) {
+        Primitive p = testing::triangle({x, 0.0f, 0.0f}, 0.2f);
+        p.indices = {0, 2, 1};
+        p.material = material;
+        return p;
+    };
+    testing::addMeshNode(a, "hidden", backFacing(0.0f, 0));                           // source 0: culled by both
+    testing::addMeshNode(a, "left", facingTriangle(0.0f, 0.2f, false, 0));           // source 1
+    a.nodes.back().translation = {-0.3f, 0.0f, 0.0f};
+    testing::addMeshNode(b, "right", backFacing(0.3f, 1));                            // source 2
+    Job job = synthJob();
+    job.characters = {CharacterDesc{}, CharacterDesc{}};
+    const std::vector<Scene> scenes{a, b};
+    const Frame frame = renderFrame(scenes, job);
+    ASSERT_EQ(frame.drawSources.size(), 3u);
+    const std::vector<std::uint32_t> raster = rasterSources(frame), embree = traceSources(scenes, frame);
+    std::size_t seen[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < raster.size(); ++i) {
+        EXPECT_EQ(raster[i], embree[i]) << "pixel " << i % 64 << ", " << i / 64;
+        if (embree[i] < 3u) ++seen[embree[i]];
+    }
+    EXPECT_EQ(seen[0], 0u);
+    EXPECT_GT(seen[1], 20u);
+    EXPECT_GT(seen[2], 20u) << "character 1's back-facing doubleSided triangle";
+    const VisibilityReport r = checkVisibility(scenes, job, frame);
+    EXPECT_EQ(r.disagreeOffEdge, 0u) << describe(r);
+    EXPECT_TRUE(r.passes()) << describe(r);
+}
+
 }  // namespace
 }  // namespace ohref::ref
