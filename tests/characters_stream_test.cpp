@@ -187,6 +187,11 @@ TEST(CharactersStream, KeyedStreamErrorsNameTheCharacterAndLine) {
     EXPECT_EQ(p.exitCode, 2) << p.output;
     EXPECT_HAS(p.output, stream + ":2: /characters/1/joints/3: expected a number");
     EXPECT_FALSE(fs::exists(dir.file("p.json")));
+    // Without --poses, a character posed by a file has no time to animate: named by its pointer.
+    writeText(dir.file("filed.json"), twoHumans(R"({"clips": []})", R"({"file": "a.json"})"));
+    r = runOhref("render " + dir.file("filed.json") + " --frames 0:1 -o " + dir.file("g.%d.exr"));
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_HAS(r.output, "--frames: " + dir.file("filed.json") + ": /characters/1/pose/file takes its pose from " + dir.file("a.json"));
     for (const auto& e : fs::directory_iterator(dir.path()))
         EXPECT_NE(e.path().extension(), ".exr") << e.path();
 }
