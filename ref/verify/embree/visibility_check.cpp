@@ -113,9 +113,10 @@ std::vector<std::uint32_t> traceSources(std::span<const Scene> scenes, const Fra
     return sources;
 }
 
-VisibilityReport checkVisibility(std::span<const Scene> scenes, const Job& job, const Frame& frame) {
+VisibilityReport checkVisibility(std::span<const Scene> scenes, const Job&, const Frame& frame) {
     const raster::VisibilityBuffer& vis = frame.buffers.visibility;
-    OHREF_CHECK(vis.width == job.width && vis.height == job.height, "check-visibility: frame size is not the job's");
+    // The raster pass ran at the shading size (half the canvas at quality low, K× with supersampling).
+    OHREF_CHECK(vis.width == frame.shadingWidth && vis.height == frame.shadingHeight, "check-visibility: the visibility buffer is not the shading size");
     const std::vector<std::uint32_t> rt = traceSources(scenes, frame);
     const std::vector<std::uint32_t> ras = rasterSources(frame);
 

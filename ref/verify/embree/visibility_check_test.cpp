@@ -161,6 +161,21 @@ TEST(VisibilityCheck, DefaultFrameAt640x360) {
 
 TEST(VisibilityCheck, DefaultFrameAt1920x1080) { expectFrameAgrees(defaultJob()); }
 
+// Quality low rasterizes at half the canvas: the check traces the frame at that size.
+TEST(VisibilityCheck, LowQualityTracesTheHalfSizeFrame) {
+    Job job = defaultJob();
+    job.width = 640;
+    job.height = 360;
+    job.quality = Quality::Low;
+    const Scene scene = builtinHuman();
+    const Frame frame = renderFrame(scene, job);
+    ASSERT_EQ(frame.shadingWidth, 320);
+    const VisibilityReport r = checkVisibility(scene, job, frame);
+    EXPECT_EQ(r.pixels, 320u * 180u);
+    EXPECT_GT(r.coveredEither, r.pixels / 2) << describe(r);
+    EXPECT_TRUE(r.passes()) << describe(r);
+}
+
 // The idle clip at t = 1.5 s: head turn, jaw and morph weights active, so the triangles are
 // the skinned, morphed ones, not the bind pose.
 TEST(VisibilityCheck, IdleClipAtOneAndAHalfSeconds) {
