@@ -90,7 +90,7 @@ void expectSameBuffers(const Frame& frame, const Frame& reference, const std::st
     for (int b = 0; b < kBufferCount; ++b) {
         const std::string_view buffer = bufferName(static_cast<BufferId>(b));
         const std::span<const std::byte> got = frameBufferBytes(frame, buffer), want = frameBufferBytes(reference, buffer);
-        EXPECT_TRUE(got.size() == want.size() && std::memcmp(got.data(), want.data(), got.size()) == 0)
+        EXPECT_TRUE(got.size() == want.size() && (got.empty() || std::memcmp(got.data(), want.data(), got.size()) == 0))
             << name << ": " << buffer << " (" << got.size() << " vs " << want.size() << " bytes)";
     }
 }
