@@ -118,9 +118,13 @@ HWY_INLINE void cookTorrance(DF df, const Pixel& p, const V3& L, VF NdotLRaw, co
 }
 
 
+// Taps of a PCF kernel along one axis.
+template <PcfKernel K>
+constexpr int kPcfTaps = K == PcfKernel::Pcf3x3 ? 3 : K == PcfKernel::Pcf2x2 ? 2 : 1;
+
 // The texels a PCF kernel reads along one axis (shading/shadow.cpp Taps<K>), clamped to the edge.
 template <PcfKernel K>
-HWY_INLINE void pcfTaps(DF df, VF u, int size, VI (&out)[K == PcfKernel::Pcf3x3 ? 3 : K == PcfKernel::Pcf2x2 ? 2 : 1]) {
+HWY_INLINE void pcfTaps(DF df, VF u, int size, VI (&out)[kPcfTaps<K>]) {
     const DI di;
     const VI zero = hn::Zero(di), last = hn::Set(di, size - 1);
     const VF sizeF = hn::Set(df, static_cast<float>(size));
@@ -165,7 +169,7 @@ HWY_INLINE VF pcfShadow(DF df, const ShadowMap& map, const glm::mat4& m, const V
     const VF bias = glmMax(hn::Mul(hn::Set(df, 0.05f), hn::Sub(one, NdotL)), hn::Set(df, 0.005f));
     const VF threshold = hn::Sub(pz, bias);
 
-    constexpr int kN = K == PcfKernel::Pcf3x3 ? 3 : K == PcfKernel::Pcf2x2 ? 2 : 1;
+    constexpr int kN = kPcfTaps<K>;
     VI s[kN], t[kN];
     pcfTaps<K>(df, hn::IfThenElseZero(inside, px), map.size, s);
     pcfTaps<K>(df, hn::IfThenElseZero(inside, py), map.size, t);
